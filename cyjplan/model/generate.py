@@ -1,0 +1,52 @@
+"""Generate ``cyj_hand0.urdf`` and ``cyj_hand0.xml`` from ``hand.toml``.
+
+Usage: ``python -m cyjplan.model.generate [--check]``. With ``--check`` nothing is written and
+the exit status says whether the committed files are up to date.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..paths import robot_dir
+from .mjcf import write_mjcf
+from .spec import load_spec
+from .urdf import write_urdf
+
+
+def generated_files(folder: Path | None = None) -> dict[Path, str]:
+    """Return ``{path: text}`` of every file derived from the spec."""
+    folder = folder or robot_dir()
+    spec = load_spec(folder / "hand.toml")
+    return {
+        folder / f"{spec.name}.urdf": write_urdf(spec),
+        folder / f"{spec.name}.xml": write_mjcf(spec),
+    }
+
+
+def stale_files(folder: Path | None = None) -> list[Path]:
+    """Return the generated files whose committed text differs from a fresh generation."""
+    return [
+        path
+        for path, text in generated_files(folder).items()
+        if not path.exists() or path.read_text() != text
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the files, or with ``--check`` report stale ones (exit 1)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if "--check" in argv:
+        stale = stale_files()
+        for path in stale:
+            print(f"stale: {path}")
+        return 1 if stale else 0
+    for path, text in generated_files().items():
+        path.write_text(text)
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
