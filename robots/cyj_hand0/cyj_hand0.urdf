@@ -405,20 +405,20 @@
   </joint>
   <joint name="thumb_cmc_abd" type="revolute">
     <parent link="palm"/><child link="thumb_abduction"/>
-    <origin xyz="0.024 0.03 -0.009" rpy="-1.22173048 0 0.733038286"/>
-    <axis xyz="0 -0.500011 -0.866019053"/>
+    <origin xyz="0.024 0.03 -0.009" rpy="-1.04719755 0 0.733038286"/>
+    <axis xyz="0 0.49999801 0.866026553"/>
     <limit lower="0" upper="0.925024504" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_flex" type="revolute">
     <parent link="thumb_abduction"/><child link="thumb_flexion"/>
     <origin xyz="0.008 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <axis xyz="0 0.866026553 -0.49999801"/>
     <limit lower="0" upper="1.8675023" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_rot" type="revolute">
     <parent link="thumb_flexion"/><child link="thumb_metacarpal"/>
     <origin xyz="0.006 0 0" rpy="0 0 0"/>
-    <axis xyz="1 0 0"/>
+    <axis xyz="-1 0 0"/>
     <limit lower="0" upper="0.698131701" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_mcp" type="revolute">

@@ -19,14 +19,14 @@
       <site name="palm_ulnar" pos="0.055 -0.028 -0.0125"/>
       <site name="palm_distal" pos="0.074 -0.002 -0.0125"/>
       <site name="kapandji_10" pos="0.07 -0.02 -0.0125"/>
-      <body name="thumb_abduction" pos="0.024 0.03 -0.009" quat="0.764744315 -0.535479734 -0.205551411 0.293557838">
-        <joint name="thumb_cmc_abd" axis="0 -0.500011 -0.866019053" range="0 0.925024504"/>
+      <body name="thumb_abduction" pos="0.024 0.03 -0.009" quat="0.808504366 -0.466790213 -0.179183975 0.310355748">
+        <joint name="thumb_cmc_abd" axis="0 0.49999801 0.866026553" range="0 0.925024504"/>
         <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
         <body name="thumb_flexion" pos="0.008 0 0" quat="1 0 0 0">
-          <joint name="thumb_cmc_flex" axis="0 1 0" range="0 1.8675023"/>
+          <joint name="thumb_cmc_flex" axis="0 0.866026553 -0.49999801" range="0 1.8675023"/>
           <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
           <body name="thumb_metacarpal" pos="0.006 0 0" quat="1 0 0 0">
-            <joint name="thumb_cmc_rot" axis="1 0 0" range="0 0.698131701"/>
+            <joint name="thumb_cmc_rot" axis="-1 0 0" range="0 0.698131701"/>
             <inertial pos="0.02 0 0" mass="0.024" fullinertia="1.083e-06 5.7435e-06 5.7435e-06 0 0 0"/>
             <geom name="thumb_metacarpal_collision" type="capsule" fromto="0.004 0 0 0.036 0 0" size="0.0095" rgba="0.80 0.66 0.52 1"/>
             <site name="thumb_metacarpal_pad" pos="0.022 0 -0.0095"/>
