@@ -67,7 +67,9 @@ def demo(
     hand = load_hand()
     console.print(joint_table(hand))
     distance, pair = hand.min_self_distance(hand.neutral())
-    console.print(f"open hand: smallest self distance {distance * 1e3:.2f} mm ({pair[0]}-{pair[1]})")
+    console.print(
+        f"open hand: smallest self distance {distance * 1e3:.2f} mm ({pair[0]}-{pair[1]})"
+    )
     path = render_poses(hand, ["open", "fist", "point", "pinch", "spread"], out / "hand.png")
     console.print(f"wrote {path}")
 

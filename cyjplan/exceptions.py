@@ -1,4 +1,4 @@
-"""The one exception tree of cyjplan: every error a user can meet derives from :class:`CyjplanError`."""
+"""The one exception tree of cyjplan: every error it raises derives from :class:`CyjplanError`."""
 
 from __future__ import annotations
 

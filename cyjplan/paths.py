@@ -1,4 +1,4 @@
-"""Where the hand descriptions and the object catalogue live, in a checkout or an installed wheel."""
+"""Where the hand descriptions and the object catalogue live (checkout or installed wheel)."""
 
 from __future__ import annotations
 

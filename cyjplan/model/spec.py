@@ -136,13 +136,14 @@ class HandSpec:
         region of the palm.
         """
         shaped = {lk.name for lk in self.links if lk.shape is not None}
-        pairs = set()
+        pairs: set[tuple[str, str]] = set()
         for link in shaped:
             parent = self.parent_of(link)
             while parent is not None and parent not in shaped:
                 parent = self.parent_of(parent)
             if parent is not None:
-                pairs.add(tuple(sorted((link, parent))))
+                first, second = sorted((link, parent))
+                pairs.add((first, second))
         pairs.add(("palm", "thumb_metacarpal"))
         return tuple(sorted(pairs))
 
@@ -224,8 +225,8 @@ def _thumb(data: dict[str, Any]):
         if i == 0:
             xyz = _vec(data["base_mm"], MM, "thumb.base_mm")
             rpy = _vec(data["base_rpy_deg"], DEG, "thumb.base_rpy_deg")
-        axis = np.asarray(jd["axis"], dtype=float)
-        axis = tuple(float(a) for a in axis / np.linalg.norm(axis))
+        axis = _vec(jd["axis"], 1.0, jd["name"])
+        axis = _vec(np.divide(axis, np.linalg.norm(axis)), 1.0, jd["name"])
         shape = None
         if "radius_mm" in jd:
             shape = Capsule(
@@ -238,7 +239,7 @@ def _thumb(data: dict[str, Any]):
             Link(child, jd["mass_g"] * GRAM, shape, tuple(sites_by_link.pop(child, ())))
         )
         joints.append(
-            Joint(jd["name"], parent, child, xyz, rpy, axis, *_range(jd["range_deg"], jd["name"]))  # type: ignore[arg-type]
+            Joint(jd["name"], parent, child, xyz, rpy, axis, *_range(jd["range_deg"], jd["name"]))
         )
         parent = child
     if sites_by_link:

@@ -84,7 +84,8 @@ def write_urdf(spec: HandSpec) -> str:
             'effort="10" velocity="2"/>'
         )
         if joint.mimic is not None:
-            parts.append(f'    <mimic joint="{joint.mimic[0]}" multiplier="{fmt(joint.mimic[1])}"/>')
+            source, k = joint.mimic
+            parts.append(f'    <mimic joint="{source}" multiplier="{fmt(k)}"/>')
         parts.append("  </joint>")
     parts.append("</robot>")
     return "\n".join(parts) + "\n"
