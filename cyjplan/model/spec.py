@@ -172,7 +172,10 @@ def _finger(name: str, common: dict[str, Any], own: dict[str, Any], k: float):
         length, radius = lengths[i], radii[i]
         # The distal capsule's rounded end reaches the D-H end point (the tip).
         end = length - radius if phalanx == "distal" else length
-        sites = [(f"{name}_{phalanx}_pad", (0.5 * length, 0.0, -radius))]
+        sites = [
+            (f"{name}_{phalanx}_pad", (0.5 * length, 0.0, -radius)),
+            (f"{name}_{phalanx}_radial", (0.5 * length, radius, 0.0)),
+        ]
         if phalanx == "distal":
             sites.append((f"{name}_tip", (length, 0.0, 0.0)))
             sites.append((f"{name}_tip_pad", (length - radius, 0.0, -radius)))

@@ -127,6 +127,10 @@
   <joint name="index_proximal_pad_fixed" type="fixed">
     <parent link="index_proximal"/><child link="index_proximal_pad"/><origin xyz="0.0235 0 -0.0085" rpy="0 0 0"/>
   </joint>
+  <link name="index_proximal_radial"/>
+  <joint name="index_proximal_radial_fixed" type="fixed">
+    <parent link="index_proximal"/><child link="index_proximal_radial"/><origin xyz="0.0235 0.0085 0" rpy="0 0 0"/>
+  </joint>
   <link name="kapandji_1"/>
   <joint name="kapandji_1_fixed" type="fixed">
     <parent link="index_proximal"/><child link="kapandji_1"/><origin xyz="0.0235 0.0085 0" rpy="0 0 0"/>
@@ -148,6 +152,10 @@
   <joint name="index_middle_pad_fixed" type="fixed">
     <parent link="index_middle"/><child link="index_middle_pad"/><origin xyz="0.0145 0 -0.00775" rpy="0 0 0"/>
   </joint>
+  <link name="index_middle_radial"/>
+  <joint name="index_middle_radial_fixed" type="fixed">
+    <parent link="index_middle"/><child link="index_middle_radial"/><origin xyz="0.0145 0.00775 0" rpy="0 0 0"/>
+  </joint>
   <link name="kapandji_2"/>
   <joint name="kapandji_2_fixed" type="fixed">
     <parent link="index_middle"/><child link="kapandji_2"/><origin xyz="0.0145 0.00775 0" rpy="0 0 0"/>
@@ -168,6 +176,10 @@
   <link name="index_distal_pad"/>
   <joint name="index_distal_pad_fixed" type="fixed">
     <parent link="index_distal"/><child link="index_distal_pad"/><origin xyz="0.01175 0 -0.007" rpy="0 0 0"/>
+  </joint>
+  <link name="index_distal_radial"/>
+  <joint name="index_distal_radial_fixed" type="fixed">
+    <parent link="index_distal"/><child link="index_distal_radial"/><origin xyz="0.01175 0.007 0" rpy="0 0 0"/>
   </joint>
   <link name="index_tip"/>
   <joint name="index_tip_fixed" type="fixed">
@@ -205,6 +217,10 @@
   <joint name="middle_proximal_pad_fixed" type="fixed">
     <parent link="middle_proximal"/><child link="middle_proximal_pad"/><origin xyz="0.0235 0 -0.0085" rpy="0 0 0"/>
   </joint>
+  <link name="middle_proximal_radial"/>
+  <joint name="middle_proximal_radial_fixed" type="fixed">
+    <parent link="middle_proximal"/><child link="middle_proximal_radial"/><origin xyz="0.0235 0.0085 0" rpy="0 0 0"/>
+  </joint>
   <link name="middle_middle">
     <inertial>
       <origin xyz="0.0145 0 0" rpy="0 0 0"/>
@@ -222,6 +238,10 @@
   <joint name="middle_middle_pad_fixed" type="fixed">
     <parent link="middle_middle"/><child link="middle_middle_pad"/><origin xyz="0.0145 0 -0.00775" rpy="0 0 0"/>
   </joint>
+  <link name="middle_middle_radial"/>
+  <joint name="middle_middle_radial_fixed" type="fixed">
+    <parent link="middle_middle"/><child link="middle_middle_radial"/><origin xyz="0.0145 0.00775 0" rpy="0 0 0"/>
+  </joint>
   <link name="middle_distal">
     <inertial>
       <origin xyz="0.00825 0 0" rpy="0 0 0"/>
@@ -238,6 +258,10 @@
   <link name="middle_distal_pad"/>
   <joint name="middle_distal_pad_fixed" type="fixed">
     <parent link="middle_distal"/><child link="middle_distal_pad"/><origin xyz="0.01175 0 -0.007" rpy="0 0 0"/>
+  </joint>
+  <link name="middle_distal_radial"/>
+  <joint name="middle_distal_radial_fixed" type="fixed">
+    <parent link="middle_distal"/><child link="middle_distal_radial"/><origin xyz="0.01175 0.007 0" rpy="0 0 0"/>
   </joint>
   <link name="middle_tip"/>
   <joint name="middle_tip_fixed" type="fixed">
@@ -275,6 +299,10 @@
   <joint name="ring_proximal_pad_fixed" type="fixed">
     <parent link="ring_proximal"/><child link="ring_proximal_pad"/><origin xyz="0.0235 0 -0.0085" rpy="0 0 0"/>
   </joint>
+  <link name="ring_proximal_radial"/>
+  <joint name="ring_proximal_radial_fixed" type="fixed">
+    <parent link="ring_proximal"/><child link="ring_proximal_radial"/><origin xyz="0.0235 0.0085 0" rpy="0 0 0"/>
+  </joint>
   <link name="ring_middle">
     <inertial>
       <origin xyz="0.0145 0 0" rpy="0 0 0"/>
@@ -292,6 +320,10 @@
   <joint name="ring_middle_pad_fixed" type="fixed">
     <parent link="ring_middle"/><child link="ring_middle_pad"/><origin xyz="0.0145 0 -0.00775" rpy="0 0 0"/>
   </joint>
+  <link name="ring_middle_radial"/>
+  <joint name="ring_middle_radial_fixed" type="fixed">
+    <parent link="ring_middle"/><child link="ring_middle_radial"/><origin xyz="0.0145 0.00775 0" rpy="0 0 0"/>
+  </joint>
   <link name="ring_distal">
     <inertial>
       <origin xyz="0.00825 0 0" rpy="0 0 0"/>
@@ -308,6 +340,10 @@
   <link name="ring_distal_pad"/>
   <joint name="ring_distal_pad_fixed" type="fixed">
     <parent link="ring_distal"/><child link="ring_distal_pad"/><origin xyz="0.01175 0 -0.007" rpy="0 0 0"/>
+  </joint>
+  <link name="ring_distal_radial"/>
+  <joint name="ring_distal_radial_fixed" type="fixed">
+    <parent link="ring_distal"/><child link="ring_distal_radial"/><origin xyz="0.01175 0.007 0" rpy="0 0 0"/>
   </joint>
   <link name="ring_tip"/>
   <joint name="ring_tip_fixed" type="fixed">
@@ -345,6 +381,10 @@
   <joint name="little_proximal_pad_fixed" type="fixed">
     <parent link="little_proximal"/><child link="little_proximal_pad"/><origin xyz="0.019 0 -0.0085" rpy="0 0 0"/>
   </joint>
+  <link name="little_proximal_radial"/>
+  <joint name="little_proximal_radial_fixed" type="fixed">
+    <parent link="little_proximal"/><child link="little_proximal_radial"/><origin xyz="0.019 0.0085 0" rpy="0 0 0"/>
+  </joint>
   <link name="kapandji_9"/>
   <joint name="kapandji_9_fixed" type="fixed">
     <parent link="little_proximal"/><child link="kapandji_9"/><origin xyz="0.0057 0 -0.0085" rpy="0 0 0"/>
@@ -366,6 +406,10 @@
   <joint name="little_middle_pad_fixed" type="fixed">
     <parent link="little_middle"/><child link="little_middle_pad"/><origin xyz="0.0145 0 -0.00775" rpy="0 0 0"/>
   </joint>
+  <link name="little_middle_radial"/>
+  <joint name="little_middle_radial_fixed" type="fixed">
+    <parent link="little_middle"/><child link="little_middle_radial"/><origin xyz="0.0145 0.00775 0" rpy="0 0 0"/>
+  </joint>
   <link name="kapandji_8"/>
   <joint name="kapandji_8_fixed" type="fixed">
     <parent link="little_middle"/><child link="kapandji_8"/><origin xyz="0 0 -0.00775" rpy="0 0 0"/>
@@ -386,6 +430,10 @@
   <link name="little_distal_pad"/>
   <joint name="little_distal_pad_fixed" type="fixed">
     <parent link="little_distal"/><child link="little_distal_pad"/><origin xyz="0.01175 0 -0.007" rpy="0 0 0"/>
+  </joint>
+  <link name="little_distal_radial"/>
+  <joint name="little_distal_radial_fixed" type="fixed">
+    <parent link="little_distal"/><child link="little_distal_radial"/><origin xyz="0.01175 0.007 0" rpy="0 0 0"/>
   </joint>
   <link name="little_tip"/>
   <joint name="little_tip_fixed" type="fixed">

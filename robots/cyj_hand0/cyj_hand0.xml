@@ -54,18 +54,21 @@
           <inertial pos="0.0235 0 0" mass="0.016" fullinertia="5.78e-07 5.75033333e-06 5.75033333e-06 0 0 0"/>
           <geom name="index_proximal_collision" type="capsule" fromto="0 0 0 0.047 0 0" size="0.0085" rgba="0.78 0.79 0.82 1"/>
           <site name="index_proximal_pad" pos="0.0235 0 -0.0085"/>
+          <site name="index_proximal_radial" pos="0.0235 0.0085 0"/>
           <site name="kapandji_1" pos="0.0235 0.0085 0"/>
           <body name="index_middle" pos="0.047 0 0" quat="1 0 0 0">
             <joint name="index_pip" axis="0 1 0" range="0 1.91986218"/>
             <inertial pos="0.0145 0 0" mass="0.01" fullinertia="3.003125e-07 1.80036458e-06 1.80036458e-06 0 0 0"/>
             <geom name="index_middle_collision" type="capsule" fromto="0 0 0 0.029 0 0" size="0.00775" rgba="0.78 0.79 0.82 1"/>
             <site name="index_middle_pad" pos="0.0145 0 -0.00775"/>
+            <site name="index_middle_radial" pos="0.0145 0.00775 0"/>
             <site name="kapandji_2" pos="0.0145 0.00775 0"/>
             <body name="index_distal" pos="0.029 0 0" quat="1 0 0 0">
               <joint name="index_dip" axis="0 1 0" range="0 1.57079633"/>
               <inertial pos="0.00825 0 0" mass="0.007" fullinertia="1.715e-07 6.28395833e-07 6.28395833e-07 0 0 0"/>
               <geom name="index_distal_collision" type="capsule" fromto="0 0 0 0.0165 0 0" size="0.007" rgba="0.78 0.79 0.82 1"/>
               <site name="index_distal_pad" pos="0.01175 0 -0.007"/>
+              <site name="index_distal_radial" pos="0.01175 0.007 0"/>
               <site name="index_tip" pos="0.0235 0 0"/>
               <site name="index_tip_pad" pos="0.0165 0 -0.007"/>
               <site name="kapandji_3" pos="0.0165 0 -0.007"/>
@@ -81,16 +84,19 @@
           <inertial pos="0.0235 0 0" mass="0.016" fullinertia="5.78e-07 5.75033333e-06 5.75033333e-06 0 0 0"/>
           <geom name="middle_proximal_collision" type="capsule" fromto="0 0 0 0.047 0 0" size="0.0085" rgba="0.78 0.79 0.82 1"/>
           <site name="middle_proximal_pad" pos="0.0235 0 -0.0085"/>
+          <site name="middle_proximal_radial" pos="0.0235 0.0085 0"/>
           <body name="middle_middle" pos="0.047 0 0" quat="1 0 0 0">
             <joint name="middle_pip" axis="0 1 0" range="0 1.91986218"/>
             <inertial pos="0.0145 0 0" mass="0.01" fullinertia="3.003125e-07 1.80036458e-06 1.80036458e-06 0 0 0"/>
             <geom name="middle_middle_collision" type="capsule" fromto="0 0 0 0.029 0 0" size="0.00775" rgba="0.78 0.79 0.82 1"/>
             <site name="middle_middle_pad" pos="0.0145 0 -0.00775"/>
+            <site name="middle_middle_radial" pos="0.0145 0.00775 0"/>
             <body name="middle_distal" pos="0.029 0 0" quat="1 0 0 0">
               <joint name="middle_dip" axis="0 1 0" range="0 1.57079633"/>
               <inertial pos="0.00825 0 0" mass="0.007" fullinertia="1.715e-07 6.28395833e-07 6.28395833e-07 0 0 0"/>
               <geom name="middle_distal_collision" type="capsule" fromto="0 0 0 0.0165 0 0" size="0.007" rgba="0.78 0.79 0.82 1"/>
               <site name="middle_distal_pad" pos="0.01175 0 -0.007"/>
+              <site name="middle_distal_radial" pos="0.01175 0.007 0"/>
               <site name="middle_tip" pos="0.0235 0 0"/>
               <site name="middle_tip_pad" pos="0.0165 0 -0.007"/>
               <site name="kapandji_4" pos="0.0165 0 -0.007"/>
@@ -106,16 +112,19 @@
           <inertial pos="0.0235 0 0" mass="0.016" fullinertia="5.78e-07 5.75033333e-06 5.75033333e-06 0 0 0"/>
           <geom name="ring_proximal_collision" type="capsule" fromto="0 0 0 0.047 0 0" size="0.0085" rgba="0.78 0.79 0.82 1"/>
           <site name="ring_proximal_pad" pos="0.0235 0 -0.0085"/>
+          <site name="ring_proximal_radial" pos="0.0235 0.0085 0"/>
           <body name="ring_middle" pos="0.047 0 0" quat="1 0 0 0">
             <joint name="ring_pip" axis="0 1 0" range="0 1.91986218"/>
             <inertial pos="0.0145 0 0" mass="0.01" fullinertia="3.003125e-07 1.80036458e-06 1.80036458e-06 0 0 0"/>
             <geom name="ring_middle_collision" type="capsule" fromto="0 0 0 0.029 0 0" size="0.00775" rgba="0.78 0.79 0.82 1"/>
             <site name="ring_middle_pad" pos="0.0145 0 -0.00775"/>
+            <site name="ring_middle_radial" pos="0.0145 0.00775 0"/>
             <body name="ring_distal" pos="0.029 0 0" quat="1 0 0 0">
               <joint name="ring_dip" axis="0 1 0" range="0 1.57079633"/>
               <inertial pos="0.00825 0 0" mass="0.007" fullinertia="1.715e-07 6.28395833e-07 6.28395833e-07 0 0 0"/>
               <geom name="ring_distal_collision" type="capsule" fromto="0 0 0 0.0165 0 0" size="0.007" rgba="0.78 0.79 0.82 1"/>
               <site name="ring_distal_pad" pos="0.01175 0 -0.007"/>
+              <site name="ring_distal_radial" pos="0.01175 0.007 0"/>
               <site name="ring_tip" pos="0.0235 0 0"/>
               <site name="ring_tip_pad" pos="0.0165 0 -0.007"/>
               <site name="kapandji_5" pos="0.0165 0 -0.007"/>
@@ -131,18 +140,21 @@
           <inertial pos="0.019 0 0" mass="0.013" fullinertia="4.69625e-07 3.51189583e-06 3.51189583e-06 0 0 0"/>
           <geom name="little_proximal_collision" type="capsule" fromto="0 0 0 0.038 0 0" size="0.0085" rgba="0.78 0.79 0.82 1"/>
           <site name="little_proximal_pad" pos="0.019 0 -0.0085"/>
+          <site name="little_proximal_radial" pos="0.019 0.0085 0"/>
           <site name="kapandji_9" pos="0.0057 0 -0.0085"/>
           <body name="little_middle" pos="0.038 0 0" quat="1 0 0 0">
             <joint name="little_pip" axis="0 1 0" range="0 1.91986218"/>
             <inertial pos="0.0145 0 0" mass="0.01" fullinertia="3.003125e-07 1.80036458e-06 1.80036458e-06 0 0 0"/>
             <geom name="little_middle_collision" type="capsule" fromto="0 0 0 0.029 0 0" size="0.00775" rgba="0.78 0.79 0.82 1"/>
             <site name="little_middle_pad" pos="0.0145 0 -0.00775"/>
+            <site name="little_middle_radial" pos="0.0145 0.00775 0"/>
             <site name="kapandji_8" pos="0 0 -0.00775"/>
             <body name="little_distal" pos="0.029 0 0" quat="1 0 0 0">
               <joint name="little_dip" axis="0 1 0" range="0 1.57079633"/>
               <inertial pos="0.00825 0 0" mass="0.007" fullinertia="1.715e-07 6.28395833e-07 6.28395833e-07 0 0 0"/>
               <geom name="little_distal_collision" type="capsule" fromto="0 0 0 0.0165 0 0" size="0.007" rgba="0.78 0.79 0.82 1"/>
               <site name="little_distal_pad" pos="0.01175 0 -0.007"/>
+              <site name="little_distal_radial" pos="0.01175 0.007 0"/>
               <site name="little_tip" pos="0.0235 0 0"/>
               <site name="little_tip_pad" pos="0.0165 0 -0.007"/>
               <site name="kapandji_6" pos="0.0165 0 -0.007"/>

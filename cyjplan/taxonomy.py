@@ -1,0 +1,221 @@
+"""Grasp posture templates: Schlesinger's 6 and Cutkosky's 16 grasps.
+
+A :class:`Posture` says which digits close and which of their pads should touch the object,
+whether the thumb opposes the fingers or lies adducted beside them, power or precision, the
+pre-shape the hand opens to before approaching, how the object sits relative to the palm
+(the approach family), the digits' closing order, and the catalog object the posture is shown
+on. Names follow the paper (Schlesinger) and Cutkosky's numbering (Cutkosky 1989, Fig. 22a).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Literal
+
+import numpy as np
+
+from .exceptions import UnknownName
+
+Kind = Literal["power", "precision", "non-prehensile"]
+Thumb = Literal["opposed", "adducted", "none"]
+Approach = Literal["wrap", "tips", "lateral", "hook", "platform"]
+
+FINGERS = ("index", "middle", "ring", "little")
+
+
+@dataclass(frozen=True)
+class Posture:
+    """One grasp template.
+
+    Attributes:
+        id: ``"family/name"``, e.g. ``"schlesinger/cylindrical"``.
+        title: Human-readable name.
+        kind: ``"power"``, ``"precision"`` or ``"non-prehensile"`` (hook, platform).
+        thumb: ``"opposed"``, ``"adducted"`` or ``"none"``.
+        digits: The digits that close on the object.
+        contacts: Names of the hand sites (pads) that should touch the object.
+        palm_contact: Whether the palm touches the object.
+        preshape: Joint angles of the open pre-shape [rad]; joints not named are 0.
+        approach: How the object is placed relative to the palm (see :mod:`cyjplan.grasp`).
+        close_order: Digit order when closing (the thumb first or last as the grasp needs).
+        object: The canonical catalog object of this posture.
+        lift: The direction, in the palm frame, in which the grasp must hold the object's
+            weight for non-prehensile postures (unit vector), or None.
+    """
+
+    id: str
+    title: str
+    kind: Kind
+    thumb: Thumb
+    digits: tuple[str, ...]
+    contacts: tuple[str, ...]
+    palm_contact: bool
+    preshape: Mapping[str, float]
+    approach: Approach
+    close_order: tuple[str, ...]
+    object: str
+    lift: tuple[float, float, float] | None = None
+    notes: str = field(default="", compare=False)
+
+    @property
+    def family(self) -> str:
+        """``"schlesinger"`` or ``"cutkosky"``."""
+        return self.id.split("/")[0]
+
+    @property
+    def prehensile(self) -> bool:
+        """Whether the grasp must reach force closure (hook and platform need not)."""
+        return self.kind != "non-prehensile"
+
+
+def _deg(**angles: float) -> Mapping[str, float]:
+    return MappingProxyType({name: float(np.radians(v)) for name, v in angles.items()})
+
+
+def _pads(digits, phalanges=("distal",)) -> tuple[str, ...]:
+    out = []
+    for digit in digits:
+        for phalanx in phalanges:
+            if digit == "thumb" and phalanx == "middle":
+                continue
+            if digit == "thumb" and phalanx == "tip":
+                phalanx = "distal"  # the thumb's pulp
+            out.append(f"{digit}_{phalanx}_pad")
+    return tuple(out)
+
+
+_WRAP = _pads(FINGERS, ("proximal", "middle", "distal"))
+_OPPOSED_THUMB = dict(thumb_cmc_abd=45.0, thumb_cmc_flex=20.0, thumb_cmc_rot=20.0)
+_ADDUCTED_THUMB = dict(thumb_cmc_abd=10.0, thumb_cmc_flex=5.0)
+_OPEN_FINGERS = {f"{f}_{j}": v for f in FINGERS for j, v in (("mcp", 10.0), ("pip", 10.0))}
+_SPREAD = dict(index_mcp_abd=8.0, ring_mcp_abd=-6.0, little_mcp_abd=-12.0)
+_FINGERS_FIRST = ("index", "middle", "ring", "little", "thumb")
+_THUMB_FIRST = ("thumb", "index", "middle", "ring", "little")
+
+
+def _wrap(id, title, obj, thumb: Thumb = "opposed", notes=""):
+    thumb_pads = ("thumb_distal_pad", "thumb_proximal_pad")
+    preshape = {**_OPEN_FINGERS, **(_OPPOSED_THUMB if thumb == "opposed" else _ADDUCTED_THUMB)}
+    return Posture(
+        id, title, "power", thumb, ("thumb", *FINGERS), _WRAP + thumb_pads, True,
+        _deg(**preshape), "wrap", _FINGERS_FIRST, obj, notes=notes,
+    )
+
+
+def _precision(id, title, digits, obj, approach: Approach = "tips", spread=False, notes=""):
+    preshape = {**_OPEN_FINGERS, **_OPPOSED_THUMB, **(_SPREAD if spread else {})}
+    for finger in FINGERS:
+        if finger in digits:
+            preshape[f"{finger}_mcp"] = 25.0
+            preshape[f"{finger}_pip"] = 20.0
+    return Posture(
+        id, title, "precision", "opposed", digits, _pads(digits, ("tip",)), False,
+        _deg(**preshape), approach, _THUMB_FIRST, obj, notes=notes,
+    )
+
+
+_POSTURES = (
+    _wrap("schlesinger/cylindrical", "Cylindrical", "bottle_550ml"),
+    Posture(
+        "schlesinger/spherical", "Spherical", "power", "opposed", ("thumb", *FINGERS),
+        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
+        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST,
+        "tennis_ball",
+    ),
+    _precision(
+        "schlesinger/three-finger-pinch", "Three-finger pinch", ("thumb", "index", "middle"),
+        "sphere_40mm",
+    ),
+    Posture(
+        "schlesinger/side-pinch", "Side pinch", "precision", "adducted", ("thumb", "index"),
+        ("thumb_distal_pad", "index_middle_radial"), False,
+        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
+             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
+        "lateral", _FINGERS_FIRST, "credit_card",
+    ),
+    _precision(
+        "schlesinger/two-finger-pinch", "Two-finger pinch", ("thumb", "index"), "pen",
+    ),
+    Posture(
+        "schlesinger/hook", "Hook", "non-prehensile", "none", FINGERS,
+        _pads(FINGERS, ("middle", "distal")), False,
+        _deg(**{f"{f}_{j}": v for f in FINGERS for j, v in (("mcp", 0.0), ("pip", 30.0))}),
+        "hook", _FINGERS_FIRST, "mug", lift=(-1.0, 0.0, 0.0),
+        notes="the handle hangs in the flexed fingers; the weight pulls towards the wrist",
+    ),
+    _wrap("cutkosky/1-large-diameter", "Large diameter heavy wrap", "cylinder_thick"),
+    _wrap("cutkosky/2-small-diameter", "Small diameter heavy wrap", "cylinder_thin"),
+    _wrap("cutkosky/3-medium-wrap", "Medium wrap", "cylinder_medium"),
+    _wrap("cutkosky/4-adducted-thumb", "Adducted thumb wrap", "cylinder_medium", "adducted"),
+    _wrap("cutkosky/5-light-tool", "Light tool", "tool_handle", "adducted"),
+    _precision(
+        "cutkosky/6-thumb-4-finger", "Thumb-4 finger", ("thumb", *FINGERS), "small_box",
+    ),
+    _precision(
+        "cutkosky/7-thumb-3-finger", "Thumb-3 finger", ("thumb", "index", "middle", "ring"),
+        "cylinder_thin",
+    ),
+    _precision(
+        "cutkosky/8-thumb-2-finger", "Thumb-2 finger", ("thumb", "index", "middle"), "pen",
+    ),
+    _precision(
+        "cutkosky/9-thumb-index-finger", "Thumb-index finger", ("thumb", "index"),
+        "marble_15mm",
+    ),
+    Posture(
+        "cutkosky/10-power-disk", "Power disk", "power", "opposed", ("thumb", *FINGERS),
+        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
+        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST, "jar_lid",
+    ),
+    Posture(
+        "cutkosky/11-power-sphere", "Power sphere", "power", "opposed", ("thumb", *FINGERS),
+        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
+        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST,
+        "sphere_65mm",
+    ),
+    _precision(
+        "cutkosky/12-precision-disk", "Precision disk", ("thumb", *FINGERS), "cd_disk",
+        spread=True,
+    ),
+    _precision(
+        "cutkosky/13-precision-sphere", "Precision sphere", ("thumb", *FINGERS), "sphere_40mm",
+        spread=True,
+    ),
+    _precision("cutkosky/14-tripod", "Tripod", ("thumb", "index", "middle"), "tennis_ball"),
+    Posture(
+        "cutkosky/15-hook-platform", "Hook, platform, push", "non-prehensile", "none", FINGERS,
+        (*_pads(FINGERS, ("proximal", "middle")), "palm_center"), True,
+        _deg(), "platform", _FINGERS_FIRST, "small_box", lift=(0.0, 0.0, -1.0),
+        notes="the object rests on the open palm facing up; the weight pushes into the palm",
+    ),
+    Posture(
+        "cutkosky/16-lateral-pinch", "Lateral pinch", "precision", "adducted", ("thumb", "index"),
+        ("thumb_distal_pad", "index_middle_radial"), False,
+        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
+             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
+        "lateral", _FINGERS_FIRST, "key",
+    ),
+)
+
+_BY_ID = {p.id: p for p in _POSTURES}
+
+
+def postures(family: str | None = None) -> tuple[Posture, ...]:
+    """All 22 posture templates, or those of one family (``"schlesinger"``/``"cutkosky"``)."""
+    if family is None:
+        return _POSTURES
+    if family not in ("schlesinger", "cutkosky"):
+        raise UnknownName("posture family", family, ("schlesinger", "cutkosky"))
+    return tuple(p for p in _POSTURES if p.family == family)
+
+
+def posture(id: str | Posture) -> Posture:
+    """The template with this id (a :class:`Posture` is returned as is)."""
+    if isinstance(id, Posture):
+        return id
+    try:
+        return _BY_ID[id]
+    except KeyError:
+        raise UnknownName("posture", id, _BY_ID) from None
