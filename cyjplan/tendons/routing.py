@@ -56,6 +56,7 @@ and :mod:`cyjplan.tendons.channels`. Everything here is SI: lengths in [m], angl
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Literal
 
@@ -95,7 +96,7 @@ class JointRouting:
     def __post_init__(self) -> None:
         for field in ("L1", "L2", "R1", "R2", "d1", "d2"):
             value = getattr(self, field)
-            if not isinstance(value, int | float) or not math.isfinite(value):
+            if not isinstance(value, numbers.Real) or not math.isfinite(value):
                 raise InvalidInput(f"JointRouting.{field} must be a finite number, got {value!r}")
             object.__setattr__(self, field, float(value))
         for field in ("L1", "L2", "R1", "R2"):
@@ -115,9 +116,9 @@ class JointRouting:
     def from_holes(
         cls, R1: float, d1: float, R2: float, d2: float, side: Side = "flexor"
     ) -> JointRouting:
-        """Routing through two holes, with the anchor distances they imply.
+        r"""Routing through two holes, with the anchor distances they imply.
 
-        The anchor distances are :math:`L_i = \\sqrt{R_i^2 + d_i^2}`, which makes Eq. (9)
+        The anchor distances are :math:`L_i = \sqrt{R_i^2 + d_i^2}`, which makes Eq. (9)
         exactly the straight segment between the holes at :math:`(-R_1, d_1)` on the
         parent and :math:`(R_2, d_2)` on the child (see :meth:`anchor_points`).
 
@@ -163,17 +164,17 @@ class JointRouting:
 
     @property
     def offset_angle(self) -> float:
-        """:math:`\\arctan(d_1/R_1) + \\arctan(d_2/R_2)` in [rad]."""
+        r""":math:`\arctan(d_1/R_1) + \arctan(d_2/R_2)` in [rad]."""
         return math.atan2(self.d1, self.R1) + math.atan2(self.d2, self.R2)
 
     def interior_angle(self, theta: ArrayLike) -> NDArray[np.float64]:
-        """Angle :math:`\\alpha` at the joint axis between the two anchors, Eq. (9).
+        r"""Angle :math:`\alpha` at the joint axis between the two anchors, Eq. (9).
 
         Args:
             theta: Joint angle(s) in [rad], any shape.
 
         Returns:
-            :math:`\\alpha` in [rad], same shape as ``theta``.
+            :math:`\alpha` in [rad], same shape as ``theta``.
         """
         theta = np.asarray(theta, dtype=float)
         return np.pi - self.offset_angle - self.sign * theta
@@ -192,10 +193,10 @@ class JointRouting:
         return np.sqrt(np.maximum(squared, 0.0))
 
     def moment_arm(self, theta: ArrayLike) -> NDArray[np.float64]:
-        """Moment arm :math:`h = L_1 L_2 \\sin\\alpha / l` of Eq. (10).
+        r"""Moment arm :math:`h = L_1 L_2 \sin\alpha / l` of Eq. (10).
 
         Positive while the segment stays on the tendon's side of the axis
-        (:math:`0 < \\alpha < \\pi`).
+        (:math:`0 < \alpha < \pi`).
 
         Args:
             theta: Joint angle(s) in [rad], any shape.
@@ -207,21 +208,21 @@ class JointRouting:
         return self.L1 * self.L2 * np.sin(alpha) / self.length(theta)
 
     def length_derivative(self, theta: ArrayLike) -> NDArray[np.float64]:
-        """Exact derivative :math:`dl/d\\theta = -s\\,h` of the length.
+        r"""Exact derivative :math:`dl/d\theta = -s\,h` of the length.
 
         Args:
             theta: Joint angle(s) in [rad], any shape.
 
         Returns:
-            :math:`dl/d\\theta` in [m/rad], same shape as ``theta``: negative for a
+            :math:`dl/d\theta` in [m/rad], same shape as ``theta``: negative for a
             flexor (it shortens as the joint flexes), positive for an extensor.
         """
         return -self.sign * self.moment_arm(theta)
 
     def is_valid_over(self, lower: float, upper: float) -> bool:
-        """Whether Eq. (9)-(10) hold over a joint range.
+        r"""Whether Eq. (9)-(10) hold over a joint range.
 
-        True when :math:`0 < \\alpha < \\pi` on all of ``[lower, upper]``; the length is
+        True when :math:`0 < \alpha < \pi` on all of ``[lower, upper]``; the length is
         then strictly monotonic in the joint angle.
 
         Args:
@@ -235,14 +236,14 @@ class JointRouting:
         return bool(np.all(alphas > 0.0) and np.all(alphas < np.pi))
 
     def travel(self, lower: float, upper: float) -> float:
-        """Length change of the segment over a joint range.
+        r"""Length change of the segment over a joint range.
 
         Args:
             lower: Lower joint limit in [rad].
             upper: Upper joint limit in [rad].
 
         Returns:
-            :math:`\\max l - \\min l` over the range, in [m].
+            :math:`\max l - \min l` over the range, in [m].
 
         Raises:
             InvalidInput: If ``lower > upper`` or the routing is not valid over the

@@ -1,0 +1,81 @@
+"""The paper's Fig. 9 from the chosen routing (matplotlib is imported only inside the function).
+
+:func:`plot_tendon_routing` draws the universal finger's PIP flexor (the middle-phalanx
+flexor, :data:`~cyjplan.tendons.channels.FLEXOR_MAIN`): (a) tendon length against PIP
+angle over 0-110 deg with a fitted straight line, (b) moment arm against PIP angle over
+0-90 deg with a fitted straight line.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .channels import FLEXOR_MAIN
+from .routing import JointRouting
+
+
+def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -> Path:
+    """Write a PNG reproducing Fig. 9 (tendon length and moment arm vs PIP angle).
+
+    Args:
+        path: Output file (PNG).
+        routing: The routing to draw (default: the PIP flexor).
+
+    Returns:
+        The path written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    degrees = np.linspace(0.0, 110.0, 221)
+    theta = np.radians(degrees)
+    length = 1e3 * routing.length(theta)
+    length_fit = np.polyfit(degrees, length, 1)
+    arm_degrees = degrees[degrees <= 90.0]
+    arm = 1e3 * routing.moment_arm(np.radians(arm_degrees))
+    arm_fit = np.polyfit(arm_degrees, arm, 1)
+    shortening = length[0] - length[-1]
+
+    figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    left.plot(degrees, length, color="red", label="tendon length")
+    left.plot(
+        degrees,
+        np.polyval(length_fit, degrees),
+        color="black",
+        lw=0.8,
+        label=f"fit: {length_fit[0]:.3f} mm/deg",
+    )
+    left.set(
+        title=f"(a) length: shortens {shortening:.2f} mm over 0-110 deg",
+        xlabel="PIP angle [deg]",
+        ylabel="tendon length l [mm]",
+    )
+    left.legend()
+    right.plot(arm_degrees, arm, color="red", label="moment arm")
+    right.plot(
+        arm_degrees,
+        np.polyval(arm_fit, arm_degrees),
+        color="black",
+        lw=0.8,
+        label=f"fit: {arm_fit[0]:.3f} mm/deg",
+    )
+    right.set(
+        title="(b) moment arm h (Eq. 10), 0-90 deg",
+        xlabel="PIP angle [deg]",
+        ylabel="moment arm h [mm]",
+    )
+    right.legend()
+    figure.suptitle(
+        "Universal finger PIP flexor, Eq. (9)-(10): "
+        f"L1={1e3 * routing.L1:.2f} L2={1e3 * routing.L2:.2f} R1={1e3 * routing.R1:.2f} "
+        f"R2={1e3 * routing.R2:.2f} d1={1e3 * routing.d1:.2f} d2={1e3 * routing.d2:.2f} mm",
+        fontsize=9,
+    )
+    output = Path(path)
+    figure.savefig(output, dpi=110)
+    plt.close(figure)
+    return output
