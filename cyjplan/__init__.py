@@ -7,13 +7,28 @@ hardware and Ray live in their own modules and are imported when used.
 from .exceptions import (
     CyjplanError,
     InvalidInput,
+    MeshError,
     ModelError,
     NoSolutionFound,
+    OutOfLimits,
     RenderError,
     UnknownName,
     Unreachable,
 )
 from .hand import Hand, load_hand
+from .ik import (
+    CollisionLimit,
+    Configuration,
+    ConfigurationLimit,
+    ContactTask,
+    DampingTask,
+    FrameTask,
+    PostureTask,
+    VelocityLimit,
+    build_ik,
+    finger_ik,
+    solve_ik,
+)
 
 __version__ = "0.1.0"
 
@@ -21,10 +36,23 @@ __all__ = [
     "CyjplanError",
     "Hand",
     "InvalidInput",
+    "MeshError",
     "ModelError",
     "NoSolutionFound",
     "RenderError",
     "UnknownName",
     "Unreachable",
     "load_hand",
+    "OutOfLimits",
+    "CollisionLimit",
+    "Configuration",
+    "ConfigurationLimit",
+    "ContactTask",
+    "DampingTask",
+    "FrameTask",
+    "PostureTask",
+    "VelocityLimit",
+    "build_ik",
+    "finger_ik",
+    "solve_ik",
 ]

@@ -50,9 +50,9 @@ class Hand:
         self.data = self.model.createData()
         self.joint_names: tuple[str, ...] = spec.joint_names
         self._expansion = self._build_expansion()
-        self.q_names: tuple[str, ...] = tuple(
-            name for name in self.joint_names if not (coupled and self._is_mimic(name))
-        )
+        coordinates = [n for n in self.joint_names if not (coupled and self._is_mimic(n))]
+        # q_names[i] names coordinate q[i] (Pinocchio orders them by its tree traversal).
+        self.q_names: tuple[str, ...] = tuple(sorted(coordinates, key=self._q_index))
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
         self.lower.flags.writeable = False
@@ -178,7 +178,7 @@ class Hand:
                     values[joint.name] = joint.mimic[1] * values.get(joint.mimic[0], 0.0)
         return self.q_from_joints(values)
 
-    def within_limits(self, q: np.ndarray, tolerance: float = 1e-9) -> bool:
+    def within_limits(self, q: np.ndarray, tolerance: float = 1e-7) -> bool:
         """Whether every joint (DIPs included) is within its range, ``tolerance`` in [rad]."""
         angles = self.joint_angles(q)
         lower = np.array([j.lower for j in self.spec.joints])

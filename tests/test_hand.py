@@ -81,6 +81,7 @@ def test_coupled_model_agrees_with_mujoco_equality(hand):
     """MuJoCo starts with every DIP at 0; its equality constraint pulls DIP to k PIP."""
     model, data = _mujoco(hand)
     model.opt.gravity[:] = 0
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # random poses may overlap
     for q in random_q(hand, 20):
         mujoco.mj_resetData(model, data)
         values = hand.joint_values(q)
@@ -173,6 +174,18 @@ def test_bad_configurations_raise(hand):
         hand.fk(np.full(17, np.nan))
 
 
-def test_named_poses_are_within_limits(hand):
+def test_q_names_name_the_coordinates(hand, uncoupled):
+    for model in (hand, uncoupled):
+        for i, name in enumerate(model.q_names):
+            assert model.joint_index(name) == i
+            q = model.neutral()
+            q[i] = 0.1
+            assert model.joint_values(q)[name] == pytest.approx(0.1)
+
+
+def test_named_poses_are_within_limits_and_free_of_self_collision(hand):
     for name in hand.pose_names:
-        assert hand.within_limits(hand.pose(name)), name
+        q = hand.pose(name)
+        assert hand.within_limits(q), name
+        distance, pair = hand.min_self_distance(q)
+        assert distance > 0.0, (name, pair, distance)

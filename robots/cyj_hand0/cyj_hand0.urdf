@@ -50,58 +50,58 @@
   </link>
   <link name="thumb_metacarpal">
     <inertial>
-      <origin xyz="0.02 0 0" rpy="0 0 0"/>
+      <origin xyz="0.01875 0 0" rpy="0 0 0"/>
       <mass value="0.024"/>
-      <inertia ixx="1.083e-06" ixy="0" ixz="0" iyy="5.7435e-06" iyz="0" izz="5.7435e-06"/>
+      <inertia ixx="1.0648368e-06" ixy="0" ixz="0" iyy="5.2059296e-06" iyz="0" izz="5.2059296e-06"/>
     </inertial>
-    <visual><origin xyz="0.02 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0095" length="0.032"/></geometry></visual>
-    <collision><origin xyz="0.02 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0095" length="0.032"/></geometry></collision>
-    <visual><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0095"/></geometry></visual>
-    <collision><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0095"/></geometry></collision>
-    <visual><origin xyz="0.036 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0095"/></geometry></visual>
-    <collision><origin xyz="0.036 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0095"/></geometry></collision>
+    <visual><origin xyz="0.01875 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00942" length="0.0295"/></geometry></visual>
+    <collision><origin xyz="0.01875 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00942" length="0.0295"/></geometry></collision>
+    <visual><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></visual>
+    <collision><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></collision>
+    <visual><origin xyz="0.0335 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></visual>
+    <collision><origin xyz="0.0335 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></collision>
   </link>
   <link name="thumb_metacarpal_pad"/>
   <joint name="thumb_metacarpal_pad_fixed" type="fixed">
-    <parent link="thumb_metacarpal"/><child link="thumb_metacarpal_pad"/><origin xyz="0.022 0 -0.0095" rpy="0 0 0"/>
+    <parent link="thumb_metacarpal"/><child link="thumb_metacarpal_pad"/><origin xyz="0.01875 0 -0.00942" rpy="0 0 0"/>
   </joint>
   <link name="thumb_proximal">
     <inertial>
-      <origin xyz="0.016 0 0" rpy="0 0 0"/>
+      <origin xyz="0.0127 0 0" rpy="0 0 0"/>
       <mass value="0.014"/>
-      <inertia ixx="5.0575e-07" ixy="0" ixz="0" iyy="3.05404167e-06" iyz="0" izz="3.05404167e-06"/>
+      <inertia ixx="3.761023e-07" ixy="0" ixz="0" iyy="2.06032202e-06" iyz="0" izz="2.06032202e-06"/>
     </inertial>
-    <visual><origin xyz="0.016 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0085" length="0.032"/></geometry></visual>
-    <collision><origin xyz="0.016 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0085" length="0.032"/></geometry></collision>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0085"/></geometry></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0085"/></geometry></collision>
-    <visual><origin xyz="0.032 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0085"/></geometry></visual>
-    <collision><origin xyz="0.032 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0085"/></geometry></collision>
+    <visual><origin xyz="0.0127 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00733" length="0.0254"/></geometry></visual>
+    <collision><origin xyz="0.0127 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00733" length="0.0254"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></collision>
+    <visual><origin xyz="0.0254 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></visual>
+    <collision><origin xyz="0.0254 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></collision>
   </link>
   <link name="thumb_proximal_pad"/>
   <joint name="thumb_proximal_pad_fixed" type="fixed">
-    <parent link="thumb_proximal"/><child link="thumb_proximal_pad"/><origin xyz="0.016 0 -0.0085" rpy="0 0 0"/>
+    <parent link="thumb_proximal"/><child link="thumb_proximal_pad"/><origin xyz="0.0127 0 -0.00733" rpy="0 0 0"/>
   </joint>
   <link name="thumb_distal">
     <inertial>
-      <origin xyz="0.0095 0 0" rpy="0 0 0"/>
+      <origin xyz="0.007395 0 0" rpy="0 0 0"/>
       <mass value="0.01"/>
-      <inertia ixx="3.2e-07" ixy="0" ixz="0" iyy="1.18083333e-06" iyz="0" izz="1.18083333e-06"/>
+      <inertia ixx="2.972205e-07" ixy="0" ixz="0" iyy="9.09147e-07" iyz="0" izz="9.09147e-07"/>
     </inertial>
-    <visual><origin xyz="0.0095 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.008" length="0.019"/></geometry></visual>
-    <collision><origin xyz="0.0095 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.008" length="0.019"/></geometry></collision>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></collision>
-    <visual><origin xyz="0.019 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></visual>
-    <collision><origin xyz="0.019 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></collision>
+    <visual><origin xyz="0.007395 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00771" length="0.01479"/></geometry></visual>
+    <collision><origin xyz="0.007395 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00771" length="0.01479"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></collision>
+    <visual><origin xyz="0.01479 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></visual>
+    <collision><origin xyz="0.01479 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></collision>
   </link>
   <link name="thumb_tip"/>
   <joint name="thumb_tip_fixed" type="fixed">
-    <parent link="thumb_distal"/><child link="thumb_tip"/><origin xyz="0.027 0 0" rpy="0 0 0"/>
+    <parent link="thumb_distal"/><child link="thumb_tip"/><origin xyz="0.0225 0 0" rpy="0 0 0"/>
   </joint>
   <link name="thumb_distal_pad"/>
   <joint name="thumb_distal_pad_fixed" type="fixed">
-    <parent link="thumb_distal"/><child link="thumb_distal_pad"/><origin xyz="0.016 0 -0.008" rpy="0 0 0"/>
+    <parent link="thumb_distal"/><child link="thumb_distal_pad"/><origin xyz="0.01179 0 -0.00771" rpy="0 0 0"/>
   </joint>
   <link name="index_knuckle">
     <inertial>
@@ -453,31 +453,31 @@
   </joint>
   <joint name="thumb_cmc_abd" type="revolute">
     <parent link="palm"/><child link="thumb_abduction"/>
-    <origin xyz="0.024 0.03 -0.009" rpy="-1.04719755 0 0.733038286"/>
-    <axis xyz="0 0.49999801 0.866026553"/>
+    <origin xyz="0.0168 0.0237 -0.0096" rpy="-1.15191731 0.0191986218 0.471238898"/>
+    <axis xyz="0.448528808 0.450258804 0.772067949"/>
     <limit lower="0" upper="0.925024504" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_flex" type="revolute">
     <parent link="thumb_abduction"/><child link="thumb_flexion"/>
     <origin xyz="0.008 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0.866026553 -0.49999801"/>
+    <axis xyz="0.0660429452 0.630469477 -0.773399359"/>
     <limit lower="0" upper="1.8675023" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_rot" type="revolute">
     <parent link="thumb_flexion"/><child link="thumb_metacarpal"/>
-    <origin xyz="0.006 0 0" rpy="0 0 0"/>
-    <axis xyz="-1 0 0"/>
-    <limit lower="0" upper="0.698131701" effort="10" velocity="2"/>
+    <origin xyz="0.006 0 0" rpy="-0.267035376 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0" upper="1.24616509" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_mcp" type="revolute">
     <parent link="thumb_metacarpal"/><child link="thumb_proximal"/>
-    <origin xyz="0.04 0 0" rpy="0 0 0"/>
+    <origin xyz="0.0375 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.04719755" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_ip" type="revolute">
     <parent link="thumb_proximal"/><child link="thumb_distal"/>
-    <origin xyz="0.032 0 0" rpy="0 0 0"/>
+    <origin xyz="0.0254 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="1.3962634" effort="10" velocity="2"/>
   </joint>

@@ -19,28 +19,28 @@
       <site name="palm_ulnar" pos="0.055 -0.028 -0.0125"/>
       <site name="palm_distal" pos="0.074 -0.002 -0.0125"/>
       <site name="kapandji_10" pos="0.07 -0.02 -0.0125"/>
-      <body name="thumb_abduction" pos="0.024 0.03 -0.009" quat="0.808504366 -0.466790213 -0.179183975 0.310355748">
-        <joint name="thumb_cmc_abd" axis="0 0.49999801 0.866026553" range="0 0.925024504"/>
+      <body name="thumb_abduction" pos="0.0168 0.0237 -0.0096" quat="0.81423999 -0.531445576 -0.119309501 0.200858362">
+        <joint name="thumb_cmc_abd" axis="0.448528808 0.450258804 0.772067949" range="0 0.925024504"/>
         <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
         <body name="thumb_flexion" pos="0.008 0 0" quat="1 0 0 0">
-          <joint name="thumb_cmc_flex" axis="0 0.866026553 -0.49999801" range="0 1.8675023"/>
+          <joint name="thumb_cmc_flex" axis="0.0660429452 0.630469477 -0.773399359" range="0 1.8675023"/>
           <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
-          <body name="thumb_metacarpal" pos="0.006 0 0" quat="1 0 0 0">
-            <joint name="thumb_cmc_rot" axis="-1 0 0" range="0 0.698131701"/>
-            <inertial pos="0.02 0 0" mass="0.024" fullinertia="1.083e-06 5.7435e-06 5.7435e-06 0 0 0"/>
-            <geom name="thumb_metacarpal_collision" type="capsule" fromto="0.004 0 0 0.036 0 0" size="0.0095" rgba="0.80 0.66 0.52 1"/>
-            <site name="thumb_metacarpal_pad" pos="0.022 0 -0.0095"/>
-            <body name="thumb_proximal" pos="0.04 0 0" quat="1 0 0 0">
+          <body name="thumb_metacarpal" pos="0.006 0 0" quat="0.991099747 -0.133121339 0 0">
+            <joint name="thumb_cmc_rot" axis="1 0 0" range="0 1.24616509"/>
+            <inertial pos="0.01875 0 0" mass="0.024" fullinertia="1.0648368e-06 5.2059296e-06 5.2059296e-06 0 0 0"/>
+            <geom name="thumb_metacarpal_collision" type="capsule" fromto="0.004 0 0 0.0335 0 0" size="0.00942" rgba="0.80 0.66 0.52 1"/>
+            <site name="thumb_metacarpal_pad" pos="0.01875 0 -0.00942"/>
+            <body name="thumb_proximal" pos="0.0375 0 0" quat="1 0 0 0">
               <joint name="thumb_mcp" axis="0 1 0" range="0 1.04719755"/>
-              <inertial pos="0.016 0 0" mass="0.014" fullinertia="5.0575e-07 3.05404167e-06 3.05404167e-06 0 0 0"/>
-              <geom name="thumb_proximal_collision" type="capsule" fromto="0 0 0 0.032 0 0" size="0.0085" rgba="0.80 0.66 0.52 1"/>
-              <site name="thumb_proximal_pad" pos="0.016 0 -0.0085"/>
-              <body name="thumb_distal" pos="0.032 0 0" quat="1 0 0 0">
+              <inertial pos="0.0127 0 0" mass="0.014" fullinertia="3.761023e-07 2.06032202e-06 2.06032202e-06 0 0 0"/>
+              <geom name="thumb_proximal_collision" type="capsule" fromto="0 0 0 0.0254 0 0" size="0.00733" rgba="0.80 0.66 0.52 1"/>
+              <site name="thumb_proximal_pad" pos="0.0127 0 -0.00733"/>
+              <body name="thumb_distal" pos="0.0254 0 0" quat="1 0 0 0">
                 <joint name="thumb_ip" axis="0 1 0" range="0 1.3962634"/>
-                <inertial pos="0.0095 0 0" mass="0.01" fullinertia="3.2e-07 1.18083333e-06 1.18083333e-06 0 0 0"/>
-                <geom name="thumb_distal_collision" type="capsule" fromto="0 0 0 0.019 0 0" size="0.008" rgba="0.80 0.66 0.52 1"/>
-                <site name="thumb_tip" pos="0.027 0 0"/>
-                <site name="thumb_distal_pad" pos="0.016 0 -0.008"/>
+                <inertial pos="0.007395 0 0" mass="0.01" fullinertia="2.972205e-07 9.09147e-07 9.09147e-07 0 0 0"/>
+                <geom name="thumb_distal_collision" type="capsule" fromto="0 0 0 0.01479 0 0" size="0.00771" rgba="0.80 0.66 0.52 1"/>
+                <site name="thumb_tip" pos="0.0225 0 0"/>
+                <site name="thumb_distal_pad" pos="0.01179 0 -0.00771"/>
               </body>
             </body>
           </body>
