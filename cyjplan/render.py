@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
 from .exceptions import RenderError
 from .hand import Hand
@@ -126,3 +127,52 @@ def render_poses(
         for view in views
     ]
     return save_png(np.concatenate(rows, axis=0), path)
+
+
+def render_grasp(
+    hand: Hand, obj, grasp, path: str | Path, views: Sequence[str] = ("palmar", "side", "thumb")
+) -> Path:
+    """Render a grasp (the hand and the object in its pose) from several views into a PNG.
+
+    Args:
+        hand: The hand.
+        obj: The :class:`~cyjplan.objects.GraspObject` grasped.
+        grasp: The :class:`~cyjplan.grasp.Grasp`.
+        path: PNG file to write.
+        views: Camera views, side by side.
+    """
+    import mujoco
+
+    spec = scene_spec(hand)
+    mesh = obj.mesh
+    spec.add_mesh(
+        name="object", uservert=mesh.vertices.ravel().tolist(), userface=mesh.faces.ravel().tolist()
+    )
+    pose = grasp.object_pose
+    quaternion = pin.Quaternion(pose.rotation)
+    body = spec.worldbody.add_body(
+        name="object", pos=pose.translation.tolist(),
+        quat=[quaternion.w, quaternion.x, quaternion.y, quaternion.z],
+    )
+    body.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_MESH, meshname="object", rgba=[0.25, 0.45, 0.85, 0.75],
+        contype=0, conaffinity=0,
+    )
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    set_qpos(hand, model, data, grasp.q)
+    mujoco.mj_kinematics(model, data)
+    renderer = mujoco.Renderer(model, 480, 480)
+    camera = mujoco.MjvCamera()
+    camera.lookat[:] = pose.translation
+    tiles = []
+    try:
+        for view in views:
+            azimuth, elevation, distance = VIEWS[view]
+            camera.azimuth, camera.elevation, camera.distance = azimuth, elevation, distance
+            renderer.update_scene(data, camera)
+            tiles.append(renderer.render().copy())
+    finally:
+        renderer.close()
+    labels = [f"{grasp.posture} / {grasp.object}"] + [""] * (len(tiles) - 1)
+    return save_png(_label(np.concatenate(tiles, axis=1), labels, 480), path)

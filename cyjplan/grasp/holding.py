@@ -1,0 +1,190 @@
+r"""Can the tendons hold the object? Contact forces and tendon tensions against gravity.
+
+For a gravity direction :math:`d` and mass :math:`m`, the unknowns are the coefficients
+:math:`\lambda \ge 0` of the contacts' primitive wrenches (:mod:`cyjplan.grasp.quality`:
+unit normal force each, inside the friction cones, soft-finger torsion included) and the 32
+tendon tensions :math:`t` within their actuators' limits:
+
+.. math::
+
+    W \lambda + m\, w_g(d) = 0, \qquad
+    R^T t = \tau_s - \sum_k \lambda_k J_{c(k)}^T \phi_k
+
+(object equilibrium; hand equilibrium with the object pushing back on the links,
+:mod:`cyjplan.tendons.allocation`'s convention :math:`-R^T t + \tau + \tau_s = 0`; a joint
+resting on a range limit adds the limit's reaction, which only pushes away from it), where
+:math:`\phi_k` is primitive :math:`k`'s force and torsional moment on the object in the palm
+frame and :math:`J_{c(k)}` the Jacobian of the link touching there. Palm contacts load the
+wrist, not the tendons. :func:`max_object_mass` maximises :math:`m` (a linear program per
+direction); :func:`holding_allocation` finds least-squares tensions for a given mass (a QP).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import qpsolvers
+from scipy.optimize import linprog
+
+from ..hand import Hand
+from ..tendons.channels import spring_torques
+from .quality import STANDARD_GRAVITY, contact_wrenches
+
+LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
+
+#: The six test directions of gravity (object frame), as DexGraspNet's simulation test.
+DIRECTIONS = tuple(tuple(float(v) for v in row) for row in np.vstack([np.eye(3), -np.eye(3)]))
+
+
+@dataclass(frozen=True)
+class ContactSet:
+    """Contacts of a grasp, in the object frame, with the links that make them."""
+
+    positions: np.ndarray  # (n, 3) [m]
+    normals: np.ndarray  # (n, 3) outward object normals
+    links: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class HoldingAllocation:
+    """Tendon tensions holding the object's weight, one row per gravity direction.
+
+    Attributes:
+        directions: Gravity directions tested (object frame, unit).
+        mass: The mass held [kg].
+        feasible: Per direction, whether tensions within limits hold it.
+        tensions: (directions, 32) tensions [N] in ``hand.channels`` order (NaN where
+            infeasible).
+        utilization: Largest tension / limit over channels and feasible directions.
+    """
+
+    directions: tuple[tuple[float, float, float], ...]
+    mass: float
+    feasible: tuple[bool, ...]
+    tensions: np.ndarray
+    utilization: float
+
+    @property
+    def all_feasible(self) -> bool:
+        """Whether every direction is held."""
+        return all(self.feasible)
+
+
+class _Statics:
+    """The linear maps shared by the LP and the QP for one grasp."""
+
+    def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale):
+        self.scale = scale
+        W = contact_wrenches(
+            contacts.positions, contacts.normals, mu, torque_scale=scale, soft=True
+        )
+        per_contact = len(W) // max(len(contacts.links), 1)
+        self.W = W.T  # (6, k)
+        R_po = object_pose.rotation
+        pin.computeJointJacobians(hand.model, hand.data, q)
+        pin.updateFramePlacements(hand.model, hand.data)
+        nv = hand.nv
+        hand_load = np.zeros((nv, len(W)))
+        for i, link in enumerate(contacts.links):
+            if link == "palm":
+                continue
+            joint = hand.model.frames[hand.frame_id(link)].parentJoint
+            point = object_pose.act(contacts.positions[i])
+            J = pin.getJointJacobian(hand.model, hand.data, joint, pin.LOCAL_WORLD_ALIGNED)
+            J_lin = J[:3] - pin.skew(point - hand.data.oMi[joint].translation) @ J[3:]
+            for k in range(i * per_contact, (i + 1) * per_contact):
+                force = W[k, :3]
+                spin = W[k, 3:] * scale - np.cross(contacts.positions[i], force)
+                hand_load[:, k] = J_lin.T @ (R_po @ force) + J[3:].T @ (R_po @ spin)
+        self.hand_load = hand_load  # tau per unit lambda (the hand pushes the object)
+        self.R = hand.moment_arms(q)  # (32, nv)
+        self.spring = hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q))  # (nv,)
+        # Joints resting on a range limit: the stop pushes back (one column each, >= 0).
+        at_lower = q <= hand.lower + LIMIT_CONTACT
+        at_upper = q >= hand.upper - LIMIT_CONTACT
+        columns = [np.eye(nv)[:, i] for i in np.flatnonzero(at_lower)]
+        columns += [-np.eye(nv)[:, i] for i in np.flatnonzero(at_upper)]
+        self.stops = np.array(columns).T.reshape(nv, -1)
+        self.t_min = np.array([c.min_tension for c in hand.channels])
+        self.t_max = np.array([c.max_tension for c in hand.channels])
+
+    def gravity(self, direction) -> np.ndarray:
+        """Unit-mass gravity wrench on the object (force, torque / scale), object frame."""
+        force = STANDARD_GRAVITY * np.asarray(direction, dtype=float)
+        return np.concatenate([force, np.zeros(3)])
+
+
+def max_object_mass(
+    hand: Hand,
+    q: np.ndarray,
+    object_pose: pin.SE3,
+    contacts: ContactSet,
+    mu: float,
+    torque_scale: float,
+    directions: Sequence[Sequence[float]] = DIRECTIONS,
+) -> float:
+    """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction)."""
+    if len(contacts.links) == 0:
+        return 0.0
+    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    k, n_t, n_s = s.W.shape[1], len(s.t_min), s.stops.shape[1]
+    best = np.inf
+    for direction in directions:
+        # x = (lambda, t, stop reactions, m); maximise m
+        cost = np.zeros(k + n_t + n_s + 1)
+        cost[-1] = -1.0
+        A_eq = np.block([
+            [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
+            [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
+        ])
+        b_eq = np.concatenate([np.zeros(6), s.spring])
+        bounds = (
+            [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
+            + [(0.0, None)] * n_s + [(0.0, 50.0)]
+        )
+        result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+        mass = float(result.x[-1]) if result.status == 0 else 0.0
+        best = min(best, mass)
+    return float(best)
+
+
+def holding_allocation(
+    hand: Hand,
+    q: np.ndarray,
+    object_pose: pin.SE3,
+    contacts: ContactSet,
+    mu: float,
+    torque_scale: float,
+    mass: float,
+    directions: Sequence[Sequence[float]] = DIRECTIONS,
+    solver: str = "daqp",
+) -> HoldingAllocation:
+    """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP)."""
+    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    k, n_t, n_s = s.W.shape[1], len(s.t_min), s.stops.shape[1]
+    feasible, rows = [], []
+    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
+    for direction in directions:
+        A = np.block([[s.W, np.zeros((6, n_t + n_s))], [s.hand_load, s.R.T, -s.stops]])
+        b = np.concatenate([-mass * s.gravity(direction), s.spring])
+        lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])
+        ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3)])
+        problem = qpsolvers.Problem(P, np.zeros(k + n_t + n_s), A=A, b=b, lb=lb, ub=ub)
+        solution = qpsolvers.solve_problem(problem, solver=solver)
+        ok = bool(solution.found) and solution.x is not None
+        if ok:
+            x = np.asarray(solution.x)
+            ok = bool(np.linalg.norm(A @ x - b) < 1e-6 and np.all(x >= lb - 1e-7)
+                      and np.all(x <= ub + 1e-7))
+        feasible.append(ok)
+        rows.append(np.asarray(solution.x)[k : k + n_t] if ok else np.full(n_t, np.nan))
+    tensions = np.array(rows)
+    held = tensions[np.array(feasible)] if any(feasible) else np.zeros((0, n_t))
+    utilization = float(np.max(held / s.t_max)) if len(held) else float("inf")
+    tensions.flags.writeable = False
+    return HoldingAllocation(
+        tuple(tuple(d) for d in directions), float(mass), tuple(feasible), tensions, utilization
+    )

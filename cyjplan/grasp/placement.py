@@ -1,0 +1,135 @@
+"""Where the object starts relative to the palm, per approach family, before the QP runs.
+
+The QP moves the object freely, so a start only has to be near the right basin: across the
+palm for a wrap, between the pads for a pinch, beside the index for a lateral pinch, in the
+finger hook for a hook, on the palm for a platform. Each start is then moved out along the
+approach direction until nothing touches (the object arrives from there).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import InvalidInput
+from ..hand import Hand
+from ..objects import GraspObject
+from ..taxonomy import Posture
+
+PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
+
+
+@dataclass(frozen=True)
+class Handle:
+    """A bar to hook: its centre [m] and axis in the object frame, and the side of the
+    opening (unit vector from the bar towards the free space the fingers pass through).
+    """
+
+    center: tuple[float, float, float]
+    axis: tuple[float, float, float]
+    opening: tuple[float, float, float]
+
+
+#: Handles of catalog objects (object frame). A user mesh passes its own to plan_grasp.
+HANDLES = {
+    "mug": Handle((0.0654, 0.0, 0.0095), (0.0, 0.0, 1.0), (-1.0, 0.0, 0.0)),
+}
+
+
+def _shape_class(obj: GraspObject) -> str:
+    ex, ey, ez = obj.extents
+    if ez >= 1.6 * max(ex, ey):
+        return "elongated"
+    if ez <= 0.35 * min(ex, ey):
+        return "flat"
+    return "round"
+
+
+def _rx(angle: float) -> np.ndarray:
+    return pin.rpy.rpyToMatrix(angle, 0.0, 0.0)
+
+
+def _rz(angle: float) -> np.ndarray:
+    return pin.rpy.rpyToMatrix(0.0, 0.0, angle)
+
+
+def nominal_placement(
+    hand: Hand, obj: GraspObject, posture: Posture, q: np.ndarray, handle: Handle | None = None
+) -> tuple[pin.SE3, np.ndarray | None]:
+    """Nominal object pose in the palm frame and the direction it approaches from (or None).
+
+    Args:
+        hand: The hand.
+        obj: The object.
+        posture: The template.
+        q: The pre-shape configuration [rad].
+        handle: The bar to hook (hook postures); catalog objects have one in :data:`HANDLES`.
+    """
+    shape = _shape_class(obj)
+    ex, ey, ez = obj.extents
+    fk = hand.fk(q)
+    if posture.approach == "wrap":
+        if shape == "elongated":
+            R = _rz(np.radians(-12.0)) @ _rx(-np.pi / 2)
+            center = np.array([0.070, -0.004, PALM_SURFACE - 0.5 * ex - 0.004])
+        elif shape == "flat":
+            R = _rx(np.pi)
+            center = np.array([0.080, -0.004, PALM_SURFACE - 0.5 * ez - 0.003])
+        else:
+            R = np.eye(3)
+            center = np.array([0.080, -0.004, PALM_SURFACE - 0.5 * max(ex, ey, ez) - 0.004])
+        return pin.SE3(R, center), np.array([0.0, 0.0, -1.0])
+    if posture.approach == "tips":
+        pads = np.array([fk[p].translation for p in posture.contacts])
+        center = pads.mean(axis=0)
+        R = _rx(-np.pi / 2) if shape == "elongated" else np.eye(3)
+        direction = center - fk["palm_center"].translation
+        return pin.SE3(R, center), direction / np.linalg.norm(direction)
+    if posture.approach == "lateral":
+        thumb = fk["thumb_distal_pad"].translation
+        side = fk["index_middle_radial"].translation
+        direction = np.array([1.0, 0.0, -1.0]) / np.sqrt(2.0)
+        reach = 0.5 * max(ex, ey) - 0.012
+        center = 0.5 * (thumb + side) + reach * direction
+        R = _rx(-np.pi / 2) @ _rz(np.radians(45.0))
+        return pin.SE3(R, center), direction
+    if posture.approach == "hook":
+        handle = handle or HANDLES.get(obj.name)
+        if handle is None:
+            raise InvalidInput(
+                f"a hook grasp needs the object's handle; pass handle=Handle(...) for "
+                f"{obj.name!r} (catalog objects with one: {', '.join(HANDLES)})"
+            )
+        pad = fk["middle_middle_pad"].translation
+        bar = pad + np.array([-1.0, 0.0, 0.0]) * 0.0085
+        # object axis -> palm y, object opening -> palm +x (the cup lies beyond the fingers)
+        axis, opening = np.array(handle.axis), np.array(handle.opening)
+        R = np.column_stack([np.zeros(3), np.zeros(3), np.zeros(3)])
+        frame_obj = np.column_stack([-opening, np.cross(axis, -opening), axis])
+        frame_palm = np.column_stack([[-1.0, 0, 0], [0, 0, 1.0], [0, 1.0, 0]])
+        R = frame_palm @ frame_obj.T
+        return pin.SE3(R, bar - R @ np.array(handle.center)), None
+    if posture.approach == "platform":
+        R = _rx(np.pi) if shape != "elongated" else _rx(-np.pi / 2)
+        height = ez if shape != "elongated" else ex
+        center = np.array([0.065, -0.004, PALM_SURFACE - 0.5 * height - 0.003])
+        return pin.SE3(R, center), np.array([0.0, 0.0, -1.0])
+    raise InvalidInput(f"unknown approach family {posture.approach!r}")
+
+
+def perturbed(
+    pose: pin.SE3, obj: GraspObject, rng: np.random.Generator, index: int, spin: bool = True
+) -> pin.SE3:
+    """The ``index``-th seed around a nominal pose (index 0 is the nominal pose itself).
+
+    A seed turns the object about its own z axis (free for bodies of revolution), tilts it by
+    up to 10 deg and shifts it by up to 5 mm; ``spin=False`` keeps the turn (a mug's handle).
+    """
+    if index == 0:
+        return pose
+    turn = pin.rpy.rpyToMatrix(0.0, 0.0, rng.uniform(-np.pi, np.pi) if spin else 0.0)
+    tilt = pin.exp3(rng.normal(size=3) * np.radians(5.0))
+    shift = rng.uniform(-0.005, 0.005, size=3)
+    return pin.SE3(tilt @ pose.rotation @ turn, pose.translation + shift)

@@ -1,0 +1,305 @@
+"""Grasp synthesis: pull a posture template's pads onto an object with the QP engine.
+
+Decision variables are the hand's joint coordinates and the object's pose in the palm frame
+(equivalently the wrist pose in the object frame). Each iteration builds one QP in the step
+``x = (dq, xi)`` (``xi`` the object twist at the palm origin, palm frame):
+
+* objective: every template pad's signed distance to the object goes to zero, the palm's too
+  for power grasps; small damping on both parts of the step;
+* hard constraints: joint limits, a step bound, no hand shape closer than ``-penetration_slack``
+  to the object (velocity damper on coal signed distances), no two hand links closer than
+  ``self_margin`` (same on the hand's own pairs), and for precision grasps the palm kept clear.
+
+A weaker alignment term turns each pad's outward normal against the object's surface normal
+at its closest point (``n_pad + n_object = 0``), so that opposing pads face each other and
+press along their normals (force closure needs opposed normals, not only touching pads).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import qpsolvers
+
+from ..exceptions import NoSolutionFound, UnknownName
+from ..hand import Hand
+from ..model.spec import Box, Capsule
+from ..taxonomy import Posture
+from .contact_geometry import (
+    HandObjectDistances,
+    ObjectPart,
+    Proximity,
+    object_point_jacobian,
+    point_jacobian,
+)
+
+
+@dataclass(frozen=True)
+class SynthesisSettings:
+    """Numbers of the synthesis loop.
+
+    Attributes:
+        iterations: Maximum QP iterations per seed.
+        contact_gain: Fraction of a pad's distance closed per iteration.
+        target_distance: Pad-object distance aimed at [m] (slightly negative: a firm touch).
+        penetration_slack: Deepest hand-object overlap the constraints allow [m].
+        self_margin: Smallest distance between two hand links [m].
+        palm_clearance: Palm-object clearance kept in precision grasps [m].
+        influence: Distance under which a pair is constrained [m].
+        max_joint_step: Bound on each joint's step [rad].
+        max_object_step: Bound on the object's translation step [m] and rotation step [rad].
+        alignment_weight: Weight of the pad-normal alignment rows (unitless errors; a 1 rad
+            misalignment weighs as much as ``sqrt(weight)`` [m] of distance).
+        damping_joint: Weight of the joint-step damping.
+        damping_object: Weight of the object-step damping.
+        tolerance: Converged when every pad is within this of the object [m].
+        alignment_tolerance: ... and every pad normal within this of its target (unitless,
+            ``|n_pad + n_object|``; 0.35 is about 20 deg).
+        solver: QP solver name (qpsolvers).
+    """
+
+    iterations: int = 120
+    contact_gain: float = 0.6
+    target_distance: float = -1e-4
+    penetration_slack: float = 3e-4
+    self_margin: float = 5e-4
+    palm_clearance: float = 3e-3
+    influence: float = 0.03
+    max_joint_step: float = 0.12
+    max_object_step: tuple[float, float] = (0.006, 0.12)
+    alignment_weight: float = 2e-5
+    damping_joint: float = 1e-4
+    damping_object: float = 1e-3
+    tolerance: float = 7e-4
+    alignment_tolerance: float = 0.35
+    solver: str = "daqp"
+
+
+@dataclass(frozen=True)
+class SynthesisResult:
+    """What one seed of the loop reached."""
+
+    q: np.ndarray
+    object_pose: pin.SE3
+    pad_distances: dict[str, float]
+    link_distances: dict[str, float]
+    iterations: int
+    converged: bool
+
+
+def pad_normal(hand: Hand, site: str) -> np.ndarray:
+    """Outward surface normal of a pad site in its link frame (from the link's shape)."""
+    for link in hand.spec.links:
+        for name, xyz in link.sites:
+            if name != site:
+                continue
+            point = np.array(xyz)
+            if isinstance(link.shape, Capsule):
+                start, end = np.array(link.shape.start), np.array(link.shape.end)
+                axis = end - start
+                s = np.clip((point - start) @ axis / (axis @ axis), 0.0, 1.0)
+                radial = point - (start + s * axis)
+                return radial / np.linalg.norm(radial)
+            if isinstance(link.shape, Box):
+                offset = (point - np.array(link.shape.center)) / np.array(link.shape.size)
+                normal = np.zeros(3)
+                normal[int(np.argmax(np.abs(offset)))] = np.sign(offset[np.argmax(np.abs(offset))])
+                return normal
+    raise UnknownName("pad site", site, hand.spec.site_names)
+
+
+class GraspSynthesis:
+    """The iterative QP for one hand, object and posture."""
+
+    def __init__(
+        self,
+        hand: Hand,
+        parts: tuple[ObjectPart, ...],
+        posture: Posture,
+        settings: SynthesisSettings | None = None,
+    ):
+        self.hand = hand
+        self.posture = posture
+        self.settings = settings or SynthesisSettings()
+        self.pads = tuple(c for c in posture.contacts if c != "palm_center")
+        self.distances = HandObjectDistances(hand, parts, self.pads)
+        self._pad_normals = [pad_normal(hand, pad) for pad in self.pads]
+        self._self_pairs = self._pairs()
+        nv = hand.nv
+        self._preshape = hand.q_from_joints(
+            {k: v for k, v in posture.preshape.items() if k in hand.q_names}
+        )
+        closing = set(posture.digits)
+        self._idle = np.array(
+            [not any(name.startswith(d + "_") for d in closing) for name in hand.q_names]
+        )
+        self._nv = nv
+
+    def _pairs(self):
+        model = self.hand.collision_model
+        return [(p.first, p.second) for p in model.collisionPairs]
+
+    def run(self, q0: np.ndarray, object_pose: pin.SE3) -> SynthesisResult:
+        """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
+        s = self.settings
+        hand = self.hand
+        q = q0.copy()
+        pose = pin.SE3(object_pose)
+        converged = False
+        iteration = 0
+        for iteration in range(1, s.iterations + 1):
+            pin.computeJointJacobians(hand.model, hand.data, q)
+            pin.updateFramePlacements(hand.model, hand.data)
+            links = self.distances.links(q, pose)
+            pads = self.distances.pad_proximities(pose)
+            residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
+            deepest = min(p.distance for p in links)
+            if (
+                residual < s.tolerance
+                and deepest > -s.penetration_slack - 1e-4
+                and self._misalignment(pads) < s.alignment_tolerance
+            ):
+                converged = True
+                break
+            step = self._step(q, pose, links, pads)
+            dq, xi = step[: self._nv], step[self._nv :]
+            q = np.clip(q + dq, hand.lower, hand.upper)
+            pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
+        pin.computeJointJacobians(hand.model, hand.data, q)
+        pin.updateFramePlacements(hand.model, hand.data)
+        links = self.distances.links(q, pose)
+        pads = self.distances.pad_proximities(pose)
+        return SynthesisResult(
+            q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
+            iteration, converged,
+        )
+
+    def _rate_row(self, proximity: Proximity) -> np.ndarray:
+        """Row r with d(distance)/dt = r . (dq, xi)."""
+        u = proximity.normal
+        J_hand = point_jacobian(self.hand, proximity.joint, proximity.point_hand)
+        J_obj = object_point_jacobian(proximity.point_object)
+        return np.concatenate([u @ J_hand, -(u @ J_obj)])
+
+    def _step(self, q, pose, links: list[Proximity], pads: list[Proximity]) -> np.ndarray:
+        s = self.settings
+        nv, n = self._nv, self._nv + 6
+        rows, targets, weights = [], [], []
+        for pad, local_normal in zip(pads, self._pad_normals, strict=True):
+            rows.append(self._rate_row(pad))
+            targets.append(-s.contact_gain * (pad.distance - s.target_distance))
+            weights.append(1.0)
+            fid = self.hand.frame_id(pad.name)
+            normal = self.hand.data.oMf[fid].rotation @ local_normal
+            J_ang = pin.getFrameJacobian(
+                self.hand.model, self.hand.data, fid, pin.LOCAL_WORLD_ALIGNED
+            )[3:]
+            # d(n_pad + u)/dt = w_link x n_pad + w_object x u
+            block = np.hstack([-pin.skew(normal) @ J_ang, np.zeros((3, 3)), -pin.skew(pad.normal)])
+            rows.extend(block)
+            targets.extend(-s.contact_gain * (normal + pad.normal))
+            weights.extend([s.alignment_weight] * 3)
+        rows_o, target_o = self._opposition_rows()
+        rows.extend(rows_o)
+        targets.extend(target_o)
+        weights.extend([s.alignment_weight] * len(target_o))
+        if self.posture.palm_contact:
+            palm = next(p for p in links if p.name == "palm")
+            rows.append(self._rate_row(palm))
+            targets.append(-s.contact_gain * (palm.distance - s.target_distance))
+            weights.append(1.0)
+        A = np.array(rows).reshape(-1, n)
+        b = np.array(targets)
+        W = np.array(weights)
+        H = A.T @ (W[:, None] * A)
+        c = -A.T @ (W * b)
+        damping = np.concatenate([np.full(nv, s.damping_joint), np.full(6, s.damping_object)])
+        # Digits that take no part in the grasp hold their pre-shape.
+        hold = np.zeros(n)
+        hold[:nv][self._idle] = 1e-2
+        H += np.diag(damping + hold)
+        c[:nv] -= hold[:nv] * (self._preshape - q)
+
+        G_rows, h_rows = [], []
+        for link in links:
+            if link.distance > s.influence:
+                continue
+            clearance = -s.penetration_slack
+            if link.name == "palm" and self.posture.kind == "precision":
+                clearance = s.palm_clearance
+            G_rows.append(-self._rate_row(link))
+            h_rows.append(0.5 * (link.distance - clearance))
+        for row, slack in self._self_rows(q):
+            G_rows.append(-np.concatenate([row, np.zeros(6)]))
+            h_rows.append(slack)
+        G = np.array(G_rows).reshape(-1, n) if G_rows else None
+        h = np.array(h_rows) if h_rows else None
+        lower = np.concatenate([
+            np.maximum(self.hand.lower - q, -s.max_joint_step),
+            np.full(3, -s.max_object_step[0]), np.full(3, -s.max_object_step[1]),
+        ])
+        upper = np.concatenate([
+            np.minimum(self.hand.upper - q, s.max_joint_step),
+            np.full(3, s.max_object_step[0]), np.full(3, s.max_object_step[1]),
+        ])
+        problem = qpsolvers.Problem(H, c, G, h, lb=lower, ub=upper)
+        solution = qpsolvers.solve_problem(problem, solver=s.solver)
+        if not solution.found or solution.x is None:
+            raise NoSolutionFound("grasp synthesis step has no solution", problem, solution)
+        return np.asarray(solution.x)
+
+    def _misalignment(self, pads: list[Proximity]) -> float:
+        """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
+        hand = self.hand
+        normals = [
+            hand.data.oMf[hand.frame_id(p.name)].rotation @ local
+            for p, local in zip(pads, self._pad_normals, strict=True)
+        ]
+        errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
+        _, opposition = self._opposition_rows()
+        if opposition:
+            errors.append(float(np.linalg.norm(opposition)) / self.settings.contact_gain)
+        return max(errors, default=0.0)
+
+    def _opposition_rows(self):
+        """Precision grasps: the thumb pad faces the mean of the finger pads (opposition)."""
+        if self.posture.kind != "precision" or self.posture.thumb != "opposed":
+            return [], []
+        hand = self.hand
+        normals, blocks = [], []
+        for pad, local in zip(self.pads, self._pad_normals, strict=True):
+            fid = hand.frame_id(pad)
+            normal = hand.data.oMf[fid].rotation @ local
+            J_ang = pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
+            normals.append(normal)
+            blocks.append(-pin.skew(normal) @ J_ang)
+        thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
+        fingers = [i for i in range(len(self.pads)) if i not in thumb]
+        if not thumb or not fingers:
+            return [], []
+        error = normals[thumb[0]] + np.mean([normals[i] for i in fingers], axis=0)
+        block = blocks[thumb[0]] + np.mean([blocks[i] for i in fingers], axis=0)
+        rows = np.hstack([block, np.zeros((3, 6))])
+        return list(rows), list(-self.settings.contact_gain * error)
+
+    def _self_rows(self, q):
+        """Velocity-damper rows for the hand's own link pairs within the influence distance."""
+        hand = self.hand
+        s = self.settings
+        geometry = hand.collision_model
+        data = self.distances.geometry_data
+        pin.computeDistances(hand.model, hand.data, geometry, data, q)
+        for k, (a, b) in enumerate(self._self_pairs):
+            result = data.distanceResults[k]
+            d = result.min_distance
+            if d > 0.01:
+                continue
+            p_a = np.array(result.getNearestPoint1())
+            p_b = np.array(result.getNearestPoint2())
+            u = -np.array(result.normal)  # from b towards a
+            joint_a = geometry.geometryObjects[a].parentJoint
+            joint_b = geometry.geometryObjects[b].parentJoint
+            row = u @ (point_jacobian(hand, joint_a, p_a) - point_jacobian(hand, joint_b, p_b))
+            yield row, 0.5 * (d - s.self_margin)
