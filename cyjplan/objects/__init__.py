@@ -1,0 +1,24 @@
+"""Objects to grasp: a catalog of real-sized household objects and any mesh a user brings.
+
+>>> from cyjplan import objects
+>>> bottle = objects.load("bottle_550ml")   # mesh in [m], origin at the centre of mass
+>>> points, distances, normals = bottle.closest_points([[0.05, 0.0, 0.0]])
+
+:func:`load` and :func:`catalog` read ``objects/catalog.toml`` and its generated meshes
+(``python -m cyjplan.objects.build``); :func:`from_mesh` reads an OBJ / STL / PLY file.
+"""
+
+from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
+from .grasp_object import GraspObject, from_mesh
+from .proximity import SurfacePoints
+
+__all__ = [
+    "CatalogEntry",
+    "GraspObject",
+    "SurfacePoints",
+    "catalog",
+    "catalog_entry",
+    "from_mesh",
+    "load",
+    "objects_dir",
+]
