@@ -6,6 +6,7 @@ hardware and Ray live in their own modules and are imported when used.
 
 from .exceptions import (
     CyjplanError,
+    Infeasible,
     InvalidInput,
     MeshError,
     ModelError,
@@ -28,6 +29,15 @@ from .ik import (
     build_ik,
     finger_ik,
     solve_ik,
+)
+from .tendons import (
+    Allocation,
+    Channel,
+    HandCapacity,
+    TendonModel,
+    allocate_tensions,
+    fingertip_capacity,
+    hand_capacity,
 )
 
 __version__ = "0.1.0"
@@ -55,4 +65,12 @@ __all__ = [
     "build_ik",
     "finger_ik",
     "solve_ik",
+    "Infeasible",
+    "Allocation",
+    "Channel",
+    "HandCapacity",
+    "TendonModel",
+    "allocate_tensions",
+    "fingertip_capacity",
+    "hand_capacity",
 ]

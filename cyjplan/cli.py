@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .exceptions import CyjplanError
+from .exceptions import CyjplanError, InvalidInput
 from .hand import Hand, load_hand
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__)
@@ -20,7 +21,7 @@ def joint_table(hand: Hand) -> Table:
     """The joint table: name, range [deg], coupling."""
     table = Table(title=f"{hand.spec.name}: {len(hand.joint_names)} joints, nq = {hand.nq}")
     table.add_column("joint")
-    table.add_column("range [deg]", justify="right")
+    table.add_column("range \\[deg]", justify="right")
     table.add_column("axis (joint frame)")
     table.add_column("coupling")
     for joint in hand.spec.joints:
@@ -34,11 +35,43 @@ def joint_table(hand: Hand) -> Table:
     return table
 
 
+def channel_table(hand: Hand) -> Table:
+    """The channel table: name, kind, crossed joints, stroke, travel, max tension."""
+    motors = sum(c.kind == "motor" for c in hand.channels)
+    table = Table(
+        title=f"{len(hand.channels)} channels: {motors} motor + {len(hand.channels) - motors} SMA",
+        caption="travel: length change over the crossed joints' full ranges",
+    )
+    table.add_column("channel", no_wrap=True)
+    table.add_column("kind")
+    table.add_column("crosses")
+    table.add_column("stroke \\[mm]", justify="right")
+    table.add_column("travel \\[mm]", justify="right")
+    table.add_column("max tension \\[N]", justify="right")
+    for channel in hand.channels:
+        digit = channel.name.split("_")[0]
+        try:
+            travel = hand.tendons.travel(channel.name)
+            text = f"{travel * 1e3:.2f}"
+        except InvalidInput:  # a joint range lets the tendon swing over the axis
+            travel, text = math.inf, "over the axis"
+        table.add_row(
+            channel.name,
+            channel.kind,
+            " ".join(joint.removeprefix(f"{digit}_") for joint in channel.joints),
+            f"{channel.stroke * 1e3:.0f}",
+            text if travel <= channel.stroke else f"[red]{text}[/red]",
+            f"{channel.max_tension:.2f}",
+        )
+    return table
+
+
 @app.command()
 def info() -> None:
-    """Print the hand's joint table."""
+    """Print the hand's joint table and its tendon channel table."""
     hand = load_hand()
     console.print(joint_table(hand))
+    console.print(channel_table(hand))
     mass = sum(link.mass for link in hand.spec.links)
     console.print(f"total mass {mass * 1e3:.1f} g; URDF {hand.urdf_path}; MJCF {hand.mjcf_path}")
 
@@ -66,6 +99,7 @@ def demo(
 
     hand = load_hand()
     console.print(joint_table(hand))
+    console.print(channel_table(hand))
     distance, pair = hand.min_self_distance(hand.neutral())
     console.print(
         f"open hand: smallest self distance {distance * 1e3:.2f} mm ({pair[0]}-{pair[1]})"
@@ -158,6 +192,78 @@ def gestures(
         index = contact_sheet(hand, render_dir / "gestures_index.png", library,
                               tuple(INDEX_GESTURES), columns=6)
         console.print(f"wrote {sheet} and {index}")
+
+
+@app.command()
+def postures() -> None:
+    """List the 22 grasp posture templates (Schlesinger and Cutkosky)."""
+    from .taxonomy import postures as all_postures
+
+    table = Table(title="grasp postures")
+    for column in ("id", "kind", "thumb", "digits", "approach", "object"):
+        table.add_column(column)
+    for p in all_postures():
+        table.add_row(p.id, p.kind, p.thumb, " ".join(p.digits), p.approach, p.object)
+    console.print(table)
+
+
+@app.command()
+def plan(
+    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
+    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    seed: int = typer.Option(0, help="Random seed of the starts."),
+    mass: float = typer.Option(0.2, help="Mass [kg] of a mesh file's object."),
+    render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
+) -> None:
+    """Plan a grasp of OBJECT in POSTURE and print its contacts and quality."""
+    from .grasp.planner import plan_grasp
+    from .objects import from_mesh, load
+
+    hand = load_hand()
+    target = from_mesh(obj, mass) if Path(obj).suffix else load(obj)
+    grasp = plan_grasp(hand, target, posture, seed=seed)
+    table = Table(title=f"{grasp.posture} on {grasp.object}: {len(grasp.contacts)} contacts")
+    for column in ("link", "x [mm]", "y [mm]", "z [mm]", "distance [mm]"):
+        table.add_column(column)
+    for c in grasp.contacts:
+        table.add_row(c.link, *(f"{v * 1e3:.1f}" for v in c.position), f"{c.distance * 1e3:.2f}")
+    console.print(table)
+    console.print(
+        f"force closure {grasp.force_closure}, epsilon (L1) {grasp.quality.epsilon_l1:.4f}, "
+        f"penetration {grasp.penetration * 1e3:.2f} mm, holds up to "
+        f"{grasp.max_object_mass:.3f} kg ({'feasible' if grasp.feasible else 'NOT feasible'} "
+        f"for {target.mass:.3f} kg), planned in {grasp.solve_time:.2f} s"
+    )
+    if render_to is not None:
+        from .render import render_grasp
+
+        console.print(f"wrote {render_grasp(hand, target, grasp, render_to)}")
+
+
+plot_app = typer.Typer(no_args_is_help=True, help="Figures of the tendon and actuator models.")
+app.add_typer(plot_app, name="plot")
+
+
+@plot_app.command("tendons")
+def plot_tendons(
+    output: Path = typer.Option(Path("tendons.png"), "-o", "--output", help="PNG to write."),
+) -> None:
+    """The paper's Fig. 9: PIP flexor length and moment arm against the PIP angle."""
+    from .tendons.plots import plot_tendon_routing
+
+    output.parent.mkdir(parents=True, exist_ok=True)
+    console.print(f"wrote {plot_tendon_routing(output)}")
+
+
+@plot_app.command("actuators")
+def plot_actuators(
+    output: Path = typer.Option(Path("actuators.png"), "-o", "--output", help="PNG to write."),
+) -> None:
+    """The motor and SMA module models: stroke, temperature, phase, hysteresis."""
+    from .actuators.plots import plot_actuators as draw
+
+    output.parent.mkdir(parents=True, exist_ok=True)
+    console.print(f"wrote {draw(output)}")
 
 
 def main() -> None:

@@ -65,3 +65,75 @@ class Unreachable(CyjplanError):
 
 class RenderError(CyjplanError):
     """Offscreen rendering is not available or failed."""
+
+
+class OutOfLimits(InvalidInput):
+    """A configuration lies outside the joint ranges.
+
+    Attributes:
+        joint: Name of the first joint found out of its range.
+        value: Its value [rad].
+        lower: Its lower limit [rad].
+        upper: Its upper limit [rad].
+    """
+
+    def __init__(self, joint: str, value: float, lower: float, upper: float):
+        self.joint = joint
+        self.value = value
+        self.lower = lower
+        self.upper = upper
+        super().__init__(
+            f"{joint} = {value:.6g} rad is outside its range [{lower:.6g}, {upper:.6g}] rad;"
+            " clip the configuration into the range (or pass safety_break=False)"
+        )
+
+
+class MeshError(InvalidInput):
+    """An object's mesh is missing, unreadable, empty, open, non-finite or of an absurd size.
+
+    Attributes:
+        source: The file (or object name) the mesh came from.
+        problem: What is wrong with it, and how to fix it.
+    """
+
+    def __init__(self, source: object, problem: str):
+        self.source = str(source)
+        self.problem = problem
+        super().__init__(f"mesh {self.source}: {problem}")
+
+
+class GraspNotFound(CyjplanError):
+    """No grasp of the posture satisfies its template on this object.
+
+    Attributes:
+        reason: What failed: ``"unreachable contact"``, ``"collision"``, ``"no closure"``,
+            ``"actuators too weak"``, ...
+        best: The best attempt (a :class:`cyjplan.grasp.Grasp`) or None, for inspection.
+    """
+
+    def __init__(self, message: str, reason: str, best: Any = None):
+        self.reason = reason
+        self.best = best
+        super().__init__(message)
+
+
+class Infeasible(NoSolutionFound):
+    """A statics problem has no solution within the actuator limits.
+
+    Attributes:
+        rows: Names of the constraint rows that cannot be met (e.g. the joints whose torque
+            the tendons cannot balance).
+        saturated: Names of the channels at their limit in the closest solution.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        rows: Iterable[str] = (),
+        saturated: Iterable[str] = (),
+        problem: Any = None,
+        result: Any = None,
+    ):
+        self.rows = tuple(rows)
+        self.saturated = tuple(saturated)
+        super().__init__(message, problem, result)

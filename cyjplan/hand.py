@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import cached_property
 from pathlib import Path
 
 import coal
@@ -13,6 +14,8 @@ from .exceptions import InvalidInput, ModelError, UnknownName
 from .model.inertia import segment_rotation
 from .model.spec import DIGITS, Box, Capsule, HandSpec, load_spec
 from .paths import robot_dir
+from .tendons.channels import Channel
+from .tendons.model import TendonModel
 
 _REFERENCE_FRAMES = {
     "local": pin.LOCAL,
@@ -222,6 +225,29 @@ class Hand:
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
         return pin.getFrameJacobian(self.model, self.data, fid, _REFERENCE_FRAMES[reference])
+
+    # ---- tendons ----------------------------------------------------------------------------
+    @cached_property
+    def tendons(self) -> TendonModel:
+        """The 32 channels and the springs routed through this hand (:mod:`cyjplan.tendons`)."""
+        return TendonModel(self.spec)
+
+    @property
+    def channels(self) -> tuple[Channel, ...]:
+        """The 32 actuator channels: 15 motor (flexors) then 17 SMA."""
+        return self.tendons.channels
+
+    def channel(self, name: str) -> Channel:
+        """The channel called ``name``; :class:`UnknownName` lists the valid ones."""
+        return self.tendons.channel(name)
+
+    def tendon_lengths(self, q: np.ndarray) -> np.ndarray:
+        """Length of every channel's tendon (its MJCF site path) [m], (32,), channel order."""
+        return self.tendons.lengths(self.joint_angles(q))
+
+    def moment_arms(self, q: np.ndarray) -> np.ndarray:
+        """R = d(tendon length)/dq [m/rad], (32, nv): M E, the coupling's chain rule."""
+        return self.tendons.jacobian(self.joint_angles(q)) @ self._expansion
 
     # ---- collision ---------------------------------------------------------------------------
     def _build_collision_model(self) -> pin.GeometryModel:

@@ -81,6 +81,7 @@ def test_coupled_model_agrees_with_mujoco_equality(hand):
     """MuJoCo starts with every DIP at 0; its equality constraint pulls DIP to k PIP."""
     model, data = _mujoco(hand)
     model.opt.gravity[:] = 0
+    model.tendon_stiffness[:] = 0  # the return springs would load the soft equality too
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # random poses may overlap
     for q in random_q(hand, 20):
         mujoco.mj_resetData(model, data)

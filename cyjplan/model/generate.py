@@ -2,6 +2,11 @@
 
 Usage: ``python -m cyjplan.model.generate [--check]``. With ``--check`` nothing is written and
 the exit status says whether the committed files are up to date.
+
+The MJCF carries the tendons as spatial tendons through sites. Their sites are derived from
+the spec by the tendon layer (:class:`cyjplan.tendons.model.TendonModel`); this script is the
+one place that puts the two together (imported here, inside the function, so that the
+description writers themselves never import the tendon layer).
 """
 
 from __future__ import annotations
@@ -17,11 +22,13 @@ from .urdf import write_urdf
 
 def generated_files(folder: Path | None = None) -> dict[Path, str]:
     """Return ``{path: text}`` of every file derived from the spec."""
+    from ..tendons.model import TendonModel
+
     folder = folder or robot_dir()
     spec = load_spec(folder / "hand.toml")
     return {
         folder / f"{spec.name}.urdf": write_urdf(spec),
-        folder / f"{spec.name}.xml": write_mjcf(spec),
+        folder / f"{spec.name}.xml": write_mjcf(spec, TendonModel(spec).mjcf_tendons()),
     }
 
 

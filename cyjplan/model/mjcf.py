@@ -1,22 +1,70 @@
 """Write the MJCF (MuJoCo) model of a :class:`~cyjplan.model.spec.HandSpec`.
 
 Same tree, frames and shapes as the URDF; capsules are native; the DIP-PIP coupling (Eq. 1) is
-an ``<equality><joint>`` with ``polycoef="0 k 0 0 0"``.
+an ``<equality><joint>`` with ``polycoef="0 k 0 0 0"``. Tendons, when given, are MuJoCo spatial
+tendons through sites (:class:`SpatialTendon`); this module only writes them: where the sites
+go is the tendon layer's business (:mod:`cyjplan.tendons.model`).
 """
 
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from ..exceptions import ModelError
 from .inertia import link_inertial
 from .spec import Box, Capsule, HandSpec, Joint, Link
 from .urdf import fmt
 
 _COLORS = {"palm": "0.72 0.74 0.78 1", "thumb": "0.80 0.66 0.52 1"}
 _FINGER_COLOR = "0.78 0.79 0.82 1"
+# Tendon colours by kind; tendons sit in group 3 (hidden unless ``opt.tendongroup[3]`` is set),
+# their sites in group 4, so pictures of the hand do not change.
+_TENDON_COLORS = {
+    "motor": "0.85 0.15 0.10 1",
+    "sma": "0.10 0.35 0.85 1",
+    "spring": "0.15 0.65 0.25 1",
+}
+TENDON_WIDTH = 0.275e-3
+"""Drawn tendon radius [m]: the 0.55 mm fishing line."""
+
+
+@dataclass(frozen=True)
+class TendonSite:
+    """One tendon anchor: a site on a body.
+
+    Attributes:
+        name: Site name (unique in the model).
+        body: Name of the link (MJCF body) the site is fixed to.
+        position: Position in that link's frame, in [m].
+    """
+
+    name: str
+    body: str
+    position: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class SpatialTendon:
+    """A MuJoCo spatial tendon: straight segments through its sites, in order.
+
+    Attributes:
+        name: Tendon name (a channel or spring name).
+        kind: ``"motor"``, ``"sma"`` or ``"spring"`` (sets the drawing class).
+        sites: The anchors, from the proximal end to the insertion.
+        stiffness: Spring rate in [N/m] (0 for an actuated tendon).
+        springlength: Length in [m] at which the spring force is zero (None: no spring).
+    """
+
+    name: str
+    kind: str
+    sites: tuple[TendonSite, ...]
+    stiffness: float = 0.0
+    springlength: float | None = None
 
 
 def _quat(joint: Joint) -> str:
@@ -52,12 +100,35 @@ def _inertial(link: Link, indent: str) -> str:
     )
 
 
-def write_mjcf(spec: HandSpec) -> str:
-    """Return the MJCF text of the hand, fixed to the world at the palm frame."""
+def _tendon(tendon: SpatialTendon) -> list[str]:
+    spring = ""
+    if tendon.springlength is not None:
+        spring = f' stiffness="{fmt(tendon.stiffness)}" springlength="{fmt(tendon.springlength)}"'
+    lines = [f'    <spatial name="{tendon.name}" class="cyj_{tendon.kind}"{spring}>']
+    lines += [f'      <site site="{site.name}"/>' for site in tendon.sites]
+    lines.append("    </spatial>")
+    return lines
+
+
+def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
+    """Return the MJCF text of the hand, fixed to the world at the palm frame.
+
+    Args:
+        spec: The hand.
+        tendons: Spatial tendons to add (their sites are placed in their bodies).
+    """
     children: dict[str, list[Joint]] = defaultdict(list)
     for joint in spec.joints:
         children[joint.parent].append(joint)
     links = {link.name: link for link in spec.links}
+    tendon_sites: dict[str, list[TendonSite]] = defaultdict(list)
+    for tendon in tendons:
+        if tendon.kind not in _TENDON_COLORS:
+            raise ModelError(f"tendon {tendon.name}: unknown kind {tendon.kind!r}")
+        for site in tendon.sites:
+            if site.body not in links:
+                raise ModelError(f"tendon site {site.name} on unknown body {site.body!r}")
+            tendon_sites[site.body].append(site)
 
     def body(link: Link, joint: Joint | None, depth: int) -> list[str]:
         pad = "  " * depth
@@ -73,6 +144,11 @@ def write_mjcf(spec: HandSpec) -> str:
         lines += _geom(link, pad + "  ")
         for site, xyz in link.sites:
             lines.append(f'{pad}  <site name="{site}" pos="{fmt(*xyz)}"/>')
+        for anchor in tendon_sites[link.name]:
+            lines.append(
+                f'{pad}  <site name="{anchor.name}" class="cyj_tendon_site" '
+                f'pos="{fmt(*anchor.position)}"/>'
+            )
         for child in children[link.name]:
             lines += body(links[child.child], child, depth + 1)
         lines.append(f"{pad}</body>")
@@ -89,6 +165,20 @@ def write_mjcf(spec: HandSpec) -> str:
         '      <joint damping="0.02" armature="0.0001"/>',
         '      <geom friction="1 0.005 0.0001" solref="0.004 1" solimp="0.95 0.99 0.001"/>',
         '      <site size="0.0015" rgba="0.9 0.2 0.2 1" group="4"/>',
+    ]
+    if tendons:
+        out += [
+            '      <default class="cyj_tendon_site">',
+            '        <site size="0.0005" rgba="0.95 0.85 0.1 1" group="4"/>',
+            "      </default>",
+        ]
+        for kind, color in _TENDON_COLORS.items():
+            out += [
+                f'      <default class="cyj_{kind}">',
+                f'        <tendon width="{fmt(TENDON_WIDTH)}" rgba="{color}" group="3"/>',
+                "      </default>",
+            ]
+    out += [
         "    </default>",
         "  </default>",
         "  <worldbody>",
@@ -108,5 +198,10 @@ def write_mjcf(spec: HandSpec) -> str:
                 f'polycoef="0 {fmt(k)} 0 0 0" solref="0.002 1"/>'
             )
     out.append("  </equality>")
+    if tendons:
+        out.append("  <tendon>")
+        for tendon in tendons:
+            out += _tendon(tendon)
+        out.append("  </tendon>")
     out.append("</mujoco>")
     return "\n".join(out) + "\n"

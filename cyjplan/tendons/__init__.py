@@ -1,4 +1,4 @@
-"""Tendons: routing geometry (Eq. 9-10), the 32-channel map with its springs, allocation.
+"""Tendons: routing (Eq. 9-10), the 32-channel map and springs, sites in the hand, statics.
 
 The channel records come from :func:`cyjplan.tendons.channels.channels`; that function
 is not re-exported here, where its name would hide the :mod:`~cyjplan.tendons.channels`
@@ -14,6 +14,7 @@ from .allocation import (
     build_relaxed_problem,
     solve_allocation,
 )
+from .capacity import POWER_GRASP, HandCapacity, distal_normal, fingertip_capacity, hand_capacity
 from .channels import (
     JOINT_NAMES,
     JOINT_RANGES,
@@ -31,30 +32,45 @@ from .channels import (
     springs,
     tendon_lengths,
 )
+from .model import CrossingPlane, TendonModel, TendonPath, crossing_plane
 from .routing import JointRouting
+from .statics import HandStatics, allocate_tensions, spring_torque, tension_bounds
 
 __all__ = [
     "DEFAULT_SOLVER",
     "JOINT_NAMES",
+    "POWER_GRASP",
     "JOINT_RANGES",
     "TENDON_BREAKING_TENSION",
     "TORQUE_TOLERANCE",
     "Allocation",
     "Channel",
+    "CrossingPlane",
+    "HandCapacity",
+    "HandStatics",
     "JointRouting",
     "Spring",
+    "TendonModel",
+    "TendonPath",
+    "allocate_tensions",
     "available_solvers",
     "build_allocation_problem",
     "build_relaxed_problem",
     "channel",
     "channel_names",
+    "crossing_plane",
+    "distal_normal",
+    "fingertip_capacity",
+    "hand_capacity",
     "joint_angle_array",
     "moment_arms_full",
     "solve_allocation",
     "spring_lengths",
     "spring_moment_arms",
     "spring_tensions",
+    "spring_torque",
     "spring_torques",
     "springs",
     "tendon_lengths",
+    "tension_bounds",
 ]

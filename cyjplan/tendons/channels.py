@@ -66,7 +66,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..actuators.motor import MotorParams
 from ..actuators.sma import SmaParams
-from ..exceptions import InvalidInput, UnknownName
+from ..exceptions import InvalidInput, ModelError, UnknownName
+from ..model.spec import load_spec
 from .routing import JointRouting
 
 DIGITS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "little")
@@ -82,29 +83,26 @@ JOINT_NAMES: tuple[str, ...] = (
 )
 """The 21 joint angles, in the hand model's order (``Hand.joint_names``)."""
 
-_DEG = math.pi / 180.0
 _MM = 1e-3
 
-JOINT_RANGES: Mapping[str, tuple[float, float]] = MappingProxyType(
-    {
-        "thumb_cmc_abd": (0.0, 53.0 * _DEG),
-        "thumb_cmc_flex": (0.0, 107.0 * _DEG),
-        "thumb_cmc_rot": (0.0, 40.0 * _DEG),
-        "thumb_mcp": (0.0, 60.0 * _DEG),
-        "thumb_ip": (0.0, 80.0 * _DEG),
-        **{
-            f"{finger}_{joint}": bounds
-            for finger in FINGERS
-            for joint, bounds in (
-                ("mcp_abd", (-15.0 * _DEG, 15.0 * _DEG)),
-                ("mcp", (0.0, 90.0 * _DEG)),
-                ("pip", (0.0, 110.0 * _DEG)),
-                ("dip", (0.0, 90.0 * _DEG)),
-            )
-        },
-    }
-)
-"""Joint ranges ``(lower, upper)`` in [rad] the strokes are sized for (Table I + design)."""
+def _spec_ranges() -> Mapping[str, tuple[float, float]]:
+    """The joint ranges of the hand spec (``robots/cyj_hand0/hand.toml``), by joint name."""
+    spec = load_spec()
+    ranges = {joint.name: (joint.lower, joint.upper) for joint in spec.joints}
+    if set(ranges) != set(JOINT_NAMES):
+        raise ModelError(
+            f"the hand spec's joints {sorted(ranges)} are not the 21 the channel map routes "
+            f"across: {sorted(JOINT_NAMES)}"
+        )
+    return MappingProxyType({name: ranges[name] for name in JOINT_NAMES})
+
+
+JOINT_RANGES: Mapping[str, tuple[float, float]] = _spec_ranges()
+"""Joint ranges ``(lower, upper)`` in [rad] the strokes are sized for.
+
+Read from the hand spec, the one source (Table I + design): a change of a range there (the
+thumb's, say) changes every channel's travel here.
+"""
 
 
 def _holes(r1: float, d1: float, r2: float, d2: float, side: str = "flexor") -> JointRouting:
