@@ -6,6 +6,7 @@ hardware and Ray live in their own modules and are imported when used.
 
 from .exceptions import (
     CyjplanError,
+    GraspNotFound,
     Infeasible,
     InvalidInput,
     MeshError,
@@ -16,6 +17,7 @@ from .exceptions import (
     UnknownName,
     Unreachable,
 )
+from .grasp import Grasp, plan_grasp
 from .hand import Hand, load_hand
 from .ik import (
     CollisionLimit,
@@ -30,6 +32,7 @@ from .ik import (
     finger_ik,
     solve_ik,
 )
+from .taxonomy import Posture, postures
 from .tendons import (
     Allocation,
     Channel,
@@ -73,4 +76,9 @@ __all__ = [
     "allocate_tensions",
     "fingertip_capacity",
     "hand_capacity",
+    "Grasp",
+    "GraspNotFound",
+    "Posture",
+    "plan_grasp",
+    "postures",
 ]

@@ -1,8 +1,12 @@
-"""Grasps: contact quality (force closure, Ferrari-Canny epsilon, wrench resistance).
+"""Grasps: synthesis (:func:`plan_grasp`), contact quality, holding the object with tendons.
 
 Each concept is one module; this package re-exports their public names.
 """
 
+from .grasp import Contact, Grasp
+from .holding import HoldingAllocation, holding_allocation, max_object_mass
+from .placement import HANDLES, Handle
+from .planner import plan_grasp, problems
 from .quality import (
     CLOSURE_TOLERANCE,
     DEFAULT_EDGES,
@@ -23,8 +27,20 @@ from .quality import (
     resists_wrench,
     wrench_resistance,
 )
+from .synthesis import SynthesisSettings
 
 __all__ = [
+    # synthesis
+    "HANDLES",
+    "Contact",
+    "Grasp",
+    "Handle",
+    "HoldingAllocation",
+    "SynthesisSettings",
+    "holding_allocation",
+    "max_object_mass",
+    "plan_grasp",
+    "problems",
     # quality
     "CLOSURE_TOLERANCE",
     "DEFAULT_EDGES",

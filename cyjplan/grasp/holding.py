@@ -186,5 +186,9 @@ def holding_allocation(
     utilization = float(np.max(held / s.t_max)) if len(held) else float("inf")
     tensions.flags.writeable = False
     return HoldingAllocation(
-        tuple(tuple(d) for d in directions), float(mass), tuple(feasible), tensions, utilization
+        tuple((float(d[0]), float(d[1]), float(d[2])) for d in directions),
+        float(mass),
+        tuple(feasible),
+        tensions,
+        utilization,
     )

@@ -23,8 +23,12 @@ PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 
 @dataclass(frozen=True)
 class Handle:
-    """A bar to hook: its centre [m] and axis in the object frame, and the side of the
-    opening (unit vector from the bar towards the free space the fingers pass through).
+    """A bar to hook, in the object frame.
+
+    Attributes:
+        center: The bar's centre [m].
+        axis: The bar's direction (unit).
+        opening: Unit vector from the bar towards the free space the fingers pass through.
     """
 
     center: tuple[float, float, float]

@@ -148,8 +148,9 @@ class GraspSynthesis:
         q = q0.copy()
         pose = pin.SE3(object_pose)
         converged = False
-        iteration = 0
+        steps = 0
         for iteration in range(1, s.iterations + 1):
+            steps = iteration
             pin.computeJointJacobians(hand.model, hand.data, q)
             pin.updateFramePlacements(hand.model, hand.data)
             links = self.distances.links(q, pose)
@@ -173,7 +174,7 @@ class GraspSynthesis:
         pads = self.distances.pad_proximities(pose)
         return SynthesisResult(
             q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
-            iteration, converged,
+            steps, converged,
         )
 
     def _rate_row(self, proximity: Proximity) -> np.ndarray:
