@@ -265,8 +265,8 @@ class GraspSynthesis:
         return max(errors, default=0.0)
 
     def _opposition_rows(self):
-        """Precision grasps: the thumb pad faces the mean of the finger pads (opposition)."""
-        if self.posture.kind != "precision" or self.posture.thumb != "opposed":
+        """Precision grasps: the thumb pad faces the mean of the other pads (opposition)."""
+        if self.posture.kind != "precision":
             return [], []
         hand = self.hand
         normals, blocks = [], []

@@ -1,0 +1,257 @@
+"""``plan_motion``: the motion of a grasp, open hand to lifted object.
+
+Phases (labels on every sample): ``open`` (the open hand at a stand-off), ``preshape`` (the
+template's pre-shape, still at the stand-off), ``approach`` (the wrist moves in along the
+approach direction), ``close:<digit>`` (the digits close one by one in the template's order),
+``squeeze`` (the flexors take up a little more tendon so the contacts press), ``lift`` (the
+wrist and the object rise 10 cm). The wrist is given in the object's initial frame (fixed to
+the world; the object frame's z is up for objects standing on their base).
+
+Collision checks are by sampling: the hand's coal capsules against the object's convex parts
+and against each other at every sample, with samples no more than 2 mm of wrist travel or
+1 deg of any joint apart (the motion is piecewise linear in the wrist position, wrist rotation
+and the joint coordinates). Intended contacts are allowed in ``close``, ``squeeze`` and
+``lift`` for the links the grasp touches with (they may touch at any time, overlapping at most
+1 mm, the bound of the grasp itself); every other pair must stay clear.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import NoSolutionFound
+from ..grasp import Grasp
+from ..grasp.contact_geometry import HandObjectDistances, point_jacobian
+from ..grasp.object_parts import convex_parts
+from ..grasp.placement import nominal_placement
+from ..hand import Hand
+from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
+from ..objects import GraspObject, load
+from ..taxonomy import posture as get_posture
+
+STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
+LIFT = 0.10  # [m]
+WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actuators
+JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
+MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
+MAX_JOINT_STEP = np.radians(1.0)  # [rad]
+SQUEEZE = np.radians(3.0)  # [rad] extra flexion commanded after contact
+CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
+CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
+
+
+@dataclass(frozen=True)
+class MotionSamples:
+    """The sampled motion: times [s], q (n, nq) [rad], wrist (n, 4, 4), phase labels."""
+
+    times: np.ndarray
+    q: np.ndarray
+    wrist: np.ndarray
+    phases: tuple[str, ...]
+
+
+def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: str):
+    """Samples from (q0, w0) to (q1, w1), excluding the start, and their nominal duration."""
+    travel = np.linalg.norm(w1.translation - w0.translation)
+    angle = np.linalg.norm(pin.log3(w0.rotation.T @ w1.rotation))
+    joint = np.max(np.abs(q1 - q0)) if len(q0) else 0.0
+    count = max(1, int(np.ceil(max(travel / MAX_WRIST_STEP, angle / MAX_JOINT_STEP,
+                                   joint / MAX_JOINT_STEP))))
+    duration = max(travel / WRIST_SPEED, joint / JOINT_SPEED, angle / JOINT_SPEED, 0.05)
+    out = []
+    for i in range(1, count + 1):
+        s = i / count
+        wrist = pin.SE3.Interpolate(w0, w1, s)
+        out.append((q0 + s * (q1 - q0), wrist, phase, duration / count))
+    return out
+
+
+def _flexion_mask(hand: Hand, digits) -> np.ndarray:
+    return np.array([
+        any(name.startswith(f"{d}_") for d in digits) and not name.endswith("_mcp_abd")
+        and name not in ("thumb_cmc_abd", "thumb_cmc_rot")
+        for name in hand.q_names
+    ])
+
+
+def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSamples:
+    """Plan the grasp's motion (see the module docstring).
+
+    The approach is made along the posture family's direction (or that direction tilted by 30
+    deg), with the fingers between the grasp and the template's pre-shape (30, 60 or 100 % of
+    the way), then opened by gradient steps until every link clears the object by 3 mm along
+    the whole approach; the digits then close by QP-IK with hard collision limits, in the
+    template's order, the reverse order, or all together, whichever is collision-free first.
+
+    Args:
+        hand: The hand.
+        obj: The object (a catalog name or the :class:`~cyjplan.objects.GraspObject`).
+        grasp: A grasp of it from :func:`cyjplan.plan_grasp`.
+
+    Raises:
+        NoSolutionFound: No collision-free motion was found (the message says where).
+    """
+    obj = load(obj) if isinstance(obj, str) else obj
+    template = get_posture(grasp.posture)
+    q_grasp = np.array(grasp.q)
+    q_pre = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
+    wrist_grasp = pin.SE3(np.array(grasp.wrist))
+    _, direction = nominal_placement(hand, obj, template, q_pre)
+    if direction is None:  # hook: the handle comes in on the palmar side of the hook
+        direction = np.array([0.0, 0.0, -1.0])
+    # The object arrives from +direction (palm frame): the palm starts at -direction.
+    lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
+    checker = _Checker(hand, obj, grasp)
+    failure = "no opening tried"
+    tries = [
+        (d, o, a) for a in _approach_directions(direction) for d in (STANDOFF, 1.6 * STANDOFF)
+        for o in (0.3, 0.6, 1.0)
+    ]
+    for distance, opening, approach_direction in tries:
+        standoff = wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction)
+        q_open = checker.opened(
+            (1.0 - opening) * q_grasp + opening * q_pre,
+            [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
+        )
+        approach = [(q_open, standoff, "preshape", 0.0)]
+        approach += _segment(q_open, q_open, standoff, wrist_grasp, "approach")
+        failure = checker.first_collision(approach) or ""
+        if failure:
+            continue
+        orders = (template.close_order, template.close_order[::-1], (template.close_order,))
+        for order in orders:
+            closing, q = [], q_open.copy()
+            for digits in order:
+                group = (digits,) if isinstance(digits, str) else digits
+                digit = "+".join(group) if len(group) > 1 else group[0]
+                mask = np.array([name.split("_")[0] in group for name in hand.q_names])
+                target = np.where(mask, q_grasp, q)
+                for step in checker.closing_path(q, target, wrist_grasp):
+                    closing += _segment(q, step, wrist_grasp, wrist_grasp, f"close:{digit}")
+                    q = step
+            failure = checker.first_collision(closing) or ""
+            if not failure:
+                break
+        if not failure:
+            break
+    if failure:
+        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
+    samples = [(hand.neutral(), standoff, "open", 0.0)]
+    samples += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
+    samples += approach[1:] + closing
+    squeezed = np.clip(
+        q_grasp + SQUEEZE * _flexion_mask(hand, template.digits), hand.lower, hand.upper
+    )
+    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
+    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
+    failure = checker.first_collision(samples) or ""
+    if failure:
+        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
+    times = np.cumsum([dt for *_, dt in samples])
+    return MotionSamples(
+        times=times,
+        q=np.array([s[0] for s in samples]),
+        wrist=np.array([s[1].homogeneous for s in samples]),
+        phases=tuple(s[2] for s in samples),
+    )
+
+
+def _approach_directions(direction: np.ndarray) -> list[np.ndarray]:
+    """The family's approach direction, then the same tilted by 30 deg four ways."""
+    direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    out = [direction]
+    helper = np.array([0.0, 1.0, 0.0]) if abs(direction[1]) < 0.9 else np.array([1.0, 0, 0])
+    side = np.cross(direction, helper)
+    side /= np.linalg.norm(side)
+    up = np.cross(direction, side)
+    for axis in (side, -side, up, -up):
+        out.append(pin.exp3(np.radians(30.0) * axis) @ direction)
+    return out
+
+
+class _Checker:
+    """Collision checks of samples against the object and the hand itself."""
+
+    def __init__(self, hand: Hand, obj: GraspObject, grasp: Grasp):
+        self.hand = hand
+        self.grasp = grasp
+        self.distances = HandObjectDistances(hand, convex_parts(obj))
+        self.touching = set(grasp.contact_links)
+
+    def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3):
+        """Open ``q`` until every link clears the object by ``clearance`` [m] at every wrist.
+
+        Gradient steps on the link-object distances (the rows of the distance rates), the
+        wrist held, joints kept in range; returns the best configuration reached.
+        """
+        hand = self.hand
+        q = q.copy()
+        for _ in range(40):
+            pin.computeJointJacobians(hand.model, hand.data, q)
+            rows, gaps = [], []
+            for wrist in wrists:
+                for link in self.distances.links(q, wrist.inverse()):
+                    if link.distance < clearance:
+                        J = point_jacobian(hand, link.joint, link.point_hand)
+                        rows.append(link.normal @ J)
+                        gaps.append(clearance + 1e-3 - link.distance)
+            if not rows:
+                break
+            A, b = np.array(rows), np.array(gaps)
+            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
+            q = np.clip(q + np.clip(step, -0.1, 0.1), hand.lower, hand.upper)
+        return q
+
+    def closing_path(self, q: np.ndarray, target: np.ndarray, wrist: pin.SE3):
+        """Waypoints from ``q`` to ``target`` [rad] by QP-IK with hard collision limits.
+
+        A posture task pulls towards ``target``; a :class:`~cyjplan.ik.CollisionLimit` keeps
+        every link off the object and off the others, so the digit stops where it touches;
+        the last waypoint is ``target`` itself (the grasp's contacts, within 0.5 mm).
+        """
+        configuration = Configuration(self.hand, q)
+        task = PostureTask(cost=1.0, gain=0.5)
+        task.set_target(target)
+        limit = CollisionLimit(self.hand, safety_distance=0.0, influence_distance=0.01)
+        object_pose = wrist.inverse()
+        for i, part in enumerate(self.distances.parts):
+            limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
+        limits = [ConfigurationLimit(self.hand), limit]
+        waypoints = []
+        for _ in range(60):
+            if np.max(np.abs(target - configuration.q)) < np.radians(0.5):
+                break
+            velocity = solve_ik(configuration, [task], 1.0, limits=limits, safety_break=False)
+            step = np.clip(velocity, -MAX_JOINT_STEP * 4, MAX_JOINT_STEP * 4)
+            if np.max(np.abs(step)) < 1e-5:
+                break  # blocked: the digit touches
+            configuration.integrate_inplace(step, 1.0)
+            waypoints.append(np.array(configuration.q))
+        waypoints.append(target)
+        return waypoints
+
+    def first_collision(self, samples) -> str | None:
+        """Description of the first colliding sample, or None.
+
+        In ``squeeze`` and ``lift`` the commanded flexion goes past the contacts; the hand
+        itself stays at the grasp, so those samples are checked at the grasp configuration.
+        """
+        hand = self.hand
+        for q, wrist, phase, _ in samples:
+            physical = self.grasp.q if phase in ("squeeze", "lift") else q
+            self_distance, pair = hand.min_self_distance(physical)
+            if self_distance < -1e-4:
+                return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
+            if phase == "lift":
+                continue  # the object moves with the hand
+            for link in self.distances.links(physical, wrist.inverse()):
+                floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4
+                if link.distance < floor:
+                    return (
+                        f"{link.name} hits the object ({link.distance * 1e3:.1f} mm) "
+                        f"in phase {phase}"
+                    )
+        return None
