@@ -18,7 +18,7 @@ def test_info_prints_the_channel_table_after_the_joints():
     assert "32 channels: 15 motor + 17 SMA" in result.output
     assert "travel [mm]" in result.output and "max tension [N]" in result.output
     assert "18.88" in result.output  # the middle flexors' travel, the tightest fit
-    assert "60.17" in result.output and "19.51" in result.output
+    assert "60.17" in result.output and "58.52" in result.output
 
 
 def test_plot_tendons_writes_fig_9(tmp_path):

@@ -88,7 +88,10 @@ class SmaParams:
     Attributes:
         wire_diameter: Wire diameter, in [m]. [design] 0.38 mm.
         wire_length: Active length of one wire, in [m]. [design] 0.26 m.
-        wire_count: Wires pulling in parallel, electrically in series. [design] 2.
+        wire_count: Wires pulling in parallel. [design] 6 (three times the first design's
+            two, for about 58 N at the tendon: the thumb's CMC modules hold grasps).
+        branches: Parallel electrical branches the wires form, each a series string of
+            ``wire_count / branches`` wires. [design] 3 (pairs in series, 8.6 V, 6 A).
         density: Wire density, in [kg/m^3]. Table III: 6.45 g/cm^3.
         specific_heat: Specific heat, in [J/(kg K)]. Table III: 837.
         thermal_conductivity: In [W/(m K)]. Table III: 18 (used for the Biot number).
@@ -112,7 +115,8 @@ class SmaParams:
 
     wire_diameter: float = 0.38e-3
     wire_length: float = 0.26
-    wire_count: int = 2
+    wire_count: int = 6
+    branches: int = 3
     density: float = 6450.0
     specific_heat: float = 837.0
     thermal_conductivity: float = 18.0
@@ -137,7 +141,8 @@ class SmaParams:
             if not math.isfinite(value):
                 raise InvalidInput(f"SmaParams.{field.name} must be finite, got {value!r}")
         positive = (
-            "wire_diameter wire_length wire_count density specific_heat thermal_conductivity "
+            "wire_diameter wire_length wire_count branches density specific_heat "
+            "thermal_conductivity "
             "resistance_per_length current heat_transfer_coefficient stroke amplification "
             "recovery_stress"
         ).split()
@@ -205,8 +210,13 @@ class SmaParams:
 
     @property
     def voltage(self) -> float:
-        """Voltage across the module's wires in series with the relay on, in [V]."""
-        return self.current * self.resistance * self.wire_count
+        """Voltage across one branch of wires in series with the relay on, in [V]."""
+        return self.current * self.resistance * self.wire_count / self.branches
+
+    @property
+    def module_current(self) -> float:
+        """Current the module draws with the relay on (all branches), in [A]."""
+        return self.current * self.branches
 
     @property
     def time_constant(self) -> float:

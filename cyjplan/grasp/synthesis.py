@@ -52,6 +52,7 @@ class SynthesisSettings:
         max_object_step: Bound on the object's translation step [m] and rotation step [rad].
         alignment_weight: Weight of the pad-normal alignment rows (unitless errors; a 1 rad
             misalignment weighs as much as ``sqrt(weight)`` [m] of distance).
+        lateral_hold: Weight pulling the ab/ad joints a pre-shape spreads towards it.
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
@@ -70,6 +71,7 @@ class SynthesisSettings:
     max_joint_step: float = 0.12
     max_object_step: tuple[float, float] = (0.006, 0.12)
     alignment_weight: float = 2e-5
+    lateral_hold: float = 2e-4
     damping_joint: float = 1e-4
     damping_object: float = 1e-3
     tolerance: float = 7e-4
@@ -135,6 +137,8 @@ class GraspSynthesis:
         self._idle = np.array(
             [not any(name.startswith(d + "_") for d in closing) for name in hand.q_names]
         )
+        spread = {k for k, v in posture.preshape.items() if k.endswith("_mcp_abd") and v != 0.0}
+        self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
 
     def _pairs(self):
@@ -220,6 +224,9 @@ class GraspSynthesis:
         # Digits that take no part in the grasp hold their pre-shape.
         hold = np.zeros(n)
         hold[:nv][self._idle] = 1e-2
+        # A spread pre-shape's ab/ad joints keep it unless a contact needs them: a lateral load
+        # is held by one SMA against a spring, or by the joint's stop when at a limit.
+        hold[:nv][self._lateral & ~self._idle] = s.lateral_hold
         H += np.diag(damping + hold)
         c[:nv] -= hold[:nv] * (self._preshape - q)
 

@@ -19,8 +19,8 @@ a force :math:`F` applied *to* a fingertip, gravity), in the hand's coordinates.
 channel's :math:`f_{max}` is its calibrated overload tension (60.17 N, far below the 400 N
 rated screw thrust and the 392 N tendon; ``docs/actuators.md``). An SMA channel's is the force
 its module holds in its state, :func:`cyjplan.actuators.sma.max_tension`, :math:`F_{max}
-(1 - \xi)`: 0 N when cold (martensite, slack), 19.51 N fully austenite. By default every
-SMA counts as *available*, i.e. may be heated (bound 19.51 N): the allocation then says which
+(1 - \xi)`: 0 N when cold (martensite, slack), 58.52 N fully austenite. By default every
+SMA counts as *available*, i.e. may be heated (bound 58.52 N): the allocation then says which
 SMAs a posture needs hot. Pass ``sma_states`` to bound them by their present state instead.
 Joint stops are not counted on: the tendons and springs hold every joint, also at the end of
 its range.

@@ -1,0 +1,163 @@
+r"""The firmware's safety limits, derived from the actuator models, and their C header.
+
+The device checks these on its own, whatever the host sends (docs/protocol.md, section 6.2):
+
+- **Motor travel** by dead reckoning at the module's speed (1.167 mm/s): an integer number of
+  nanometres per 1 ms tick. The window is the 20 mm stroke widened by
+  :data:`TRAVEL_MARGIN` on each side, so that millisecond rounding of a valid schedule never
+  trips it.
+- **SMA heat.** The lumped thermal model of :mod:`cyjplan.actuators.sma`,
+  :math:`m c \dot T = u I^2 R - h A (T - T_{amb})`, in units of full-power heating time:
+  with :math:`H = (T - T_{amb})\, m c / (I^2 R)` [s] it is
+
+  .. math::
+
+      \dot H = u - H / \tau, \qquad \tau = m c / (h A),
+
+  which the firmware integrates each millisecond in fixed point (:math:`H` in 1/256 ms,
+  :math:`H \mathrel{-}= (H K) \gg 24` with :math:`K = \mathrm{round}(2^{24} / \tau)`). The relay
+  locks out when the wire would reach :data:`TRIP_TEMPERATURE` and is released when it has
+  cooled below :math:`M_f` (fully martensite). :func:`simulate_heat` is the same integer
+  arithmetic in Python, for tests and for predicting a lockout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..actuators.motor import MotorParams
+from ..actuators.sma import SmaParams
+from ..exceptions import InvalidInput
+
+TRAVEL_MARGIN = 0.1e-3
+"""Slack of the travel window beyond the stroke, each side, in [m]."""
+
+TRIP_MARGIN = 5.0
+"""How far above the planner's maximum safe wire temperature the device trips, in [K]."""
+
+HEAT_SCALE = 256
+"""Fixed-point units of the heat estimate per millisecond."""
+
+
+@dataclass(frozen=True)
+class DeviceLimits:
+    """Integer limits compiled into the firmware (``firmware/cyj_hand0/limits.h``).
+
+    Attributes:
+        motor_speed_nm_per_ms: Dead-reckoning speed, in [nm/ms].
+        travel_min_nm: Lower end of the travel window, in [nm].
+        travel_max_nm: Upper end of the travel window, in [nm].
+        sma_tau_ms: Thermal time constant, in [ms].
+        sma_decay_k: :math:`K = \\mathrm{round}(2^{24} / \\tau)`.
+        sma_trip_heat: Trip level of :math:`H`, in [1/256 ms].
+        sma_release_heat: Release level of :math:`H`, in [1/256 ms].
+        trip_temperature: Wire temperature at the trip level, in [degC].
+        release_temperature: Wire temperature at the release level, in [degC].
+    """
+
+    motor_speed_nm_per_ms: int
+    travel_min_nm: int
+    travel_max_nm: int
+    sma_tau_ms: int
+    sma_decay_k: int
+    sma_trip_heat: int
+    sma_release_heat: int
+    trip_temperature: float
+    release_temperature: float
+
+    @property
+    def trip_heat_ms(self) -> int:
+        """Trip level in whole [ms] of full-power heating (as HELLO_ACK reports it)."""
+        return self.sma_trip_heat // HEAT_SCALE
+
+    @property
+    def release_heat_ms(self) -> int:
+        """Release level in whole [ms]."""
+        return self.sma_release_heat // HEAT_SCALE
+
+
+def device_limits(motor: MotorParams | None = None, sma: SmaParams | None = None) -> DeviceLimits:
+    """The firmware's limits for these actuator parameters (defaults: the hand's modules).
+
+    Raises:
+        InvalidInput: A limit that does not fit the firmware's integer arithmetic.
+    """
+    motor = motor or MotorParams()
+    sma = sma or SmaParams()
+    speed = round(motor.speed * 1e6)  # [m/s] -> [nm/ms]
+    tau_ms = round(sma.time_constant * 1e3)
+    decay_k = round(2**24 / tau_ms)
+    seconds_per_kelvin = sma.heat_capacity / sma.heating_power  # H [s] per K of rise
+    trip_temperature = sma.max_safe_temperature + TRIP_MARGIN
+    release_temperature = sma.martensite_finish
+    trip = round((trip_temperature - sma.ambient_temperature) * seconds_per_kelvin * 1e3
+                 * HEAT_SCALE)
+    release = round((release_temperature - sma.ambient_temperature) * seconds_per_kelvin
+                    * 1e3 * HEAT_SCALE)
+    limits = DeviceLimits(
+        motor_speed_nm_per_ms=speed,
+        travel_min_nm=-round(TRAVEL_MARGIN * 1e9),
+        travel_max_nm=round((motor.stroke + TRAVEL_MARGIN) * 1e9),
+        sma_tau_ms=tau_ms,
+        sma_decay_k=decay_k,
+        sma_trip_heat=trip,
+        sma_release_heat=release,
+        trip_temperature=trip_temperature,
+        release_temperature=release_temperature,
+    )
+    if (trip + HEAT_SCALE) * decay_k >= 2**32:
+        raise InvalidInput(f"SMA heat {trip} x K {decay_k} overflows the firmware's 32 bits")
+    if not 0 < release < trip or not 0 < speed < 2**16 or tau_ms >= 2**16:
+        raise InvalidInput(f"device limits out of the firmware's ranges: {limits}")
+    if max(abs(limits.travel_min_nm), limits.travel_max_nm) // 1000 >= 2**15:
+        raise InvalidInput("the travel window does not fit the protocol's i16 micrometres")
+    return limits
+
+
+def simulate_heat(limits: DeviceLimits, relay: list[bool] | tuple[bool, ...],
+                  heat: int = 0) -> list[int]:
+    """The firmware's heat estimate, tick by tick, for a relay waveform.
+
+    Args:
+        limits: The device limits.
+        relay: Relay state during each millisecond.
+        heat: Initial :math:`H`, in [1/256 ms].
+
+    Returns:
+        :math:`H` after each millisecond, in [1/256 ms] (the value the tick compares with the
+        trip level).
+    """
+    out = []
+    for high in relay:
+        if high:
+            heat += HEAT_SCALE
+        heat -= (heat * limits.sma_decay_k) >> 24
+        out.append(heat)
+    return out
+
+
+def limits_header(limits: DeviceLimits) -> str:
+    """The text of ``firmware/cyj_hand0/limits.h``."""
+    return "\n".join([
+        "/* Generated by `python -m cyjplan.hardware.generate` from cyjplan.actuators",
+        " * (MotorParams, SmaParams) through cyjplan.hardware.limits.device_limits.",
+        " * Do not edit: regenerate. `--check` proves this file is up to date. */",
+        "#ifndef CYJ_LIMITS_H",
+        "#define CYJ_LIMITS_H",
+        "",
+        "/* motor dead reckoning and travel window */",
+        f"#define CYJ_MOTOR_SPEED_NM_PER_MS {limits.motor_speed_nm_per_ms}L",
+        f"#define CYJ_TRAVEL_MIN_NM ({limits.travel_min_nm}L)",
+        f"#define CYJ_TRAVEL_MAX_NM {limits.travel_max_nm}L",
+        "",
+        "/* SMA heat estimate H [1/256 ms of full-power heating]: H += 256 while on,",
+        " * H -= (H * K) >> 24 each ms; trip at "
+        f"{limits.trip_temperature:.0f} degC, release below {limits.release_temperature:.0f} degC */",
+        f"#define CYJ_SMA_TAU_MS {limits.sma_tau_ms}",
+        f"#define CYJ_SMA_DECAY_K {limits.sma_decay_k}UL",
+        f"#define CYJ_SMA_TRIP_HEAT {limits.sma_trip_heat}UL",
+        f"#define CYJ_SMA_RELEASE_HEAT {limits.sma_release_heat}UL",
+        "",
+        "#endif",
+        "",
+    ])
