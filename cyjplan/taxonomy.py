@@ -139,11 +139,13 @@ _POSTURES = (
         "schlesinger/two-finger-pinch", "Two-finger pinch", ("thumb", "index"), "pen",
     ),
     Posture(
-        "schlesinger/hook", "Hook", "non-prehensile", "none", FINGERS,
-        _pads(FINGERS, ("middle", "distal")), False,
-        _deg(**{f"{f}_{j}": v for f in FINGERS for j, v in (("mcp", 0.0), ("pip", 30.0))}),
-        "hook", _FINGERS_FIRST, "mug", lift=(-1.0, 0.0, 0.0),
-        notes="the handle hangs in the flexed fingers; the weight pulls towards the wrist",
+        "schlesinger/hook", "Hook", "non-prehensile", "none", ("index", "middle"),
+        _pads(("index", "middle"), ("middle", "distal")), False,
+        _deg(index_pip=30.0, middle_pip=30.0, ring_mcp=80.0, ring_pip=95.0, little_mcp=80.0,
+             little_pip=95.0),
+        "hook", ("index", "middle"), "mug", lift=(-1.0, 0.0, 0.0),
+        notes="two fingers through the handle, ring and little curled; the weight pulls "
+        "towards the wrist",
     ),
     _wrap("cutkosky/1-large-diameter", "Large diameter heavy wrap", "cylinder_thick"),
     _wrap("cutkosky/2-small-diameter", "Small diameter heavy wrap", "cylinder_thin"),

@@ -106,7 +106,8 @@ def nominal_placement(
                 f"a hook grasp needs the object's handle; pass handle=Handle(...) for "
                 f"{obj.name!r} (catalog objects with one: {', '.join(HANDLES)})"
             )
-        pad = fk["middle_middle_pad"].translation
+        hooked = [d for d in posture.digits if d != "thumb"]
+        pad = np.mean([fk[f"{d}_middle_pad"].translation for d in hooked], axis=0)
         bar = pad + np.array([-1.0, 0.0, 0.0]) * 0.0085
         # object axis -> palm y, object opening -> palm +x (the cup lies beyond the fingers)
         axis, opening = np.array(handle.axis), np.array(handle.opening)
