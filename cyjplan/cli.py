@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .exceptions import CyjplanError, InvalidInput
+from .exceptions import CyjplanError, GraspNotFound, InvalidInput
 from .hand import Hand, load_hand
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__)
@@ -221,7 +221,15 @@ def plan(
 
     hand = load_hand()
     target = from_mesh(obj, mass) if Path(obj).suffix else load(obj)
-    grasp = plan_grasp(hand, target, posture, seed=seed)
+    try:
+        grasp = plan_grasp(hand, target, posture, seed=seed)
+    except GraspNotFound as failure:
+        if render_to is not None and failure.best is not None:
+            from .render import render_grasp
+
+            path = render_grasp(hand, target, failure.best, render_to)
+            console.print(f"wrote {path} (the best attempt, which fails)")
+        raise
     table = Table(title=f"{grasp.posture} on {grasp.object}: {len(grasp.contacts)} contacts")
     for column in ("link", "x [mm]", "y [mm]", "z [mm]", "distance [mm]"):
         table.add_column(column)

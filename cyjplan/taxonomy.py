@@ -141,7 +141,7 @@ _POSTURES = (
     Posture(
         "schlesinger/hook", "Hook", "non-prehensile", "none", ("index", "middle"),
         _pads(("index", "middle"), ("middle", "distal")), False,
-        _deg(index_pip=30.0, middle_pip=30.0, ring_mcp=80.0, ring_pip=95.0, little_mcp=80.0,
+        _deg(index_pip=85.0, middle_pip=85.0, ring_mcp=80.0, ring_pip=95.0, little_mcp=80.0,
              little_pip=95.0),
         "hook", ("index", "middle"), "mug", lift=(-1.0, 0.0, 0.0),
         notes="two fingers through the handle, ring and little curled; the weight pulls "

@@ -19,7 +19,7 @@ from .contact_geometry import ObjectPart
 CONVEX_TOLERANCE = 1.005  # hull volume / mesh volume under which a mesh counts as convex
 SLABS = 16
 
-_CACHE: dict[int, tuple[GraspObject, tuple[ObjectPart, ...]]] = {}
+_CACHE: dict[tuple[int, int | None], tuple[GraspObject, tuple[ObjectPart, ...]]] = {}
 
 
 def _convex(points: np.ndarray) -> coal.ConvexBase:
@@ -29,8 +29,7 @@ def _convex(points: np.ndarray) -> coal.ConvexBase:
     return coal.Convex.convexHull(vertices, False, None)
 
 
-def _slab_hulls(mesh: trimesh.Trimesh, slabs: int) -> list[np.ndarray]:
-    axis = int(np.argmax(mesh.extents))
+def _slab_hulls(mesh: trimesh.Trimesh, slabs: int, axis: int) -> list[np.ndarray]:
     normal = np.zeros(3)
     normal[axis] = 1.0
     edges = np.linspace(mesh.bounds[0, axis], mesh.bounds[1, axis], slabs + 1)
@@ -52,9 +51,18 @@ def _slab_hulls(mesh: trimesh.Trimesh, slabs: int) -> list[np.ndarray]:
     return pieces
 
 
-def convex_parts(obj: GraspObject, slabs: int = SLABS) -> tuple[ObjectPart, ...]:
-    """The object's convex parts in the object frame (computed once per object)."""
-    cached = _CACHE.get(id(obj))
+def convex_parts(
+    obj: GraspObject, slabs: int = SLABS, axis: int | None = None
+) -> tuple[ObjectPart, ...]:
+    """The object's convex parts in the object frame (computed once per object and axis).
+
+    Args:
+        obj: The object.
+        slabs: Number of slabs for a non-convex mesh.
+        axis: Object axis (0, 1, 2) the slabs are cut across; None: the longest. A hook
+            grasp cuts across its handle's bar so that the bar's parts are exact.
+    """
+    cached = _CACHE.get((id(obj), axis))
     if cached is not None and cached[0] is obj:
         return cached[1]
     mesh = obj.mesh
@@ -62,7 +70,8 @@ def convex_parts(obj: GraspObject, slabs: int = SLABS) -> tuple[ObjectPart, ...]
     if hull.volume <= CONVEX_TOLERANCE * mesh.volume:
         point_sets = [np.asarray(hull.vertices)]
     else:
-        point_sets = _slab_hulls(mesh, slabs)
+        across = int(np.argmax(mesh.extents)) if axis is None else axis
+        point_sets = _slab_hulls(mesh, slabs, across)
     parts = tuple(ObjectPart(_convex(points), pin.SE3.Identity()) for points in point_sets)
-    _CACHE[id(obj)] = (obj, parts)
+    _CACHE[(id(obj), axis)] = (obj, parts)
     return parts

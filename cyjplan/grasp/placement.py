@@ -42,6 +42,14 @@ HANDLES = {
 }
 
 
+def _bar_thickness(obj: GraspObject, handle: Handle) -> float:
+    """Thickness [m] of the handle's bar along its opening direction (from the mesh)."""
+    center, opening = np.array(handle.center), np.array(handle.opening)
+    samples = center + np.outer(np.linspace(-0.02, 0.02, 81), opening)
+    inside = obj.signed_distance(samples) < 0.0
+    return float(np.count_nonzero(inside) * 0.04 / 80) if inside.any() else 0.01
+
+
 def _shape_class(obj: GraspObject) -> str:
     ex, ey, ez = obj.extents
     if ez >= 1.6 * max(ex, ey):
@@ -106,12 +114,19 @@ def nominal_placement(
                 f"a hook grasp needs the object's handle; pass handle=Handle(...) for "
                 f"{obj.name!r} (catalog objects with one: {', '.join(HANDLES)})"
             )
+        # The bar sits in the pocket of the closed hook (PIP at 90 deg), on the palmar side
+        # of the middle phalanges, clear of the proximal ones; the pre-shape is more open.
         hooked = [d for d in posture.digits if d != "thumb"]
-        pad = np.mean([fk[f"{d}_middle_pad"].translation for d in hooked], axis=0)
-        bar = pad + np.array([-1.0, 0.0, 0.0]) * 0.0085
+        closed = hand.q_from_joints({
+            **{n: q[hand.joint_index(n)] for n in hand.q_names},
+            **{f"{d}_pip": np.pi / 2 for d in hooked},
+        })
+        fk_closed = hand.fk(closed)
+        pad = np.mean([fk_closed[f"{d}_middle_pad"].translation for d in hooked], axis=0)
+        half = 0.5 * _bar_thickness(obj, handle)
+        bar = pad + np.array([-(half + 0.002), 0.0, -0.004])
         # object axis -> palm y, object opening -> palm +x (the cup lies beyond the fingers)
         axis, opening = np.array(handle.axis), np.array(handle.opening)
-        R = np.column_stack([np.zeros(3), np.zeros(3), np.zeros(3)])
         frame_obj = np.column_stack([-opening, np.cross(axis, -opening), axis])
         frame_palm = np.column_stack([[-1.0, 0, 0], [0, 0, 1.0], [0, 1.0, 0]])
         R = frame_palm @ frame_obj.T

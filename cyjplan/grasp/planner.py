@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import GraspNotFound
+from ..exceptions import GraspNotFound, NoSolutionFound
 from ..hand import Hand
 from ..objects import GraspObject, load
 from ..taxonomy import Posture
@@ -16,7 +16,7 @@ from .contact_geometry import HandObjectDistances
 from .grasp import Contact, Grasp
 from .holding import DIRECTIONS, ContactSet, holding_allocation, max_object_mass
 from .object_parts import convex_parts
-from .placement import Handle, nominal_placement, perturbed
+from .placement import HANDLES, Handle, nominal_placement, perturbed
 from .quality import grasp_quality, gravity_wrench, resists_wrench
 from .synthesis import GraspSynthesis, SynthesisSettings
 from .verify import penetrations
@@ -47,15 +47,22 @@ def _back_off(distances: HandObjectDistances, q, pose: pin.SE3, direction) -> pi
 
 
 def _contacts(obj: GraspObject, links, object_pose: pin.SE3) -> tuple[Contact, ...]:
-    touching = [p for p in links if p.distance <= CONTACT_DISTANCE]
-    if not touching:
+    """Contacts on the real mesh: links whose surface comes within 1 mm of it.
+
+    The optimiser's witness point on each link near the object's convex parts is projected
+    onto the mesh (exact closest point); the link touches where that gap is within 1 mm.
+    """
+    near = [p for p in links if p.distance <= CONTACT_DISTANCE]
+    if not near:
         return ()
     inverse = object_pose.inverse()
-    points = np.array([inverse.act(p.point_object) for p in touching])
+    points = np.array([inverse.act(p.point_hand) for p in near])
     surface = obj.closest_points(points)
     return tuple(
-        Contact(p.name, _frozen(surface.points[i]), _frozen(surface.normals[i]), p.distance)
-        for i, p in enumerate(touching)
+        Contact(p.name, _frozen(surface.points[i]), _frozen(surface.normals[i]),
+                float(surface.distances[i]))
+        for i, p in enumerate(near)
+        if abs(surface.distances[i]) <= CONTACT_DISTANCE
     )
 
 
@@ -67,9 +74,9 @@ def _lift_direction(posture: Posture, object_pose: pin.SE3):
     return (tuple(float(v) for v in down),)
 
 
-def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int, started):
+def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int, started, parts):
     pose = result.object_pose
-    links = HandObjectDistances(hand, convex_parts(obj)).links(result.q, pose)
+    links = HandObjectDistances(hand, parts).links(result.q, pose)
     contacts = _contacts(obj, links, pose)
     positions = np.array([c.position for c in contacts]).reshape(-1, 3)
     normals = np.array([c.normal for c in contacts]).reshape(-1, 3)
@@ -141,7 +148,7 @@ def plan_grasp(
     obj: GraspObject | str,
     posture: Posture | str,
     seed: int = 0,
-    seeds: int = 3,
+    seeds: int = 5,
     settings: SynthesisSettings | None = None,
     handle: Handle | None = None,
     raise_on_failure: bool = True,
@@ -166,7 +173,10 @@ def plan_grasp(
     started = time.perf_counter()
     obj = load(obj) if isinstance(obj, str) else obj
     template = get_posture(posture)
-    synthesis = GraspSynthesis(hand, convex_parts(obj), template, settings)
+    handle = handle or (HANDLES.get(obj.name) if template.approach == "hook" else None)
+    axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
+    parts = convex_parts(obj, axis=axis)
+    synthesis = GraspSynthesis(hand, parts, template, settings)
     q0 = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     nominal, direction = nominal_placement(hand, obj, template, q0, handle)
     rng = np.random.default_rng(seed)
@@ -174,13 +184,20 @@ def plan_grasp(
     for index in range(seeds):
         start = perturbed(nominal, obj, rng, index, spin=template.approach != "hook")
         start = _back_off(synthesis.distances, q0, start, direction)
-        result = synthesis.run(q0, start)
-        grasp = _evaluate(hand, obj, template, result, index, started)
+        try:
+            result = synthesis.run(q0, start)
+        except NoSolutionFound:
+            continue  # this start leads into a dead end; the others may not
+        grasp = _evaluate(hand, obj, template, result, index, started, parts)
         if best is None or _score(grasp, template) > _score(best, template):
             best = grasp
         if not problems(best, template):
             break
-    assert best is not None
+    if best is None:
+        raise GraspNotFound(
+            f"no {template.id} grasp of {obj.name}: every start's QP became infeasible",
+            "collision",
+        )
     best = _with_time(best, time.perf_counter() - started)
     issues = problems(best, template)
     if issues and raise_on_failure:

@@ -56,8 +56,8 @@ class SynthesisSettings:
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
-        stall_step: Stop when no joint moves more than this [rad] (and the object less than
-            0.01 mm) for 5 iterations.
+        patience: Stop when the largest pad distance (plus 2 mm per unit of misalignment) has
+            not improved by 0.05 mm for this many iterations.
         alignment_tolerance: ... and every pad normal within this of its target (unitless,
             ``|n_pad + n_object|``; 0.35 is about 20 deg).
         solver: QP solver name (qpsolvers).
@@ -77,7 +77,7 @@ class SynthesisSettings:
     damping_joint: float = 1e-4
     damping_object: float = 1e-3
     tolerance: float = 7e-4
-    stall_step: float = 2e-4
+    patience: int = 20
     alignment_tolerance: float = 0.35
     solver: str = "daqp"
 
@@ -155,7 +155,8 @@ class GraspSynthesis:
         q = q0.copy()
         pose = pin.SE3(object_pose)
         converged = False
-        steps = stalled = 0
+        steps = since = 0
+        best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
             pin.computeJointJacobians(hand.model, hand.data, q)
@@ -173,9 +174,12 @@ class GraspSynthesis:
                 break
             step = self._step(q, pose, links, pads)
             dq, xi = step[: self._nv], step[self._nv :]
-            still = np.max(np.abs(dq)) < s.stall_step and np.max(np.abs(xi[:3])) < 1e-5
-            stalled = stalled + 1 if still else 0
-            if stalled >= 5 and deepest > -s.penetration_slack - 1e-4:
+            progress = residual + 2e-3 * self._misalignment(pads)
+            if progress < best - 5e-5:
+                best, since = progress, 0
+            else:
+                since += 1
+            if since >= s.patience and deepest > -s.penetration_slack - 1e-4:
                 break  # no more progress: the pads that can touch do
             q = np.clip(q + dq, hand.lower, hand.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose

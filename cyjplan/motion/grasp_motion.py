@@ -100,7 +100,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     q_pre = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     wrist_grasp = pin.SE3(np.array(grasp.wrist))
     _, direction = nominal_placement(hand, obj, template, q_pre)
-    if direction is None:  # hook: the handle comes in on the palmar side of the hook
+    if direction is None:
         direction = np.array([0.0, 0.0, -1.0])
     # The object arrives from +direction (palm frame): the palm starts at -direction.
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
