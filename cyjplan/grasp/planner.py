@@ -18,7 +18,7 @@ from .holding import DIRECTIONS, ContactSet, holding_allocation, max_object_mass
 from .object_parts import convex_parts
 from .placement import HANDLES, Handle, nominal_placement, perturbed
 from .quality import grasp_quality, gravity_wrench, resists_wrench
-from .synthesis import GraspSynthesis, SynthesisSettings
+from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
 from .verify import penetrations
 
 CONTACT_DISTANCE = 1e-3  # [m] a link within this of the object touches it
@@ -148,7 +148,7 @@ def plan_grasp(
     obj: GraspObject | str,
     posture: Posture | str,
     seed: int = 0,
-    seeds: int = 5,
+    seeds: int = 8,
     settings: SynthesisSettings | None = None,
     handle: Handle | None = None,
     raise_on_failure: bool = True,
@@ -161,7 +161,8 @@ def plan_grasp(
         posture: A :class:`~cyjplan.taxonomy.Posture` or its id.
         seed: Random seed of the perturbed starts (same seed, same grasp).
         seeds: Number of starts tried (the first is the nominal one); the best is kept.
-        settings: Numbers of the QP loop.
+        settings: Numbers of the QP loop (default: the seeds take the posture's
+            :func:`default_settings` in turn).
         handle: The bar to hook, for hook postures on a non-catalog object.
         raise_on_failure: Raise :class:`~cyjplan.exceptions.GraspNotFound` when no start
             gives a grasp that satisfies the template (with the reason and the best attempt);
@@ -176,7 +177,9 @@ def plan_grasp(
     handle = handle or (HANDLES.get(obj.name) if template.approach == "hook" else None)
     axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
     parts = convex_parts(obj, axis=axis)
-    synthesis = GraspSynthesis(hand, parts, template, settings)
+    variants = (settings,) if settings is not None else default_settings(template)
+    syntheses = [GraspSynthesis(hand, parts, template, v) for v in variants]
+    synthesis = syntheses[0]
     q0 = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     nominal, direction = nominal_placement(hand, obj, template, q0, handle)
     rng = np.random.default_rng(seed)
@@ -185,7 +188,7 @@ def plan_grasp(
         start = perturbed(nominal, obj, rng, index, spin=template.approach != "hook")
         start = _back_off(synthesis.distances, q0, start, direction)
         try:
-            result = synthesis.run(q0, start)
+            result = syntheses[index % len(syntheses)].run(q0, start)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
         grasp = _evaluate(hand, obj, template, result, index, started, parts)

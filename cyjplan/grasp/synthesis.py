@@ -82,6 +82,20 @@ class SynthesisSettings:
     solver: str = "daqp"
 
 
+def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
+    """Settings the seeds take in turn.
+
+    Precision grasps alternate a harder pad alignment and the plain one, both with a slower
+    convergence; power grasps use the defaults.
+    """
+    if posture.kind == "precision":
+        return (
+            SynthesisSettings(iterations=200, patience=60, alignment_weight=1e-4),
+            SynthesisSettings(iterations=200, patience=60),
+        )
+    return (SynthesisSettings(),)
+
+
 @dataclass(frozen=True)
 class SynthesisResult:
     """What one seed of the loop reached."""
@@ -127,7 +141,7 @@ class GraspSynthesis:
     ):
         self.hand = hand
         self.posture = posture
-        self.settings = settings or SynthesisSettings()
+        self.settings = settings or default_settings(posture)[0]
         self.pads = tuple(c for c in posture.contacts if c != "palm_center")
         self.distances = HandObjectDistances(hand, parts, self.pads)
         self._pad_normals = [pad_normal(hand, pad) for pad in self.pads]
