@@ -15,7 +15,14 @@ from cyjplan.taxonomy import postures
 
 #: Postures whose grasp the planner does not find yet, with the reason it must report.
 #: Each is in the issue note; a fix makes the test below fail until the entry is removed.
-KNOWN_SHORTFALLS: dict[str, str] = {}
+KNOWN_SHORTFALLS: dict[str, str] = {
+    # The thumb pad and the index's radial side end on the card's edges, not across its
+    # faces, from every start tried.
+    "schlesinger/side-pinch": "no closure",
+    # A 75 mm cylinder pulls the thumb's CMC abductor (SMA, 58.5 N) past its limit when the
+    # weight pulls the object out of the hand: it holds about 0.4 kg of the 0.48 kg.
+    "cutkosky/1-large-diameter": "actuators too weak",
+}
 
 IDS = [p.id for p in postures()]
 _CACHE: dict[str, object] = {}

@@ -53,6 +53,8 @@ class SynthesisSettings:
         alignment_weight: Weight of the pad-normal alignment rows (unitless errors; a 1 rad
             misalignment weighs as much as ``sqrt(weight)`` [m] of distance).
         lateral_hold: Weight pulling the ab/ad joints a pre-shape spreads towards it.
+        across_weight: Weight of the rows placing the thumb pad across from the other pads
+            (precision grasps; errors in [m]).
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
@@ -74,6 +76,7 @@ class SynthesisSettings:
     max_object_step: tuple[float, float] = (0.006, 0.12)
     alignment_weight: float = 2e-5
     lateral_hold: float = 2e-4
+    across_weight: float = 0.0
     damping_joint: float = 1e-4
     damping_object: float = 1e-3
     tolerance: float = 7e-4
@@ -92,6 +95,7 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
         return (
             SynthesisSettings(iterations=200, patience=60, alignment_weight=1e-4),
             SynthesisSettings(iterations=200, patience=60),
+            SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
         )
     return (SynthesisSettings(),)
 
@@ -235,6 +239,10 @@ class GraspSynthesis:
         rows.extend(rows_o)
         targets.extend(target_o)
         weights.extend([s.alignment_weight] * len(target_o))
+        rows_a, target_a = self._across_rows()
+        rows.extend(rows_a)
+        targets.extend(target_a)
+        weights.extend([s.across_weight] * len(target_a))
         if self.posture.palm_contact:
             palm = next(p for p in links if p.name == "palm")
             rows.append(self._rate_row(palm))
@@ -294,6 +302,10 @@ class GraspSynthesis:
         _, opposition = self._opposition_rows()
         if opposition:
             errors.append(float(np.linalg.norm(opposition)) / self.settings.contact_gain)
+        if self.settings.across_weight > 0.0:
+            _, across = self._across_rows()
+            if across:  # 5 mm off the line counts as one unit of misalignment
+                errors.append(float(np.linalg.norm(across)) / self.settings.contact_gain / 5e-3)
         return max(errors, default=0.0)
 
     def _opposition_rows(self):
@@ -314,6 +326,35 @@ class GraspSynthesis:
             return [], []
         error = normals[thumb[0]] + np.mean([normals[i] for i in fingers], axis=0)
         block = blocks[thumb[0]] + np.mean([blocks[i] for i in fingers], axis=0)
+        rows = np.hstack([block, np.zeros((3, 6))])
+        return list(rows), list(-self.settings.contact_gain * error)
+
+    def _across_rows(self):
+        """Rows placing the thumb pad across from the other pads, along their mean normal.
+
+        Precision grasps only: the contacts then squeeze through the object, not past each
+        other.
+        """
+        if self.posture.kind != "precision":
+            return [], []
+        hand = self.hand
+        thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
+        others = [i for i in range(len(self.pads)) if i not in thumb]
+        if not thumb or not others:
+            return [], []
+        positions, jacobians, normals = [], [], []
+        for i in (thumb[0], *others):
+            fid = hand.frame_id(self.pads[i])
+            positions.append(hand.data.oMf[fid].translation)
+            jacobians.append(
+                pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+            )
+            normals.append(hand.data.oMf[fid].rotation @ self._pad_normals[i])
+        normal = np.mean(normals[1:], axis=0)
+        normal /= max(np.linalg.norm(normal), 1e-9)
+        P = np.eye(3) - np.outer(normal, normal)
+        error = P @ (positions[0] - np.mean(positions[1:], axis=0))
+        block = P @ (jacobians[0] - np.mean(jacobians[1:], axis=0))
         rows = np.hstack([block, np.zeros((3, 6))])
         return list(rows), list(-self.settings.contact_gain * error)
 
