@@ -94,9 +94,15 @@ def render(
 def demo(
     out: Path = typer.Option(Path("demo"), "--out", help="Folder for the demo's files."),
 ) -> None:
-    """Run the main job: print the hand's tables and render it in a few poses."""
-    from .render import render_poses
+    """Run the main job: the hand, then a cylindrical grasp of the 550 ml bottle and its motion."""
+    import time
 
+    from .grasp.planner import plan_grasp
+    from .motion import plan_motion
+    from .objects import load
+    from .render import render_grasp, render_poses
+
+    started = time.perf_counter()
     hand = load_hand()
     console.print(joint_table(hand))
     console.print(channel_table(hand))
@@ -104,8 +110,24 @@ def demo(
     console.print(
         f"open hand: smallest self distance {distance * 1e3:.2f} mm ({pair[0]}-{pair[1]})"
     )
-    path = render_poses(hand, ["open", "fist", "point", "spread"], out / "hand.png")
-    console.print(f"wrote {path}")
+    poses = render_poses(hand, ["open", "fist", "point", "spread"], out / "hand.png")
+    console.print(f"wrote {poses}")
+    bottle = load("bottle_550ml")
+    grasp = plan_grasp(hand, bottle, "schlesinger/cylindrical")
+    console.print(
+        f"grasp {grasp.posture} of {bottle.name} ({bottle.mass:.2f} kg): "
+        f"{len(grasp.contacts)} contacts, force closure {grasp.force_closure}, "
+        f"epsilon {grasp.quality.epsilon_l1:.3f}, penetration {grasp.penetration * 1e3:.2f} mm, "
+        f"holds up to {grasp.max_object_mass:.2f} kg in all 6 gravity directions, "
+        f"planned in {grasp.solve_time:.2f} s"
+    )
+    console.print(f"wrote {render_grasp(hand, bottle, grasp, out / 'grasp.png')}")
+    motion = plan_motion(hand, bottle, grasp)
+    phases = list(dict.fromkeys(motion.phases))
+    console.print(
+        f"motion: {len(motion.times)} collision-checked samples, phases {' -> '.join(phases)}"
+    )
+    console.print(f"demo done in {time.perf_counter() - started:.1f} s")
 
 
 @app.command()
