@@ -143,3 +143,25 @@ def object_point_jacobian(point: np.ndarray) -> np.ndarray:
     The twist is expressed in the palm frame at the palm origin: ``v(p) = v + w x p``.
     """
     return np.hstack([np.eye(3), -pin.skew(point)])
+
+
+def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: float):
+    """Rows ``r`` with d(distance)/dt = r . dq for the hand's own pairs closer than ``within``.
+
+    Yields ``(row (nv,), distance [m])`` per pair (``hand.collision_model``'s pairs); needs
+    ``pinocchio.computeJointJacobians`` to have run for ``q``.
+    """
+    hand = distances.hand
+    geometry = hand.collision_model
+    data = distances.geometry_data
+    pin.computeDistances(hand.model, hand.data, geometry, data, q)
+    for pair, result in zip(geometry.collisionPairs, data.distanceResults, strict=True):
+        if result.min_distance > within:
+            continue
+        p_a = np.array(result.getNearestPoint1())
+        p_b = np.array(result.getNearestPoint2())
+        u = -np.array(result.normal)  # from b towards a
+        joint_a = geometry.geometryObjects[pair.first].parentJoint
+        joint_b = geometry.geometryObjects[pair.second].parentJoint
+        row = u @ (point_jacobian(hand, joint_a, p_a) - point_jacobian(hand, joint_b, p_b))
+        yield row, float(result.min_distance)

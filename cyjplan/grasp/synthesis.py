@@ -33,6 +33,7 @@ from .contact_geometry import (
     Proximity,
     object_point_jacobian,
     point_jacobian,
+    self_distance_rows,
 )
 
 
@@ -149,7 +150,6 @@ class GraspSynthesis:
         self.pads = tuple(c for c in posture.contacts if c != "palm_center")
         self.distances = HandObjectDistances(hand, parts, self.pads)
         self._pad_normals = [pad_normal(hand, pad) for pad in self.pads]
-        self._self_pairs = self._pairs()
         nv = hand.nv
         self._preshape = hand.q_from_joints(
             {k: v for k, v in posture.preshape.items() if k in hand.q_names}
@@ -161,10 +161,6 @@ class GraspSynthesis:
         spread = {k for k, v in posture.preshape.items() if k.endswith("_mcp_abd") and v != 0.0}
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
-
-    def _pairs(self):
-        model = self.hand.collision_model
-        return [(p.first, p.second) for p in model.collisionPairs]
 
     def run(self, q0: np.ndarray, object_pose: pin.SE3) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
@@ -359,21 +355,6 @@ class GraspSynthesis:
         return list(rows), list(-self.settings.contact_gain * error)
 
     def _self_rows(self, q):
-        """Velocity-damper rows for the hand's own link pairs within the influence distance."""
-        hand = self.hand
-        s = self.settings
-        geometry = hand.collision_model
-        data = self.distances.geometry_data
-        pin.computeDistances(hand.model, hand.data, geometry, data, q)
-        for k, (a, b) in enumerate(self._self_pairs):
-            result = data.distanceResults[k]
-            d = result.min_distance
-            if d > 0.01:
-                continue
-            p_a = np.array(result.getNearestPoint1())
-            p_b = np.array(result.getNearestPoint2())
-            u = -np.array(result.normal)  # from b towards a
-            joint_a = geometry.geometryObjects[a].parentJoint
-            joint_b = geometry.geometryObjects[b].parentJoint
-            row = u @ (point_jacobian(hand, joint_a, p_a) - point_jacobian(hand, joint_b, p_b))
-            yield row, 0.5 * (d - s.self_margin)
+        """Velocity-damper rows for the hand's own link pairs within 1 cm."""
+        for row, distance in self_distance_rows(self.distances, q, 0.01):
+            yield row, 0.5 * (distance - self.settings.self_margin)

@@ -24,7 +24,11 @@ import pinocchio as pin
 
 from ..exceptions import NoSolutionFound
 from ..grasp import Grasp
-from ..grasp.contact_geometry import HandObjectDistances, point_jacobian
+from ..grasp.contact_geometry import (
+    HandObjectDistances,
+    point_jacobian,
+    self_distance_rows,
+)
 from ..grasp.object_parts import convex_parts
 from ..grasp.placement import nominal_placement
 from ..hand import Hand
@@ -81,9 +85,10 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     """Plan the grasp's motion (see the module docstring).
 
     The approach is made along the posture family's direction (or that direction tilted by 30
-    deg), with the fingers between the grasp and the template's pre-shape (30, 60 or 100 % of
-    the way), then opened by gradient steps until every link clears the object by 3 mm along
-    the whole approach; the digits then close by QP-IK with hard collision limits, in the
+    deg either way; a hook slides its straight fingers through the handle), with the fingers
+    between the grasp and the template's pre-shape (30, 60 or 100 % of the way), then opened
+    by gradient steps until every link clears the object, and the others, by 3 mm along the
+    whole approach; the digits then close by QP-IK with hard collision limits, in the
     template's order, the reverse order, or all together, whichever is collision-free first.
 
     Args:
@@ -101,15 +106,15 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     wrist_grasp = pin.SE3(np.array(grasp.wrist))
     _, direction = nominal_placement(hand, obj, template, q_pre)
     if direction is None:
-        direction = np.array([0.0, 0.0, -1.0])
+        # A hook: straight fingers slide through the handle (it arrives from the fingertips),
+        # then curl.
+        direction = np.array([1.0, 0.0, 0.0])
+        q_pre = hand.neutral()
     # The object arrives from +direction (palm frame): the palm starts at -direction.
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     checker = _Checker(hand, obj, grasp)
     failure = "no opening tried"
-    tries = [
-        (d, o, a) for a in _approach_directions(direction) for d in (STANDOFF, 1.6 * STANDOFF)
-        for o in (0.3, 0.6, 1.0)
-    ]
+    tries = [(STANDOFF, o, a) for a in _approach_directions(direction) for o in (0.3, 0.6, 1.0)]
     for distance, opening, approach_direction in tries:
         standoff = wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction)
         q_open = checker.opened(
@@ -160,14 +165,13 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
 
 
 def _approach_directions(direction: np.ndarray) -> list[np.ndarray]:
-    """The family's approach direction, then the same tilted by 30 deg four ways."""
+    """The family's approach direction, then the same tilted by 30 deg either way."""
     direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     out = [direction]
     helper = np.array([0.0, 1.0, 0.0]) if abs(direction[1]) < 0.9 else np.array([1.0, 0, 0])
     side = np.cross(direction, helper)
     side /= np.linalg.norm(side)
-    up = np.cross(direction, side)
-    for axis in (side, -side, up, -up):
+    for axis in (side, -side):
         out.append(pin.exp3(np.radians(30.0) * axis) @ direction)
     return out
 
@@ -182,7 +186,7 @@ class _Checker:
         self.touching = set(grasp.contact_links)
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3):
-        """Open ``q`` until every link clears the object by ``clearance`` [m] at every wrist.
+        """Open ``q`` until every link clears the object (and the others) by ``clearance`` [m].
 
         Gradient steps on the link-object distances (the rows of the distance rates), the
         wrist held, joints kept in range; returns the best configuration reached.
@@ -198,6 +202,9 @@ class _Checker:
                         J = point_jacobian(hand, link.joint, link.point_hand)
                         rows.append(link.normal @ J)
                         gaps.append(clearance + 1e-3 - link.distance)
+            for row, distance in self_distance_rows(self.distances, q, clearance):
+                rows.append(row)
+                gaps.append(clearance + 1e-3 - distance)
             if not rows:
                 break
             A, b = np.array(rows), np.array(gaps)
@@ -224,7 +231,12 @@ class _Checker:
         for _ in range(60):
             if np.max(np.abs(target - configuration.q)) < np.radians(0.5):
                 break
-            velocity = solve_ik(configuration, [task], 1.0, limits=limits, safety_break=False)
+            try:
+                velocity = solve_ik(
+                    configuration, [task], 1.0, limits=limits, safety_break=False
+                )
+            except NoSolutionFound:
+                break  # the limits admit no step: as blocked
             step = np.clip(velocity, -MAX_JOINT_STEP * 4, MAX_JOINT_STEP * 4)
             if np.max(np.abs(step)) < 1e-5:
                 break  # blocked: the digit touches
