@@ -151,6 +151,15 @@ def max_object_mass(
     return float(best)
 
 
+def _checked(x, A, b, lb, ub) -> np.ndarray | None:
+    """``x`` if it solves ``A x = b`` (1e-6) within the bounds (1e-7), else None."""
+    if x is None:
+        return None
+    x = np.asarray(x, dtype=float)
+    ok = np.linalg.norm(A @ x - b) < 1e-6 and np.all(x >= lb - 1e-7) and np.all(x <= ub + 1e-7)
+    return x if ok else None
+
+
 def holding_allocation(
     hand: Hand,
     q: np.ndarray,
@@ -162,7 +171,11 @@ def holding_allocation(
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     solver: str = "daqp",
 ) -> HoldingAllocation:
-    """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP)."""
+    """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP).
+
+    Where the QP solver fails, the least total tension of an LP is used instead; a direction
+    is feasible only with tensions that satisfy the statics and the limits.
+    """
     s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.W.shape[1], len(s.t_min), s.stops.shape[1]
     feasible, rows = [], []
@@ -173,14 +186,15 @@ def holding_allocation(
         lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])
         ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3)])
         problem = qpsolvers.Problem(P, np.zeros(k + n_t + n_s), A=A, b=b, lb=lb, ub=ub)
-        solution = qpsolvers.solve_problem(problem, solver=solver)
-        ok = bool(solution.found) and solution.x is not None
-        if ok:
-            x = np.asarray(solution.x)
-            ok = bool(np.linalg.norm(A @ x - b) < 1e-6 and np.all(x >= lb - 1e-7)
-                      and np.all(x <= ub + 1e-7))
-        feasible.append(ok)
-        rows.append(np.asarray(solution.x)[k : k + n_t] if ok else np.full(n_t, np.nan))
+        x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
+        if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
+            result = linprog(
+                np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s)]), A_eq=A, b_eq=b,
+                bounds=list(zip(lb, ub, strict=True)), method="highs",
+            )
+            x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
+        feasible.append(x is not None)
+        rows.append(x[k : k + n_t] if x is not None else np.full(n_t, np.nan))
     tensions = np.array(rows)
     held = tensions[np.array(feasible)] if any(feasible) else np.zeros((0, n_t))
     utilization = float(np.max(held / s.t_max)) if len(held) else float("inf")

@@ -6,9 +6,11 @@ Decision variables are the hand's joint coordinates and the object's pose in the
 
 * objective: every template pad's signed distance to the object goes to zero, the palm's too
   for power grasps; small damping on both parts of the step;
-* hard constraints: joint limits, a step bound, no hand shape closer than ``-penetration_slack``
-  to the object (velocity damper on coal signed distances), no two hand links closer than
-  ``self_margin`` (same on the hand's own pairs), and for precision grasps the palm kept clear.
+* hard constraints: joint limits (narrowed to what the actuators can hold,
+  :func:`cyjplan.tendons.reach.reachable_bounds`), a step bound, no hand shape closer than
+  ``-penetration_slack`` to the object (velocity damper on coal signed distances), no two
+  hand links closer than ``self_margin`` (same on the hand's own pairs), and for precision
+  grasps the palm kept clear.
 
 A weaker alignment term turns each pad's outward normal against the object's surface normal
 at its closest point (``n_pad + n_object = 0``), so that opposing pads face each other and
@@ -27,6 +29,7 @@ from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
 from ..taxonomy import Posture
+from ..tendons.reach import reachable_bounds
 from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
@@ -159,6 +162,8 @@ class GraspSynthesis:
             [not any(name.startswith(d + "_") for d in closing) for name in hand.q_names]
         )
         spread = {k for k, v in posture.preshape.items() if k.endswith("_mcp_abd") and v != 0.0}
+        # Joints move only where the actuators can hold them (SMA-only joints: one side).
+        self.lower, self.upper = reachable_bounds(hand)
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
 
@@ -166,7 +171,7 @@ class GraspSynthesis:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
         s = self.settings
         hand = self.hand
-        q = q0.copy()
+        q = np.clip(q0, self.lower, self.upper)
         pose = pin.SE3(object_pose)
         converged = False
         steps = since = 0
@@ -195,7 +200,7 @@ class GraspSynthesis:
                 since += 1
             if since >= s.patience and deepest > -s.penetration_slack - 1e-4:
                 break  # no more progress: the pads that can touch do
-            q = np.clip(q + dq, hand.lower, hand.upper)
+            q = np.clip(q + dq, self.lower, self.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
         pin.updateFramePlacements(hand.model, hand.data)
@@ -274,11 +279,11 @@ class GraspSynthesis:
         G = np.array(G_rows).reshape(-1, n) if G_rows else None
         h = np.array(h_rows) if h_rows else None
         lower = np.concatenate([
-            np.maximum(self.hand.lower - q, -s.max_joint_step),
+            np.maximum(self.lower - q, -s.max_joint_step),
             np.full(3, -s.max_object_step[0]), np.full(3, -s.max_object_step[1]),
         ])
         upper = np.concatenate([
-            np.minimum(self.hand.upper - q, s.max_joint_step),
+            np.minimum(self.upper - q, s.max_joint_step),
             np.full(3, s.max_object_step[0]), np.full(3, s.max_object_step[1]),
         ])
         problem = qpsolvers.Problem(H, c, G, h, lb=lower, ub=upper)
