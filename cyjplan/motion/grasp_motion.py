@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy.optimize import nnls
 
 from ..exceptions import NoSolutionFound
 from ..grasp import Grasp
@@ -35,6 +36,8 @@ from ..hand import Hand
 from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
+from ..tendons.channels import TENDON_STIFFNESS
+from ..tendons.reach import reachable_bounds
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -42,7 +45,8 @@ WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actua
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
 MAX_JOINT_STEP = np.radians(1.0)  # [rad]
-SQUEEZE = np.radians(3.0)  # [rad] extra flexion commanded after contact
+SQUEEZE_TENSION = (8.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
+MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
 
@@ -73,12 +77,30 @@ def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: str):
     return out
 
 
-def _flexion_mask(hand: Hand, digits) -> np.ndarray:
-    return np.array([
-        any(name.startswith(f"{d}_") for d in digits) and not name.endswith("_mcp_abd")
-        and name not in ("thumb_cmc_abd", "thumb_cmc_rot")
-        for name in hand.q_names
-    ])
+def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
+    """The configuration commanded past the contacts so that the flexors press [rad].
+
+    Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
+    until its motor tendons have taken up ``tension / TENDON_STIFFNESS`` beyond contact: the
+    tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
+    within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
+    """
+    q = np.array(grasp.q)
+    R = hand.moment_arms(q)
+    held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
+    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / TENDON_STIFFNESS
+    out = q.copy()
+    for digit in digits:
+        rows = [i for i, c in enumerate(hand.channels)
+                if c.kind == "motor" and c.name.startswith(f"{digit}_")]
+        cols = [j for j, name in enumerate(hand.q_names)
+                if name.startswith(f"{digit}_") and np.any(R[rows, j] < -1e-6)]
+        if not rows or not cols:
+            continue
+        step, _ = nnls(-R[np.ix_(rows, cols)], wanted[rows])
+        out[cols] += np.minimum(step, MAX_SQUEEZE)
+    lower, upper = reachable_bounds(hand)
+    return np.clip(out, lower, upper)
 
 
 def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSamples:
@@ -147,9 +169,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     samples = [(hand.neutral(), standoff, "open", 0.0)]
     samples += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
     samples += approach[1:] + closing
-    squeezed = np.clip(
-        q_grasp + SQUEEZE * _flexion_mask(hand, template.digits), hand.lower, hand.upper
-    )
+    squeezed = squeeze(hand, grasp, template.digits)
     samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
     samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
     failure = checker.first_collision(samples) or ""

@@ -170,6 +170,9 @@ _SMA = SmaParams()
 TENDON_BREAKING_TENSION = 40.0 * 9.80665
 """Nominal breaking pull of the 0.55 mm fishing-line tendon: 40 kgf = 392 [N]."""
 
+TENDON_STIFFNESS = 3.5e4
+"""Axial stiffness of a tendon between its actuator and the hand, in [N/m] [design]."""
+
 Kind = Literal["motor", "sma"]
 Crossing = tuple[str, JointRouting]
 
