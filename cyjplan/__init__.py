@@ -14,8 +14,10 @@ from .exceptions import (
     NoSolutionFound,
     OutOfLimits,
     RenderError,
+    ScheduleFormatError,
     UnknownName,
     Unreachable,
+    UnsafeSchedule,
 )
 from .grasp import Grasp, plan_grasp
 from .hand import Hand, load_hand
@@ -32,6 +34,9 @@ from .ik import (
     finger_ik,
     solve_ik,
 )
+from .motion.gesture_motion import gesture_trajectory
+from .motion.trajectory import Trajectory
+from .schedule import Schedule, Violation, compile_schedule, validate_schedule
 from .taxonomy import Posture, postures
 from .tendons import (
     Allocation,
@@ -81,4 +86,12 @@ __all__ = [
     "Posture",
     "plan_grasp",
     "postures",
+    "Schedule",
+    "ScheduleFormatError",
+    "Trajectory",
+    "UnsafeSchedule",
+    "Violation",
+    "compile_schedule",
+    "gesture_trajectory",
+    "validate_schedule",
 ]

@@ -94,40 +94,60 @@ def render(
 def demo(
     out: Path = typer.Option(Path("demo"), "--out", help="Folder for the demo's files."),
 ) -> None:
-    """Run the main job: the hand, then a cylindrical grasp of the 550 ml bottle and its motion."""
+    """Run the main job: a cylindrical grasp of the 550 ml bottle, planned to the hardware.
+
+    Hand tables and pictures, then grasp -> motion -> actuator schedule (validated, saved as
+    JSON with a Gantt chart) -> MuJoCo validation of the schedule; writes ``demo/``.
+    """
     import time
 
-    from .grasp.planner import plan_grasp
-    from .motion import plan_motion
+    from .motion import Trajectory, plan_grasp_motion
     from .objects import load
     from .render import render_grasp, render_poses
+    from .schedule import compile_schedule, validate_schedule
+    from .schedule.export import write_gantt
 
     started = time.perf_counter()
     hand = load_hand()
     console.print(joint_table(hand))
     console.print(channel_table(hand))
-    distance, pair = hand.min_self_distance(hand.neutral())
-    console.print(
-        f"open hand: smallest self distance {distance * 1e3:.2f} mm ({pair[0]}-{pair[1]})"
-    )
     poses = render_poses(hand, ["open", "fist", "point", "spread"], out / "hand.png")
     console.print(f"wrote {poses}")
     bottle = load("bottle_550ml")
-    grasp = plan_grasp(hand, bottle, "schlesinger/cylindrical")
+    grasp, motion = plan_grasp_motion(hand, bottle, "schlesinger/cylindrical")
     console.print(
         f"grasp {grasp.posture} of {bottle.name} ({bottle.mass:.2f} kg): "
         f"{len(grasp.contacts)} contacts, force closure {grasp.force_closure}, "
         f"epsilon {grasp.quality.epsilon_l1:.3f}, penetration {grasp.penetration * 1e3:.2f} mm, "
-        f"holds up to {grasp.max_object_mass:.2f} kg in all 6 gravity directions, "
-        f"planned in {grasp.solve_time:.2f} s"
+        f"holds up to {grasp.max_object_mass:.2f} kg in all 6 gravity directions"
     )
     console.print(f"wrote {render_grasp(hand, bottle, grasp, out / 'grasp.png')}")
-    motion = plan_motion(hand, bottle, grasp)
-    phases = list(dict.fromkeys(motion.phases))
-    console.print(
-        f"motion: {len(motion.times)} collision-checked samples, phases {' -> '.join(phases)}"
-    )
+    phases = list(dict.fromkeys(p.split(":")[0] for p in motion.phases))
+    console.print(f"motion: {len(motion.times)} collision-checked samples, {' -> '.join(phases)}")
+    try:
+        schedule = compile_schedule(hand, Trajectory.from_samples(motion))
+    except CyjplanError as failure:
+        console.print(f"[yellow]schedule not compiled:[/yellow] {failure}")
+    else:
+        violations = validate_schedule(hand, schedule)
+        console.print(
+            f"schedule: {len(schedule.events)} events over {schedule.duration:.1f} s, "
+            f"{len(violations)} violations; wrote {schedule.save(out / 'schedule.json')} and "
+            f"{write_gantt(schedule, out / 'gantt.png', hand)}"
+        )
+        _demo_simulation(hand, bottle, schedule, grasp, out)
     console.print(f"demo done in {time.perf_counter() - started:.1f} s")
+
+
+def _demo_simulation(hand: Hand, bottle, schedule, grasp, out: Path) -> None:
+    from .sim import validate
+
+    try:
+        report = validate(hand, bottle, schedule, posture=grasp.posture)
+    except CyjplanError as failure:
+        console.print(f"[yellow]simulation not run:[/yellow] {failure}")
+        return
+    console.print(f"MuJoCo: {report.summary()}")
 
 
 @app.command()
@@ -294,6 +314,216 @@ def plot_actuators(
 
     output.parent.mkdir(parents=True, exist_ok=True)
     console.print(f"wrote {draw(output)}")
+
+
+@app.command("send")
+def send_command(
+    schedule: Path = typer.Argument(..., help="Schedule JSON (docs/schedule-format.md)."),
+    port: str = typer.Option("/dev/ttyACM0", "--port", help="Serial port of the Arduino Mega."),
+    dry_run: bool = typer.Option(False, "--dry-run", help="Validate and encode; send nothing."),
+    baud: int = typer.Option(115200, "--baud", help="Link speed [bit/s]."),
+    check_positions: bool = typer.Option(
+        True, "--check-positions/--no-check-positions",
+        help="Let the device refuse if its motor positions differ from the schedule's start."),
+) -> None:
+    """Validate SCHEDULE and run it on the hand, with progress and live telemetry."""
+    from rich.console import Group
+    from rich.live import Live
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .hardware.messages import Telemetry
+    from .hardware.sender import Progress as SendProgress
+    from .hardware.sender import dry_run_summary, prepare
+    from .hardware.sender import send as send_schedule
+
+    hand = load_hand()
+    prepared = prepare(schedule, hand)  # validates: UnsafeSchedule before anything is sent
+    if dry_run:
+        summary = dry_run_summary(prepared)
+        table = Table(title=f"{schedule}: valid; dry run, nothing sent")
+        table.add_column("quantity")
+        table.add_column("value", justify="right")
+        for key in ("events", "stream_bytes", "bytes_per_event", "duration_s", "pwm_period_s",
+                    "channels_used"):
+            value = summary[key]
+            table.add_row(key, f"{value:.3f}" if isinstance(value, float) else str(value))
+        console.print(table)
+        return
+    progress = Progress(TextColumn("{task.description}"), BarColumn(),
+                        TextColumn("{task.completed}/{task.total} events"), TimeElapsedColumn())
+    task = progress.add_task("connecting", total=prepared.stream.n_events)
+    telemetry_table = Table(title="telemetry")
+    live = Live(Group(progress, telemetry_table), console=console, refresh_per_second=8)
+    names = [c.name for c in prepared.pins]
+
+    def on_progress(p: SendProgress) -> None:
+        progress.update(task, completed=p.executed,
+                        description=f"{p.stage} {p.schedule_time:6.2f}/{p.duration:.2f} s")
+
+    commands = {0: "stop", 1: "fwd", 2: "rev"}
+
+    def on_telemetry(t: Telemetry) -> None:
+        table = Table(title=f"device {getattr(t.state, 'name', t.state)}, {t.executed} events, "
+                            f"flags {int(t.flags):#04x}, {t.frame_errors} bad frames")
+        for column in ("motor", "command", "position [mm]", "SMA", "duty", "heat [ms]"):
+            table.add_column(column)
+        for row in range(17):
+            motor = ("", "", "")
+            if row < 15:
+                motor = (names[row], commands.get(t.channel_state[row] & 3, "?"),
+                         f"{t.motor_position[row] / 1000:.2f}")
+            locked = " locked" if t.channel_state[15 + row] & 8 else ""
+            table.add_row(*motor, names[15 + row], f"{t.sma_duty[row] / 255:.2f}{locked}",
+                          str(t.sma_heat[row]))
+        live.update(Group(progress, table))
+
+    with live:
+        result = send_schedule(prepared.document, port, hand=hand, baudrate=baud,
+                               on_progress=on_progress, on_telemetry=on_telemetry,
+                               check_positions=check_positions)
+    console.print(
+        f"{result.outcome.name}: {result.executed}/{result.n_events} events in "
+        f"{result.wall_time:.1f} s ({result.stats.retransmits} retransmissions, device flags "
+        f"{int(result.flags):#04x})"
+    )
+
+
+firmware_app = typer.Typer(no_args_is_help=True, help="The Arduino Mega firmware.")
+app.add_typer(firmware_app, name="firmware")
+
+
+@firmware_app.command("build")
+def firmware_build(
+    sim: bool = typer.Option(False, "--sim", help="Also build the simavr harness."),
+    clean: bool = typer.Option(False, "--clean", help="Rebuild from scratch."),
+) -> None:
+    """Build firmware/build/cyj_hand0.elf and .hex (make -C firmware; needs gcc-avr)."""
+    from .hardware.firmware import build, elf_path, hex_path, memory_usage
+
+    build(sim=sim, clean=clean)
+    use = memory_usage()
+    console.print(f"ATmega2560: flash {use['flash']} of {use['flash_total']} bytes, SRAM "
+                  f"{use['sram']} of {use['sram_total']} bytes (static; the rest is stack)")
+    console.print(f"wrote {elf_path()} and {hex_path()}")
+
+
+def _schedule_report(hand: Hand, schedule, executed) -> Table:
+    """The table ``cyjplan gesture`` and ``cyjplan export`` print for a schedule."""
+    from .schedule import verify_executed
+
+    makespan = schedule.makespan
+    table = Table(title=f"schedule: {schedule.meta.get('description', '')}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_row("events", str(len(schedule.events)))
+    table.add_row("duration \\[s]", f"{schedule.duration:.3f}")
+    if makespan:
+        table.add_row("lower bound \\[s]", f"{makespan['lower_bound']:.3f}")
+        table.add_row("makespan / lower bound", f"{makespan['ratio']:.3f}")
+        table.add_row("makespan / phase lower bound", f"{makespan['phase_ratio']:.3f}")
+    if schedule.target is not None:
+        report = verify_executed(hand, schedule, executed=executed)
+        table.add_row("executed final error, max \\[deg]",
+                      f"{math.degrees(report.max_error):.2f} ({report.worst_joint})")
+        table.add_row("executed min self distance \\[mm]",
+                      f"{report.min_distance * 1e3:.2f} ({'-'.join(report.closest_pair)})")
+    return table
+
+
+def _write_exports(hand: Hand, schedule, executed, json_path: Path | None,
+                   csv_path: Path | None, gantt_path: Path | None) -> None:
+    from .schedule.export import export_schedule
+
+    for path in export_schedule(hand, schedule, json_path, csv_path, gantt_path, executed):
+        console.print(f"wrote {path}")
+
+
+@app.command()
+def gesture(
+    name: str = typer.Argument(..., help="Gesture: a bit string thumb..little (01100) or an "
+                                         "index gesture name."),
+    export: Path | None = typer.Option(None, "--export", help="Schedule JSON to write."),
+    csv_path: Path | None = typer.Option(None, "--csv", help="Events as CSV."),
+    gantt: Path | None = typer.Option(None, "--gantt", help="Gantt chart PNG."),
+    hold: float = typer.Option(1.0, help="How long the gesture is held at the end [s]."),
+) -> None:
+    """Compile a gesture (open hand -> gesture -> hold) into an actuator schedule.
+
+    The schedule is validated (and its executed path verified) before anything is written.
+    """
+    from .motion import gesture_trajectory
+    from .schedule import compile_schedule, reconstruct
+
+    hand = load_hand()
+    schedule = compile_schedule(hand, gesture_trajectory(hand, name, hold=hold))
+    executed = reconstruct(hand, schedule)
+    console.print(_schedule_report(hand, schedule, executed))
+    _write_exports(hand, schedule, executed, export, csv_path, gantt)
+
+
+@app.command("export")
+def export_command(
+    schedule_path: Path = typer.Argument(..., metavar="SCHEDULE.json",
+                                         help="A schedule JSON file."),
+    csv_path: Path | None = typer.Option(None, "--csv", help="Events as CSV."),
+    gantt: Path | None = typer.Option(None, "--gantt", help="Gantt chart PNG."),
+) -> None:
+    """Validate a schedule file and export it as CSV and/or a Gantt chart.
+
+    An unsafe schedule is refused (exit code 2) with its violations listed.
+    """
+    from .schedule import Schedule, reconstruct, validate_schedule
+
+    hand = load_hand()
+    schedule = Schedule.load(schedule_path)
+    violations = validate_schedule(hand, schedule)
+    if violations:
+        from .exceptions import UnsafeSchedule
+
+        raise UnsafeSchedule(violations)
+    executed = reconstruct(hand, schedule)
+    console.print(_schedule_report(hand, schedule, executed))
+    _write_exports(hand, schedule, executed, None, csv_path, gantt)
+    if csv_path is None and gantt is None:
+        console.print("valid: nothing to write (use --csv or --gantt)")
+
+
+@app.command("validate")
+def validate_command(
+    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog object name."),
+    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    seed: int = typer.Option(0, help="Seed of the grasp's starts and the object's placement."),
+    render_to: Path | None = typer.Option(None, "--render", help="PNG of the lifted grasp."),
+    video: Path | None = typer.Option(None, "--video", help="MP4 of the run (needs imageio)."),
+    json_path: Path | None = typer.Option(None, "--json", help="Write the report as JSON."),
+) -> None:
+    """Plan, compile and simulate a grasp in MuJoCo: lift, hold, six gravity directions."""
+    import json
+
+    from .grasp.planner import plan_grasp
+    from .motion import plan_motion
+    from .objects import load
+    from .schedule import compile_schedule
+    from .sim import validate
+
+    hand = load_hand()
+    target = load(obj)
+    grasp = plan_grasp(hand, target, posture, seed=seed)
+    schedule = compile_schedule(hand, plan_motion(hand, target, grasp))
+    report = validate(hand, target, schedule, posture=posture, seed=seed, render=render_to,
+                      video=video)
+    console.print(report.summary(), markup=False, highlight=False)
+    console.print(f"grasp: holds up to {grasp.max_object_mass:.3f} kg (object "
+                  f"{target.mass:.3f} kg)")
+    for path in (render_to, video):
+        if path is not None:
+            console.print(f"wrote {path}")
+    if json_path is not None:
+        json_path.parent.mkdir(parents=True, exist_ok=True)
+        json_path.write_text(json.dumps(report.as_dict(), indent=2))
+        console.print(f"wrote {json_path}")
+    if not report.success:
+        raise typer.Exit(1)
 
 
 def main() -> None:

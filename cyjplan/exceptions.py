@@ -137,3 +137,133 @@ class Infeasible(NoSolutionFound):
         self.rows = tuple(rows)
         self.saturated = tuple(saturated)
         super().__init__(message, problem, result)
+
+
+class ScheduleFormatError(InvalidInput):
+    """A schedule file or mapping is not the ``cyjplan.schedule`` JSON format.
+
+    Attributes:
+        where: Where in the document the problem is (``"events[3].t"``), or ``""``.
+        problem: What is wrong there, and what the format expects.
+    """
+
+    def __init__(self, where: str, problem: str):
+        self.where = where
+        self.problem = problem
+        location = f"{where}: " if where else ""
+        super().__init__(
+            f"not a cyjplan schedule: {location}{problem} (the format: docs/schedule-format.md)"
+        )
+
+
+class UnsafeSchedule(CyjplanError):
+    """A schedule breaks a safety rule of the hardware, so it must not be run or exported.
+
+    Attributes:
+        violations: The :class:`cyjplan.schedule.Violation` records (rule, channel, time,
+            message), in time order.
+    """
+
+    def __init__(self, violations: Iterable[Any]):
+        self.violations = tuple(violations)
+        rules = sorted({v.rule for v in self.violations})
+        lines = [f"  {v}" for v in self.violations[:8]]
+        more = len(self.violations) - len(lines)
+        if more > 0:
+            lines.append(f"  ... and {more} more")
+        super().__init__(
+            f"unsafe schedule: {len(self.violations)} violation(s) of {', '.join(rules)}:\n"
+            + "\n".join(lines)
+            + "\nrecompile it with cyjplan.compile_schedule, or fix the events named above"
+        )
+
+
+class HardwareError(CyjplanError):
+    """The hand's controller (or the link to it) did not do what was asked."""
+
+
+class LinkError(HardwareError):
+    """The serial link failed: no answer after every retransmission, or the port failed.
+
+    Attributes:
+        stats: The link's counters (``cyjplan.hardware.link.LinkStats``) when it failed.
+    """
+
+    def __init__(self, message: str, stats: Any = None):
+        self.stats = stats
+        super().__init__(message)
+
+
+class HandshakeError(HardwareError):
+    """HELLO failed: the device speaks another protocol version or drives another pin map.
+
+    Attributes:
+        host: The host's (version, pin-map hash).
+        device: The device's (version, pin-map hash), or None if it never answered.
+    """
+
+    def __init__(self, message: str, host: tuple[int, int], device: tuple[int, int] | None):
+        self.host = host
+        self.device = device
+        super().__init__(message)
+
+
+class DeviceRefused(HardwareError):
+    """The device answered a request with a NACK: the request had no effect.
+
+    Attributes:
+        request: The refused message type's name (``"LOAD"``).
+        reason: The NACK reason's name (``"BUFFER_FULL"``).
+        detail: The NACK's reason-specific detail.
+        nack: The parsed NACK.
+    """
+
+    def __init__(self, request: str, reason: str, detail: int, nack: Any = None):
+        self.request = request
+        self.reason = reason
+        self.detail = detail
+        self.nack = nack
+        super().__init__(f"the device refused {request}: {reason} (detail {detail}); "
+                         "docs/protocol.md, section 5.4 says what it means")
+
+
+class RunFailed(HardwareError):
+    """A schedule was sent but did not complete on the device.
+
+    Attributes:
+        outcome: The device's outcome (``cyjplan.hardware.messages.Outcome``): STOPPED,
+            WATCHDOG or UNDERRUN.
+        result: What was done up to then (``cyjplan.hardware.SendResult``).
+    """
+
+    def __init__(self, message: str, outcome: Any, result: Any = None):
+        self.outcome = outcome
+        self.result = result
+        super().__init__(message)
+
+
+class FirmwareBuildError(HardwareError):
+    """Building the firmware or the simulator harness failed (a missing toolchain, say).
+
+    Attributes:
+        command: The command that failed.
+        output: Its output.
+    """
+
+    def __init__(self, command: str, output: str):
+        self.command = command
+        self.output = output
+        super().__init__(f"{command} failed:\n{output[-2000:]}\ninstall the toolchain: apt-get "
+                         "install gcc-avr avr-libc libsimavr-dev libsimavrparts1 libelf-dev")
+
+
+class SimulationError(CyjplanError):
+    """A MuJoCo validation run cannot go on: the simulation diverged (non-finite state).
+
+    Attributes:
+        time: Simulated time at which it happened [s].
+    """
+
+    def __init__(self, message: str, time: float = float("nan")):
+        self.time = time
+        super().__init__(message)

@@ -8,21 +8,30 @@ the model; each is solved by iterating the QP differential IK with:
 
 - a contact task putting ``thumb_distal_pad`` on the target point with the pad's normal
   against the surface's outward normal, *relative to the target link* (the target finger may
-  flex to meet the thumb, as a human's does);
+  flex to meet the thumb, as a human's does); the position dominates (:data:`NORMAL_COST`):
+  it is what the test checks, the normal only turns the pad towards the target;
 - only the thumb and the target finger free (the other digits stay open);
 - joint ranges, joint speed and collision limits (every link pair kept at least
   :data:`SAFETY_DISTANCE` apart, i.e. at most that much overlap where the pad touches).
 
+The IK is local, so it starts from several configurations: four fixed thumb postures with the
+other digits open, and the collision-free random configurations of the free joints that put
+the pad nearest the target, facing it (:func:`sampled_starts`, seeded: the result is
+deterministic). The best result is kept.
+
 A position passes when the pad is within :data:`PAD_TOLERANCE` of the target, no pair of
 links overlaps by :data:`MAX_PENETRATION` or more, and the configuration is within its ranges
-(the DIP = k PIP coupling is exact in the coupled model).
+(the DIP = k PIP coupling is exact in the coupled model). The result also reports how far the
+pad's normal is from facing the target (``normal_angle``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from .exceptions import NoSolutionFound, UnknownName
 from .hand import Hand
@@ -52,11 +61,23 @@ LIMIT_TOLERANCE = 1e-6
 PAD = "thumb_distal_pad"
 #: Standoff [m] along the target normal the pad first aims at, before closing in.
 APPROACH = 15e-3
+#: Cost of the contact task's normal error [cost]: 1 mm of pad position error weighs as much
+#: as about 20 deg of normal error. (With 10 times more the normal wins over several mm of
+#: position and the IK settles short of targets that it can reach facing them within 35 deg.)
+NORMAL_COST = 3e-3
+#: Random configurations of the free joints drawn per position to seed the IK.
+SAMPLES = 2000
+#: How many of the best collision-free samples seed the IK.
+SAMPLED_STARTS = 6
+#: Standoff [m] of the point the samples are ranked by (just off the target surface).
+SAMPLE_STANDOFF = 3e-3
+#: Weight [m] of the normal error (unitless) in the rank of a sample.
+SAMPLE_NORMAL_WEIGHT = 10e-3
 
 POSITIONS = tuple(range(1, 11))
 #: The positions the documented thumb design reaches (robots/cyj_hand0/README.md); the test
 #: suite holds the design to them.
-EXPECTED_PASSING = (1, 2, 3, 4, 5, 6)
+EXPECTED_PASSING = POSITIONS
 
 
 @dataclass(frozen=True)
@@ -112,6 +133,8 @@ class KapandjiResult:
         q: The configuration found [rad] (model coordinates).
         joint_values: All 21 joint angles by name [rad].
         pad_distance: Distance of ``thumb_distal_pad`` from the target [m].
+        normal_angle: Angle between the pad's normal and the target's inward normal [rad]
+            (0 when the pad faces the target squarely).
         min_distance: Smallest signed distance over all checked link pairs [m].
         closest_pair: The pair with that distance.
         within_limits: Whether every joint is within its range.
@@ -123,6 +146,7 @@ class KapandjiResult:
     q: np.ndarray = field(repr=False)
     joint_values: dict[str, float] = field(repr=False)
     pad_distance: float
+    normal_angle: float
     min_distance: float
     closest_pair: tuple[str, str]
     within_limits: bool
@@ -135,6 +159,7 @@ class KapandjiResult:
             "target": self.target,
             "passed": self.passed,
             "pad_distance_m": self.pad_distance,
+            "normal_angle_rad": self.normal_angle,
             "min_distance_m": self.min_distance,
             "closest_pair": list(self.closest_pair),
             "within_limits": self.within_limits,
@@ -168,7 +193,7 @@ class RelativeContactTask(Task):
         target_normal: tuple[float, float, float],
         local_normal: tuple[float, float, float] = _PALMAR,
         position_cost: float = 1.0,
-        normal_cost: float = 0.03,
+        normal_cost: float = NORMAL_COST,
         gain: float = 1.0,
     ):
         """Define the task.
@@ -259,6 +284,56 @@ def _thumb_starts(hand: Hand) -> list[np.ndarray]:
     return starts
 
 
+def sampled_starts(
+    hand: Hand, position: int, count: int = SAMPLED_STARTS, samples: int = SAMPLES
+) -> list[np.ndarray]:
+    """Collision-free random configurations that put the pad near a target, facing it.
+
+    Draws ``samples`` configurations of the thumb and the target finger uniformly in their
+    ranges (the other digits open; the generator is seeded with the position, so the draw is
+    the same every time), ranks them by the pad's distance from the point
+    :data:`SAMPLE_STANDOFF` off the target along its normal plus :data:`SAMPLE_NORMAL_WEIGHT`
+    times the normal error, and returns the first ``count`` free of self-collision.
+
+    Args:
+        hand: The hand.
+        position: 1-10.
+        count: Number of configurations returned (fewer if not enough are collision-free).
+        samples: Number of configurations drawn.
+    """
+    if position not in TARGETS:
+        raise UnknownName("Kapandji position", position, [str(p) for p in POSITIONS])
+    target = TARGETS[position]
+    free = _free_coordinates(hand, target.digit)
+    rng = np.random.default_rng(position)
+    draws = np.zeros((samples, hand.nq))
+    draws[:, free] = rng.uniform(hand.lower[free], hand.upper[free], (samples, len(free)))
+    data = hand.model.createData()
+    pad, site = hand.frame_id(PAD), hand.frame_id(target.frame)
+    local_normal, target_normal = np.array(_PALMAR), np.array(target.normal)
+    rank = np.empty(samples)
+    for i, q in enumerate(draws):
+        pin.framesForwardKinematics(hand.model, data, q)
+        normal = data.oMf[pad].rotation @ local_normal
+        outward = data.oMf[site].rotation @ target_normal
+        offset = (data.oMf[pad].translation - data.oMf[site].translation
+                  - SAMPLE_STANDOFF * outward)
+        rank[i] = np.linalg.norm(offset) + SAMPLE_NORMAL_WEIGHT * np.linalg.norm(normal + outward)
+    starts = []
+    for i in np.argsort(rank, kind="stable"):
+        if hand.min_self_distance(draws[i])[0] > 0.0:
+            starts.append(draws[i])
+            if len(starts) == count:
+                break
+    return starts
+
+
+def _starts(hand: Hand, position: int) -> Iterator[np.ndarray]:
+    """The fixed thumb starts, then (only if still needed) the sampled ones."""
+    yield from _thumb_starts(hand)
+    yield from sampled_starts(hand, position)
+
+
 def evaluate(hand: Hand, position: int, q: np.ndarray) -> KapandjiResult:
     """Check a configuration against the criteria of one position."""
     target = TARGETS[position]
@@ -266,12 +341,15 @@ def evaluate(hand: Hand, position: int, q: np.ndarray) -> KapandjiResult:
     pad_distance = float(
         np.linalg.norm(placements[PAD].translation - placements[target.frame].translation)
     )
+    normal = placements[PAD].rotation @ np.array(_PALMAR)
+    inward = -(placements[target.frame].rotation @ np.array(target.normal))
+    normal_angle = float(np.arccos(np.clip(normal @ inward, -1.0, 1.0)))
     distance, pair = hand.min_self_distance(q)
     inside = hand.within_limits(q, tolerance=LIMIT_TOLERANCE)
     passed = pad_distance <= PAD_TOLERANCE and distance > -MAX_PENETRATION and inside
     return KapandjiResult(
-        position, target.frame, np.array(q), hand.joint_values(q), pad_distance, distance,
-        pair, inside, passed,
+        position, target.frame, np.array(q), hand.joint_values(q), pad_distance, normal_angle,
+        distance, pair, inside, passed,
     )
 
 
@@ -296,7 +374,7 @@ def solve_position(hand: Hand, position: int, steps: int = 300) -> KapandjiResul
         CollisionLimit(hand, safety_distance=SAFETY_DISTANCE, influence_distance=8e-3),
     ]
     best: KapandjiResult | None = None
-    for start in _thumb_starts(hand):
+    for start in _starts(hand, position):
         configuration = Configuration(hand, start)
         for step in range(steps):
             task.standoff = APPROACH * float(np.clip(1.0 - (step - steps / 4) / (steps / 4), 0, 1))
@@ -315,7 +393,7 @@ def solve_position(hand: Hand, position: int, steps: int = 300) -> KapandjiResul
             best.passed, -best.pad_distance
         ):
             best = result
-        if best.passed and best.pad_distance < 2e-4:
+        if best.passed and best.pad_distance < 5e-4:
             break
     assert best is not None
     return best

@@ -16,12 +16,13 @@ from cyjplan.taxonomy import postures
 #: Postures whose grasp the planner does not find yet, with the reason it must report.
 #: Each is in the issue note; a fix makes the test below fail until the entry is removed.
 KNOWN_SHORTFALLS: dict[str, str] = {
-    # The thumb pad and the index's radial side end on the card's edges, not across its
-    # faces, from every start tried.
+    # The thumb pad and the index's radial side end on the card's or key's edges, not across
+    # its faces, from every start tried, with the thumb's rotation held at rest (its SMA cannot
+    # hold it a few degrees out).
     "schlesinger/side-pinch": "no closure",
-    # A 75 mm cylinder pulls the thumb's CMC abductor (SMA, 58.5 N) past its limit when the
-    # weight pulls the object out of the hand: it holds about 0.4 kg of the 0.48 kg.
-    "cutkosky/1-large-diameter": "actuators too weak",
+    "cutkosky/16-lateral-pinch": "no closure",
+    # Five pads on a 40 mm ball: from every start the ball ends out of reach of some pads.
+    "cutkosky/13-precision-sphere": "unreachable contact",
 }
 
 IDS = [p.id for p in postures()]

@@ -66,6 +66,37 @@ def test_score(results):
     assert passed >= set(K.EXPECTED_PASSING), sorted(set(K.EXPECTED_PASSING) - passed)
 
 
+def test_the_pad_faces_each_target(hand, results):
+    """Not a pass criterion, but the pad must touch with its face: within 45 deg."""
+    for position, result in results.items():
+        fk = hand.fk(result.q)
+        target = K.TARGETS[position]
+        normal = fk[K.PAD].rotation @ np.array([0.0, 0.0, -1.0])
+        outward = fk[target.frame].rotation @ np.array(target.normal)
+        assert result.normal_angle == pytest.approx(np.arccos(np.clip(-normal @ outward, -1, 1)))
+        if result.passed:
+            assert result.normal_angle < np.radians(45), (position, np.degrees(result.normal_angle))
+
+
+def test_sampled_starts_are_deterministic_collision_free_and_move_only_free_joints(hand):
+    for position in (5, 10):
+        starts = K.sampled_starts(hand, position, count=3, samples=300)
+        again = K.sampled_starts(hand, position, count=3, samples=300)
+        assert len(starts) == 3
+        digit = K.TARGETS[position].digit
+        allowed = set(hand.digit_joints("thumb"))
+        if digit is not None:
+            allowed |= set(hand.digit_joints(digit))
+        for q, q_again in zip(starts, again, strict=True):
+            assert np.array_equal(q, q_again)
+            assert hand.within_limits(q)
+            assert hand.min_self_distance(q)[0] > 0.0
+            moving = {n for n in hand.q_names if abs(q[hand.joint_index(n)]) > 0.0}
+            assert moving <= allowed
+    with pytest.raises(UnknownName):
+        K.sampled_starts(hand, 0)
+
+
 def test_unknown_position(hand):
     with pytest.raises(UnknownName):
         K.solve_position(hand, 11)

@@ -148,7 +148,7 @@ def plan_grasp(
     obj: GraspObject | str,
     posture: Posture | str,
     seed: int = 0,
-    seeds: int = 8,
+    seeds: int = 16,
     settings: SynthesisSettings | None = None,
     handle: Handle | None = None,
     raise_on_failure: bool = True,

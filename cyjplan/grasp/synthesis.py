@@ -29,7 +29,7 @@ from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
 from ..taxonomy import Posture
-from ..tendons.reach import reachable_bounds
+from ..tendons.reach import reachable_bounds, sma_coordinates
 from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
@@ -38,6 +38,8 @@ from .contact_geometry import (
     point_jacobian,
     self_distance_rows,
 )
+
+MIN_SMA_ANGLE = np.radians(6.0)  # [rad] smallest deflection an SMA holds against its spring
 
 
 @dataclass(frozen=True)
@@ -162,8 +164,17 @@ class GraspSynthesis:
             [not any(name.startswith(d + "_") for d in closing) for name in hand.q_names]
         )
         spread = {k for k, v in posture.preshape.items() if k.endswith("_mcp_abd") and v != 0.0}
-        # Joints move only where the actuators can hold them (SMA-only joints: one side).
+        # Joints move only where the actuators can hold them: an SMA-only joint stays on its
+        # SMA's side, at rest if the pre-shape leaves it there, else at least MIN_SMA_ANGLE
+        # from rest (a barely heated wire cannot hold its return spring).
         self.lower, self.upper = reachable_bounds(hand)
+        for j in np.flatnonzero(sma_coordinates(hand)):
+            if self._preshape[j] == 0.0:
+                self.lower[j] = self.upper[j] = 0.0
+            elif self._preshape[j] > 0.0:
+                self.lower[j] = max(self.lower[j], MIN_SMA_ANGLE)
+            else:
+                self.upper[j] = min(self.upper[j], -MIN_SMA_ANGLE)
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
 

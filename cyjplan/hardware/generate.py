@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..paths import data_dir
+from .firmware import firmware_dir
 from .limits import device_limits, limits_header
 from .pinmap import hand_pin_map, pin_header
 
@@ -24,11 +24,6 @@ def headers() -> dict[str, str]:
         "pinmap.h": pin_header(pins, source),
         "limits.h": limits_header(device_limits()),
     }
-
-
-def firmware_dir() -> Path:
-    """The ``firmware`` folder (source checkout, or the copy inside a wheel)."""
-    return data_dir("firmware")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -41,14 +41,14 @@ HEAT_SCALE = 256
 
 @dataclass(frozen=True)
 class DeviceLimits:
-    """Integer limits compiled into the firmware (``firmware/cyj_hand0/limits.h``).
+    r"""Integer limits compiled into the firmware (``firmware/cyj_hand0/limits.h``).
 
     Attributes:
         motor_speed_nm_per_ms: Dead-reckoning speed, in [nm/ms].
         travel_min_nm: Lower end of the travel window, in [nm].
         travel_max_nm: Upper end of the travel window, in [nm].
         sma_tau_ms: Thermal time constant, in [ms].
-        sma_decay_k: :math:`K = \\mathrm{round}(2^{24} / \\tau)`.
+        sma_decay_k: :math:`K = \mathrm{round}(2^{24} / \tau)`.
         sma_trip_heat: Trip level of :math:`H`, in [1/256 ms].
         sma_release_heat: Release level of :math:`H`, in [1/256 ms].
         trip_temperature: Wire temperature at the trip level, in [degC].
@@ -151,8 +151,8 @@ def limits_header(limits: DeviceLimits) -> str:
         f"#define CYJ_TRAVEL_MAX_NM {limits.travel_max_nm}L",
         "",
         "/* SMA heat estimate H [1/256 ms of full-power heating]: H += 256 while on,",
-        " * H -= (H * K) >> 24 each ms; trip at "
-        f"{limits.trip_temperature:.0f} degC, release below {limits.release_temperature:.0f} degC */",
+        f" * H -= (H * K) >> 24 each ms; trip at {limits.trip_temperature:.0f} degC, release "
+        f"below {limits.release_temperature:.0f} degC */",
         f"#define CYJ_SMA_TAU_MS {limits.sma_tau_ms}",
         f"#define CYJ_SMA_DECAY_K {limits.sma_decay_k}UL",
         f"#define CYJ_SMA_TRIP_HEAT {limits.sma_trip_heat}UL",

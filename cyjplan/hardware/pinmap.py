@@ -1,6 +1,6 @@
 """The Arduino Mega 2560 pin map the firmware drives, its hash, and its C header.
 
-The channel-to-pin assignment comes from the schedule side (``cyjplan.schedule``'s pin map,
+The channel-to-pin assignment is the schedule side's (``cyjplan.schedule.pins.PIN_MAP``, in
 the hand's channel order: 15 motors, then 17 SMAs). This module adds what the hardware link
 needs on top: the ATmega2560 port and bit behind every Arduino pin number
 (:data:`MEGA_PINS`, the Arduino core's ``variants/mega/pins_arduino.h``), the pin-map hash
@@ -40,36 +40,30 @@ class ChannelPins(NamedTuple):
     """The output pins of one channel.
 
     Attributes:
-        index: Channel index on the link (0..14 motors, 15..31 SMAs).
+        number: Channel index on the link (0..14 motors, 15..31 SMAs).
         name: Channel name (``cyjplan.tendons.channels`` order).
         kind: ``"motor"`` or ``"sma"``.
         pins: Arduino pin numbers: ``(forward, reverse)`` for a motor, ``(relay,)`` for an SMA.
     """
 
-    index: int
+    number: int
     name: str
     kind: Literal["motor", "sma"]
     pins: tuple[int, ...]
 
 
 def _motor_pins(name: str, pins: Mapping[str, Any]) -> tuple[int, int]:
-    for forward, reverse in (("fwd", "rev"), ("forward", "reverse"), ("in1", "in2"),
-                             ("a", "b")):
-        if forward in pins and reverse in pins:
-            return int(pins[forward]), int(pins[reverse])
-    raise InvalidInput(
-        f"motor channel {name!r}: pins {dict(pins)} name no forward/reverse pair "
-        "(expected keys 'fwd' and 'rev')"
-    )
+    if set(pins) != {"fwd", "rev"}:
+        raise InvalidInput(f"motor channel {name!r}: pins {dict(pins)} must be exactly "
+                           "{'fwd': pin, 'rev': pin}")
+    return int(pins["fwd"]), int(pins["rev"])
 
 
 def _sma_pin(name: str, pins: Mapping[str, Any]) -> int:
-    for key in ("relay", "pin", "out"):
-        if key in pins:
-            return int(pins[key])
-    if len(pins) == 1:
-        return int(next(iter(pins.values())))
-    raise InvalidInput(f"SMA channel {name!r}: pins {dict(pins)} name no relay pin")
+    if set(pins) != {"relay"}:
+        raise InvalidInput(f"SMA channel {name!r}: pins {dict(pins)} must be exactly "
+                           "{'relay': pin}")
+    return int(pins["relay"])
 
 
 def channel_pins(channels: Iterable[Mapping[str, Any]]) -> tuple[ChannelPins, ...]:
@@ -159,33 +153,16 @@ def pin_header(pins: tuple[ChannelPins, ...], source: str) -> str:
     for channel in pins[:N_MOTORS]:
         forward, reverse = channel.pins
         lines.append(f"    {{{_c_pin(forward)}, {_c_pin(reverse)}}}, "
-                     f"/* {channel.index:2d} {channel.name} */ \\")
+                     f"/* {channel.number:2d} {channel.name} */ \\")
     lines += ["}", "", "/* {Arduino pin, port, bit}: relay */", "#define CYJ_SMA_PINS { \\"]
     for channel in pins[N_MOTORS:]:
-        lines.append(f"    {_c_pin(channel.pins[0])}, /* {channel.index:2d} {channel.name} */ \\")
+        lines.append(f"    {_c_pin(channel.pins[0])}, /* {channel.number:2d} {channel.name} */ \\")
     lines += ["}", "", "#endif", ""]
     return "\n".join(lines)
 
 
-def _provisional_channels() -> list[dict[str, Any]]:
-    """A stand-in pin map while ``cyjplan.schedule`` has none: motors on D22..D51, SMAs on
-    D2..D12 and A0..A5."""
-    from ..tendons.channels import channels
-
-    sma_pins = [*range(2, 13), *range(54, 60)]
-    out: list[dict[str, Any]] = []
-    motor = sma = 0
-    for channel in channels():
-        if channel.kind == "motor":
-            out.append({"name": channel.name, "kind": "motor",
-                        "pins": {"fwd": 22 + 2 * motor, "rev": 23 + 2 * motor}})
-            motor += 1
-        else:
-            out.append({"name": channel.name, "kind": "sma", "pins": {"relay": sma_pins[sma]}})
-            sma += 1
-    return out
-
-
 def hand_pin_map() -> tuple[tuple[ChannelPins, ...], str]:
-    """The hand's pin map in link order, and a description of where it came from."""
-    return channel_pins(_provisional_channels()), "the provisional pin map"
+    """The hand's pin map in link order (``cyjplan.schedule.pins.PIN_MAP``), and its source."""
+    from ..schedule.pins import channel_records
+
+    return channel_pins(channel_records()), "cyjplan.schedule.pins.PIN_MAP"

@@ -1,5 +1,19 @@
-"""Motion: the grasp motion (open -> pre-shape -> approach -> close -> squeeze -> lift)."""
+"""Motion: trajectories, the grasp motion and gesture motions.
 
-from .grasp_motion import MotionSamples, plan_motion
+:class:`Trajectory` (timed configurations, wrist poses, phase labels), :func:`plan_motion`
+(open -> pre-shape -> approach -> close -> squeeze -> lift) and :func:`gesture_trajectory`
+(open hand -> gesture -> hold).
+"""
 
-__all__ = ["MotionSamples", "plan_motion"]
+from .gesture_motion import gesture_trajectory
+from .grasp_motion import MotionSamples, plan_grasp_motion, plan_motion
+from .trajectory import PhaseSpan, Trajectory
+
+__all__ = [
+    "MotionSamples",
+    "PhaseSpan",
+    "Trajectory",
+    "gesture_trajectory",
+    "plan_grasp_motion",
+    "plan_motion",
+]

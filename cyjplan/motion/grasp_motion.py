@@ -108,7 +108,8 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
 
     The approach is made along the posture family's direction (or that direction tilted by 30
     deg either way; a hook slides its straight fingers through the handle), with the fingers
-    between the grasp and the template's pre-shape (30, 60 or 100 % of the way), then opened
+    between the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open
+    hand), then opened
     by gradient steps until every link clears the object, and the others, by 3 mm along the
     whole approach; the digits then close by QP-IK with hard collision limits, in the
     template's order, the reverse order, or all together, whichever is collision-free first.
@@ -136,11 +137,12 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     checker = _Checker(hand, obj, grasp)
     failure = "no opening tried"
-    tries = [(STANDOFF, o, a) for a in _approach_directions(direction) for o in (0.3, 0.6, 1.0)]
-    for distance, opening, approach_direction in tries:
+    blends = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
+    tries = [(STANDOFF, o, wide, a) for a in _approach_directions(direction) for o, wide in blends]
+    for distance, opening, wide, approach_direction in tries:
         standoff = wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction)
         q_open = checker.opened(
-            (1.0 - opening) * q_grasp + opening * q_pre,
+            (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
         )
         approach = [(q_open, standoff, "preshape", 0.0)]
@@ -242,7 +244,7 @@ class _Checker:
         configuration = Configuration(self.hand, q)
         task = PostureTask(cost=1.0, gain=0.5)
         task.set_target(target)
-        limit = CollisionLimit(self.hand, safety_distance=0.0, influence_distance=0.01)
+        limit = CollisionLimit(self.hand, safety_distance=-5e-4, influence_distance=0.01)
         object_pose = wrist.inverse()
         for i, part in enumerate(self.distances.parts):
             limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
@@ -287,3 +289,30 @@ class _Checker:
                         f"in phase {phase}"
                     )
         return None
+
+
+def plan_grasp_motion(
+    hand: Hand, obj: GraspObject | str, posture: str, attempts: int = 4
+) -> tuple[Grasp, MotionSamples]:
+    """Plan a grasp and its motion, trying grasp seeds until the motion is collision-free.
+
+    Args:
+        hand: The hand.
+        obj: The object (catalog name or :class:`~cyjplan.objects.GraspObject`).
+        posture: The posture id.
+        attempts: Number of grasp seeds tried (0, 1, ...).
+
+    Raises:
+        NoSolutionFound: No seed gave a grasp with a collision-free motion (the reasons).
+    """
+    from ..grasp import plan_grasp
+
+    obj = load(obj) if isinstance(obj, str) else obj
+    reasons = []
+    for seed in range(attempts):
+        grasp = plan_grasp(hand, obj, posture, seed=seed)
+        try:
+            return grasp, plan_motion(hand, obj, grasp)
+        except NoSolutionFound as failure:
+            reasons.append(f"seed {seed}: {failure}")
+    raise NoSolutionFound(f"no collision-free motion for {posture}: " + "; ".join(reasons))

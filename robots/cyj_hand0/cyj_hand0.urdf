@@ -32,7 +32,7 @@
   </joint>
   <link name="kapandji_10"/>
   <joint name="kapandji_10_fixed" type="fixed">
-    <parent link="palm"/><child link="kapandji_10"/><origin xyz="0.07 -0.02 -0.0125" rpy="0 0 0"/>
+    <parent link="palm"/><child link="kapandji_10"/><origin xyz="0.0733 -0.0291 -0.0125" rpy="0 0 0"/>
   </joint>
   <link name="thumb_abduction">
     <inertial>
@@ -50,58 +50,58 @@
   </link>
   <link name="thumb_metacarpal">
     <inertial>
-      <origin xyz="0.01875 0 0" rpy="0 0 0"/>
+      <origin xyz="0.022 0 0" rpy="0 0 0"/>
       <mass value="0.024"/>
-      <inertia ixx="1.0648368e-06" ixy="0" ixz="0" iyy="5.2059296e-06" iyz="0" izz="5.2059296e-06"/>
+      <inertia ixx="1.06032e-06" ixy="0" ixz="0" iyy="6.53624e-06" iyz="0" izz="6.53624e-06"/>
     </inertial>
-    <visual><origin xyz="0.01875 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00942" length="0.0295"/></geometry></visual>
-    <collision><origin xyz="0.01875 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00942" length="0.0295"/></geometry></collision>
-    <visual><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></visual>
-    <collision><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></collision>
-    <visual><origin xyz="0.0335 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></visual>
-    <collision><origin xyz="0.0335 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00942"/></geometry></collision>
+    <visual><origin xyz="0.022 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0094" length="0.036"/></geometry></visual>
+    <collision><origin xyz="0.022 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0094" length="0.036"/></geometry></collision>
+    <visual><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0094"/></geometry></visual>
+    <collision><origin xyz="0.004 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0094"/></geometry></collision>
+    <visual><origin xyz="0.04 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0094"/></geometry></visual>
+    <collision><origin xyz="0.04 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0094"/></geometry></collision>
   </link>
   <link name="thumb_metacarpal_pad"/>
   <joint name="thumb_metacarpal_pad_fixed" type="fixed">
-    <parent link="thumb_metacarpal"/><child link="thumb_metacarpal_pad"/><origin xyz="0.01875 0 -0.00942" rpy="0 0 0"/>
+    <parent link="thumb_metacarpal"/><child link="thumb_metacarpal_pad"/><origin xyz="0.022 0 -0.0094" rpy="0 0 0"/>
   </joint>
   <link name="thumb_proximal">
     <inertial>
-      <origin xyz="0.0127 0 0" rpy="0 0 0"/>
+      <origin xyz="0.0158 0 0" rpy="0 0 0"/>
       <mass value="0.014"/>
-      <inertia ixx="3.761023e-07" ixy="0" ixz="0" iyy="2.06032202e-06" iyz="0" izz="2.06032202e-06"/>
+      <inertia ixx="4.48e-07" ixy="0" ixz="0" iyy="2.86738667e-06" iyz="0" izz="2.86738667e-06"/>
     </inertial>
-    <visual><origin xyz="0.0127 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00733" length="0.0254"/></geometry></visual>
-    <collision><origin xyz="0.0127 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00733" length="0.0254"/></geometry></collision>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></collision>
-    <visual><origin xyz="0.0254 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></visual>
-    <collision><origin xyz="0.0254 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00733"/></geometry></collision>
+    <visual><origin xyz="0.0158 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.008" length="0.0316"/></geometry></visual>
+    <collision><origin xyz="0.0158 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.008" length="0.0316"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></collision>
+    <visual><origin xyz="0.0316 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></visual>
+    <collision><origin xyz="0.0316 0 0" rpy="0 0 0"/><geometry><sphere radius="0.008"/></geometry></collision>
   </link>
   <link name="thumb_proximal_pad"/>
   <joint name="thumb_proximal_pad_fixed" type="fixed">
-    <parent link="thumb_proximal"/><child link="thumb_proximal_pad"/><origin xyz="0.0127 0 -0.00733" rpy="0 0 0"/>
+    <parent link="thumb_proximal"/><child link="thumb_proximal_pad"/><origin xyz="0.0158 0 -0.008" rpy="0 0 0"/>
   </joint>
   <link name="thumb_distal">
     <inertial>
-      <origin xyz="0.007395 0 0" rpy="0 0 0"/>
+      <origin xyz="0.00905 0 0" rpy="0 0 0"/>
       <mass value="0.01"/>
-      <inertia ixx="2.972205e-07" ixy="0" ixz="0" iyy="9.09147e-07" iyz="0" izz="9.09147e-07"/>
+      <inertia ixx="2.8125e-07" ixy="0" ixz="0" iyy="1.05363333e-06" iyz="0" izz="1.05363333e-06"/>
     </inertial>
-    <visual><origin xyz="0.007395 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00771" length="0.01479"/></geometry></visual>
-    <collision><origin xyz="0.007395 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.00771" length="0.01479"/></geometry></collision>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></collision>
-    <visual><origin xyz="0.01479 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></visual>
-    <collision><origin xyz="0.01479 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00771"/></geometry></collision>
+    <visual><origin xyz="0.00905 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0075" length="0.0181"/></geometry></visual>
+    <collision><origin xyz="0.00905 0 0" rpy="1.57079633 0 1.57079633"/><geometry><cylinder radius="0.0075" length="0.0181"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0075"/></geometry></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0075"/></geometry></collision>
+    <visual><origin xyz="0.0181 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0075"/></geometry></visual>
+    <collision><origin xyz="0.0181 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0075"/></geometry></collision>
   </link>
   <link name="thumb_tip"/>
   <joint name="thumb_tip_fixed" type="fixed">
-    <parent link="thumb_distal"/><child link="thumb_tip"/><origin xyz="0.0225 0 0" rpy="0 0 0"/>
+    <parent link="thumb_distal"/><child link="thumb_tip"/><origin xyz="0.0256 0 0" rpy="0 0 0"/>
   </joint>
   <link name="thumb_distal_pad"/>
   <joint name="thumb_distal_pad_fixed" type="fixed">
-    <parent link="thumb_distal"/><child link="thumb_distal_pad"/><origin xyz="0.01179 0 -0.00771" rpy="0 0 0"/>
+    <parent link="thumb_distal"/><child link="thumb_distal_pad"/><origin xyz="0.0181 0 -0.0075" rpy="0 0 0"/>
   </joint>
   <link name="index_knuckle">
     <inertial>
@@ -453,33 +453,33 @@
   </joint>
   <joint name="thumb_cmc_abd" type="revolute">
     <parent link="palm"/><child link="thumb_abduction"/>
-    <origin xyz="0.0168 0.0237 -0.0096" rpy="-1.15191731 0.0191986218 0.471238898"/>
-    <axis xyz="0.448528808 0.450258804 0.772067949"/>
+    <origin xyz="0.0243 0.03 -0.01" rpy="-0.959931089 -0.0733038286 0.558505361"/>
+    <axis xyz="-0.59898944 0.0450992049 0.799485905"/>
     <limit lower="0" upper="0.925024504" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_flex" type="revolute">
     <parent link="thumb_abduction"/><child link="thumb_flexion"/>
     <origin xyz="0.008 0 0" rpy="0 0 0"/>
-    <axis xyz="0.0660429452 0.630469477 -0.773399359"/>
+    <axis xyz="-0.316806899 0.701015265 0.638913913"/>
     <limit lower="0" upper="1.8675023" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_cmc_rot" type="revolute">
     <parent link="thumb_flexion"/><child link="thumb_metacarpal"/>
-    <origin xyz="0.006 0 0" rpy="-0.267035376 0 0"/>
+    <origin xyz="0.006 0 0" rpy="-0.53756141 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="1.24616509" effort="10" velocity="2"/>
+    <limit lower="-0.698131701" upper="0.645771823" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_mcp" type="revolute">
     <parent link="thumb_metacarpal"/><child link="thumb_proximal"/>
-    <origin xyz="0.0375 0 0" rpy="0 0 0"/>
+    <origin xyz="0.044 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.04719755" effort="10" velocity="2"/>
+    <limit lower="0" upper="1.30899694" effort="10" velocity="2"/>
   </joint>
   <joint name="thumb_ip" type="revolute">
     <parent link="thumb_proximal"/><child link="thumb_distal"/>
-    <origin xyz="0.0254 0 0" rpy="0 0 0"/>
+    <origin xyz="0.0316 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.3962634" effort="10" velocity="2"/>
+    <limit lower="0" upper="1.57079633" effort="10" velocity="2"/>
   </joint>
   <joint name="index_mcp_abd" type="revolute">
     <parent link="palm"/><child link="index_knuckle"/>
@@ -533,7 +533,7 @@
   </joint>
   <joint name="ring_mcp_abd" type="revolute">
     <parent link="palm"/><child link="ring_knuckle"/>
-    <origin xyz="0.089 -0.011 -0.0015" rpy="-0.104719755 0 -0.0872664626"/>
+    <origin xyz="0.089 -0.011 -0.0015" rpy="0.020943951 0 -0.0523598776"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.261799388" upper="0.261799388" effort="10" velocity="2"/>
   </joint>
@@ -558,7 +558,7 @@
   </joint>
   <joint name="little_mcp_abd" type="revolute">
     <parent link="palm"/><child link="little_knuckle"/>
-    <origin xyz="0.08 -0.029 -0.0045" rpy="-0.20943951 0 -0.174532925"/>
+    <origin xyz="0.08 -0.029 -0.005" rpy="0 0 -0.0698131701"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.261799388" upper="0.261799388" effort="10" velocity="2"/>
   </joint>

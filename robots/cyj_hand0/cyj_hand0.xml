@@ -30,70 +30,70 @@
       <site name="palm_radial" pos="0.055 0.022 -0.0125"/>
       <site name="palm_ulnar" pos="0.055 -0.028 -0.0125"/>
       <site name="palm_distal" pos="0.074 -0.002 -0.0125"/>
-      <site name="kapandji_10" pos="0.07 -0.02 -0.0125"/>
+      <site name="kapandji_10" pos="0.0733 -0.0291 -0.0125"/>
       <site name="index_lat_radial.index_mcp_abd.parent" class="cyj_tendon_site" pos="0.0836327795 0.030935384 -0.000529621915"/>
       <site name="middle_lat_radial.middle_mcp_abd.parent" class="cyj_tendon_site" pos="0.087 0.0125 0"/>
-      <site name="ring_lat_ulnar.ring_mcp_abd.parent" class="cyj_tendon_site" pos="0.0826327795 -0.014935384 -0.00102962192"/>
-      <site name="little_lat_ulnar.little_mcp_abd.parent" class="cyj_tendon_site" pos="0.0733268125 -0.032292904 -0.00356439739"/>
-      <site name="thumb_abd.thumb_cmc_abd.parent" class="cyj_tendon_site" pos="0.00896643488 0.0231008954 -0.0148226747"/>
-      <site name="thumb_add.thumb_cmc_abd.parent" class="cyj_tendon_site" pos="0.0106411331 0.0241752537 -0.00482061794"/>
+      <site name="ring_lat_ulnar.ring_mcp_abd.parent" class="cyj_tendon_site" pos="0.0827727626 -0.0151788316 -0.00159424089"/>
+      <site name="little_lat_ulnar.little_mcp_abd.parent" class="cyj_tendon_site" pos="0.0737007116 -0.0330704994 -0.005"/>
+      <site name="thumb_abd.thumb_cmc_abd.parent" class="cyj_tendon_site" pos="0.0200663996 0.0256550949 -0.0172248479"/>
+      <site name="thumb_add.thumb_cmc_abd.parent" class="cyj_tendon_site" pos="0.0231041899 0.0225455363 -0.00799974762"/>
       <site name="index_abd_spring.index_mcp_abd.parent" class="cyj_tendon_site" pos="0.0844128841 0.0220187471 -0.00147037808"/>
       <site name="middle_abd_spring.middle_mcp_abd.parent" class="cyj_tendon_site" pos="0.087 0.0035 0"/>
-      <site name="ring_abd_spring.ring_mcp_abd.parent" class="cyj_tendon_site" pos="0.0834128841 -0.00601874707 -0.00197037808"/>
-      <site name="little_abd_spring.little_mcp_abd.parent" class="cyj_tendon_site" pos="0.0748554944 -0.0236233179 -0.00543560261"/>
-      <body name="thumb_abduction" pos="0.0168 0.0237 -0.0096" quat="0.81423999 -0.531445576 -0.119309501 0.200858362">
-        <joint name="thumb_cmc_abd" axis="0.448528808 0.450258804 0.772067949" range="0 0.925024504"/>
+      <site name="ring_abd_spring.ring_mcp_abd.parent" class="cyj_tendon_site" pos="0.0832436829 -0.00619313693 -0.00140575911"/>
+      <site name="little_abd_spring.little_mcp_abd.parent" class="cyj_tendon_site" pos="0.0743285198 -0.0240924229 -0.005"/>
+      <body name="thumb_abduction" pos="0.0243 0.03 -0.01" quat="0.856740727 -0.434604013 -0.158433929 0.228064395">
+        <joint name="thumb_cmc_abd" axis="-0.59898944 0.0450992049 0.799485905" range="0 0.925024504"/>
         <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
-        <site name="thumb_flex_proximal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="-0.0029759846 -0.00341643695 -0.00372232733"/>
-        <site name="thumb_flex_middle.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00500654966 -0.000494885747 -0.00065904714"/>
-        <site name="thumb_flex_distal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00500654966 -0.000494885747 -0.00065904714"/>
-        <site name="thumb_ext_proximal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00500654966 0.00516328259 0.00395345013"/>
-        <site name="thumb_ext_middle.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00680261986 0.00198780388 0.00151819516"/>
-        <site name="thumb_abd.thumb_cmc_abd.child" class="cyj_tendon_site" pos="0.007150147 0.00251150908 -0.00561851582"/>
-        <site name="thumb_add.thumb_cmc_abd.child" class="cyj_tendon_site" pos="0.00536261025 -0.00567491998 0.000194150656"/>
-        <site name="thumb_cmc_spring.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00500654966 0.00516328259 0.00395345013"/>
+        <site name="thumb_flex_proximal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="-0.00243339063 0.000792436743 -0.00604288043"/>
+        <site name="thumb_flex_middle.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00515452983 -0.000163552885 -0.00123148283"/>
+        <site name="thumb_flex_distal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00515452983 -0.000163552885 -0.00123148283"/>
+        <site name="thumb_ext_proximal.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00515452983 -0.00508091762 0.00416384145"/>
+        <site name="thumb_ext_middle.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00686181193 -0.00196500589 0.00159162803"/>
+        <site name="thumb_abd.thumb_cmc_abd.child" class="cyj_tendon_site" pos="0.00640605539 0.00526194777 0.00450270586"/>
+        <site name="thumb_add.thumb_cmc_abd.child" class="cyj_tendon_site" pos="0.00480454154 -0.00478965055 0.00386983568"/>
+        <site name="thumb_cmc_spring.thumb_cmc_flex.parent" class="cyj_tendon_site" pos="0.00515452983 -0.00508091762 0.00416384145"/>
         <body name="thumb_flexion" pos="0.008 0 0" quat="1 0 0 0">
-          <joint name="thumb_cmc_flex" axis="0.0660429452 0.630469477 -0.773399359" range="0 1.8675023"/>
+          <joint name="thumb_cmc_flex" axis="-0.316806899 0.701015265 0.638913913" range="0 1.8675023"/>
           <inertial pos="0 0 0" mass="0.008" fullinertia="8e-08 8e-08 8e-08 0 0 0"/>
-          <site name="thumb_flex_proximal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00947925942 -0.00438039765 -0.00276140493"/>
-          <site name="thumb_flex_middle.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00299345034 -0.000745260737 -0.000351911166"/>
-          <site name="thumb_flex_distal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00299345034 -0.000745260737 -0.000351911166"/>
-          <site name="thumb_ext_proximal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00299345034 0.0049129076 0.00426058611"/>
-          <site name="thumb_ext_middle.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00119738014 0.00188765388 0.00164104955"/>
-          <site name="thumb_opp.thumb_cmc_rot.parent" class="cyj_tendon_site" pos="0.01 0.00666989844 0.00543253668"/>
-          <site name="thumb_cmc_spring.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00299345034 0.0049129076 0.00426058611"/>
-          <site name="thumb_rot_spring.thumb_cmc_rot.parent" class="cyj_tendon_site" pos="0.01 -0.00323954879 0.00710670976"/>
-          <body name="thumb_metacarpal" pos="0.006 0 0" quat="0.991099747 -0.133121339 0 0">
-            <joint name="thumb_cmc_rot" axis="1 0 0" range="0 1.24616509"/>
-            <inertial pos="0.01875 0 0" mass="0.024" fullinertia="1.0648368e-06 5.2059296e-06 5.2059296e-06 0 0 0"/>
-            <geom name="thumb_metacarpal_collision" type="capsule" fromto="0.004 0 0 0.0335 0 0" size="0.00942" rgba="0.80 0.66 0.52 1"/>
-            <site name="thumb_metacarpal_pad" pos="0.01875 0 -0.00942"/>
+          <site name="thumb_flex_proximal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00901065555 0.00568676387 -0.00177155392"/>
+          <site name="thumb_flex_middle.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00284547017 0.00124133146 4.89459989e-05"/>
+          <site name="thumb_flex_distal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00284547017 0.00124133146 4.89459989e-05"/>
+          <site name="thumb_ext_proximal.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00284547017 -0.00367603328 0.00544427028"/>
+          <site name="thumb_ext_middle.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00113818807 -0.00140305215 0.00210379956"/>
+          <site name="thumb_opp.thumb_cmc_rot.parent" class="cyj_tendon_site" pos="0.01 0.00787909954 0.00345250495"/>
+          <site name="thumb_cmc_spring.thumb_cmc_flex.child" class="cyj_tendon_site" pos="0.00284547017 -0.00367603328 0.00544427028"/>
+          <site name="thumb_rot_spring.thumb_cmc_rot.parent" class="cyj_tendon_site" pos="0.01 -0.0012225423 0.00771397371"/>
+          <body name="thumb_metacarpal" pos="0.006 0 0" quat="0.964095404 -0.265556117 0 0">
+            <joint name="thumb_cmc_rot" axis="1 0 0" range="-0.698131701 0.645771823"/>
+            <inertial pos="0.022 0 0" mass="0.024" fullinertia="1.06032e-06 6.53624e-06 6.53624e-06 0 0 0"/>
+            <geom name="thumb_metacarpal_collision" type="capsule" fromto="0.004 0 0 0.04 0 0" size="0.0094" rgba="0.80 0.66 0.52 1"/>
+            <site name="thumb_metacarpal_pad" pos="0.022 0 -0.0094"/>
             <site name="thumb_flex_middle.thumb_cmc_rot.axis" class="cyj_tendon_site" pos="0 0 0"/>
-            <site name="thumb_flex_middle.thumb_mcp.parent" class="cyj_tendon_site" pos="0.0265 0 -0.005"/>
+            <site name="thumb_flex_middle.thumb_mcp.parent" class="cyj_tendon_site" pos="0.033 0 -0.005"/>
             <site name="thumb_flex_distal.thumb_cmc_rot.axis" class="cyj_tendon_site" pos="0 0 0"/>
-            <site name="thumb_flex_distal.thumb_mcp.parent" class="cyj_tendon_site" pos="0.0355 0 -0.0006"/>
+            <site name="thumb_flex_distal.thumb_mcp.parent" class="cyj_tendon_site" pos="0.042 0 -0.0006"/>
             <site name="thumb_ext_middle.thumb_cmc_rot.axis" class="cyj_tendon_site" pos="0 0 0"/>
-            <site name="thumb_ext_middle.thumb_mcp.parent" class="cyj_tendon_site" pos="0.033 0 0.0065"/>
+            <site name="thumb_ext_middle.thumb_mcp.parent" class="cyj_tendon_site" pos="0.0395 0 0.0065"/>
             <site name="thumb_opp.thumb_cmc_rot.child" class="cyj_tendon_site" pos="0.004 0.005 -0.007"/>
-            <site name="thumb_mcp_spring.thumb_mcp.parent" class="cyj_tendon_site" pos="0.033 0 0.0065"/>
+            <site name="thumb_mcp_spring.thumb_mcp.parent" class="cyj_tendon_site" pos="0.0395 0 0.0065"/>
             <site name="thumb_rot_spring.thumb_cmc_rot.child" class="cyj_tendon_site" pos="0.004 -0.005 -0.006"/>
-            <body name="thumb_proximal" pos="0.0375 0 0" quat="1 0 0 0">
-              <joint name="thumb_mcp" axis="0 1 0" range="0 1.04719755"/>
-              <inertial pos="0.0127 0 0" mass="0.014" fullinertia="3.761023e-07 2.06032202e-06 2.06032202e-06 0 0 0"/>
-              <geom name="thumb_proximal_collision" type="capsule" fromto="0 0 0 0.0254 0 0" size="0.00733" rgba="0.80 0.66 0.52 1"/>
-              <site name="thumb_proximal_pad" pos="0.0127 0 -0.00733"/>
+            <body name="thumb_proximal" pos="0.044 0 0" quat="1 0 0 0">
+              <joint name="thumb_mcp" axis="0 1 0" range="0 1.30899694"/>
+              <inertial pos="0.0158 0 0" mass="0.014" fullinertia="4.48e-07 2.86738667e-06 2.86738667e-06 0 0 0"/>
+              <geom name="thumb_proximal_collision" type="capsule" fromto="0 0 0 0.0316 0 0" size="0.008" rgba="0.80 0.66 0.52 1"/>
+              <site name="thumb_proximal_pad" pos="0.0158 0 -0.008"/>
               <site name="thumb_flex_middle.thumb_mcp.child" class="cyj_tendon_site" pos="0.0095 0 -0.00514"/>
               <site name="thumb_flex_distal.thumb_mcp.child" class="cyj_tendon_site" pos="0.002 0 -0.0006"/>
-              <site name="thumb_flex_distal.thumb_ip.parent" class="cyj_tendon_site" pos="0.0166 0 -0.004"/>
+              <site name="thumb_flex_distal.thumb_ip.parent" class="cyj_tendon_site" pos="0.0228 0 -0.004"/>
               <site name="thumb_ext_middle.thumb_mcp.child" class="cyj_tendon_site" pos="0.0045 0 0.0065"/>
               <site name="thumb_mcp_spring.thumb_mcp.child" class="cyj_tendon_site" pos="0.0045 0 0.0065"/>
-              <site name="thumb_ip_spring.thumb_ip.parent" class="cyj_tendon_site" pos="0.023 0 0.0052"/>
-              <body name="thumb_distal" pos="0.0254 0 0" quat="1 0 0 0">
-                <joint name="thumb_ip" axis="0 1 0" range="0 1.3962634"/>
-                <inertial pos="0.007395 0 0" mass="0.01" fullinertia="2.972205e-07 9.09147e-07 9.09147e-07 0 0 0"/>
-                <geom name="thumb_distal_collision" type="capsule" fromto="0 0 0 0.01479 0 0" size="0.00771" rgba="0.80 0.66 0.52 1"/>
-                <site name="thumb_tip" pos="0.0225 0 0"/>
-                <site name="thumb_distal_pad" pos="0.01179 0 -0.00771"/>
+              <site name="thumb_ip_spring.thumb_ip.parent" class="cyj_tendon_site" pos="0.0292 0 0.0052"/>
+              <body name="thumb_distal" pos="0.0316 0 0" quat="1 0 0 0">
+                <joint name="thumb_ip" axis="0 1 0" range="0 1.57079633"/>
+                <inertial pos="0.00905 0 0" mass="0.01" fullinertia="2.8125e-07 1.05363333e-06 1.05363333e-06 0 0 0"/>
+                <geom name="thumb_distal_collision" type="capsule" fromto="0 0 0 0.0181 0 0" size="0.0075" rgba="0.80 0.66 0.52 1"/>
+                <site name="thumb_tip" pos="0.0256 0 0"/>
+                <site name="thumb_distal_pad" pos="0.0181 0 -0.0075"/>
                 <site name="thumb_flex_distal.thumb_ip.child" class="cyj_tendon_site" pos="0.0076 0 -0.004112"/>
                 <site name="thumb_ip_spring.thumb_ip.child" class="cyj_tendon_site" pos="0.0024 0 0.0052"/>
               </body>
@@ -211,7 +211,7 @@
           </body>
         </body>
       </body>
-      <body name="ring_knuckle" pos="0.089 -0.011 -0.0015" quat="0.997679061 -0.052286144 0.00228286235 -0.0435596085">
+      <body name="ring_knuckle" pos="0.089 -0.011 -0.0015" quat="0.999602513 0.0104681957 -0.000274119352 -0.026175513">
         <joint name="ring_mcp_abd" axis="0 0 1" range="-0.261799388 0.261799388"/>
         <inertial pos="0 0 0" mass="0.004" fullinertia="4e-08 4e-08 4e-08 0 0 0"/>
         <site name="ring_flex_proximal.ring_mcp.parent" class="cyj_tendon_site" pos="-0.011 0 -0.005"/>
@@ -265,7 +265,7 @@
           </body>
         </body>
       </body>
-      <body name="little_knuckle" pos="0.08 -0.029 -0.0045" quat="0.990737439 -0.104130701 0.00911025585 -0.0866782945">
+      <body name="little_knuckle" pos="0.08 -0.029 -0.005" quat="0.999390827 0 0 -0.0348994967">
         <joint name="little_mcp_abd" axis="0 0 1" range="-0.261799388 0.261799388"/>
         <inertial pos="0 0 0" mass="0.004" fullinertia="4e-08 4e-08 4e-08 0 0 0"/>
         <site name="little_flex_proximal.little_mcp.parent" class="cyj_tendon_site" pos="-0.011 0 -0.005"/>

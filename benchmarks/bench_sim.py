@@ -1,0 +1,180 @@
+"""MuJoCo validation of the 22 posture grasps: success, real-time factor, wall time.
+
+Two stages, each over a process pool of ``--jobs`` workers (2 cores on the project machine):
+
+1. **plan**: grasp (:func:`cyjplan.plan_grasp`), motion (:func:`cyjplan.plan_motion`) and
+   schedule (:func:`cyjplan.compile_schedule`) per posture on its canonical object; the
+   schedules are saved under ``--cache`` (a later run with the same cache skips this stage);
+2. **validate**: :func:`cyjplan.sim.validate` on every schedule: the figure the issue asks
+   for is this stage's wall time for all 22, and each run's real-time factor (simulated time
+   over that run's wall time, scene building included).
+
+Prints one row per grasp (outcome and cause, simulated time, wall time, real-time factor),
+then the median and p95 real-time factor and both stages' wall times.
+
+``--rule`` plays, instead of the compiler's schedule, the simple-rule schedule of
+``tests/sim_helpers.py`` (motors at full speed to each sample, a fixed 1.2 mm squeeze
+take-up, bang-bang SMA heating): a stand-in that measures the simulation where the compiler
+refuses a motion, and shows what a firmer squeeze does. Its rows are not the pipeline's result.
+
+Run: ``nice python benchmarks/bench_sim.py [--jobs 2] [--cache /tmp/cyjplan-bench-sim]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+import warnings
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+_HAND = None
+
+
+def _hand():
+    global _HAND
+    warnings.filterwarnings("ignore")
+    if _HAND is None:
+        import cyjplan
+
+        _HAND = cyjplan.load_hand()
+    return _HAND
+
+
+def _plan(args: tuple[str, str, int, bool]) -> tuple[str, str, float]:
+    """Plan one posture and save its schedule; returns (posture, error or "", seconds)."""
+    posture_id, cache, seed, rule = args
+    from cyjplan import plan_grasp
+    from cyjplan.exceptions import CyjplanError
+    from cyjplan.motion import plan_motion
+    from cyjplan.objects import load
+    from cyjplan.schedule import compile_schedule
+    from cyjplan.taxonomy import posture
+
+    started = time.perf_counter()
+    hand = _hand()
+    template = posture(posture_id)
+    obj = load(template.object)
+    try:
+        grasp = plan_grasp(hand, obj, template, seed=seed)
+        motion = plan_motion(hand, obj, grasp)
+        if rule:
+            document, timed = _rule_schedule(hand, motion)
+            document["meta"]["trajectory"] = {
+                "times": timed.times.tolist(), "q": timed.q.tolist(),
+                "wrist": timed.wrist.tolist(), "phases": list(timed.phases)}
+            _path(cache, posture_id).write_text(json.dumps(document))
+        else:
+            compile_schedule(hand, motion).save(_path(cache, posture_id))
+    except CyjplanError as e:
+        return posture_id, f"planning failed: {type(e).__name__}: {e}"[:160], 0.0
+    info = {"max_object_mass": grasp.max_object_mass, "mass": obj.mass}
+    _path(cache, posture_id).with_suffix(".grasp.json").write_text(json.dumps(info))
+    return posture_id, "", time.perf_counter() - started
+
+
+def _rule_schedule(hand, motion):
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from sim_helpers import rule_schedule
+
+    return rule_schedule(hand, motion)
+
+
+def _validate(args: tuple[str, str, int, bool]) -> dict:
+    posture_id, cache, seed, rule = args
+    from types import SimpleNamespace
+
+    from cyjplan.schedule import Schedule
+    from cyjplan.sim import validate
+    from cyjplan.taxonomy import posture
+
+    template = posture(posture_id)
+    trajectory = None
+    if rule:
+        schedule = json.loads(_path(cache, posture_id).read_text())
+        saved = schedule["meta"].pop("trajectory")
+        trajectory = SimpleNamespace(**{k: np.array(v) if k != "phases" else tuple(v)
+                                        for k, v in saved.items()})
+    else:
+        schedule = Schedule.load(_path(cache, posture_id))
+    report = validate(_hand(), template.object, schedule, trajectory, posture=template,
+                      seed=seed)
+    return {
+        "posture": posture_id, "object": template.object, "success": report.success,
+        "failure": report.failure, "simulated": report.simulated_time,
+        "wall": report.wall_time, "rtf": report.real_time_factor,
+        "penetration": report.max_penetration, "burned": report.burned_motors,
+        "directions": [d.passed for d in report.directions],
+    }
+
+
+def _path(cache: str, posture_id: str) -> Path:
+    return Path(cache) / (posture_id.replace("/", "__") + ".json")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
+    parser.add_argument("--cache", default="/tmp/cyjplan-bench-sim")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--posture", action="append", help="Only these postures.")
+    parser.add_argument("--json", help="Write the rows as JSON.")
+    parser.add_argument("--rule", action="store_true",
+                        help="Play the simple-rule schedule instead of the compiler's.")
+    args = parser.parse_args()
+    from cyjplan.taxonomy import postures
+
+    ids = args.posture or [p.id for p in postures()]
+    Path(args.cache).mkdir(parents=True, exist_ok=True)
+    if args.rule:
+        args.cache += "-rule"
+    Path(args.cache).mkdir(parents=True, exist_ok=True)
+    todo = [(i, args.cache, args.seed, args.rule) for i in ids
+            if not _path(args.cache, i).exists()]
+    started = time.perf_counter()
+    failed: dict[str, str] = {}
+    if todo:
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            for posture_id, error, _ in pool.map(_plan, todo):
+                if error:
+                    failed[posture_id] = error
+    plan_wall = time.perf_counter() - started
+    ready = [(i, args.cache, args.seed, args.rule) for i in ids if i not in failed]
+    started = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        rows = list(pool.map(_validate, ready))
+    wall = time.perf_counter() - started
+
+    print(f"{'posture':34s} {'object':14s} {'result':8s} {'sim [s]':>7s} {'wall [s]':>8s} "
+          f"{'RTF':>5s}  cause")
+    by_id = {r["posture"]: r for r in rows}
+    for posture_id in ids:
+        if posture_id in failed:
+            print(f"{posture_id:34s} {'':14s} {'no plan':8s} {'':>7s} {'':>8s} {'':>5s}  "
+                  f"{failed[posture_id]}")
+            continue
+        r = by_id[posture_id]
+        print(f"{posture_id:34s} {r['object']:14s} {'ok' if r['success'] else 'FAIL':8s} "
+              f"{r['simulated']:7.1f} {r['wall']:8.2f} {r['rtf']:5.1f}  {r['failure']}")
+    rtf = np.array([r["rtf"] for r in rows])
+    success = sum(r["success"] for r in rows)
+    kind = "simple-rule schedules (not the pipeline)" if args.rule else "compiled schedules"
+    print(f"\nsuccess {success}/{len(ids)} ({kind})")
+    if len(rtf):
+        print(f"real-time factor: median {np.median(rtf):.1f}, p95 (slowest 5 %) "
+              f"{np.percentile(rtf, 5):.1f}, min {rtf.min():.1f}")
+    print(f"wall time, {args.jobs} processes: validation of {len(rows)} grasps {wall:.1f} s; "
+          f"planning {plan_wall:.1f} s ({len(todo)} planned, the rest cached)")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"rows": rows, "failed": failed,
+                                               "wall": wall, "plan_wall": plan_wall}, indent=2))
+
+
+if __name__ == "__main__":
+    main()

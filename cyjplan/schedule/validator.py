@@ -1,0 +1,335 @@
+r"""``validate_schedule``: the hardware rules a schedule breaks, as :class:`Violation` records.
+
+Structure (checked first; a schedule that breaks any of these is not simulated):
+
+- ``format``: not the JSON format (only when the schedule is given as text, a file or a
+  mapping; :meth:`Schedule.load` raises :class:`~cyjplan.exceptions.ScheduleFormatError`).
+- ``hand_mismatch``: written for another hand.
+- ``unknown_channel``: a channel record or an event names a channel the hand does not have
+  (or, for an event, one the schedule does not declare).
+- ``channel_mismatch``: the channel records are not the hand's 32 channels in order, with
+  their kind and the pins of :data:`~cyjplan.schedule.pins.PIN_MAP` (the firmware drives that
+  map and no other).
+- ``bad_action``: an action the channel's kind does not have (``on`` for a motor, ``fwd``
+  for an SMA).
+- ``event_order``: an event before time 0, before the one listed ahead of it, or a second
+  event of the same channel at the same time.
+
+Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.schedule.executed`):
+
+- ``motor_stroke``: a motor commanded past either end of its 20 mm stroke (its nut position,
+  the integral of its commands from ``meta.initial``, leaves [0, 20] mm).
+- ``sma_stroke``: an SMA contracting further than its usable stroke: the 18 mm of the module,
+  or less where its tendon's joints reach the end of their range first (the wire would then
+  pull its joint into the stop with its full recovery force).
+- ``sma_on_time``: a relay kept on, at a duty whose steady state is above the wire's safe
+  temperature, for longer than that duty takes to bring a cold wire to it
+  (``heating_time(max_safe_temperature, duty)``: 2.31 s at full power). A rule the firmware can
+  check without a thermal model.
+- ``sma_temperature``: the thermal model's wire temperature above the safe limit (130 degC),
+  from any sequence of duties (e.g. bursts too close together).
+- ``antagonists``: two channels that pull against each other on a joint (a flexor and its
+  extensor, the thumb's abductor and adductor) both carrying more than
+  :data:`ANTAGONIST_TENSION` at once.
+- ``motor_overload``: a motor driven while its tendon's tension is above the overload tension
+  (60.17 N, the motor burns out). The tension is the statics estimate of the reconstruction:
+  elastic tendons holding the return springs, the antagonists and the joint stops at the
+  executed pose. Loads from an object are not in a schedule and are not included (the grasp
+  planner's holding analysis and the MuJoCo validation cover them).
+- ``self_collision``: the executed path passes through the hand itself, by more than
+  :data:`~cyjplan.schedule.executed.PLANNED_OVERLAP` beyond what the schedule's own plan
+  (``meta.plan``) does in that phase (a grasp's squeeze presses the fingers into the object,
+  which stops them; without the object they would meet). Without a plan, any overlap.
+
+Times in [s].
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ..actuators.sma import heating_time, initial_state, sma_step, steady_state_temperature
+from ..exceptions import ScheduleFormatError
+from ..hand import Hand
+from .actuation import Actuation
+from .executed import (
+    Commands,
+    ExecutedPath,
+    motor_positions,
+    planned_clearance,
+    reconstruct,
+)
+from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
+from .pins import PIN_MAP
+from .sma_control import effective_stroke
+
+RULES: Mapping[str, str] = {
+    "format": "not the cyjplan.schedule JSON format",
+    "hand_mismatch": "written for another hand",
+    "unknown_channel": "a channel the hand (or the schedule) does not have",
+    "channel_mismatch": "channel records differ from the hand's channels and pin map",
+    "bad_action": "an action the channel's kind does not have",
+    "event_order": "events not in time order, before 0, or twice at one time",
+    "motor_stroke": "motor commanded past the ends of its stroke",
+    "sma_stroke": "SMA contracting beyond its usable stroke",
+    "sma_on_time": "SMA relay on too long at an unsafe duty",
+    "sma_temperature": "SMA wire above its safe temperature",
+    "antagonists": "antagonist channels pulling together",
+    "motor_overload": "motor driven above its overload tension",
+    "self_collision": "the executed path collides with itself",
+}
+"""Every rule, by name."""
+
+ANTAGONIST_TENSION = 1.0
+"""Two antagonists both above this tension [N] are pulling against each other."""
+
+STROKE_TOLERANCE = 5e-6
+"""Slack allowed beyond a motor's stroke [m] (millisecond rounding of the commands)."""
+
+SMA_STROKE_TOLERANCE = 0.2e-3
+"""Slack allowed beyond an SMA's usable stroke [m]: the tendon stretch of holding a joint at
+the end of its range against its return spring (2 N at 35 kN/m is 0.06 mm), with margin."""
+
+
+class Violation(NamedTuple):
+    """One broken rule.
+
+    Attributes:
+        rule: The rule's name (:data:`RULES`).
+        channel: The channel concerned, or None.
+        time: When [s], or None (structure).
+        message: What is wrong.
+    """
+
+    rule: str
+    channel: str | None
+    time: float | None
+    message: str
+
+    def __str__(self) -> str:
+        where = self.channel or "-"
+        when = f"{self.time:.3f} s" if self.time is not None else "-"
+        return f"[{self.rule}] {where} at {when}: {self.message}"
+
+
+def _as_schedule(value: Any) -> Schedule:
+    if isinstance(value, Schedule):
+        return value
+    if isinstance(value, Mapping):
+        return Schedule.from_dict(dict(value))
+    if isinstance(value, (bytes, bytearray)):
+        return Schedule.from_json(bytes(value))
+    if isinstance(value, Path) or (isinstance(value, str) and not value.lstrip().startswith("{")):
+        return Schedule.load(value)
+    if isinstance(value, str):
+        return Schedule.from_json(value)
+    raise ScheduleFormatError("", f"expected a Schedule, JSON text, a path or a mapping, got "
+                                  f"{type(value).__name__}")
+
+
+def structure_violations(hand: Hand, schedule: Schedule) -> list[Violation]:
+    """The structural rules (module docstring) a schedule breaks."""
+    out: list[Violation] = []
+    if schedule.hand != hand.spec.name:
+        out.append(Violation("hand_mismatch", None, None,
+                             f"the schedule is for {schedule.hand!r}, this hand is "
+                             f"{hand.spec.name!r}"))
+    kinds = {c.name: c.kind for c in hand.channels}
+    declared: dict[str, str] = {}
+    for record in schedule.channels:
+        if record.name not in kinds:
+            out.append(Violation("unknown_channel", record.name, None,
+                                 f"the hand has no channel {record.name!r}; its channels: "
+                                 f"{', '.join(kinds)}"))
+            continue
+        if record.name in declared:
+            out.append(Violation("channel_mismatch", record.name, None, "declared twice"))
+        declared[record.name] = record.kind
+        if record.kind != kinds[record.name]:
+            out.append(Violation("channel_mismatch", record.name, None,
+                                 f"kind {record.kind!r}, the hand's is {kinds[record.name]!r}"))
+        if dict(record.pins) != dict(PIN_MAP[record.name]):
+            out.append(Violation("channel_mismatch", record.name, None,
+                                 f"pins {dict(record.pins)}, the pin map's are "
+                                 f"{dict(PIN_MAP[record.name])}"))
+    names = [r.name for r in schedule.channels if r.name in kinds]
+    if names != list(kinds) and not any(v.rule == "channel_mismatch" for v in out):
+        missing = [n for n in kinds if n not in declared]
+        detail = f"missing {', '.join(missing)}" if missing else "not in the hand's order"
+        out.append(Violation("channel_mismatch", None, None,
+                             f"the channels must be the hand's 32, in its order: {detail}"))
+    previous = -math.inf
+    seen: set[tuple[str, float]] = set()
+    for i, event in enumerate(schedule.events):
+        if event.channel not in declared:
+            known = event.channel in kinds
+            out.append(Violation("unknown_channel", event.channel, event.t,
+                                 f"event {i} names a channel the schedule does not declare"
+                                 if known else f"event {i}: the hand has no channel "
+                                 f"{event.channel!r}"))
+        else:
+            allowed = MOTOR_ACTIONS if declared[event.channel] == "motor" else SMA_ACTIONS
+            if event.action not in allowed:
+                out.append(Violation("bad_action", event.channel, event.t,
+                                     f"event {i}: {event.action!r} is not a "
+                                     f"{declared[event.channel]} action ({', '.join(allowed)})"))
+        if event.t < 0.0:
+            out.append(Violation("event_order", event.channel, event.t,
+                                 f"event {i} is before time 0"))
+        elif event.t < previous:
+            out.append(Violation("event_order", event.channel, event.t,
+                                 f"event {i} at {event.t:.6g} s comes after one at "
+                                 f"{previous:.6g} s"))
+        if (event.channel, event.t) in seen:
+            out.append(Violation("event_order", event.channel, event.t,
+                                 f"event {i}: a second event of the channel at the same time"))
+        seen.add((event.channel, event.t))
+        previous = max(previous, event.t)
+    return out
+
+
+def _first(times: np.ndarray, mask: np.ndarray) -> float | None:
+    index = np.flatnonzero(mask)
+    return float(times[index[0]]) if len(index) else None
+
+
+def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
+                       actuation: Actuation | None = None) -> list[Violation]:
+    """The physical rules (module docstring) a structurally valid schedule breaks."""
+    act = actuation or Actuation(hand)
+    path = executed if executed is not None else reconstruct(hand, schedule, act)
+    commands = Commands.from_schedule(schedule, act.names)
+    out: list[Violation] = []
+    motor, sma = act.motor, act.sma
+    stroke = motor.stroke
+    for j, c in enumerate(act.motor_index):
+        name = act.names[int(c)]
+        knots = np.unique(np.concatenate([commands.times[int(c)], [0.0, schedule.duration]]))
+        start = float(path.motor_travel[0, j])
+        travel = motor_positions(commands, int(c), start, motor.speed, stroke, knots, clip=False)
+        bad = (travel < -STROKE_TOLERANCE) | (travel > stroke + STROKE_TOLERANCE)
+        when = _first(knots, bad)
+        if when is not None:
+            value = travel[np.flatnonzero(bad)[0]]
+            out.append(Violation("motor_stroke", name, when,
+                                 f"nut at {value * 1e3:.3f} mm, outside its 0..{stroke * 1e3:.0f} "
+                                 "mm stroke"))
+        over = (path.tensions[:, c] > motor.overload_tension) & (path.motor_command[:, j] != 0)
+        when = _first(path.times, over)
+        if when is not None:
+            value = path.tensions[np.flatnonzero(over)[0], c]
+            out.append(Violation("motor_overload", name, when,
+                                 f"driven at {value:.1f} N, above the {motor.overload_tension:.2f}"
+                                 " N overload tension"))
+    safe = sma.max_safe_temperature
+    for c in act.sma_index:
+        name = act.names[int(c)]
+        changes, values = commands.times[int(c)], commands.values[int(c)]
+        if len(changes) == 0:
+            continue
+        record = act.channels[int(c)]
+        # exact states at every change and sample: the extremes of T and y lie at them
+        times = np.unique(np.concatenate([changes, path.times]))
+        state, now, duty, k = initial_state(sma), 0.0, 0.0, 0
+        temperatures, strokes = [], []
+        for t in times:
+            while k < len(changes) and changes[k] <= t:
+                state = sma_step(sma, state, duty, max(changes[k] - now, 0.0))
+                now, duty = max(now, changes[k]), values[k]
+                k += 1
+            state = sma_step(sma, state, duty, max(t - now, 0.0))
+            now = max(now, t)
+            temperatures.append(state.temperature)
+            strokes.append(effective_stroke(sma, state))
+        temperatures_a, strokes_a = np.array(temperatures), np.array(strokes)
+        when = _first(times, temperatures_a > safe + 1e-6)
+        if when is not None:
+            out.append(Violation("sma_temperature", name, when,
+                                 f"wire at {temperatures_a.max():.1f} degC, above its {safe:.0f} "
+                                 "degC limit"))
+        usable = record.usable_stroke
+        when = _first(times, strokes_a > usable + SMA_STROKE_TOLERANCE)
+        if when is not None:
+            out.append(Violation("sma_stroke", name, when,
+                                 f"contracts {strokes_a.max() * 1e3:.2f} mm, beyond its usable "
+                                 f"{usable * 1e3:.2f} mm"))
+        bounds = np.append(changes, max(schedule.duration, changes[-1]))
+        for i in range(len(changes)):
+            level = float(values[i])
+            if steady_state_temperature(sma, level) <= safe:
+                continue
+            run_end = i
+            while run_end + 1 < len(changes) and steady_state_temperature(
+                sma, float(values[run_end + 1])
+            ) > safe:
+                run_end += 1
+            if i > 0 and steady_state_temperature(sma, float(values[i - 1])) > safe:
+                continue  # inside a run already checked
+            length = float(bounds[run_end + 1] - changes[i])
+            lowest = float(min(values[i:run_end + 1]))
+            limit = heating_time(sma, safe, lowest)
+            if length > limit + 1e-3:
+                out.append(Violation("sma_on_time", name, float(changes[i]),
+                                     f"on for {length:.2f} s at duty >= {lowest:.2f}, longer "
+                                     f"than the {limit:.2f} s that heats a cold wire to "
+                                     f"{safe:.0f} degC"))
+    for a, b in act.antagonist_pairs:
+        both = (path.tensions[:, a] > ANTAGONIST_TENSION) & (
+            path.tensions[:, b] > ANTAGONIST_TENSION)
+        when = _first(path.times, both)
+        if when is not None:
+            i = int(np.flatnonzero(both)[0])
+            out.append(Violation("antagonists", act.names[a], when,
+                                 f"{act.names[a]} ({path.tensions[i, a]:.1f} N) and "
+                                 f"{act.names[b]} ({path.tensions[i, b]:.1f} N) pull against "
+                                 "each other"))
+    allowed = planned_clearance(hand, schedule) if np.any(path.distances < 0.0) else None
+    for overlap in np.flatnonzero(path.distances < 0.0):
+        k = int(overlap)
+        i = int(path.checked[k])
+        if allowed is not None and path.distances[k] < allowed(float(path.times[i])):
+            pair = path.pairs[k]
+            out.append(Violation("self_collision", None, float(path.times[i]),
+                                 f"{pair[0]} and {pair[1]} overlap by "
+                                 f"{-path.distances[k] * 1e3:.2f} mm"))
+            break
+    return out
+
+
+def validate_schedule(
+    hand: Hand,
+    schedule: Schedule | str | Path | bytes | Mapping[str, Any],
+    executed: ExecutedPath | None = None,
+    actuation: Actuation | None = None,
+) -> list[Violation]:
+    """Every rule the schedule breaks (module docstring), in time order.
+
+    Args:
+        hand: The hand.
+        schedule: A :class:`Schedule`, or its JSON (text, bytes, a file path, a mapping).
+        executed: Its reconstruction, if already made (:func:`~cyjplan.schedule.reconstruct`).
+        actuation: The actuation model (default: built from ``hand``).
+
+    Returns:
+        The violations (empty: the schedule is safe to run). The physical rules are only
+        checked when the structural ones all pass.
+    """
+    try:
+        parsed = _as_schedule(schedule)
+    except ScheduleFormatError as e:
+        return [Violation("format", None, None, str(e))]
+    out = structure_violations(hand, parsed)
+    if not out:
+        out = physics_violations(hand, parsed, executed, actuation)
+    return sorted(out, key=lambda v: (-1.0 if v.time is None else v.time, v.rule))
+
+
+def violations_json(violations: list[Violation]) -> str:
+    """The violations as a JSON list of ``{"rule", "channel", "time", "message"}``."""
+    return json.dumps([v._asdict() for v in violations], indent=2)

@@ -1,0 +1,148 @@
+"""The host's link rules (docs/protocol.md, 7.2) against a scripted device, no simulator."""
+
+import threading
+import time
+
+import pytest
+
+from cyjplan.exceptions import DeviceRefused, LinkError
+from cyjplan.hardware.frames import FrameDecoder, encode_frame
+from cyjplan.hardware.link import Link
+from cyjplan.hardware.messages import (
+    BriefStatus,
+    DeviceState,
+    Flag,
+    MessageType,
+    Nack,
+    NackReason,
+    Outcome,
+)
+
+
+class ScriptedPort:
+    """A port whose 'device' answers each sequenced frame through ``script(frame, n)``, where
+    n counts the transmissions of that (type, seq); it returns the frames to send back."""
+
+    def __init__(self, script):
+        self.script = script
+        self.decoder = FrameDecoder()
+        self.inbox = bytearray()
+        self.lock = threading.Condition()
+        self.seen = {}
+        self.heartbeats = 0
+        self.closed = False
+
+    def write(self, data):
+        for frame in self.decoder.feed(data):
+            if frame.type == MessageType.HEARTBEAT:
+                self.heartbeats += 1
+                continue
+            key = (frame.type, frame.seq)
+            self.seen[key] = self.seen.get(key, 0) + 1
+            with self.lock:
+                for answer in self.script(frame, self.seen[key]):
+                    self.inbox += answer
+                self.lock.notify_all()
+        return len(data)
+
+    def read(self, size=1):
+        with self.lock:
+            if not self.inbox:
+                self.lock.wait(0.01)
+            data = bytes(self.inbox[:size])
+            del self.inbox[:size]
+        return data
+
+    @property
+    def in_waiting(self):
+        return len(self.inbox)
+
+    def close(self):
+        self.closed = True
+
+
+def ack(frame):
+    status = BriefStatus(frame.type, DeviceState.IDLE, Outcome.NONE, Flag(0), 4096, 0, 0, 0)
+    return encode_frame(MessageType.ACK, frame.seq, status.pack())
+
+
+def nack(frame, reason, detail=0, seq=None, type_=None):
+    payload = Nack(frame.type if type_ is None else type_, reason, detail).pack()
+    return encode_frame(MessageType.NACK, frame.seq if seq is None else seq, payload)
+
+
+def make_link(script, **options):
+    options.setdefault("heartbeat_period", 0)
+    options.setdefault("extra_timeout", 0.02)
+    port = ScriptedPort(script)
+    return Link(port, **options), port
+
+
+def test_an_acknowledged_request_advances_the_sequence():
+    link, port = make_link(lambda f, n: [ack(f)])
+    with link:
+        for seq in range(3):
+            frame, attempts = link.request(MessageType.QUERY)
+            assert (frame.seq, attempts) == (seq, 1)
+    assert link.seq == 3 and link.stats.retransmits == 0 and port.closed
+
+
+def test_a_lost_frame_is_retransmitted_identically():
+    link, port = make_link(lambda f, n: [] if n == 1 else [ack(f)])
+    with link:
+        frame, attempts = link.request(MessageType.START)
+    assert attempts == 2 and link.stats.retransmits == 1 and link.stats.timeouts == 1
+    assert port.seen[(MessageType.START, 0)] == 2  # same type and seq both times
+    assert link.seq == 1
+
+
+def test_bad_frame_nack_triggers_an_immediate_retransmission():
+    link, _ = make_link(lambda f, n: [nack(f, NackReason.BAD_FRAME, seq=0, type_=0)]
+                        if n == 1 else [ack(f)], extra_timeout=5.0)
+    started = time.monotonic()
+    with link:
+        _, attempts = link.request(MessageType.QUERY)
+    assert attempts == 2 and link.stats.bad_frame_nacks == 1
+    assert time.monotonic() - started < 1.0  # did not wait for the 5 s timeout
+
+
+def test_stale_answers_are_ignored():
+    def script(frame, n):
+        wrong_seq = encode_frame(MessageType.ACK, (frame.seq + 7) & 0xFF, BriefStatus(
+            frame.type, DeviceState.IDLE, Outcome.NONE, Flag(0), 0, 0, 0, 0).pack())
+        wrong_type = encode_frame(MessageType.ACK, frame.seq, BriefStatus(
+            MessageType.START, DeviceState.IDLE, Outcome.NONE, Flag(0), 0, 0, 0, 0).pack())
+        return [wrong_seq, wrong_type, b"\x05garbage\x00", ack(frame)]
+
+    link, _ = make_link(script)
+    with link:
+        frame, attempts = link.request(MessageType.QUERY)
+    assert attempts == 1 and BriefStatus.unpack(frame.payload).acked_type == MessageType.QUERY
+    assert link.stats.stale == 2 and link.stats.rx_errors == 1
+
+
+def test_a_refusal_raises_with_its_reason_and_frees_the_sequence_number():
+    link, _ = make_link(lambda f, n: [nack(f, NackReason.BUFFER_FULL, 12)])
+    with link, pytest.raises(DeviceRefused) as refused:
+        link.request(MessageType.LOAD, b"\x00" * 6)
+    assert refused.value.reason == "BUFFER_FULL" and refused.value.detail == 12
+    assert link.seq == 0  # a NACK had no effect: the same seq is used again
+
+
+def test_silence_raises_link_error_after_every_attempt():
+    link, port = make_link(lambda f, n: [], max_attempts=3, extra_timeout=0.005)
+    with link, pytest.raises(LinkError, match="3 transmissions"):
+        link.request(MessageType.QUERY)
+    assert port.seen[(MessageType.QUERY, 0)] == 3
+
+
+def test_heartbeats_run_on_their_own_clock():
+    link, port = make_link(lambda f, n: [], heartbeat_period=0.01)
+    with link:
+        link.heartbeats(True)
+        time.sleep(0.3)
+        link.heartbeats(False)
+        count = port.heartbeats
+        time.sleep(0.1)
+    assert 10 <= count <= 40 and port.heartbeats <= count + 1
+    assert link.stats.max_heartbeat_gap < 0.2
