@@ -35,6 +35,7 @@ from .ik import (
     solve_ik,
 )
 from .motion.gesture_motion import gesture_trajectory
+from .motion.grasp_motion import plan_grasp_motion, plan_motion
 from .motion.trajectory import Trajectory
 from .schedule import Schedule, Violation, compile_schedule, validate_schedule
 from .taxonomy import Posture, postures
@@ -89,6 +90,8 @@ __all__ = [
     "Schedule",
     "ScheduleFormatError",
     "Trajectory",
+    "plan_grasp_motion",
+    "plan_motion",
     "UnsafeSchedule",
     "Violation",
     "compile_schedule",
