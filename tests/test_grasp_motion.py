@@ -8,7 +8,7 @@ from cyjplan.exceptions import NoSolutionFound
 from cyjplan.grasp.contact_geometry import HandObjectDistances
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.grasp.planner import plan_grasp
-from cyjplan.motion import plan_motion
+from cyjplan.motion import plan_grasp_motion, plan_motion
 from cyjplan.objects import load
 
 PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
@@ -24,8 +24,7 @@ def test_motion_of_a_grasp(hand, posture):
 
     template = get(posture)
     obj = load(template.object)
-    grasp = plan_grasp(hand, obj, template)
-    motion = plan_motion(hand, obj, grasp)
+    grasp, motion = plan_grasp_motion(hand, obj, template.id)
     # Phases appear in order, each at least once.
     kinds = [phase.split(":")[0] for phase in motion.phases]
     order = [PHASES.index(k) for k in kinds]
