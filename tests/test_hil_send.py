@@ -62,6 +62,25 @@ def test_compiled_gesture_runs_at_its_scheduled_times(mega, gesture, hand,
     assert report.max_event_error <= 2.0
 
 
+def test_compiled_grasp_runs_at_its_scheduled_times(mega, hand):
+    """A grasp schedule (plan_grasp -> plan_motion -> compile_schedule) through send()."""
+    import cyjplan
+    from cyjplan.motion import Trajectory
+
+    grasp = cyjplan.plan_grasp(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
+    motion = cyjplan.plan_motion(hand, "cylinder_medium", grasp)
+    schedule = cyjplan.compile_schedule(hand, Trajectory.from_samples(motion))
+    assert cyjplan.validate_schedule(hand, schedule) == []
+    result = send(schedule, mega.port, hand=hand)
+    assert result.outcome is Outcome.COMPLETED
+    prepared = prepare(schedule, check=False)
+    assert result.executed == prepared.stream.n_events == len(schedule.events)
+    report = check_against_schedule(mega.log(), prepared)
+    print(f"\ngrasp 3-medium-wrap: {prepared.stream.n_events} events, max |error| "
+          f"{report.max_event_error:.3f} ms (simulated)")
+    assert report.max_event_error <= 2.0
+
+
 def test_stop_switches_every_output_off_within_1_ms(mega, gesture, hand,
                                                     record_property):
     def interrupt(progress):
