@@ -3,7 +3,7 @@ import pytest
 
 from cyjplan import InvalidInput, OutOfLimits, Trajectory, UnknownName, Unreachable
 from cyjplan.motion import gesture_trajectory
-from cyjplan.motion.gesture_motion import reachable_bounds, sma_coordinates
+from cyjplan.tendons.reach import reachable_bounds, sma_coordinates
 
 
 def _simple(hand, n=3):

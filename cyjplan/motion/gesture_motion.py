@@ -40,6 +40,7 @@ from ..ik import (
     VelocityLimit,
     solve_ik,
 )
+from ..tendons.reach import reachable_bounds, sma_coordinates
 from .trajectory import JOINT_SPEED, Trajectory
 
 UNREACHABLE_ANGLE = np.radians(2.0)
@@ -133,35 +134,6 @@ def _thin(hand: Hand, path: np.ndarray) -> list[int]:
             keep.add(k)
             stack += [(first, k), (k, last)]
     return sorted(keep)
-
-
-def sma_coordinates(hand: Hand) -> NDArray[np.bool_]:
-    """Mask of the coordinates no motor channel crosses (only SMAs and springs move them)."""
-    middle = 0.5 * (hand.lower + hand.upper)
-    arms = np.asarray(hand.moment_arms(middle))
-    motors = [i for i, c in enumerate(hand.channels) if c.kind == "motor"]
-    return ~np.any(np.abs(arms[motors]) > 1e-9, axis=0)
-
-
-def reachable_bounds(hand: Hand) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Joint bounds [rad] the actuators can reach from the open hand.
-
-    A coordinate only SMAs drive is bounded to the side of the open hand towards which some
-    SMA's tendon shortens (the way it pulls); the other coordinates keep their ranges.
-    """
-    middle = 0.5 * (hand.lower + hand.upper)
-    arms = np.asarray(hand.moment_arms(middle))
-    smas = [i for i, c in enumerate(hand.channels) if c.kind == "sma"]
-    lower, upper = hand.lower.copy(), hand.upper.copy()
-    rest = hand.neutral()
-    for j in np.flatnonzero(sma_coordinates(hand)):
-        pulls_up = bool(np.any(arms[smas, j] < -1e-9))
-        pulls_down = bool(np.any(arms[smas, j] > 1e-9))
-        if pulls_up and not pulls_down:
-            lower[j] = max(lower[j], rest[j])
-        elif pulls_down and not pulls_up:
-            upper[j] = min(upper[j], rest[j])
-    return lower, upper
 
 
 def _monotone(hand: Hand, path: np.ndarray) -> np.ndarray:

@@ -289,7 +289,7 @@ class _Compiler:
                     f"the rest ({np.degrees(act.q_open[j]):.1f} deg) where the cold "
                     f"{record.name} module holds it: one SMA pulls this joint, one way only "
                     "(docs/schedule-format.md); keep it between the rest and the SMA's side "
-                    "(cyjplan.motion.gesture_motion.reachable_bounds)",
+                    "(cyjplan.tendons.reach.reachable_bounds)",
                     shortfall,
                 )
 
