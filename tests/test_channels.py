@@ -73,11 +73,9 @@ def test_unknown_channel_lists_the_valid_names():
 
 
 def test_joint_names_and_ranges_match_the_hand_model():
-    spec_module = pytest.importorskip("cyjplan.model.spec")
-    try:
-        spec = spec_module.load_spec()
-    except Exception as e:  # the model is being finished elsewhere  # noqa: BLE001
-        pytest.skip(f"hand spec not loadable: {e}")
+    from cyjplan.model.spec import load_spec
+
+    spec = load_spec()
     assert spec.joint_names == JOINT_NAMES
     for joint in spec.joints:
         lower, upper = JOINT_RANGES[joint.name]

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from cyjplan import RenderError, UnknownName
+from cyjplan import UnknownName
 from cyjplan import gestures as G
 
 
@@ -46,11 +46,8 @@ def test_unblocked_gestures_reach_their_nominal_pose(library):
 
 
 def test_contact_sheet(hand, library, tmp_path):
-    try:
-        path = G.contact_sheet(hand, tmp_path / "sheet.png", library, ("00000", "11111"),
-                               columns=2, tile=64)
-    except RenderError as e:
-        pytest.skip(f"no offscreen rendering here: {e}")
+    path = G.contact_sheet(hand, tmp_path / "sheet.png", library, ("00000", "11111"),
+                           columns=2, tile=64)
     from PIL import Image
 
     assert Image.open(path).size == (128, 64)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..generated import run, stale
 from ..paths import robot_dir
 from .mjcf import write_mjcf
 from .spec import load_spec
@@ -34,25 +35,12 @@ def generated_files(folder: Path | None = None) -> dict[Path, str]:
 
 def stale_files(folder: Path | None = None) -> list[Path]:
     """Return the generated files whose committed text differs from a fresh generation."""
-    return [
-        path
-        for path, text in generated_files(folder).items()
-        if not path.exists() or path.read_text() != text
-    ]
+    return stale(generated_files(folder))
 
 
 def main(argv: list[str] | None = None) -> int:
     """Write the files, or with ``--check`` report stale ones (exit 1)."""
-    argv = sys.argv[1:] if argv is None else argv
-    if "--check" in argv:
-        stale = stale_files()
-        for path in stale:
-            print(f"stale: {path}")
-        return 1 if stale else 0
-    for path, text in generated_files().items():
-        path.write_text(text)
-        print(f"wrote {path}")
-    return 0
+    return run(generated_files, sys.argv[1:] if argv is None else argv)
 
 
 if __name__ == "__main__":
