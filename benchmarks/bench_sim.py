@@ -48,9 +48,8 @@ def _hand():
 def _plan(args: tuple[str, str, int, bool]) -> tuple[str, str, float]:
     """Plan one posture and save its schedule; returns (posture, error or "", seconds)."""
     posture_id, cache, seed, rule = args
-    from cyjplan import plan_grasp
     from cyjplan.exceptions import CyjplanError
-    from cyjplan.motion import plan_motion
+    from cyjplan.motion import plan_grasp_motion
     from cyjplan.objects import load
     from cyjplan.schedule import compile_schedule
     from cyjplan.taxonomy import posture
@@ -60,8 +59,7 @@ def _plan(args: tuple[str, str, int, bool]) -> tuple[str, str, float]:
     template = posture(posture_id)
     obj = load(template.object)
     try:
-        grasp = plan_grasp(hand, obj, template, seed=seed)
-        motion = plan_motion(hand, obj, grasp)
+        grasp, motion = plan_grasp_motion(hand, obj, template.id)
         if rule:
             document, timed = _rule_schedule(hand, motion)
             document["meta"]["trajectory"] = {

@@ -267,3 +267,18 @@ class SimulationError(CyjplanError):
     def __init__(self, message: str, time: float = float("nan")):
         self.time = time
         super().__init__(message)
+
+
+class MissingExtra(CyjplanError, ImportError):
+    """An optional dependency is not installed.
+
+    Attributes:
+        extra: The extra of cyjplan that installs it (``pip install "cyjplan[EXTRA]"``).
+        needed_by: What needs it.
+    """
+
+    def __init__(self, extra: str, needed_by: str):
+        self.extra = extra
+        self.needed_by = needed_by
+        super().__init__(f"{needed_by} needs the {extra!r} extra: pip install \"cyjplan[{extra}]\""
+                         f" (or, from a clone, pip install -e \".[{extra}]\")")

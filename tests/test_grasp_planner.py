@@ -16,13 +16,9 @@ from cyjplan.taxonomy import postures
 #: Postures whose grasp the planner does not find yet, with the reason it must report.
 #: Each is in the issue note; a fix makes the test below fail until the entry is removed.
 KNOWN_SHORTFALLS: dict[str, str] = {
-    # The thumb pad and the index's radial side end on the card's or key's edges, not across
-    # its faces, from every start tried, with the thumb's rotation held at rest (its SMA cannot
-    # hold it a few degrees out).
+    # The thumb pad ends by the card's corner, not across the index's radial side, from every
+    # start tried (the key's lateral pinch, on a smaller face, works).
     "schlesinger/side-pinch": "no closure",
-    "cutkosky/16-lateral-pinch": "no closure",
-    # Five pads on a 40 mm ball: from every start the ball ends out of reach of some pads.
-    "cutkosky/13-precision-sphere": "unreachable contact",
 }
 
 IDS = [p.id for p in postures()]
@@ -67,6 +63,9 @@ def test_posture_grasp_on_its_canonical_object(hand, posture):
     # Penetration <= 1 mm, on the real mesh, from the final pose alone.
     assert max(penetrations(hand, grasp.q, obj, pose).values()) <= 1e-3
     assert hand.min_self_distance(grasp.q)[0] > 0.0
+    # Clear of what the object rests on (the planner's own figure; tests/test_support.py
+    # measures it again).
+    assert grasp.support_clearance > 0.0
     # Limits and coupling.
     assert hand.within_limits(grasp.q)
     values = hand.joint_values(grasp.q)

@@ -48,6 +48,9 @@ class Grasp:
         max_object_mass: Largest mass the actuators hold in this grasp [kg].
         penetration: Deepest hand-object overlap, measured with python-fcl [m].
         self_distance: Smallest distance between two hand links [m].
+        support: What the object rests on before the grasp (:mod:`cyjplan.grasp.support`).
+        support_clearance: Smallest distance from the hand to that support [m] (inf for the
+            hand itself).
         solve_time: Wall time of the synthesis [s].
         seed: The seed index that produced it.
     """
@@ -65,6 +68,8 @@ class Grasp:
     max_object_mass: float
     penetration: float
     self_distance: float
+    support: str
+    support_clearance: float
     solve_time: float
     seed: int
 

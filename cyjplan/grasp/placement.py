@@ -87,7 +87,7 @@ def nominal_placement(
             R = _rz(np.radians(-12.0)) @ _rx(-np.pi / 2)
             center = np.array([0.070, -0.004, PALM_SURFACE - 0.5 * ex - 0.004])
         elif shape == "flat":
-            R = _rx(np.pi)
+            R = np.eye(3)  # lying on its support, the palm comes down onto it
             center = np.array([0.080, -0.004, PALM_SURFACE - 0.5 * ez - 0.003])
         else:
             R = np.eye(3)

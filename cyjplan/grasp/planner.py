@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -18,6 +19,7 @@ from .holding import DIRECTIONS, ContactSet, holding_allocation, max_object_mass
 from .object_parts import convex_parts
 from .placement import HANDLES, Handle, nominal_placement, perturbed
 from .quality import grasp_quality, gravity_wrench, resists_wrench
+from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
 from .verify import penetrations
 
@@ -25,6 +27,9 @@ CONTACT_DISTANCE = 1e-3  # [m] a link within this of the object touches it
 MAX_PENETRATION = 1e-3  # [m]
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
+HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends the search
+PATCH_SAMPLES = 5  # points along a touching capsule's axis
+PATCH_SPACING = 0.004  # [m] smallest distance between two contacts of one link
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -46,24 +51,56 @@ def _back_off(distances: HandObjectDistances, q, pose: pin.SE3, direction) -> pi
     return pose
 
 
-def _contacts(obj: GraspObject, links, object_pose: pin.SE3) -> tuple[Contact, ...]:
-    """Contacts on the real mesh: links whose surface comes within 1 mm of it.
+def _patch_points(distances: HandObjectDistances, near) -> list[tuple[str, np.ndarray, float]]:
+    """Points of each touching capsule's axis (palm frame) and the capsule's radius [m].
 
-    The optimiser's witness point on each link near the object's convex parts is projected
-    onto the mesh (exact closest point); the link touches where that gap is within 1 mm.
+    A soft pad lying along a surface touches it along a line, not at one point: the axis is
+    sampled at :data:`PATCH_SAMPLES` points (the witness point's own projection included),
+    each of which becomes a contact where the capsule's surface is within 1 mm of the object.
+    """
+    geometry = distances.hand.collision_model.geometryObjects
+    index = {g.name.removesuffix("_collision"): i for i, g in enumerate(geometry)}
+    out = []
+    for p in near:
+        i = index.get(p.name)
+        shape = geometry[i].geometry if i is not None else None
+        if not isinstance(shape, coal.Capsule):
+            out.append((p.name, p.point_hand, 0.0))
+            continue
+        placement = distances.geometry_data.oMg[i]
+        axis = placement.rotation[:, 2]
+        for s in np.linspace(-shape.halfLength, shape.halfLength, PATCH_SAMPLES):
+            out.append((p.name, placement.translation + s * axis, float(shape.radius)))
+    return out
+
+
+def _contacts(obj: GraspObject, distances: HandObjectDistances, links,
+              object_pose: pin.SE3) -> tuple[Contact, ...]:
+    """Contacts on the real mesh: where a link's surface comes within 1 mm of it.
+
+    Links within 1 mm of the object's convex parts are sampled along their axes
+    (:func:`_patch_points`); each sample is projected onto the mesh (exact closest point) and
+    is a contact where the link's surface is within 1 mm of it. Samples of one link closer
+    than :data:`PATCH_SPACING` to a kept one are dropped.
     """
     near = [p for p in links if p.distance <= CONTACT_DISTANCE]
     if not near:
         return ()
+    samples = _patch_points(distances, near)
     inverse = object_pose.inverse()
-    points = np.array([inverse.act(p.point_hand) for p in near])
+    points = np.array([inverse.act(point) for _, point, _ in samples])
     surface = obj.closest_points(points)
-    return tuple(
-        Contact(p.name, _frozen(surface.points[i]), _frozen(surface.normals[i]),
-                float(surface.distances[i]))
-        for i, p in enumerate(near)
-        if abs(surface.distances[i]) <= CONTACT_DISTANCE
-    )
+    kept: list[Contact] = []
+    for i, (name, _, radius) in enumerate(samples):
+        gap = float(surface.distances[i]) - radius
+        if abs(gap) > CONTACT_DISTANCE:
+            continue
+        position = surface.points[i]
+        if any(c.link == name and np.linalg.norm(c.position - position) < PATCH_SPACING
+               for c in kept):
+            continue
+        kept.append(Contact(name, _frozen(position), _frozen(surface.normals[i]), gap))
+    return tuple(kept)
 
 
 def _lift_direction(posture: Posture, object_pose: pin.SE3):
@@ -74,10 +111,15 @@ def _lift_direction(posture: Posture, object_pose: pin.SE3):
     return (tuple(float(v) for v in down),)
 
 
-def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int, started, parts):
+def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int, started, parts,
+              support):
     pose = result.object_pose
-    links = HandObjectDistances(hand, parts).links(result.q, pose)
-    contacts = _contacts(obj, links, pose)
+    below = HandObjectDistances(hand, support.parts()).links(result.q, pose) \
+        if support.parts() else []
+    support_clearance = min((p.distance for p in below), default=float("inf"))
+    distances = HandObjectDistances(hand, parts)
+    links = distances.links(result.q, pose)
+    contacts = _contacts(obj, distances, links, pose)
     positions = np.array([c.position for c in contacts]).reshape(-1, 3)
     normals = np.array([c.normal for c in contacts]).reshape(-1, 3)
     scale = obj.characteristic_length
@@ -113,6 +155,8 @@ def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int,
         max_object_mass=holding_mass,
         penetration=float(depth),
         self_distance=float(self_distance),
+        support=support.kind,
+        support_clearance=float(support_clearance),
         solve_time=time.perf_counter() - started,
         seed=seed,
     )
@@ -125,6 +169,9 @@ def problems(grasp: Grasp, posture: Posture) -> list[str]:
         out.append(f"collision: penetration {grasp.penetration * 1e3:.2f} mm > 1 mm")
     if grasp.self_distance < 0.0:
         out.append(f"collision: hand self-collision {grasp.self_distance * 1e3:.2f} mm")
+    if grasp.support_clearance < 0.0:
+        out.append(f"collision: the hand hits the {grasp.support} the object rests on "
+                   f"({grasp.support_clearance * 1e3:.2f} mm)")
     if not grasp.contacts:
         out.append("unreachable contact: no link touches the object")
     if posture.prehensile and not grasp.force_closure:
@@ -139,8 +186,14 @@ def problems(grasp: Grasp, posture: Posture) -> list[str]:
     return out
 
 
+def _margin(grasp: Grasp) -> float:
+    """How many times the object's mass the actuators hold, up to :data:`HOLD_MARGIN`."""
+    mass = grasp.allocation.mass
+    return min(grasp.max_object_mass / mass, HOLD_MARGIN) if mass > 0 else HOLD_MARGIN
+
+
 def _score(grasp: Grasp, posture: Posture) -> tuple:
-    return (-len(problems(grasp, posture)), grasp.quality.epsilon_l1, grasp.max_object_mass)
+    return (-len(problems(grasp, posture)), _margin(grasp), grasp.quality.epsilon_l1)
 
 
 def plan_grasp(
@@ -160,7 +213,10 @@ def plan_grasp(
         obj: A :class:`~cyjplan.objects.GraspObject` or a catalog name.
         posture: A :class:`~cyjplan.taxonomy.Posture` or its id.
         seed: Random seed of the perturbed starts (same seed, same grasp).
-        seeds: Number of starts tried (the first is the nominal one); the best is kept.
+        seeds: Number of starts tried (the first is the nominal one); the search stops at
+            the first grasp that satisfies the template and holds :data:`HOLD_MARGIN` times
+            the object's mass, else the best is kept (fewest problems, then the mass margin,
+            then epsilon).
         settings: Numbers of the QP loop (default: the seeds take the posture's
             :func:`default_settings` in turn).
         handle: The bar to hook, for hook postures on a non-catalog object.
@@ -177,8 +233,9 @@ def plan_grasp(
     handle = handle or (HANDLES.get(obj.name) if template.approach == "hook" else None)
     axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
     parts = convex_parts(obj, axis=axis)
+    support = support_of(obj, template)
     variants = (settings,) if settings is not None else default_settings(template)
-    syntheses = [GraspSynthesis(hand, parts, template, v) for v in variants]
+    syntheses = [GraspSynthesis(hand, parts, template, v, support.parts()) for v in variants]
     synthesis = syntheses[0]
     q0 = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     nominal, direction = nominal_placement(hand, obj, template, q0, handle)
@@ -191,10 +248,10 @@ def plan_grasp(
             result = syntheses[index % len(syntheses)].run(q0, start)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
-        grasp = _evaluate(hand, obj, template, result, index, started, parts)
+        grasp = _evaluate(hand, obj, template, result, index, started, parts, support)
         if best is None or _score(grasp, template) > _score(best, template):
             best = grasp
-        if not problems(best, template):
+        if not problems(best, template) and _margin(best) >= HOLD_MARGIN:
             break
     if best is None:
         raise GraspNotFound(

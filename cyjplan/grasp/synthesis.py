@@ -9,8 +9,10 @@ Decision variables are the hand's joint coordinates and the object's pose in the
 * hard constraints: joint limits (narrowed to what the actuators can hold,
   :func:`cyjplan.tendons.reach.reachable_bounds`), a step bound, no hand shape closer than
   ``-penetration_slack`` to the object (velocity damper on coal signed distances), no two
-  hand links closer than ``self_margin`` (same on the hand's own pairs), and for precision
-  grasps the palm kept clear.
+  hand links closer than ``self_margin`` (same on the hand's own pairs), no hand shape
+  closer than :data:`~cyjplan.grasp.support.TABLE_CLEARANCE` to what the object rests on
+  (:mod:`cyjplan.grasp.support`; it moves with the object), and for precision grasps the
+  palm kept clear.
 
 A weaker alignment term turns each pad's outward normal against the object's surface normal
 at its closest point (``n_pad + n_object = 0``), so that opposing pads face each other and
@@ -38,6 +40,7 @@ from .contact_geometry import (
     point_jacobian,
     self_distance_rows,
 )
+from .support import TABLE_CLEARANCE
 
 MIN_SMA_ANGLE = np.radians(6.0)  # [rad] smallest deflection an SMA holds against its spring
 
@@ -148,12 +151,14 @@ class GraspSynthesis:
         parts: tuple[ObjectPart, ...],
         posture: Posture,
         settings: SynthesisSettings | None = None,
+        support: tuple[ObjectPart, ...] = (),
     ):
         self.hand = hand
         self.posture = posture
         self.settings = settings or default_settings(posture)[0]
         self.pads = tuple(c for c in posture.contacts if c != "palm_center")
         self.distances = HandObjectDistances(hand, parts, self.pads)
+        self.support = HandObjectDistances(hand, support) if support else None
         self._pad_normals = [pad_normal(hand, pad) for pad in self.pads]
         nv = hand.nv
         self._preshape = hand.q_from_joints(
@@ -193,23 +198,26 @@ class GraspSynthesis:
             pin.updateFramePlacements(hand.model, hand.data)
             links = self.distances.links(q, pose)
             pads = self.distances.pad_proximities(pose)
+            below = self.support.links(q, pose) if self.support is not None else []
             residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
             deepest = min(p.distance for p in links)
+            clear = not below or min(p.distance for p in below) > TABLE_CLEARANCE - 1e-4
             if (
                 residual < s.tolerance
                 and deepest > -s.penetration_slack - 1e-4
+                and clear
                 and self._misalignment(pads) < s.alignment_tolerance
             ):
                 converged = True
                 break
-            step = self._step(q, pose, links, pads)
+            step = self._step(q, pose, links, pads, below)
             dq, xi = step[: self._nv], step[self._nv :]
             progress = residual + 2e-3 * self._misalignment(pads)
             if progress < best - 5e-5:
                 best, since = progress, 0
             else:
                 since += 1
-            if since >= s.patience and deepest > -s.penetration_slack - 1e-4:
+            if since >= s.patience and deepest > -s.penetration_slack - 1e-4 and clear:
                 break  # no more progress: the pads that can touch do
             q = np.clip(q + dq, self.lower, self.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
@@ -229,7 +237,9 @@ class GraspSynthesis:
         J_obj = object_point_jacobian(proximity.point_object)
         return np.concatenate([u @ J_hand, -(u @ J_obj)])
 
-    def _step(self, q, pose, links: list[Proximity], pads: list[Proximity]) -> np.ndarray:
+    def _step(
+        self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
+    ) -> np.ndarray:
         s = self.settings
         nv, n = self._nv, self._nv + 6
         rows, targets, weights = [], [], []
@@ -284,6 +294,10 @@ class GraspSynthesis:
                 clearance = s.palm_clearance
             G_rows.append(-self._rate_row(link))
             h_rows.append(0.5 * (link.distance - clearance))
+        for link in below:
+            if link.distance <= s.influence:
+                G_rows.append(-self._rate_row(link))
+                h_rows.append(0.5 * (link.distance - TABLE_CLEARANCE))
         for row, slack in self._self_rows(q):
             G_rows.append(-np.concatenate([row, np.zeros(6)]))
             h_rows.append(slack)

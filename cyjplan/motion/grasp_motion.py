@@ -12,7 +12,8 @@ and against each other at every sample, with samples no more than 2 mm of wrist 
 1 deg of any joint apart (the motion is piecewise linear in the wrist position, wrist rotation
 and the joint coordinates). Intended contacts are allowed in ``close``, ``squeeze`` and
 ``lift`` for the links the grasp touches with (they may touch at any time, overlapping at most
-1 mm, the bound of the grasp itself); every other pair must stay clear.
+1 mm, the bound of the grasp itself); every other pair must stay clear, and no link may
+touch what the object rests on (:mod:`cyjplan.grasp.support`) at any sample.
 """
 
 from __future__ import annotations
@@ -32,12 +33,14 @@ from ..grasp.contact_geometry import (
 )
 from ..grasp.object_parts import convex_parts
 from ..grasp.placement import nominal_placement
+from ..grasp.support import support_of
+from ..grasp.synthesis import MIN_SMA_ANGLE
 from ..hand import Hand
 from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
 from ..tendons.channels import TENDON_STIFFNESS
-from ..tendons.reach import reachable_bounds
+from ..tendons.reach import reachable_bounds, sma_coordinates
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -107,12 +110,14 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     """Plan the grasp's motion (see the module docstring).
 
     The approach is made along the posture family's direction (or that direction tilted by 30
-    deg either way; a hook slides its straight fingers through the handle), with the fingers
+    deg either way, or coming down from above, halfway or straight; a hook slides its
+    straight fingers through the handle), with the fingers
     between the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open
     hand), then opened
     by gradient steps until every link clears the object, and the others, by 3 mm along the
     whole approach; the digits then close by QP-IK with hard collision limits, in the
-    template's order, the reverse order, or all together, whichever is collision-free first.
+    template's order, the reverse order, or all together (precision grasps: all together
+    first), whichever is collision-free first.
 
     Args:
         hand: The hand.
@@ -137,20 +142,31 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     checker = _Checker(hand, obj, grasp)
     failure = "no opening tried"
+    failures: list[str] = []
     blends = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
-    tries = [(STANDOFF, o, wide, a) for a in _approach_directions(direction) for o, wide in blends]
+    # world up in the palm frame: coming down from above keeps clear of the table
+    down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
+    tries = [(STANDOFF, o, wide, a) for a in _approach_directions(direction, down)
+             for o, wide in blends]
     for distance, opening, wide, approach_direction in tries:
-        standoff = wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction)
-        q_open = checker.opened(
+        standoff = checker.raised(
+            wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
+        )
+        q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
-        )
-        approach = [(q_open, standoff, "preshape", 0.0)]
+        ), q_grasp)
+        approach = [(hand.neutral(), standoff, "open", 0.0)]
+        approach += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
         approach += _segment(q_open, q_open, standoff, wrist_grasp, "approach")
         failure = checker.first_collision(approach) or ""
         if failure:
+            failures.append(failure)
             continue
-        orders = (template.close_order, template.close_order[::-1], (template.close_order,))
+        orders: list[tuple] = [template.close_order, template.close_order[::-1],
+                               (template.close_order,)]
+        if template.kind == "precision":  # a pinch closes on both sides at once
+            orders = orders[2:] + orders[:2]
         for order in orders:
             closing, q = [], q_open.copy()
             for digits in order:
@@ -166,11 +182,13 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
                 break
         if not failure:
             break
+        failures.append(failure)
     if failure:
-        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
-    samples = [(hand.neutral(), standoff, "open", 0.0)]
-    samples += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
-    samples += approach[1:] + closing
+        raise NoSolutionFound(
+            f"{grasp.posture} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
+            f"approaches failed, the last: {failures[-1]})"
+        )
+    samples = approach + closing
     squeezed = squeeze(hand, grasp, template.digits)
     samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
     samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
@@ -186,8 +204,24 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     )
 
 
-def _approach_directions(direction: np.ndarray) -> list[np.ndarray]:
-    """The family's approach direction, then the same tilted by 30 deg either way."""
+def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
+    """``q`` with each SMA-only coordinate at rest or at least MIN_SMA_ANGLE out, as in a grasp.
+
+    A barely heated wire cannot hold its return spring: a coordinate the blend leaves between
+    the two takes the grasp's value (or rest, if the grasp leaves it at rest).
+    """
+    out = q.copy()
+    weak = sma_coordinates(hand) & (np.abs(q) < MIN_SMA_ANGLE) & (q != 0.0)
+    out[weak] = np.where(np.abs(q_grasp[weak]) >= MIN_SMA_ANGLE - 1e-9, q_grasp[weak], 0.0)
+    return out
+
+
+def _approach_directions(direction: np.ndarray, down: np.ndarray) -> list[np.ndarray]:
+    """The family's approach direction, the same tilted by 30 deg either way, then from above.
+
+    ``down`` is the world's downward direction in the palm frame: the last two candidates come
+    down halfway and straight, clear of what the object rests on.
+    """
     direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     out = [direction]
     helper = np.array([0.0, 1.0, 0.0]) if abs(direction[1]) < 0.9 else np.array([1.0, 0, 0])
@@ -195,6 +229,10 @@ def _approach_directions(direction: np.ndarray) -> list[np.ndarray]:
     side /= np.linalg.norm(side)
     for axis in (side, -side):
         out.append(pin.exp3(np.radians(30.0) * axis) @ direction)
+    for candidate in (direction + down, down):
+        norm = np.linalg.norm(candidate)
+        if norm > 1e-6 and all(np.dot(candidate / norm, d) < 0.99 for d in out):
+            out.append(candidate / norm)
     return out
 
 
@@ -205,13 +243,18 @@ class _Checker:
         self.hand = hand
         self.grasp = grasp
         self.distances = HandObjectDistances(hand, convex_parts(obj))
+        parts = support_of(obj, get_posture(grasp.posture)).parts()
+        self.support = HandObjectDistances(hand, parts) if parts else None
         self.touching = set(grasp.contact_links)
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3):
-        """Open ``q`` until every link clears the object (and the others) by ``clearance`` [m].
+        """Open ``q`` until every link clears the object, its support and the others.
+
+        ``clearance`` [m] is the distance kept.
 
         Gradient steps on the link-object distances (the rows of the distance rates), the
-        wrist held, joints kept in range; returns the best configuration reached.
+        wrist held, joints kept where the actuators hold them; returns the best configuration
+        reached.
         """
         hand = self.hand
         q = q.copy()
@@ -219,7 +262,8 @@ class _Checker:
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
             for wrist in wrists:
-                for link in self.distances.links(q, wrist.inverse()):
+                below = self.support.links(q, wrist.inverse()) if self.support else []
+                for link in [*self.distances.links(q, wrist.inverse()), *below]:
                     if link.distance < clearance:
                         J = point_jacobian(hand, link.joint, link.point_hand)
                         rows.append(link.normal @ J)
@@ -231,8 +275,17 @@ class _Checker:
                 break
             A, b = np.array(rows), np.array(gaps)
             step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            q = np.clip(q + np.clip(step, -0.1, 0.1), hand.lower, hand.upper)
+            q = np.clip(q + np.clip(step, -0.1, 0.1), *reachable_bounds(hand))
         return q
+
+    def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
+        """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
+        if self.support is None:
+            return wrist
+        low = min(p.distance for p in self.support.links(q, wrist.inverse()))
+        if low >= clearance:
+            return wrist
+        return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
 
     def closing_path(self, q: np.ndarray, target: np.ndarray, wrist: pin.SE3):
         """Waypoints from ``q`` to ``target`` [rad] by QP-IK with hard collision limits.
@@ -248,7 +301,16 @@ class _Checker:
         object_pose = wrist.inverse()
         for i, part in enumerate(self.distances.parts):
             limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
-        limits = [ConfigurationLimit(self.hand), limit]
+        for i, part in enumerate(self.support.parts if self.support is not None else ()):
+            limit.add_obstacle(f"support_{i}", part.shape, object_pose * part.placement)
+        # within what the actuators can hold; an SMA-only coordinate only between its start
+        # and its target (never onto its return spring's side)
+        bounds = ConfigurationLimit(self.hand)
+        bounds.lower, bounds.upper = reachable_bounds(self.hand)
+        sma = sma_coordinates(self.hand)
+        bounds.lower[sma] = np.minimum(q, target)[sma]
+        bounds.upper[sma] = np.maximum(q, target)[sma]
+        limits = [bounds, limit]
         waypoints = []
         for _ in range(60):
             if np.max(np.abs(target - configuration.q)) < np.radians(0.5):
@@ -279,6 +341,11 @@ class _Checker:
             self_distance, pair = hand.min_self_distance(physical)
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
+            if self.support is not None:
+                low = min(self.support.links(physical, wrist.inverse()), key=lambda p: p.distance)
+                if low.distance < CLEARANCE - 1e-4:
+                    return (f"{low.name} hits what the object rests on "
+                            f"({low.distance * 1e3:.1f} mm) in phase {phase}")
             if phase == "lift":
                 continue  # the object moves with the hand
             for link in self.distances.links(physical, wrist.inverse()):

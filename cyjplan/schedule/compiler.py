@@ -29,7 +29,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    to self-collision where the trajectory did not, the clocks of the two digits involved are
    put on one time (sharing every interval's duration) and the phase is timed again, until it
    is clear; at worst the whole hand runs on one clock (``"sync"``, the trajectory's own
-   path). A phase whose wrist moves while the hand does always runs on one clock.
+   path). A phase whose wrist moves while the hand does always runs on one clock, and so does
+   a phase in which several digits close together (``close:thumb+index``): they arrive at
+   the object at the same time, as a pinch must (a light object is pushed over by whichever
+   side arrives first).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
@@ -354,7 +357,10 @@ class _Compiler:
                 wrist = not np.allclose(tr.wrist[a : b + 1], tr.wrist[a], atol=1e-9)
             fixed = (np.ceil(self.nominal[first:last] * 1e3 - 1e-6).astype(np.int64)
                      if static else np.zeros(last - first, dtype=np.int64))
-            mode = "sync" if static or wrist else "async"
+            # digits that close in one phase meet the object together (a pinch pushes a light
+            # object over if one side arrives first)
+            together = span.phase.startswith("close:") and "+" in span.phase
+            mode = "sync" if static or wrist or together else "async"
             blocks.append(_Block(span.phase, first, last, static, wrist, fixed, mode))
         self.blocks = blocks
 

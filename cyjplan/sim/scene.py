@@ -32,7 +32,10 @@ here) and adds, through ``mujoco.MjSpec``:
   their convex hulls, so a mug handle or a disc's hole needs the parts); the object's geoms
   have contact priority, so a hand-object contact uses the object's friction (the hand's MJCF
   default is 1.0); soft-finger contacts (``condim=4``, torsional friction) in elliptic cones;
-- **a table**: a box whose top is the object's lowest point, under the object's starting pose;
+- **its support**, the planner's (:func:`cyjplan.grasp.support.support_of`): a table (a box
+  whose top is the object's lowest point), a post (with three studs for a ball), a pen cup,
+  or nothing for an object put on the palm (held by the equality ``object_hold`` until the
+  hand is under it, :func:`release`);
 - lights and a backdrop (:func:`cyjplan.render.scene_spec`), for pictures.
 
 Tendon lengths in MuJoCo equal ``hand.tendon_lengths(q)`` (the tendon model's tests), so the
@@ -73,11 +76,13 @@ import numpy as np
 
 from ..actuators.motor import MotorParams
 from ..exceptions import InvalidInput, ModelError
+from ..grasp.support import HOLDER_WALL, STAND_HEIGHT, STUD_RADIUS, Support, support_of
 from ..hand import Hand
 from ..objects import GraspObject
 from ..schedule.actuation import TENDON_STIFFNESS, Actuation
 
 TABLE_SIZE = (0.6, 0.6, 0.02)
+HOLDER_STAVES = 16  # boxes around a holder's tube
 """Table box size (x, y, thickness) in [m]."""
 
 
@@ -333,12 +338,66 @@ def _noisy_pose(settings: SimSettings, seed: int) -> np.ndarray:
     return pose
 
 
+def _add_support(spec: Any, support: Support, friction: list[float]) -> None:
+    """The table, or the post (with studs for round objects), as world geoms named table*."""
+    import mujoco
+
+    color = [0.55, 0.45, 0.35, 1.0]
+    if support.kind == "table":
+        size = np.array(TABLE_SIZE) / 2
+        spec.worldbody.add_geom(
+            name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=size.tolist(),
+            pos=[0.0, 0.0, support.top - size[2]], friction=friction, condim=3, rgba=color)
+        return
+    if support.kind == "holder":
+        ring = support.radius + 0.5 * HOLDER_WALL
+        half = 0.5 * support.height
+        spec.worldbody.add_geom(
+            name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[support.radius + HOLDER_WALL, 0.005, 0], pos=[0.0, 0.0, support.top - 0.005],
+            friction=friction, condim=3, rgba=color)
+        for k in range(HOLDER_STAVES):
+            angle = 2 * math.pi * k / HOLDER_STAVES
+            spec.worldbody.add_geom(
+                name=f"table_stave_{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[0.5 * HOLDER_WALL, 1.1 * math.pi * ring / HOLDER_STAVES, half],
+                pos=[ring * math.cos(angle), ring * math.sin(angle), support.top + half],
+                quat=[math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)],
+                friction=friction, condim=3, rgba=color)
+        return
+    top = support.top
+    if support.studs:
+        # stud centres where a ball of the object's radius touches them
+        for k in range(3):
+            angle = 2 * math.pi * k / 3
+            spec.worldbody.add_geom(
+                name=f"table_stud_{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[STUD_RADIUS, 0, 0], friction=friction, condim=3, rgba=color,
+                pos=[support.radius * math.cos(angle), support.radius * math.sin(angle),
+                     top - STUD_RADIUS])
+        top -= STUD_RADIUS
+    half = 0.5 * STAND_HEIGHT
+    spec.worldbody.add_geom(
+        name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[support.radius, half, 0],
+        pos=[0.0, 0.0, top - half], friction=friction, condim=3, rgba=color)
+
+
+def release(scene: Scene, data: Any) -> None:
+    """Let go of an object placed onto the hand (no-op for other supports)."""
+    import mujoco
+
+    hold = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_EQUALITY, "object_hold")
+    if hold >= 0:
+        data.eq_active[hold] = 0
+
+
 def build_scene(
     hand: Hand,
     obj: GraspObject,
     settings: SimSettings | None = None,
     seed: int = 0,
     object_mass: float | None = None,
+    support: Support | None = None,
 ) -> Scene:
     """Build the scene (module docstring) with the object at the world origin (its frame).
 
@@ -351,6 +410,9 @@ def build_scene(
         seed: Seed of the placement noise.
         object_mass: Simulate the object with this mass [kg] instead of ``obj.mass`` (its
             inertia scaled alike: the same shape, denser), e.g. to test a grasp's load limit.
+        support: What the object rests on (default :func:`cyjplan.grasp.support.support_of`
+            the object: a table, or a post for thin objects); ``"hand"`` holds the object
+            where it starts (equality ``object_hold``) until :func:`release` lets it go.
 
     Returns:
         The compiled :class:`Scene`.
@@ -414,14 +476,16 @@ def build_scene(
             spec.add_mesh(name=f"object_part_{index}", uservert=points.ravel().tolist())
             body.add_geom(name=f"object_part_{index}", type=mujoco.mjtGeom.mjGEOM_MESH,
                           meshname=f"object_part_{index}", **contact)
-    if settings.table:
-        bottom = float(np.asarray(obj.mesh.vertices)[:, 2].min())
-        size = np.array(TABLE_SIZE) / 2
-        spec.worldbody.add_geom(
-            name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=size.tolist(),
-            pos=[0.0, 0.0, bottom - size[2]], friction=friction, condim=3,
-            rgba=[0.55, 0.45, 0.35, 1.0],
-        )
+    support = support or support_of(obj)
+    has_table = settings.table and support.kind != "hand"
+    if has_table:
+        _add_support(spec, support, friction)
+    if support.kind == "hand":
+        # placed onto the palm: held where it starts until the hand is under it
+        hold = spec.add_equality(name="object_hold", type=mujoco.mjtEq.mjEQ_WELD,
+                                 objtype=mujoco.mjtObj.mjOBJ_BODY, name1="object")
+        hold.data = np.zeros(12)  # relative pose all zeros: the one at the start (qpos0)
+        hold.data[10] = 1.0  # torque scale
 
     for joint in spec.joints:
         if joint.name in hand.joint_names:
@@ -475,7 +539,7 @@ def build_scene(
     object_geoms = np.flatnonzero(geom_body == object_body)
     world = 0
     hand_geoms = np.flatnonzero((geom_body != object_body) & (geom_body != world))
-    table = model.geom("table").id if settings.table else -1
+    table = model.geom("table").id if has_table else -1
     mount = model.body("mount").id
     for array in (object_pose, actuators, tendons, motor, hand_geoms, object_geoms):
         array.flags.writeable = False

@@ -37,10 +37,11 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import InvalidInput, SimulationError
+from ..grasp.support import support_of
 from ..hand import Hand
 from ..objects import GraspObject, load
 from .actuation import SATURATION, Player, schedule_document, schedule_events
-from .scene import Scene, SimSettings, body_pose, build_scene
+from .scene import Scene, SimSettings, body_pose, build_scene, release
 
 STANDARD_GRAVITY = 9.80665
 DIRECTIONS: tuple[tuple[float, float, float], ...] = (
@@ -516,7 +517,9 @@ def validate(
     events = schedule_events(hand, schedule)
     plan = _plan(hand, schedule, trajectory)
     times, q_plan, wrist_plan, phases = plan.times, plan.q, plan.wrist, plan.phases
-    scene = build_scene(hand, obj, settings, seed=seed, object_mass=object_mass)
+    support = support_of(obj, posture)
+    scene = build_scene(hand, obj, settings, seed=seed, object_mass=object_mass,
+                        support=support)
     player = Player(scene, events, initial=_initial_positions(hand, schedule))
     data = scene.new_data(q_plan[0], wrist_plan[0], player.state.position)
     path = _WristPath(times, wrist_plan)
@@ -531,7 +534,14 @@ def validate(
     # 2. play, 3. hold
     recorder = _Recorder(scene, plan, trace)
     end = max(float(times[-1]), player.end)
-    t = _run(scene, data, player, path, 0.0, end + settings.hold_time, recorder, frames)
+    t = 0.0
+    if support.kind == "hand":
+        # placed onto the hand: let go once the hand is under it
+        arrived = [times[i] for i, p in enumerate(phases) if p in FREE_PHASES]
+        t = _run(scene, data, player, path, 0.0, float(max(arrived, default=0.0)), recorder,
+                 frames)
+        release(scene, data)
+    t = _run(scene, data, player, path, t, end + settings.hold_time, recorder, frames)
     held = body_pose(data, scene.object_body)
     lift_height = float(held[2, 3] - rest[2, 3])
     lifted = lift_height >= settings.min_lift

@@ -1,0 +1,225 @@
+"""One task through the pipeline: :func:`run_task` turns a :class:`Task` into a :class:`Record`.
+
+The stages, each timed:
+
+- **grasp** task: ``grasp`` (:func:`cyjplan.plan_grasp` with the task's seed) -> ``motion``
+  (:func:`cyjplan.plan_motion`, one try: a collision on the way is the task's failure) ->
+  ``schedule`` (:func:`cyjplan.compile_schedule`, then :func:`cyjplan.validate_schedule` on
+  the reconstructed executed path and :func:`cyjplan.schedule.verify_executed`; an unsafe
+  schedule stops here) -> ``sim`` (:func:`cyjplan.sim.validate` with the task's seed: lift,
+  hold, six gravity directions; it decides success);
+- **gesture** task: ``motion`` (:func:`cyjplan.gesture_trajectory`) -> ``schedule`` (compile,
+  validate, executed path; success when the schedule is safe and its executed path ends at
+  the gesture within tolerance, collision-free). No MuJoCo run: :func:`cyjplan.sim.validate`
+  judges a grasped object, and a gesture has none;
+- **kapandji** task: ``ik`` (:func:`cyjplan.kapandji.solve_position`; success when the
+  position passes the test's criteria).
+
+A :class:`~cyjplan.exceptions.CyjplanError` raised by a stage is the task's failure, in the
+record with the stage; any other error is a crash (a bug): recorded with its traceback, the
+run goes on. Same task, same record, but for the timings.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+import warnings
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from functools import cache
+from typing import Any
+
+from ..exceptions import CyjplanError, GraspNotFound, InvalidInput
+from ..hand import Hand, load_hand
+from .records import Record
+from .suite import Task
+
+MAX_WARNINGS = 20
+"""Most warnings kept per record."""
+
+
+@cache
+def _hand() -> Hand:
+    """The hand, loaded once per process."""
+    return load_hand()
+
+
+class _Run:
+    """The state of one task's run: the stage it is in, its timings, the fields found."""
+
+    def __init__(self) -> None:
+        self.stage = "setup"
+        self.timings: dict[str, float] = {}
+        self.fields: dict[str, Any] = {}
+
+    @contextmanager
+    def step(self, stage: str) -> Iterator[None]:
+        """Time ``stage``; an error raised inside it is the task's, at this stage."""
+        self.stage = stage
+        started = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timings[stage] = time.perf_counter() - started
+
+
+def _grasp_fields(grasp: Any) -> dict[str, Any]:
+    return {
+        "quality": grasp.quality.epsilon_l1,
+        "force_closure": bool(grasp.force_closure),
+        "penetration": float(grasp.penetration),
+        "max_object_mass": float(grasp.max_object_mass),
+    }
+
+
+def _schedule(hand: Hand, trajectory: Any, run: _Run) -> tuple[Any, str]:
+    """Compile, validate on the executed path, verify it; (schedule, failure or "")."""
+    from ..schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
+
+    with run.step("schedule"):
+        schedule = compile_schedule(hand, trajectory)
+        makespan = schedule.makespan
+        run.fields["makespan_ratio"] = makespan.get("ratio")
+        executed = reconstruct(hand, schedule)
+        violations = validate_schedule(hand, schedule, executed=executed)
+        report = verify_executed(hand, schedule, executed=executed)
+    run.fields["schedule"] = {
+        "events": len(schedule.events),
+        "duration": schedule.duration,
+        "lower_bound": makespan.get("lower_bound"),
+        "phase_ratio": makespan.get("phase_ratio"),
+        "violations": sorted({v.rule for v in violations}),
+        "executed_passed": report.passed,
+        "executed_error": report.max_error,
+        "executed_worst_joint": report.worst_joint,
+        "executed_min_distance": report.min_distance,
+    }
+    if violations:
+        rules = ", ".join(sorted({v.rule for v in violations}))
+        return schedule, f"unsafe schedule: {len(violations)} violation(s) of {rules}"
+    return schedule, "" if report.passed else str(report)
+
+
+def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
+    """Grasp -> motion -> schedule -> MuJoCo; returns the failure ("" on success)."""
+    from ..grasp import plan_grasp
+    from ..motion import Trajectory, plan_motion
+    from ..objects import load
+    from ..taxonomy import posture as get_posture
+
+    if task.object is None or task.seed is None:
+        raise InvalidInput(f"grasp task {task.id} without an object or a seed")
+    obj = load(task.object)
+    posture = get_posture(task.name)
+    with run.step("grasp"):
+        try:
+            grasp = plan_grasp(hand, obj, posture, seed=task.seed)
+        except GraspNotFound as error:
+            if error.best is not None:
+                run.fields.update(_grasp_fields(error.best))
+            raise
+    run.fields.update(_grasp_fields(grasp))
+    with run.step("motion"):
+        motion = plan_motion(hand, obj, grasp)
+    schedule, failure = _schedule(hand, Trajectory.from_samples(motion), run)
+    if failure.startswith("unsafe"):
+        return failure
+    from ..sim import validate
+
+    with run.step("sim"):
+        report = validate(hand, obj, schedule, posture=posture, seed=task.seed)
+    sim = report.as_dict()
+    del sim["wall_time"]
+    run.timings["sim_real_time_factor"] = sim.pop("real_time_factor")
+    sim["hardware_safe"] = report.hardware_safe
+    run.fields["sim"] = sim
+    return "" if report.success else f"MuJoCo: {report.failure}"
+
+
+def run_gesture(hand: Hand, task: Task, run: _Run) -> str:
+    """Gesture motion -> schedule -> executed path; returns the failure ("" on success)."""
+    from ..motion import gesture_trajectory
+
+    with run.step("motion"):
+        trajectory = gesture_trajectory(hand, task.name)
+    return _schedule(hand, trajectory, run)[1]
+
+
+def run_kapandji(hand: Hand, task: Task, run: _Run) -> str:
+    """One Kapandji position; returns the failure ("" on success)."""
+    from ..kapandji import MAX_PENETRATION, PAD_TOLERANCE, solve_position
+
+    with run.step("ik"):
+        result = solve_position(hand, int(task.name))
+    run.fields["kapandji"] = {
+        "target": result.target,
+        "pad_distance": result.pad_distance,
+        "normal_angle": result.normal_angle,
+        "min_distance": result.min_distance,
+        "closest_pair": list(result.closest_pair),
+        "within_limits": result.within_limits,
+    }
+    if result.passed:
+        return ""
+    return (
+        f"not reached: pad {result.pad_distance * 1e3:.2f} mm from {result.target} (<= "
+        f"{PAD_TOLERANCE * 1e3:.0f} mm), overlap {max(-result.min_distance, 0.0) * 1e3:.2f} mm "
+        f"(< {MAX_PENETRATION * 1e3:.0f} mm), within ranges {result.within_limits}"
+    )
+
+
+PIPELINES: Mapping[str, Callable[[Hand, Task, _Run], str]] = {
+    "grasp": run_grasp,
+    "gesture": run_gesture,
+    "kapandji": run_kapandji,
+}
+"""The pipeline of each task kind."""
+
+
+def _messages(caught: list[warnings.WarningMessage]) -> tuple[str, ...]:
+    unique = dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught)
+    return tuple(unique)[:MAX_WARNINGS]
+
+
+def run_task(task: Task, hand: Hand | None = None) -> Record:
+    """Run one task and record what it found; never raises but for ``KeyboardInterrupt``.
+
+    Args:
+        task: The task.
+        hand: The hand (default: loaded once per process).
+
+    Returns:
+        Its :class:`Record`; a crash (an error that is not a ``CyjplanError``) is a failed
+        record with ``crashed`` set and the traceback.
+    """
+    run = _Run()
+    started = time.perf_counter()
+    crash = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            failure = PIPELINES[task.kind](hand or _hand(), task, run)
+        except CyjplanError as error:
+            failure = f"{type(error).__name__}: {error}"
+        except Exception as error:
+            failure = f"crashed: {type(error).__name__}: {error}"
+            crash = traceback.format_exc()
+    timings = {**run.timings, "total": time.perf_counter() - started}
+    record = Record(
+        id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
+        success=not failure, stage=run.stage if failure else "done", failure=failure,
+        crashed=crash is not None, traceback=crash, warnings=_messages(caught),
+        timings={k: v for k, v in timings.items() if math.isfinite(v)}, **run.fields,
+    )
+    return Record.from_dict(record.as_dict())  # as results.json gives it back
+
+
+def crash_record(task: Task, message: str, details: str | None = None) -> Record:
+    """The record of a task whose worker died (no traceback from inside it)."""
+    return Record(
+        id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
+        success=False, stage="worker", failure=f"crashed: {message}", crashed=True,
+        traceback=details or message,
+    )

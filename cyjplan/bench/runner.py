@@ -1,0 +1,266 @@
+"""Run a suite: executors, resumable ``results.json``, crash capture (:func:`run_suite`).
+
+Executors (``executor=``):
+
+- ``"process"``: a :class:`concurrent.futures.ProcessPoolExecutor` of ``jobs`` workers;
+- ``"ray"``: Ray tasks, one CPU each (``pip install "cyjplan[ray]"``): on the cluster at
+  ``address``, or on a local Ray started here with ``jobs`` CPUs (and stopped at the end);
+  Ray is imported only here;
+- ``"serial"``: in this process, one task at a time (debugging; a crash that kills the
+  process ends the run, and the records may differ from the others' in the last digits, see
+  below).
+
+Each task runs in a fresh process (``max_tasks_per_child=1``, Ray's ``max_calls=1``; about 1 s
+of start-up each) with one BLAS/OpenMP thread (:data:`THREAD_VARIABLES`). The numbers then do
+not depend on what ran before in the process: some state outlives a task in the libraries
+(after a grasp synthesis, a Kapandji IK in the same process ends 1e-12 m elsewhere), and a
+planner can turn such a difference into another result. Same suite, same records (timings
+aside), whichever executor, however many jobs, in whatever order.
+
+A task's own errors are in its record (:func:`cyjplan.bench.pipeline.run_task`); a worker
+process that dies (a segfault, the out-of-memory killer) is recorded as a crash of the task it
+was running, and the others go on in a new pool.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from ..exceptions import InvalidInput, MissingExtra
+from .pipeline import crash_record, run_task
+from .records import Record, Results
+from .suite import Task
+
+EXECUTORS = ("process", "ray", "serial")
+"""The executors :func:`run_suite` knows."""
+
+THREAD_VARIABLES = {
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+}
+"""Environment of every worker: one BLAS/OpenMP thread."""
+
+RESULTS = "results.json"
+"""The results file's name in the output folder."""
+
+
+def execute(task: Task, running: str | None = None) -> Record:
+    """Run one task in a worker (:func:`run_task`), leaving a marker while it runs.
+
+    Args:
+        task: The task.
+        running: Folder of the markers of running tasks (the process executor finds there
+            which task a dead worker was running), or None.
+    """
+    marker = Path(running) / _marker_name(task) if running else None
+    if marker is not None:
+        marker.write_text(str(os.getpid()))
+    record = run_task(task)
+    if marker is not None:
+        marker.unlink(missing_ok=True)
+    return record
+
+
+def _marker_name(task: Task) -> str:
+    return task.id.replace("/", "__")
+
+
+@contextmanager
+def _environment(values: dict[str, str]) -> Iterator[None]:
+    """Set environment variables for the processes started inside (restored after)."""
+    saved = {name: os.environ.get(name) for name in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+def _serial(tasks: Sequence[Task], jobs: int, out: Path, **_: Any) -> Iterator[Record]:
+    for task in tasks:
+        yield run_task(task)
+
+
+def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spawn",
+             **_: Any) -> Iterator[Record]:
+    import multiprocessing
+
+    running = out / ".running"
+    running.mkdir(parents=True, exist_ok=True)
+    for stale in running.iterdir():
+        stale.unlink()
+    context = multiprocessing.get_context(mp_context)
+    pending = list(tasks)
+    suspects: list[Task] = []  # running when a worker died, with others: each goes again alone
+    with _environment(THREAD_VARIABLES):
+        while pending or suspects:
+            alone = bool(suspects)
+            batch = [suspects.pop(0)] if alone else pending
+            pool = ProcessPoolExecutor(max_workers=1 if alone else jobs, mp_context=context,
+                                       max_tasks_per_child=None if mp_context == "fork" else 1)
+            finished: set[str] = set()
+            broken = False
+            try:
+                waiting = {pool.submit(execute, task, str(running)) for task in batch}
+                while waiting:
+                    done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        try:
+                            record = future.result()
+                        except BrokenProcessPool:
+                            broken = True
+                            continue
+                        finished.add(record.id)
+                        yield record
+            finally:
+                pool.shutdown(wait=not broken, cancel_futures=True)
+            left = [t for t in batch if t.id not in finished]
+            # A worker died: the tasks that left a marker were running (the pool then stops
+            # the other workers too); the rest go again.
+            were_running = [t for t in left if (running / _marker_name(t)).exists()]
+            for task in were_running:
+                (running / _marker_name(task)).unlink()
+            if not alone:
+                pending = [t for t in left if t not in were_running]
+            if not broken:
+                continue
+            if not were_running:  # it broke outside any task (starting up): do not loop
+                for task in left:
+                    yield crash_record(task, "the process pool broke before the task ran")
+                pending = []
+            elif alone or len(were_running) == 1:
+                for task in were_running:
+                    yield crash_record(task, "its worker process died while running it "
+                                             "(BrokenProcessPool: a segfault, or killed)")
+            else:
+                suspects += were_running
+    try:
+        running.rmdir()
+    except OSError:  # not empty: another run uses the folder
+        pass
+
+
+def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
+         **_: Any) -> Iterator[Record]:
+    try:
+        import ray
+        import ray.exceptions
+    except ImportError as error:
+        raise MissingExtra("ray", "the Ray executor") from error
+
+    started_here = not ray.is_initialized()
+    if started_here:
+        env_vars = dict(THREAD_VARIABLES)
+        if address is None:  # a local Ray: its workers import this very cyjplan
+            import cyjplan
+
+            root = str(Path(cyjplan.__file__).resolve().parents[1])
+            env_vars["PYTHONPATH"] = os.pathsep.join(
+                p for p in (root, os.environ.get("PYTHONPATH")) if p)
+        options: dict[str, Any] = {"runtime_env": {"env_vars": env_vars},
+                                   "log_to_driver": False, "logging_level": logging.WARNING}
+        if address is None:
+            options.update(num_cpus=jobs, include_dashboard=False)
+        else:
+            options["address"] = address
+        ray.init(**options)
+    remote: Any = ray.remote(num_cpus=1, max_retries=0, max_calls=1)(execute)
+    try:
+        refs = {remote.remote(task): task for task in tasks}
+        waiting = list(refs)
+        while waiting:
+            done, waiting = ray.wait(waiting, num_returns=1)
+            for ref in done:
+                try:
+                    record = ray.get(ref)
+                except ray.exceptions.RayError as error:
+                    record = crash_record(refs[ref], f"Ray: {type(error).__name__}", str(error))
+                yield record
+    finally:
+        if started_here:
+            ray.shutdown()
+
+
+_RUNNERS: dict[str, Callable[..., Iterator[Record]]] = {
+    "process": _process,
+    "ray": _ray,
+    "serial": _serial,
+}
+
+
+def run_suite(
+    tasks: Sequence[Task],
+    out: str | Path,
+    *,
+    executor: str = "process",
+    jobs: int | None = None,
+    address: str | None = None,
+    retry_crashed: bool = False,
+    on_start: Callable[[int, int], None] | None = None,
+    on_record: Callable[[Record], None] | None = None,
+    mp_context: str = "spawn",
+) -> list[Record]:
+    """Run the tasks that have no record in ``out/results.json`` yet, and return all of them.
+
+    Each record is saved as soon as its task ends: an interrupted run keeps what it
+    finished, and a rerun with the same folder does only the rest.
+
+    Args:
+        tasks: The suite (:func:`cyjplan.bench.build_suite`).
+        out: The output folder (``results.json`` goes there).
+        executor: ``"process"``, ``"ray"`` or ``"serial"`` (module docstring).
+        jobs: Tasks run at once (default: the machine's CPU count); with ``ray`` and an
+            ``address``, the cluster's CPUs decide instead.
+        address: The Ray cluster to use (``"auto"``, ``"ray://host:10001"``, ...); default:
+            a local Ray started for this run.
+        retry_crashed: Run again the tasks whose record is a crash.
+        on_start: Called once with (tasks to run, tasks already recorded).
+        on_record: Called with each new record, as it arrives.
+        mp_context: Start method of the process executor's workers (``"spawn"``; ``"fork"``
+            shares this process's state, as tests may need, and reuses the workers).
+
+    Returns:
+        The records of ``tasks``, in their order.
+
+    Raises:
+        UnknownName: An unknown executor.
+        InvalidInput: ``jobs`` < 1, ``address`` without Ray, an unreadable results file.
+        MissingExtra: The Ray executor without Ray installed.
+    """
+    from ..exceptions import UnknownName
+
+    if executor not in _RUNNERS:
+        raise UnknownName("executor", executor, EXECUTORS)
+    jobs = jobs if jobs is not None else (os.cpu_count() or 1)
+    if jobs < 1:
+        raise InvalidInput(f"jobs must be >= 1, got {jobs}")
+    if address is not None and executor != "ray":
+        raise InvalidInput("--address is the Ray cluster's: use it with --executor ray")
+    out = Path(out)
+    results = Results(out / RESULTS)
+    if retry_crashed:
+        results.remove([t.id for t in tasks if t.id in results and results[t.id].crashed])
+    todo = [t for t in dict.fromkeys(tasks) if t.id not in results]
+    if on_start is not None:
+        on_start(len(todo), len(tasks) - len(todo))
+    if todo:
+        records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
+                                     mp_context=mp_context)
+        for record in records:
+            results.add(record)
+            if on_record is not None:
+                on_record(record)
+    return [results[t.id] for t in tasks]
+

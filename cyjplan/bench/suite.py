@@ -1,0 +1,176 @@
+"""The benchmark's tasks: :class:`Task` and the suites :func:`build_suite` makes.
+
+A task is one run of the pipeline on one item:
+
+- ``grasp``: a posture on an object with a seed: grasp -> motion -> schedule -> MuJoCo;
+- ``gesture``: one of the 32 flexed/extended digit combinations (``"01100"``, thumb..little):
+  motion -> schedule -> executed path;
+- ``kapandji``: one of the 10 positions of the Kapandji opposition test (IK).
+
+The **full suite** is every posture of :func:`cyjplan.taxonomy.postures` on its canonical
+object for each seed, the 32 combinations and the 10 Kapandji positions. The **quick suite**
+(:data:`QUICK_GRASPS`, :data:`QUICK_GESTURES`, all 10 Kapandji positions) runs in about 15 s
+on 2 cores from a cold start.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from ..exceptions import InvalidInput, UnknownName
+
+KINDS = ("grasp", "gesture", "kapandji")
+"""The task kinds, in the order a suite lists them."""
+
+QUICK_GRASPS: tuple[tuple[str, str, int], ...] = (("tennis_ball", "schlesinger/spherical", 0),)
+"""The quick suite's grasps: (object, posture, seed): one that goes through MuJoCo in 5-15 s
+(the 550 ml bottle's cylindrical grasp, the demo's, spends 25-80 s planning its motion)."""
+
+QUICK_GESTURES = ("01000", "01100", "11111")
+"""The quick suite's gestures: index flexed, index and middle flexed, the fist."""
+
+KAPANDJI_POSITIONS = tuple(range(1, 11))
+"""The Kapandji test's positions."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One item of a benchmark suite.
+
+    Attributes:
+        kind: ``"grasp"``, ``"gesture"`` or ``"kapandji"``.
+        name: The posture id (grasp), the gesture's bit string (gesture) or the position
+            ``"1"`` .. ``"10"`` (kapandji).
+        object: The catalog object (grasp), else None.
+        seed: The seed of the grasp's starts and the object's placement in MuJoCo (grasp),
+            else None: gestures and the Kapandji test draw nothing at random.
+    """
+
+    kind: str
+    name: str
+    object: str | None = None
+    seed: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise UnknownName("task kind", self.kind, KINDS)
+        if (self.kind == "grasp") != (self.object is not None and self.seed is not None):
+            raise InvalidInput(
+                f"a {self.kind} task {'needs' if self.kind == 'grasp' else 'takes no'} object "
+                f"and seed, got object={self.object!r}, seed={self.seed!r}"
+            )
+        if self.seed is not None and self.seed < 0:
+            raise InvalidInput(f"seeds are >= 0, got {self.seed}")
+
+    @property
+    def id(self) -> str:
+        """Its record's key: ``grasp/OBJECT/POSTURE/seedN``, ``gesture/NAME``, ``kapandji/N``."""
+        if self.kind == "grasp":
+            return f"grasp/{self.object}/{self.name}/seed{self.seed}"
+        return f"{self.kind}/{self.name}"
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """Seeds from ``"0"``, ``"0,1,5"`` or ``"0-3"`` (inclusive ranges), in the order given.
+
+    Raises:
+        InvalidInput: Not a list of non-negative integers and ranges.
+    """
+    seeds: list[int] = []
+    for part in (p.strip() for p in text.split(",")):
+        try:
+            if "-" in part[1:]:
+                first, last = (int(v) for v in part.split("-", 1))
+                if last < first:
+                    raise ValueError
+                seeds.extend(range(first, last + 1))
+            else:
+                seeds.append(int(part))
+        except ValueError:
+            raise InvalidInput(
+                f"bad seeds {text!r}: give integers >= 0 and ranges, e.g. '0', '0,1', '0-3'"
+            ) from None
+    if any(s < 0 for s in seeds):
+        raise InvalidInput(f"bad seeds {text!r}: seeds are >= 0")
+    return tuple(dict.fromkeys(seeds))
+
+
+def split_names(values: Iterable[str] | None) -> tuple[str, ...] | None:
+    """Names given as repeated options and/or comma-separated (``a,b --x c``); None stays None."""
+    if values is None:
+        return None
+    names = [n.strip() for v in values for n in v.split(",") if n.strip()]
+    return tuple(dict.fromkeys(names)) if names else None
+
+
+def build_suite(
+    *,
+    quick: bool = False,
+    objects: Sequence[str] | None = None,
+    postures: Sequence[str] | None = None,
+    seeds: Sequence[int] | None = None,
+    kinds: Sequence[str] | None = None,
+) -> list[Task]:
+    """The tasks of a benchmark run, grasps first (the longest), each once.
+
+    Args:
+        quick: The quick suite (module docstring) instead of the full one; it takes no
+            ``objects`` or ``postures``.
+        objects: Only grasps of these catalog objects: with ``postures``, every posture on
+            every object (a posture on another object than its canonical one is allowed:
+            its failure is information); alone, the postures whose canonical object it is.
+        postures: Only these postures (on their canonical objects, unless ``objects``).
+        seeds: Seeds of every grasp (default ``(0,)``; the quick suite's own seed when not
+            given).
+        kinds: Task kinds to include (default: all; only ``grasp`` when ``objects`` or
+            ``postures`` restrict the grasps).
+
+    Raises:
+        UnknownName: An unknown object, posture or kind (the message lists the valid ones).
+        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, or an empty
+            suite.
+    """
+    from ..gestures import COMBINATIONS
+    from ..objects import catalog_entry
+    from ..taxonomy import posture as get_posture
+    from ..taxonomy import postures as all_postures
+
+    if quick and (objects or postures):
+        raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
+    for kind in kinds or ():
+        if kind not in KINDS:
+            raise UnknownName("task kind", kind, KINDS)
+    for name in objects or ():
+        catalog_entry(name)  # raises UnknownName
+    chosen = [get_posture(p) for p in postures] if postures else list(all_postures())
+    if kinds is None:
+        kinds = ("grasp",) if objects or postures else KINDS
+    if seeds is not None and any(s < 0 for s in seeds):
+        raise InvalidInput(f"seeds are >= 0, got {list(seeds)}")
+
+    grasps: list[tuple[str, str]] = []
+    if quick:
+        grasps = [(obj, posture) for obj, posture, _ in QUICK_GRASPS]
+    elif objects and postures:
+        grasps = [(obj, p.id) for obj in objects for p in chosen]
+    else:
+        grasps = [(p.object, p.id) for p in chosen if not objects or p.object in objects]
+        if objects and not grasps:
+            raise InvalidInput(
+                f"no posture has {', '.join(objects)} as its canonical object; name the "
+                "postures too (--postures) to try them on it"
+            )
+    tasks: list[Task] = []
+    if "grasp" in kinds:
+        for obj, posture in grasps:
+            default = [s for o, p, s in QUICK_GRASPS if (o, p) == (obj, posture)] if quick else [0]
+            for seed in seeds if seeds is not None else default:
+                tasks.append(Task("grasp", posture, obj, seed))
+    if "gesture" in kinds:
+        tasks += [Task("gesture", name) for name in (QUICK_GESTURES if quick else COMBINATIONS)]
+    if "kapandji" in kinds:
+        tasks += [Task("kapandji", str(p)) for p in KAPANDJI_POSITIONS]
+    if not tasks:
+        raise InvalidInput("the suite is empty: check --kinds, --objects, --postures, --seeds")
+    return list({t.id: t for t in tasks}.values())
