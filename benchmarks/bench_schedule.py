@@ -1,9 +1,9 @@
 """Compile time and makespan ratios of actuator schedules: gestures, and grasps if planned.
 
 For every gesture (``cyjplan.gestures.GESTURE_NAMES``; ``index_ulnar`` is unreachable by this
-hand's actuators and reported as such) and, when ``cyjplan.plan_motion`` is importable, every
-posture's grasp motion on its canonical object: the trajectory is compiled ``--repeat`` times
-(timed), then reconstructed once and validated. Prints per item the compile time (median,
+hand's actuators and reported as such) and every posture's grasp motion on its canonical
+object (:func:`cyjplan.motion.plan_grasp_motion`): the trajectory is compiled ``--repeat``
+times (timed), then reconstructed once and validated. Prints per item the compile time (median,
 p95), events, duration, the makespan ratio against the lower bound (``meta.makespan``: the
 phases' fixed durations plus the largest motor travel over speed or SMA heating) and against
 the phase-wise bound, the executed final error and whether it validates; then the medians.
@@ -56,16 +56,13 @@ def measure(hand, name: str, trajectory, repeat: int) -> dict:
 
 def grasp_trajectories(hand):
     """(posture id, trajectory or the reason it could not be planned) for every posture."""
-    try:
-        from cyjplan import plan_grasp
-        from cyjplan.motion import plan_motion
-    except ImportError:
-        return []
+    from cyjplan.motion import plan_grasp_motion
+
     out = []
     for posture in cyjplan.postures():
         try:
-            grasp = plan_grasp(hand, posture.object, posture.id)
-            out.append((posture.id, plan_motion(hand, posture.object, grasp)))
+            _, motion = plan_grasp_motion(hand, posture.object, posture.id)
+            out.append((posture.id, motion))
         except cyjplan.CyjplanError as e:
             out.append((posture.id, f"{type(e).__name__}: {str(e)[:90]}"))
     return out
@@ -120,7 +117,7 @@ def main() -> None:
             rows.append(measure(hand, name, item, args.repeat))
         except cyjplan.CyjplanError as e:
             failures.append((name, f"{type(e).__name__}: {str(e)[:90]}"))
-    print_rows("grasps (plan_grasp + plan_motion on the canonical objects)", rows, failures)
+    print_rows("grasps (plan_grasp_motion on the canonical objects)", rows, failures)
 
 
 if __name__ == "__main__":

@@ -20,4 +20,4 @@ def test_readme_example_prints_its_documented_output(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == output.strip()
-    assert (tmp_path / "wrap.json").exists()
+    assert (tmp_path / "bottle.json").exists()

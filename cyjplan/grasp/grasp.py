@@ -37,7 +37,9 @@ class Grasp:
         object: The object's name.
         q: Hand configuration [rad] (read-only, ``hand.q_names`` order).
         wrist: 4x4 placement of the hand base (palm frame) in the object frame [m].
-        contacts: The contacts, object frame.
+        contacts: The contacts, object frame: soft-finger contacts (torsional friction,
+            :mod:`cyjplan.grasp.quality`), several per link where a capsule lies along the
+            surface (samples of its axis within 1 mm of the object: a line patch).
         quality: Force closure and Ferrari-Canny epsilon of the contacts.
         force_closure: Whether the contacts reach force closure.
         resists_load: Whether the contacts hold the object's weight in the posture's

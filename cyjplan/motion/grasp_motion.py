@@ -10,10 +10,10 @@ the world; the object frame's z is up for objects standing on their base).
 Collision checks are by sampling: the hand's coal capsules against the object's convex parts
 and against each other at every sample, with samples no more than 2 mm of wrist travel or
 1 deg of any joint apart (the motion is piecewise linear in the wrist position, wrist rotation
-and the joint coordinates). Intended contacts are allowed in ``close``, ``squeeze`` and
-``lift`` for the links the grasp touches with (they may touch at any time, overlapping at most
-1 mm, the bound of the grasp itself); every other pair must stay clear, and no link may
-touch what the object rests on (:mod:`cyjplan.grasp.support`) at any sample.
+and the joint coordinates). The links the grasp touches with may touch the object at any
+sample, overlapping at most 1 mm (the bound of the grasp itself); every other link must stay
+clear of it, and no link may touch what the object rests on (:mod:`cyjplan.grasp.support`)
+at any sample.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import nnls
 
-from ..exceptions import NoSolutionFound
+from ..exceptions import GraspNotFound, NoSolutionFound
 from ..grasp import Grasp
 from ..grasp.contact_geometry import (
     HandObjectDistances,
@@ -144,6 +144,12 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     failure = "no opening tried"
     failures: list[str] = []
     blends = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
+    # SMA-only coordinates first at the grasp's values from the pre-shape on: the wires then
+    # make their whole stroke with no load, not a small correction while the hand closes
+    # (a wire contracted by a millimetre pulls with a few newtons)
+    sma = sma_coordinates(hand)
+    held = [(o, np.where(sma, q_grasp, wide)) for o, wide in blends]
+    blends = held + blends
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
     tries = [(STANDOFF, o, wide, a) for a in _approach_directions(direction, down)
@@ -370,16 +376,17 @@ def plan_grasp_motion(
         attempts: Number of grasp seeds tried (0, 1, ...).
 
     Raises:
-        NoSolutionFound: No seed gave a grasp with a collision-free motion (the reasons).
+        NoSolutionFound: No seed gave a grasp with a collision-free motion (the reasons: a
+            seed without a grasp counts as one that failed).
     """
     from ..grasp import plan_grasp
 
     obj = load(obj) if isinstance(obj, str) else obj
     reasons = []
     for seed in range(attempts):
-        grasp = plan_grasp(hand, obj, posture, seed=seed)
         try:
+            grasp = plan_grasp(hand, obj, posture, seed=seed)
             return grasp, plan_motion(hand, obj, grasp)
-        except NoSolutionFound as failure:
+        except (NoSolutionFound, GraspNotFound) as failure:
             reasons.append(f"seed {seed}: {failure}")
     raise NoSolutionFound(f"no collision-free motion for {posture}: " + "; ".join(reasons))
