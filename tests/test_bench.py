@@ -79,7 +79,7 @@ def test_the_quick_suite():
     kinds = [t.kind for t in quick]
     assert kinds.count("grasp") == 1 and kinds.count("kapandji") == 10
     assert 1 <= kinds.count("gesture") <= 5
-    assert quick[0].id == "grasp/tennis_ball/schlesinger/spherical/seed0"
+    assert quick[0].id == "grasp/sphere_40mm/schlesinger/three-finger-pinch/seed0"
     assert build_suite(quick=True, seeds=(3,))[0].seed == 3
 
 

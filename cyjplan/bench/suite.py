@@ -23,7 +23,9 @@ from ..exceptions import InvalidInput, UnknownName
 KINDS = ("grasp", "gesture", "kapandji")
 """The task kinds, in the order a suite lists them."""
 
-QUICK_GRASPS: tuple[tuple[str, str, int], ...] = (("tennis_ball", "schlesinger/spherical", 0),)
+QUICK_GRASPS: tuple[tuple[str, str, int], ...] = (
+    ("sphere_40mm", "schlesinger/three-finger-pinch", 0),
+)
 """The quick suite's grasps: (object, posture, seed): one that goes through MuJoCo in 5-15 s
 (the 550 ml bottle's cylindrical grasp, the demo's, spends 25-80 s planning its motion)."""
 
