@@ -19,7 +19,7 @@ from .holding import DIRECTIONS, ContactSet, holding_allocation, max_object_mass
 from .object_parts import convex_parts
 from .placement import HANDLES, Handle, nominal_placement, perturbed
 from .quality import grasp_quality, gravity_wrench, resists_wrench
-from .support import support_of
+from .support import Support, support_of
 from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
 from .verify import penetrations
 
@@ -112,11 +112,10 @@ def _lift_direction(posture: Posture, object_pose: pin.SE3):
 
 
 def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int, started, parts,
-              support):
+              support: Support, below: HandObjectDistances | None):
     pose = result.object_pose
-    below = HandObjectDistances(hand, support.parts()).links(result.q, pose) \
-        if support.parts() else []
-    support_clearance = min((p.distance for p in below), default=float("inf"))
+    support_clearance = min((p.distance for p in below.links(result.q, pose)),
+                            default=float("inf")) if below is not None else float("inf")
     distances = HandObjectDistances(hand, parts)
     links = distances.links(result.q, pose)
     contacts = _contacts(obj, distances, links, pose)
@@ -234,8 +233,10 @@ def plan_grasp(
     axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
     parts = convex_parts(obj, axis=axis)
     support = support_of(obj, template)
+    support_parts = support.parts()
+    below = HandObjectDistances(hand, support_parts) if support_parts else None
     variants = (settings,) if settings is not None else default_settings(template)
-    syntheses = [GraspSynthesis(hand, parts, template, v, support.parts()) for v in variants]
+    syntheses = [GraspSynthesis(hand, parts, template, v, support_parts) for v in variants]
     synthesis = syntheses[0]
     q0 = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     nominal, direction = nominal_placement(hand, obj, template, q0, handle)
@@ -248,7 +249,7 @@ def plan_grasp(
             result = syntheses[index % len(syntheses)].run(q0, start)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
-        grasp = _evaluate(hand, obj, template, result, index, started, parts, support)
+        grasp = _evaluate(hand, obj, template, result, index, started, parts, support, below)
         if best is None or _score(grasp, template) > _score(best, template):
             best = grasp
         if not problems(best, template) and _margin(best) >= HOLD_MARGIN:

@@ -264,6 +264,7 @@ class _Checker:
         """
         hand = self.hand
         q = q.copy()
+        lower, upper = reachable_bounds(hand)
         for _ in range(40):
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
@@ -281,7 +282,7 @@ class _Checker:
                 break
             A, b = np.array(rows), np.array(gaps)
             step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            q = np.clip(q + np.clip(step, -0.1, 0.1), *reachable_bounds(hand))
+            q = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
         return q
 
     def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
