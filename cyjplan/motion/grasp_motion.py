@@ -40,7 +40,7 @@ from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask,
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
 from ..tendons.channels import TENDON_STIFFNESS
-from ..tendons.reach import reachable_bounds, sma_coordinates
+from ..tendons.reach import reachable_bounds, sma_coordinates, sma_pair_coordinates
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -141,6 +141,9 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     # The object arrives from +direction (palm frame): the palm starts at -direction.
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     checker = _Checker(hand, obj, grasp)
+    # a pinch, or an object on a stand or in a holder, is closed on from all sides at once:
+    # one digit arriving first would push it off
+    loose = support_of(obj, template).kind in ("stand", "holder")
     failure = "no opening tried"
     failures: list[str] = []
     blends = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
@@ -171,7 +174,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
             continue
         orders: list[tuple] = [template.close_order, template.close_order[::-1],
                                (template.close_order,)]
-        if template.kind == "precision":  # a pinch closes on both sides at once
+        if template.kind == "precision" or loose:
             orders = orders[2:] + orders[:2]
         for order in orders:
             closing, q = [], q_open.copy()
@@ -214,11 +217,15 @@ def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
     """``q`` with each SMA-only coordinate at rest or at least MIN_SMA_ANGLE out, as in a grasp.
 
     A barely heated wire cannot hold its return spring: a coordinate the blend leaves between
-    the two takes the grasp's value (or rest, if the grasp leaves it at rest).
+    the two takes the grasp's value (or rest, if the grasp leaves it at rest). A coordinate
+    two SMAs pull both ways stays between rest and the grasp's value, so that it never turns
+    back (:func:`~cyjplan.tendons.reach.sma_pair_coordinates`).
     """
     out = q.copy()
     weak = sma_coordinates(hand) & (np.abs(q) < MIN_SMA_ANGLE) & (q != 0.0)
     out[weak] = np.where(np.abs(q_grasp[weak]) >= MIN_SMA_ANGLE - 1e-9, q_grasp[weak], 0.0)
+    pair = sma_pair_coordinates(hand)
+    out[pair] = np.clip(out[pair], np.minimum(q_grasp[pair], 0.0), np.maximum(q_grasp[pair], 0.0))
     return out
 
 

@@ -33,8 +33,8 @@ here) and adds, through ``mujoco.MjSpec``:
   have contact priority, so a hand-object contact uses the object's friction (the hand's MJCF
   default is 1.0); soft-finger contacts (``condim=4``, torsional friction) in elliptic cones;
 - **its support**, the planner's (:func:`cyjplan.grasp.support.support_of`): a table (a box
-  whose top is the object's lowest point), a post (with three studs for a ball), a pen cup,
-  or nothing for an object put on the palm (held by the equality ``object_hold`` until the
+  whose top is the object's lowest point), a post (with three studs for a ball), a pen cup
+  (smooth walls, friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an object put on the palm (held by the equality ``object_hold`` until the
   hand is under it, :func:`release`);
 - lights and a backdrop (:func:`cyjplan.render.scene_spec`), for pictures.
 
@@ -82,8 +82,9 @@ from ..objects import GraspObject
 from ..schedule.actuation import TENDON_STIFFNESS, Actuation
 
 TABLE_SIZE = (0.6, 0.6, 0.02)
-HOLDER_STAVES = 16  # boxes around a holder's tube
 """Table box size (x, y, thickness) in [m]."""
+HOLDER_STAVES = 16  # boxes around a holder's tube
+HOLDER_FRICTION = 0.3  # a smooth plastic pen cup: its walls' friction overrides the object's
 
 
 @dataclass(frozen=True)
@@ -355,7 +356,7 @@ def _add_support(spec: Any, support: Support, friction: list[float]) -> None:
         spec.worldbody.add_geom(
             name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
             size=[support.radius + HOLDER_WALL, 0.005, 0], pos=[0.0, 0.0, support.top - 0.005],
-            friction=friction, condim=3, rgba=color)
+            friction=[HOLDER_FRICTION, 0.0, 0.0], condim=3, rgba=color, priority=2)
         for k in range(HOLDER_STAVES):
             angle = 2 * math.pi * k / HOLDER_STAVES
             spec.worldbody.add_geom(
@@ -363,7 +364,7 @@ def _add_support(spec: Any, support: Support, friction: list[float]) -> None:
                 size=[0.5 * HOLDER_WALL, 1.1 * math.pi * ring / HOLDER_STAVES, half],
                 pos=[ring * math.cos(angle), ring * math.sin(angle), support.top + half],
                 quat=[math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)],
-                friction=friction, condim=3, rgba=color)
+                friction=[HOLDER_FRICTION, 0.0, 0.0], condim=3, rgba=color, priority=2)
         return
     top = support.top
     if support.studs:

@@ -365,6 +365,7 @@ class _Recorder:
         self.sample_times = sample_times
         self.samples = np.full((len(sample_times), len(scene.hand.joint_names)), np.nan)
         self.next_sample = 0
+        self.peak_height = -math.inf  # the object's highest position [m] (world z)
 
     def record(self, data: Any, t: float, period: float) -> None:
         ncon = data.ncon
@@ -379,6 +380,7 @@ class _Recorder:
                 mask = (low == pair[0]) & (high == pair[1])
                 if np.any(mask):
                     self.depth[name] = max(self.depth[name], float(-dist[mask].min()))
+        self.peak_height = max(self.peak_height, float(data.xpos[self.scene.object_body][2]))
         tensions = self.scene.tensions(data)
         self.tension_max = np.maximum(self.tension_max, tensions)
         self.saturated += period * (tensions >= SATURATION * self.scene.limits)
@@ -602,8 +604,12 @@ def validate(
     hot = tuple(n for n, v in peaks.items() if v > player.sma_params.max_safe_temperature)
     failed = [r for r in results if r.required and not r.passed]
     success = lifted and not failed
-    if not lifted and lift_height < -0.05:
-        failure = "not lifted (knocked off the table)"
+    risen = recorder.peak_height - rest[2, 3]
+    if not lifted and risen >= 0.01:
+        failure = (f"lost during the lift (rose to {risen * 1e3:.0f} mm, ended at "
+                   f"{max(lift_height, -1.0) * 1e3:.0f} mm of {settings.min_lift * 1e3:.0f})")
+    elif not lifted and lift_height < -0.05:
+        failure = f"not lifted (knocked off the {support.kind})"
     elif not lifted:
         failure = f"not lifted (rose {lift_height * 1e3:.0f} mm of {settings.min_lift * 1e3:.0f})"
     elif failed:

@@ -20,6 +20,19 @@ def sma_coordinates(hand: Hand) -> NDArray[np.bool_]:
     return ~np.any(np.abs(arms[motors]) > 1e-9, axis=0)
 
 
+def sma_pair_coordinates(hand: Hand) -> NDArray[np.bool_]:
+    """Mask of the SMA-only coordinates that SMAs pull both ways (no spring returns them).
+
+    Such a coordinate should move one way only in a motion: turning back takes a small
+    contraction of the other wire, which pulls with a few newtons and cannot beat the joint's
+    routing friction.
+    """
+    arms = np.asarray(hand.moment_arms(0.5 * (hand.lower + hand.upper)))
+    smas = [i for i, c in enumerate(hand.channels) if c.kind == "sma"]
+    both = np.any(arms[smas] < -1e-9, axis=0) & np.any(arms[smas] > 1e-9, axis=0)
+    return sma_coordinates(hand) & both
+
+
 def reachable_bounds(hand: Hand) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Joint bounds [rad] the actuators can reach and hold from the open hand.
 
