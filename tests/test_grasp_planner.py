@@ -15,11 +15,7 @@ from cyjplan.taxonomy import postures
 
 #: Postures whose grasp the planner does not find yet, with the reason it must report.
 #: Each is in the issue note; a fix makes the test below fail until the entry is removed.
-KNOWN_SHORTFALLS: dict[str, str] = {
-    # The thumb pad ends by the card's corner, not across the index's radial side, from every
-    # start tried (the key's lateral pinch, on a smaller face, works).
-    "schlesinger/side-pinch": "no closure",
-}
+KNOWN_SHORTFALLS: dict[str, str] = {}
 
 IDS = [p.id for p in postures()]
 _CACHE: dict[str, object] = {}

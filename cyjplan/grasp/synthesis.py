@@ -31,7 +31,7 @@ from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
 from ..taxonomy import Posture
-from ..tendons.reach import reachable_bounds, sma_coordinates
+from ..tendons.reach import held_angles, reachable_bounds, sma_coordinates
 from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
@@ -41,8 +41,6 @@ from .contact_geometry import (
     self_distance_rows,
 )
 from .support import TABLE_CLEARANCE
-
-MIN_SMA_ANGLE = np.radians(6.0)  # [rad] smallest deflection an SMA holds against its spring
 
 
 @dataclass(frozen=True)
@@ -170,16 +168,17 @@ class GraspSynthesis:
         )
         spread = {k for k, v in posture.preshape.items() if k.endswith("_mcp_abd") and v != 0.0}
         # Joints move only where the actuators can hold them: an SMA-only joint stays on its
-        # SMA's side, at rest if the pre-shape leaves it there, else at least MIN_SMA_ANGLE
+        # SMA's side, at rest if the pre-shape leaves it there, else at least its held angle
         # from rest (a barely heated wire cannot hold its return spring).
         self.lower, self.upper = reachable_bounds(hand)
+        held = held_angles(hand)
         for j in np.flatnonzero(sma_coordinates(hand)):
             if self._preshape[j] == 0.0:
                 self.lower[j] = self.upper[j] = 0.0
             elif self._preshape[j] > 0.0:
-                self.lower[j] = max(self.lower[j], MIN_SMA_ANGLE)
+                self.lower[j] = max(self.lower[j], held[j])
             else:
-                self.upper[j] = min(self.upper[j], -MIN_SMA_ANGLE)
+                self.upper[j] = min(self.upper[j], held[j])
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
 

@@ -34,13 +34,17 @@ from ..grasp.contact_geometry import (
 from ..grasp.object_parts import convex_parts
 from ..grasp.placement import nominal_placement
 from ..grasp.support import support_of
-from ..grasp.synthesis import MIN_SMA_ANGLE
 from ..hand import Hand
 from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
 from ..tendons.channels import TENDON_STIFFNESS
-from ..tendons.reach import reachable_bounds, sma_coordinates, sma_pair_coordinates
+from ..tendons.reach import (
+    held_angles,
+    reachable_bounds,
+    sma_coordinates,
+    sma_pair_coordinates,
+)
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -48,7 +52,7 @@ WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actua
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
 MAX_JOINT_STEP = np.radians(1.0)  # [rad]
-SQUEEZE_TENSION = (8.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
+SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
@@ -214,7 +218,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
 
 
 def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
-    """``q`` with each SMA-only coordinate at rest or at least MIN_SMA_ANGLE out, as in a grasp.
+    """``q`` with each SMA-only coordinate at rest or at least its held angle out.
 
     A barely heated wire cannot hold its return spring: a coordinate the blend leaves between
     the two takes the grasp's value (or rest, if the grasp leaves it at rest). A coordinate
@@ -222,8 +226,9 @@ def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
     back (:func:`~cyjplan.tendons.reach.sma_pair_coordinates`).
     """
     out = q.copy()
-    weak = sma_coordinates(hand) & (np.abs(q) < MIN_SMA_ANGLE) & (q != 0.0)
-    out[weak] = np.where(np.abs(q_grasp[weak]) >= MIN_SMA_ANGLE - 1e-9, q_grasp[weak], 0.0)
+    held = np.abs(held_angles(hand))
+    weak = sma_coordinates(hand) & (np.abs(q) < held) & (q != 0.0)
+    out[weak] = np.where(np.abs(q_grasp[weak]) >= held[weak] - 1e-9, q_grasp[weak], 0.0)
     pair = sma_pair_coordinates(hand)
     out[pair] = np.clip(out[pair], np.minimum(q_grasp[pair], 0.0), np.maximum(q_grasp[pair], 0.0))
     return out

@@ -34,8 +34,9 @@ here) and adds, through ``mujoco.MjSpec``:
   default is 1.0); soft-finger contacts (``condim=4``, torsional friction) in elliptic cones;
 - **its support**, the planner's (:func:`cyjplan.grasp.support.support_of`): a table (a box
   whose top is the object's lowest point), a post (with three studs for a ball), a pen cup
-  (smooth walls, friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an object put on the palm (held by the equality ``object_hold`` until the
-  hand is under it, :func:`release`);
+  (smooth walls, friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an
+  object put on the palm (held by the equality ``object_hold`` until the hand is under it,
+  :func:`release`);
 - lights and a backdrop (:func:`cyjplan.render.scene_spec`), for pictures.
 
 Tendon lengths in MuJoCo equal ``hand.tendon_lengths(q)`` (the tendon model's tests), so the
