@@ -105,6 +105,10 @@ class SimSettings:
             (the fingers' ab/ad, the thumb's CMC rotation) in [N m].
         impratio: MuJoCo's frictional-to-normal impedance ratio (elliptic cones).
         solver_iterations: Constraint solver iterations per step.
+        noslip_iterations: Iterations of MuJoCo's noslip post-solver (0: off). MuJoCo's soft
+            contacts let an object held inside its friction cones creep under a steady load
+            (a few mm/s: the 40 mm ball slid out of its three-finger pinch in 4 s); the
+            noslip pass removes that creep, as Coulomb friction has none.
         table: Whether to put a table under the object.
         settle_time: Time the object rests on the table before the schedule starts, in [s].
         hold_time: Time the lifted object is held (gravity down) before the test, in [s].
@@ -127,6 +131,7 @@ class SimSettings:
     lateral_friction: float = 0.005
     impratio: float = 10.0
     solver_iterations: int = 50
+    noslip_iterations: int = 10
     table: bool = True
     settle_time: float = 0.3
     hold_time: float = 1.0
@@ -432,6 +437,7 @@ def build_scene(
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = settings.impratio
+    spec.option.noslip_iterations = settings.noslip_iterations
     spec.option.iterations = settings.solver_iterations
     spec.option.gravity = [0.0, 0.0, -9.80665]
     spec.visual.global_.offwidth = 1280
