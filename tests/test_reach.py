@@ -13,7 +13,7 @@ from cyjplan.schedule.actuation import Actuation
 from cyjplan.tendons.channels import spring_torques
 from cyjplan.tendons.reach import (
     ANGLE_STEP,
-    HOLD_MARGIN,
+    SPRING_MARGIN,
     held_angles,
     sma_coordinates,
     sma_pair_coordinates,
@@ -50,10 +50,10 @@ def test_held_angles_are_where_the_wires_first_hold_twice_the_spring(hand):
             continue
         assert abs(held[j]) >= np.radians(5.0)  # the old 6 deg constant was not enough
         wire, spring = _wire_and_spring(hand, j, held[j])
-        assert wire >= HOLD_MARGIN * spring
+        assert wire >= SPRING_MARGIN * spring
         before = held[j] - np.sign(held[j]) * ANGLE_STEP
         wire, spring = _wire_and_spring(hand, j, before)
-        assert wire < HOLD_MARGIN * spring
+        assert wire < SPRING_MARGIN * spring
     assert np.all(held[~sma_coordinates(hand)] == 0.0)
 
 

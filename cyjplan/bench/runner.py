@@ -29,7 +29,7 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Any
 
@@ -146,10 +146,8 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                                              "(BrokenProcessPool: a segfault, or killed)")
             else:
                 suspects += were_running
-    try:
+    with suppress(OSError):  # not empty: another run uses the folder
         running.rmdir()
-    except OSError:  # not empty: another run uses the folder
-        pass
 
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,

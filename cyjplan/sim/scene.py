@@ -346,7 +346,7 @@ def _noisy_pose(settings: SimSettings, seed: int) -> np.ndarray:
 
 
 def _add_support(spec: Any, support: Support, friction: list[float]) -> None:
-    """The table, or the post (with studs for round objects), as world geoms named table*."""
+    """The table, the post (with studs for round objects) or the pen cup: world geoms table*."""
     import mujoco
 
     color = [0.55, 0.45, 0.35, 1.0]

@@ -8,26 +8,34 @@ Nor can it go only a little way: a wire contracted by :math:`y` of its full stro
 :math:`y_{max}` pulls at most :math:`F_{max}\, y / y_{max}`
 (:func:`cyjplan.actuators.sma.max_tension`), so near rest it cannot hold its return spring.
 :func:`held_angles` gives, per coordinate, the smallest deflection at which the pulling
-wires hold :data:`HOLD_MARGIN` times the spring's torque.
+wires hold :data:`SPRING_MARGIN` times the spring's torque.
 """
 
 from __future__ import annotations
+
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..hand import Hand
 
-HOLD_MARGIN = 2.0
+SPRING_MARGIN = 2.0
 """A held SMA-only coordinate's wires pull with at least this many times its spring's torque."""
 ANGLE_STEP = np.radians(0.5)  # [rad] resolution of held_angles
 
 
+def _pulls(hand: Hand, kind: str) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Per coordinate, whether a ``kind`` channel pulls it up / down (mid-range arms)."""
+    arms = np.asarray(hand.moment_arms(0.5 * (hand.lower + hand.upper)))
+    rows = arms[[i for i, c in enumerate(hand.channels) if c.kind == kind]]
+    return np.any(rows < -1e-9, axis=0), np.any(rows > 1e-9, axis=0)
+
+
 def sma_coordinates(hand: Hand) -> NDArray[np.bool_]:
     """Mask of the coordinates no motor channel crosses (only SMAs and springs move them)."""
-    arms = np.asarray(hand.moment_arms(0.5 * (hand.lower + hand.upper)))
-    motors = [i for i, c in enumerate(hand.channels) if c.kind == "motor"]
-    return ~np.any(np.abs(arms[motors]) > 1e-9, axis=0)
+    up, down = _pulls(hand, "motor")
+    return ~(up | down)
 
 
 def sma_pair_coordinates(hand: Hand) -> NDArray[np.bool_]:
@@ -37,10 +45,8 @@ def sma_pair_coordinates(hand: Hand) -> NDArray[np.bool_]:
     contraction of the other wire, which pulls with a few newtons and cannot beat the joint's
     routing friction.
     """
-    arms = np.asarray(hand.moment_arms(0.5 * (hand.lower + hand.upper)))
-    smas = [i for i, c in enumerate(hand.channels) if c.kind == "sma"]
-    both = np.any(arms[smas] < -1e-9, axis=0) & np.any(arms[smas] > 1e-9, axis=0)
-    return sma_coordinates(hand) & both
+    up, down = _pulls(hand, "sma")
+    return sma_coordinates(hand) & up & down
 
 
 def reachable_bounds(hand: Hand) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -49,16 +55,13 @@ def reachable_bounds(hand: Hand) -> tuple[NDArray[np.float64], NDArray[np.float6
     An SMA-only coordinate is bounded to the side of the open hand (all joints 0) towards
     which some SMA's tendon shortens; the other coordinates keep their ranges.
     """
-    arms = np.asarray(hand.moment_arms(0.5 * (hand.lower + hand.upper)))
-    smas = [i for i, c in enumerate(hand.channels) if c.kind == "sma"]
+    up, down = _pulls(hand, "sma")
     lower, upper = hand.lower.copy(), hand.upper.copy()
     rest = hand.neutral()
     for j in np.flatnonzero(sma_coordinates(hand)):
-        pulls_up = bool(np.any(arms[smas, j] < -1e-9))
-        pulls_down = bool(np.any(arms[smas, j] > 1e-9))
-        if pulls_up and not pulls_down:
+        if up[j] and not down[j]:
             lower[j] = max(lower[j], rest[j])
-        elif pulls_down and not pulls_up:
+        elif down[j] and not up[j]:
             upper[j] = min(upper[j], rest[j])
     return lower, upper
 
@@ -68,19 +71,14 @@ def held_angles(hand: Hand) -> NDArray[np.float64]:
 
     For an SMA-only coordinate, the smallest angle (a multiple of 0.5 deg, on the side its
     wires pull, the other joints at rest) at which the pulling wires, contracted as far as
-    that angle needs, hold :data:`HOLD_MARGIN` times the return spring's torque; the range's
+    that angle needs, hold :data:`SPRING_MARGIN` times the return spring's torque; the range's
     end if none does. 0 for the other coordinates and for those without a spring (the
     thumb's CMC ab/ad, pulled both ways).
     """
-    key = id(hand)
-    if key not in _HELD:
-        _HELD[key] = (hand, _held_angles(hand))
-    return _HELD[key][1].copy()
+    return _held_angles(hand).copy()
 
 
-_HELD: dict[int, tuple[Hand, NDArray[np.float64]]] = {}
-
-
+@lru_cache(maxsize=4)
 def _held_angles(hand: Hand) -> NDArray[np.float64]:
     from ..actuators.sma import SmaParams
     from ..schedule.actuation import Actuation
@@ -104,7 +102,7 @@ def _held_angles(hand: Hand) -> NDArray[np.float64]:
             pull = np.minimum(params.max_force * stroke / params.stroke, limits[smas])
             wire = float(np.sum(pull * np.maximum(-side * arms, 0.0)))
             spring = abs(float((hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q)))[j]))
-            if wire >= HOLD_MARGIN * spring:
+            if wire >= SPRING_MARGIN * spring:
                 out[j] = side * angle
                 break
     return out
