@@ -17,7 +17,7 @@ PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
 @pytest.mark.parametrize(
     "posture",
     ["schlesinger/cylindrical", "schlesinger/spherical", "cutkosky/9-thumb-index-finger",
-     "cutkosky/15-hook-platform"],
+     "cutkosky/15-hook-platform", "schlesinger/hook"],
 )
 def test_motion_of_a_grasp(hand, posture):
     from cyjplan.taxonomy import posture as get
@@ -63,3 +63,46 @@ def test_motion_refuses_a_grasp_it_cannot_reach(hand):
 
     with pytest.raises(NoSolutionFound):
         plan_motion(hand, obj, replace(grasp, wrist=sunk.homogeneous))
+
+
+def test_the_hook_comes_in_open_and_curls_round_the_bar(hand):
+    obj = load("mug")
+    grasp, motion = plan_grasp_motion(hand, obj, "schlesinger/hook")
+    kinds = [phase.split(":")[0] for phase in motion.phases]
+    entry = max(i for i, k in enumerate(kinds) if k == "approach")
+    pip = [hand.q_names.index(f"{d}_pip") for d in ("index", "middle")]
+    # it arrives with the hook opened, and the wrist moves on while the fingers curl
+    assert np.all(motion.q[entry, pip] < np.array(grasp.q)[pip] - np.radians(20.0))
+    closing = [i for i, k in enumerate(kinds) if k == "close"]
+    travel = motion.wrist[closing[-1]][:3, 3] - motion.wrist[entry][:3, 3]
+    assert np.linalg.norm(travel) > 0.003
+    # the closed hook could not have come in where the open one does
+    distances = HandObjectDistances(hand, convex_parts(obj))
+    at_entry = pin.SE3(motion.wrist[entry]).inverse()
+    assert min(link.distance for link in distances.links(np.array(grasp.q), at_entry)) < -1e-3
+
+
+class _Walls:
+    """A checker under which the hand is clear while its wrist stays within ``room`` [m] of
+    the plane x = 0 (a slot it can only leave along y or z)."""
+
+    def __init__(self, room: float):
+        self.room = room
+
+    def margin(self, q, wrist):
+        return self.room - abs(float(wrist.translation[0]))
+
+
+def test_hook_entry_refuses_a_hook_that_cannot_open(hand):
+    from cyjplan.motion.hook_entry import hook_entry, leaves
+
+    q = hand.neutral()
+    walls = _Walls(-1e-3)  # already inside
+    with pytest.raises(NoSolutionFound, match="cannot open past 100 %"):
+        hook_entry(walls, q, pin.SE3.Identity(), np.ones(hand.nq, bool), [np.eye(3)[0]], 0.05)
+    # a slide of 5 cm along x leaves a 2 cm room, along y it does not
+    room = _Walls(0.02)
+    assert not leaves(room, q, pin.SE3.Identity(), np.eye(3)[0], 0.05)
+    assert leaves(room, q, pin.SE3.Identity(), np.eye(3)[1], 0.05)
+    with pytest.raises(NoSolutionFound, match="no straight way out"):
+        hook_entry(room, q, pin.SE3.Identity(), np.ones(hand.nq, bool), [np.eye(3)[0]], 0.05)

@@ -11,7 +11,6 @@ import pytest
 from sim_helpers import rule_schedule
 
 import cyjplan
-from cyjplan.exceptions import CyjplanError
 from cyjplan.motion import plan_motion
 from cyjplan.objects import load
 from cyjplan.schedule import compile_schedule
@@ -97,14 +96,30 @@ def test_picture_of_the_lifted_grasp(nominal, picture):
 def test_compiled_schedule_is_played(hand, planned):
     """The compiler's schedule carries its wrist path (meta.plan): no trajectory needed."""
     template, obj, _, _, _, motion = planned
-    try:
-        schedule = compile_schedule(hand, motion)
-    except CyjplanError as e:  # the compiler refuses this motion: nothing to play
-        pytest.xfail(f"compile_schedule: {e}")
+    schedule = compile_schedule(hand, motion)
     report = validate(hand, obj, schedule, posture=template,
                       settings=cyjplan.sim.SimSettings(hold_time=0.2))
     assert report.simulated_time >= schedule.duration
     assert len(report.joint_errors) == len(hand.joint_names)
+
+
+def test_the_hook_carries_the_mug_by_its_handle(hand):
+    """A non-prehensile grasp: lifted where the hand holds it, held against world -z only."""
+    template = cyjplan.taxonomy.posture("schlesinger/hook")
+    grasp, motion = cyjplan.plan_grasp_motion(hand, template.object, template.id)
+    schedule = compile_schedule(hand, motion)
+    report = validate(hand, template.object, schedule, posture=template)
+    assert report.success, report.summary()
+    assert report.lift_height >= cyjplan.sim.SimSettings().min_lift
+    down = [d for d in report.directions if d.required]
+    assert [d.direction for d in down] == [(0.0, 0.0, -1.0)] and down[0].passed
+    # without its flexor events the hook never closes, and the mug stays on the table
+    document = schedule.to_dict()
+    flexors = {c.name for c in hand.channels if c.kind == "motor"}
+    document["events"] = [e for e in document["events"] if e["channel"] not in flexors]
+    report = validate(hand, template.object, cyjplan.Schedule.from_dict(document),
+                      posture=template)
+    assert not report.success and not report.lifted
 
 
 def test_cli_has_the_validate_command():

@@ -15,6 +15,7 @@ import trimesh
 
 from ..objects import GraspObject
 from .contact_geometry import ObjectPart
+from .placement import HANDLES
 
 CONVEX_TOLERANCE = 1.005  # hull volume / mesh volume under which a mesh counts as convex
 SLABS = 16
@@ -59,8 +60,9 @@ def convex_parts(
     Args:
         obj: The object.
         slabs: Number of slabs for a non-convex mesh.
-        axis: Object axis (0, 1, 2) the slabs are cut across; None: the longest. A hook
-            grasp cuts across its handle's bar so that the bar's parts are exact.
+        axis: Object axis (0, 1, 2) the slabs are cut across; None: across the bar of the
+            object's catalog handle (:data:`~cyjplan.grasp.placement.HANDLES`), so that the
+            bar's parts are exact and the loop stays open, else the longest.
     """
     cached = _CACHE.get((id(obj), axis))
     if cached is not None and cached[0] is obj:
@@ -70,7 +72,9 @@ def convex_parts(
     if hull.volume <= CONVEX_TOLERANCE * mesh.volume:
         point_sets = [np.asarray(hull.vertices)]
     else:
-        across = int(np.argmax(mesh.extents)) if axis is None else axis
+        handle = HANDLES.get(obj.name)
+        across = axis if axis is not None else int(np.argmax(
+            np.abs(handle.axis) if handle is not None else mesh.extents))
         point_sets = _slab_hulls(mesh, slabs, across)
     parts = tuple(ObjectPart(_convex(points), pin.SE3.Identity()) for points in point_sets)
     _CACHE[(id(obj), axis)] = (obj, parts)

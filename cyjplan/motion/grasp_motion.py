@@ -32,7 +32,7 @@ from ..grasp.contact_geometry import (
     self_distance_rows,
 )
 from ..grasp.object_parts import convex_parts
-from ..grasp.placement import nominal_placement
+from ..grasp.placement import HANDLES, nominal_placement
 from ..grasp.support import support_of
 from ..hand import Hand
 from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
@@ -45,6 +45,7 @@ from ..tendons.reach import (
     sma_coordinates,
     sma_pair_coordinates,
 )
+from .hook_entry import hook_entry
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -114,14 +115,14 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     """Plan the grasp's motion (see the module docstring).
 
     The approach is made along the posture family's direction (or that direction tilted by 30
-    deg either way, or coming down from above, halfway or straight; a hook slides its
-    straight fingers through the handle), with the fingers
-    between the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open
-    hand), then opened
-    by gradient steps until every link clears the object, and the others, by 3 mm along the
-    whole approach; the digits then close by QP-IK with hard collision limits, in the
+    deg either way, or coming down from above, halfway or straight), with the fingers between
+    the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), then
+    opened by gradient steps until every link clears the object, and the others, by 3 mm along
+    the whole approach; the digits then close by QP-IK with hard collision limits, in the
     template's order, the reverse order, or all together (precision grasps: all together
-    first), whichever is collision-free first.
+    first), whichever is collision-free first. A hook, whose fingers end behind the bar, comes
+    in by the way out found from the grasp (:mod:`~cyjplan.motion.hook_entry`) and curls while
+    the wrist follows it.
 
     Args:
         hand: The hand.
@@ -137,14 +138,31 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     q_pre = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     wrist_grasp = pin.SE3(np.array(grasp.wrist))
     _, direction = nominal_placement(hand, obj, template, q_pre)
-    if direction is None:
-        # A hook: straight fingers slide through the handle (it arrives from the fingertips),
-        # then curl.
-        direction = np.array([1.0, 0.0, 0.0])
-        q_pre = hand.neutral()
-    # The object arrives from +direction (palm frame): the palm starts at -direction.
-    lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     checker = _Checker(hand, obj, grasp)
+    if direction is None:
+        approach, closing = _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp)
+    else:
+        approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
+                                               wrist_grasp, direction)
+    samples = approach + closing
+    lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
+    squeezed = squeeze(hand, grasp, template.digits)
+    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
+    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
+    failure = checker.first_collision(samples) or ""
+    if failure:
+        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
+    times = np.cumsum([dt for *_, dt in samples])
+    return MotionSamples(
+        times=times,
+        q=np.array([s[0] for s in samples]),
+        wrist=np.array([s[1].homogeneous for s in samples]),
+        phases=tuple(s[2] for s in samples),
+    )
+
+
+def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
+    """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
     # a pinch, or an object on a stand or in a holder, is closed on from all sides at once:
     # one digit arriving first would push it off
     loose = support_of(obj, template).kind in ("stand", "holder")
@@ -198,23 +216,45 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
         failures.append(failure)
     if failure:
         raise NoSolutionFound(
-            f"{grasp.posture} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
+            f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
             f"approaches failed, the last: {failures[-1]})"
         )
-    samples = approach + closing
-    squeezed = squeeze(hand, grasp, template.digits)
-    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
-    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
-    failure = checker.first_collision(samples) or ""
+    return approach, closing
+
+
+def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
+    """A hook's way in (:func:`~cyjplan.motion.hook_entry.hook_entry`), then its curl.
+
+    The hand may leave through the handle's loop either way, back along the fingers, or
+    upwards; it comes in from :data:`STANDOFF` along that line with the hook opened and the
+    other digits already at the grasp (pre-shaped above the stand-off if the open hand would
+    touch the support there), and curls while the wrist follows the way in.
+    """
+    hooked = [d for d in template.digits if d != "thumb"]
+    flexion = np.array([name.split("_")[0] in hooked and not name.endswith("_abd")
+                        for name in hand.q_names])
+    exits = []
+    handle = HANDLES.get(obj.name)
+    if handle is not None:
+        through = np.cross(handle.axis, handle.opening)
+        exits += [through, -through]
+    exits += [-wrist_grasp.rotation[:, 0], np.array([0.0, 0.0, 1.0])]
+    path, way = hook_entry(checker, q_grasp, wrist_grasp, flexion, exits, STANDOFF)
+    q_entry, entry = path[0]
+    standoff = pin.SE3(entry.rotation, entry.translation + STANDOFF * way)
+    above = checker.raised(standoff, hand.neutral())  # the open hand clear of the support
+    approach = [(hand.neutral(), above, "open", 0.0)]
+    approach += _segment(hand.neutral(), q_entry, above, above, "preshape")
+    approach += _segment(q_entry, q_entry, above, standoff, "approach")
+    approach += _segment(q_entry, q_entry, standoff, entry, "approach")
+    label = "close:" + "+".join(hooked)
+    closing = []
+    for (q0, w0), (q1, w1) in zip(path[:-1], path[1:], strict=True):
+        closing += _segment(q0, q1, w0, w1, label)
+    failure = checker.first_collision(approach + closing)
     if failure:
-        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
-    times = np.cumsum([dt for *_, dt in samples])
-    return MotionSamples(
-        times=times,
-        q=np.array([s[0] for s in samples]),
-        wrist=np.array([s[1].homogeneous for s in samples]),
-        phases=tuple(s[2] for s in samples),
-    )
+        raise NoSolutionFound(f"{template.id} on {obj.name}: {failure}")
+    return approach, closing
 
 
 def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
@@ -347,6 +387,21 @@ class _Checker:
             waypoints.append(np.array(configuration.q))
         waypoints.append(target)
         return waypoints
+
+    def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
+        """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.
+
+        The smallest of: each link's distance to the object beyond what it may overlap
+        (:data:`CONTACT_OVERLAP` for the grasp's contact links, :data:`CLEARANCE` for the
+        others) and each link's distance to the support; negative where
+        :meth:`first_collision` fails the sample.
+        """
+        pose = wrist.inverse()
+        out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
+                                   -CLEARANCE) for link in self.distances.links(q, pose))
+        if self.support is not None:
+            out = min(out, min(p.distance - CLEARANCE for p in self.support.links(q, pose)))
+        return out
 
     def first_collision(self, samples) -> str | None:
         """Description of the first colliding sample, or None.

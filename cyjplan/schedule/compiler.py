@@ -77,7 +77,7 @@ from .sma_control import (
 MAX_JOINT_STEP = np.radians(1.0)
 """Largest joint change between two path points [rad]."""
 
-TRACKING_TOLERANCE = 0.1e-3
+TRACKING_TOLERANCE = 0.05e-3
 """Default largest lead of a motor over its profile [m]."""
 
 EXTENSOR_MARGIN = 0.05e-3

@@ -31,6 +31,11 @@ the tendons) within the joint ranges, then a line search per digit (the digits d
 interact); warm-started from the previous sample. Each tendon's tension is
 :math:`k \sigma` (the wire's capped): the statics estimate the validator uses.
 
+**The object.** A grasp's object is not in the schedule, but its plan (``meta.plan``) says
+where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
+bounded at its value at the end of the closing (:func:`object_stops`), so a pressing flexor
+stretches against the object instead of closing the digit on into free space.
+
 **Sampling.** Every :data:`SAMPLE_STEP` and at the end; self-collision is checked at every
 sample where some joint has moved more than :data:`COLLISION_STEP` since the last check (and at
 the first and last), so no joint moves more than 1 deg unchecked (1.6 mm at the tip of the
@@ -280,6 +285,7 @@ class Equilibrium:
         sma_y: NDArray[np.float64],
         sma_force: NDArray[np.float64],
         iterations: int = 60,
+        bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Equilibrium configuration [rad] and the 32 tendon tensions [N].
 
@@ -294,7 +300,11 @@ class Equilibrium:
             sma_y: Effective SMA contractions [m], SMA channel order (17).
             sma_force: Tension each SMA wire holds [N] (17).
             iterations: Gauss-Newton iterations at most.
+            bounds: Lower and upper bounds of the coordinates [rad] (default: the joint
+                ranges), e.g. with a grasped object's stops (:func:`object_stops`).
         """
+        lower, upper = bounds if bounds is not None else (self.hand.lower, self.hand.upper)
+        self.lower, self.upper = lower, upper
         act = self.act
         zero = act.zero_length
         n = len(zero)
@@ -390,12 +400,61 @@ class ExecutedPath:
         return float(self.distances.min()) if len(self.distances) else math.inf
 
 
+@dataclass(frozen=True)
+class ObjectStops:
+    """Where a grasped object stops the digits that the plan squeezes past it.
+
+    Attributes:
+        start: Schedule time [s] from which the object is in the way (the squeeze's start).
+        grasp: The plan's configuration at the end of its closing, the grasp [rad].
+        lower: Lower bounds of the coordinates from ``start`` on [rad].
+        upper: Upper bounds [rad].
+    """
+
+    start: float
+    grasp: NDArray[np.float64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+
+
+def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
+    """The grasped object as joint stops, from the schedule's plan (``meta.plan``, ``timing``).
+
+    A grasp's plan closes the digits onto the object, then commands them past it (the
+    ``squeeze`` phase) so that the flexors press. The object itself is not in the schedule;
+    where the hand would close on it, each coordinate the squeeze moves stops at its value at
+    the end of the closing, on the side it is squeezed towards. None for a plan without a
+    squeeze (a gesture) or without the meta.
+    """
+    plan, timing = schedule.meta.get("plan"), schedule.meta.get("timing")
+    if not isinstance(plan, Mapping) or not isinstance(timing, Mapping):
+        return None
+    try:
+        points = np.array(plan["q"], dtype=float)
+        labels = [str(label) for label in plan["phases"]]
+        starts = [float(p["start"]) for p in timing["phases"] if p["phase"] == "squeeze"]
+    except (KeyError, TypeError, ValueError):
+        return None
+    if points.ndim != 2 or points.shape[1] != hand.nq or len(labels) != len(points):
+        return None
+    closed = [i for i, label in enumerate(labels) if label.startswith("close")]
+    squeezed = [i for i, label in enumerate(labels) if label == "squeeze"]
+    if not closed or not squeezed or not starts:
+        return None
+    grasp, pressed = points[closed[-1]], points[squeezed[-1]]
+    lower, upper = hand.lower.copy(), hand.upper.copy()
+    upper = np.where(pressed > grasp + 1e-9, np.minimum(grasp, upper), upper)
+    lower = np.where(pressed < grasp - 1e-9, np.maximum(grasp, lower), lower)
+    return ObjectStops(min(starts), grasp, lower, upper)
+
+
 def reconstruct(
     hand: Hand,
     schedule: Schedule,
     actuation: Actuation | None = None,
     step: float = SAMPLE_STEP,
     collisions: bool = True,
+    with_object: bool = True,
 ) -> ExecutedPath:
     """Reconstruct what the hardware does with ``schedule`` (module docstring).
 
@@ -405,6 +464,8 @@ def reconstruct(
         actuation: The actuation model (default: built from ``hand``).
         step: Sample spacing [s].
         collisions: Whether to check self-collision.
+        with_object: Whether the grasped object stops the digits the plan squeezes past it
+            (:func:`object_stops`); without it they close on into free space.
 
     Returns:
         The executed path.
@@ -445,13 +506,19 @@ def reconstruct(
     q = np.empty((len(times), hand.nq))
     tensions = np.empty((len(times), len(act.names)))
     previous = np.array(guess, dtype=float)
+    stops = object_stops(hand, schedule) if with_object else None
+    free = (hand.lower, hand.upper)
     for i in range(len(times)):
-        if i > 0 and np.array_equal(positions[i], positions[i - 1]) and np.array_equal(
-            strokes[i], strokes[i - 1]
+        blocked = stops is not None and times[i] >= stops.start
+        bounds = (stops.lower, stops.upper) if blocked else free
+        first = blocked and times[i - 1] < stops.start if i > 0 else blocked
+        if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
+            np.array_equal(strokes[i], strokes[i - 1])
         ) and np.array_equal(forces[i], forces[i - 1]):
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
-        q[i], tensions[i] = solver.solve(previous, previous, positions[i], strokes[i], forces[i])
+        q[i], tensions[i] = solver.solve(previous, previous, positions[i], strokes[i], forces[i],
+                                         bounds=bounds)
         previous = q[i]
     checked, distances, pairs = [], [], []
     if collisions:
@@ -569,15 +636,18 @@ def verify_executed(
     Args:
         hand: The hand.
         schedule: The schedule.
-        target: The configuration it must end at [rad] (default: ``schedule.target``, the
-            plan's last sample).
+        target: The configuration it must end at [rad] (default: the grasp, where the
+            object stops the hand (:func:`object_stops`); for a plan without a squeeze,
+            ``schedule.target``, its last sample).
         executed: A reconstruction already made (default: :func:`reconstruct`).
         tolerance: Largest final error per joint [rad].
 
     Raises:
         InvalidInput: No target given and none in the schedule's ``meta``.
     """
-    goal = target if target is not None else schedule.target
+    stops = object_stops(hand, schedule)
+    goal = target if target is not None else (
+        stops.grasp if stops is not None else schedule.target)
     if goal is None:
         raise InvalidInput("the schedule has no plan in its meta: pass the target q")
     goal = hand.check_q(np.asarray(goal, dtype=float))

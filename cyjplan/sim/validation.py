@@ -20,7 +20,11 @@ A grasp **succeeds** when the object was lifted (it rose at least
 :attr:`SimSettings.min_lift` with the hand's 10 cm lift) and every *required* direction
 passes: all six for a prehensile posture; for a non-prehensile one (hook, platform: their
 templates hold the weight in one direction only, ``Posture.lift``) the lifting direction,
-world :math:`-z`. The six results are reported either way.
+world :math:`-z`. The six results are reported either way. A prehensile grasp's rise is its
+object's origin's; a non-prehensile one's is that of the object's mesh vertex nearest the
+palm centre where the plan starts to lift (a mug hanging from a hook turns under its handle, and its
+centre rises less than the hand), and the directions are measured from where it hangs after
+the hold.
 
 Units: [m], [rad], [s], [N].
 """
@@ -545,7 +549,16 @@ def validate(
         release(scene, data)
     t = _run(scene, data, player, path, t, end + settings.hold_time, recorder, frames)
     held = body_pose(data, scene.object_body)
-    lift_height = float(held[2, 3] - rest[2, 3])
+    point = np.zeros(3)
+    if posture is not None and not getattr(posture, "prehensile", True) and "lift" in phases:
+        # a hook lets its object hang: it is lifted where the hand holds it
+        palm = hand.frame_placement(hand.neutral(), "palm_center").homogeneous
+        at_palm = wrist_plan[phases.index("lift")] @ palm
+        centre = (np.linalg.inv(rest) @ at_palm)[:3, 3]
+        vertices = np.asarray(obj.mesh.vertices)
+        point = vertices[np.argmin(np.linalg.norm(vertices - centre, axis=1))]
+    lift_height = float((held[:3, :3] @ point + held[:3, 3])[2]
+                        - (rest[:3, :3] @ point + rest[:3, 3])[2])
     lifted = lift_height >= settings.min_lift
     if render is not None:
         from .render import render_scene
