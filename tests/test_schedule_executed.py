@@ -137,3 +137,32 @@ def test_verify_needs_a_target(hand):
     assert "passed" in str(report)
     with pytest.raises(InvalidInput):
         reconstruct(hand, schedule, step=0.0)
+
+
+def test_the_grasped_object_stops_the_squeeze(hand, act):
+    """A squeezed finger presses on the object; without it, it would close on into free space."""
+    from cyjplan.motion import Trajectory, gesture_trajectory, plan_grasp_motion
+    from cyjplan.schedule import compile_schedule
+    from cyjplan.schedule.executed import FINAL_TOLERANCE, object_stops
+
+    grasp, motion = plan_grasp_motion(hand, "pen", "cutkosky/8-thumb-2-finger")
+    schedule = compile_schedule(hand, Trajectory.from_samples(motion))
+    stops = object_stops(hand, schedule)
+    squeeze = [p for p in schedule.meta["timing"]["phases"] if p["phase"] == "squeeze"]
+    assert stops is not None and stops.start == pytest.approx(squeeze[0]["start"])
+    assert np.allclose(stops.grasp, grasp.q, atol=1e-9)
+    pressed = schedule.target > np.array(grasp.q) + 1e-9
+    assert pressed.any() and np.allclose(stops.upper[pressed], np.array(grasp.q)[pressed])
+    free = reconstruct(hand, schedule, collisions=False, with_object=False)
+    held = reconstruct(hand, schedule, collisions=False)
+    error = np.abs(hand.joint_angles(free.final) - hand.joint_angles(grasp.q))
+    assert error.max() > FINAL_TOLERANCE
+    error = np.abs(hand.joint_angles(held.final) - hand.joint_angles(grasp.q))
+    assert error.max() <= FINAL_TOLERANCE
+    flexors = [i for i, c in enumerate(act.channels)
+               if c.kind == "motor" and c.digit in ("thumb", "index", "middle")]
+    assert 5.0 < held.tensions[-1, flexors].max() < 60.17
+    assert free.tensions[-1, flexors].max() < held.tensions[-1, flexors].max()
+    # a gesture has no object
+    gesture = compile_schedule(hand, gesture_trajectory(hand, "01100"))
+    assert object_stops(hand, gesture) is None
