@@ -508,10 +508,11 @@ def reconstruct(
     previous = np.array(guess, dtype=float)
     stops = object_stops(hand, schedule) if with_object else None
     free = (hand.lower, hand.upper)
+    squeeze_start = stops.start if stops is not None else math.inf
     for i in range(len(times)):
-        blocked = stops is not None and times[i] >= stops.start
-        bounds = (stops.lower, stops.upper) if blocked else free
-        first = blocked and times[i - 1] < stops.start if i > 0 else blocked
+        blocked = stops is not None and times[i] >= squeeze_start
+        bounds = (stops.lower, stops.upper) if stops is not None and blocked else free
+        first = blocked and (i == 0 or times[i - 1] < squeeze_start)
         if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
             np.array_equal(strokes[i], strokes[i - 1])
         ) and np.array_equal(forces[i], forces[i - 1]):
