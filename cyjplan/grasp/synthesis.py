@@ -42,6 +42,10 @@ from .contact_geometry import (
 )
 from .support import TABLE_CLEARANCE
 
+ELONGATED = 1.6
+AXIAL_WEIGHT = 0.3
+"""An object whose longest extent is this many times the next is elongated (axial hold)."""
+
 
 @dataclass(frozen=True)
 class SynthesisSettings:
@@ -62,6 +66,9 @@ class SynthesisSettings:
         lateral_hold: Weight pulling the ab/ad joints a pre-shape spreads towards it.
         across_weight: Weight of the rows placing the thumb pad across from the other pads
             (precision grasps; errors in [m]).
+        axial_weight: Weight of the row bringing an elongated object's centre, along its
+            axis, midway between the outermost pads (errors in [m]): the hand then closes
+            round its middle, not with the thumb on an end face.
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
@@ -84,6 +91,7 @@ class SynthesisSettings:
     alignment_weight: float = 2e-5
     lateral_hold: float = 2e-4
     across_weight: float = 0.0
+    axial_weight: float = 0.0
     damping_joint: float = 1e-4
     damping_object: float = 1e-3
     tolerance: float = 7e-4
@@ -96,7 +104,8 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
     """Settings the seeds take in turn.
 
     Precision grasps alternate a harder pad alignment and the plain one, both with a slower
-    convergence; power grasps use the defaults.
+    convergence; wraps hold an elongated object's centre along its axis; other power grasps
+    use the defaults.
     """
     if posture.kind == "precision":
         return (
@@ -104,6 +113,8 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
             SynthesisSettings(iterations=200, patience=60),
             SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
         )
+    if posture.approach == "wrap":
+        return (SynthesisSettings(axial_weight=AXIAL_WEIGHT),)
     return (SynthesisSettings(),)
 
 
@@ -181,6 +192,11 @@ class GraspSynthesis:
                 self.upper[j] = min(self.upper[j], held[j])
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._nv = nv
+        points = np.vstack([np.asarray(part.shape.points()) for part in parts])
+        extents = np.ptp(points, axis=0)
+        longest = int(np.argmax(extents))
+        self._axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
+            extents, longest).max() else None
 
     def run(self, q0: np.ndarray, object_pose: pin.SE3) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
@@ -264,6 +280,14 @@ class GraspSynthesis:
         rows.extend(rows_a)
         targets.extend(target_a)
         weights.extend([s.across_weight] * len(target_a))
+        if s.axial_weight > 0.0 and self._axis is not None and pads:
+            axis = pose.rotation @ self._axis
+            centre = pose.translation
+            along = [float(axis @ p.point_hand) for p in pads]
+            middle = 0.5 * (min(along) + max(along))
+            rows.append(np.concatenate([np.zeros(nv), axis, np.cross(centre, axis)]))
+            targets.append(-s.contact_gain * (float(axis @ centre) - middle))
+            weights.append(s.axial_weight)
         if self.posture.palm_contact:
             palm = next(p for p in links if p.name == "palm")
             rows.append(self._rate_row(palm))

@@ -172,20 +172,23 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     # SMA-only coordinates first at the grasp's values from the pre-shape on: the wires then
     # make their whole stroke with no load, not a small correction while the hand closes
     # (a wire contracted by a millimetre pulls with a few newtons)
+    # and kept there while the hand opens to clear the object: a wire that must cool for its
+    # spring to turn the joint back while the digit closes is too slow for its flexors
     sma = sma_coordinates(hand)
-    held = [(o, np.where(sma, q_grasp, wide)) for o, wide in blends]
-    blends = held + blends
+    held = [(o, np.where(sma, q_grasp, wide), sma) for o, wide in blends]
+    blends = held + [(o, wide, None) for o, wide in blends]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    tries = [(STANDOFF, o, wide, a) for a in _approach_directions(direction, down)
-             for o, wide in blends]
-    for distance, opening, wide, approach_direction in tries:
+    tries = [(STANDOFF, o, wide, fixed, a) for a in _approach_directions(direction, down)
+             for o, wide, fixed in blends]
+    for distance, opening, wide, fixed, approach_direction in tries:
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
         q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
+            fixed=fixed,
         ), q_grasp)
         approach = [(hand.neutral(), standoff, "open", 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
@@ -305,10 +308,11 @@ class _Checker:
         self.support = HandObjectDistances(hand, parts) if parts else None
         self.touching = set(grasp.contact_links)
 
-    def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3):
+    def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
+               fixed: np.ndarray | None = None):
         """Open ``q`` until every link clears the object, its support and the others.
 
-        ``clearance`` [m] is the distance kept.
+        ``clearance`` [m] is the distance kept; the coordinates in the mask ``fixed`` stay.
 
         Gradient steps on the link-object distances (the rows of the distance rates), the
         wrist held, joints kept where the actuators hold them; returns the best configuration
@@ -333,6 +337,8 @@ class _Checker:
             if not rows:
                 break
             A, b = np.array(rows), np.array(gaps)
+            if fixed is not None:
+                A[:, fixed] = 0.0
             step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
             q = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
         return q
