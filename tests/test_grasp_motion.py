@@ -106,3 +106,16 @@ def test_hook_entry_refuses_a_hook_that_cannot_open(hand):
     assert leaves(room, q, pin.SE3.Identity(), np.eye(3)[1], 0.05)
     with pytest.raises(NoSolutionFound, match="no straight way out"):
         hook_entry(room, q, pin.SE3.Identity(), np.ones(hand.nq, bool), [np.eye(3)[0]], 0.05)
+
+
+def test_wires_take_their_grasp_angles_before_the_approach(hand):
+    """SMA-only coordinates stay at the grasp's values from the approach on: a wire that had
+    to cool for its spring to turn a joint back while the digit closes would lag its flexors."""
+    from cyjplan.tendons.reach import sma_coordinates
+
+    grasp, motion = plan_grasp_motion(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
+    kinds = [phase.split(":")[0] for phase in motion.phases]
+    sma = sma_coordinates(hand)
+    start = kinds.index("approach")
+    end = max(i for i, k in enumerate(kinds) if k == "close")
+    assert np.allclose(motion.q[start : end + 1][:, sma], np.array(grasp.q)[sma], atol=1e-9)

@@ -131,3 +131,16 @@ def test_hook_on_a_mesh_without_handle_asks_for_one(hand):
 def test_fcl_hand_model_matches_the_spec(hand):
     objects = hand_fcl_objects(hand, hand.neutral())
     assert set(objects) == {link.name for link in hand.spec.links if link.shape is not None}
+
+
+def test_a_wrap_closes_round_the_middle_of_a_rod(hand):
+    """The hand wraps the 150 mm rod about its centre, no pad on an end face."""
+    obj = load("cylinder_medium")
+    grasp = plan_grasp(hand, obj, "cutkosky/3-medium-wrap")
+    positions = np.array([c.position for c in grasp.contacts])
+    normals = np.array([c.normal for c in grasp.contacts])
+    half = 0.5 * obj.extents[2]
+    along = positions[:, 2]
+    assert along.min() < -0.02 and along.max() > 0.02
+    assert np.abs(along).max() < half - 0.01
+    assert np.abs(normals[:, 2]).max() < 0.3

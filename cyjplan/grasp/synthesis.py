@@ -17,6 +17,9 @@ Decision variables are the hand's joint coordinates and the object's pose in the
 A weaker alignment term turns each pad's outward normal against the object's surface normal
 at its closest point (``n_pad + n_object = 0``), so that opposing pads face each other and
 press along their normals (force closure needs opposed normals, not only touching pads).
+A wrap of an elongated object also pulls the object's centre, along its axis, midway between
+the outermost pads (``axial_weight``): otherwise the object slides along its axis until the
+thumb meets an end face, and the hand holds one end of it.
 """
 
 from __future__ import annotations

@@ -116,13 +116,14 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
 
     The approach is made along the posture family's direction (or that direction tilted by 30
     deg either way, or coming down from above, halfway or straight), with the fingers between
-    the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), then
-    opened by gradient steps until every link clears the object, and the others, by 3 mm along
-    the whole approach; the digits then close by QP-IK with hard collision limits, in the
-    template's order, the reverse order, or all together (precision grasps: all together
-    first), whichever is collision-free first. A hook, whose fingers end behind the bar, comes
-    in by the way out found from the grasp (:mod:`~cyjplan.motion.hook_entry`) and curls while
-    the wrist follows it.
+    the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), its
+    SMA-only coordinates first at their grasp values and kept there, then opened by gradient
+    steps until every link clears the object, and the others, by 3 mm along the whole
+    approach; the digits then close by QP-IK with hard collision limits, in the template's
+    order, the reverse order, or all together (precision grasps: all together first),
+    whichever is collision-free first. A hook, whose fingers end behind the bar, comes in by
+    the way out found from the grasp (:mod:`~cyjplan.motion.hook_entry`) and curls while the
+    wrist follows it.
 
     Args:
         hand: The hand.
@@ -168,15 +169,16 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     loose = support_of(obj, template).kind in ("stand", "holder")
     failure = "no opening tried"
     failures: list[str] = []
-    blends = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
-    # SMA-only coordinates first at the grasp's values from the pre-shape on: the wires then
-    # make their whole stroke with no load, not a small correction while the hand closes
-    # (a wire contracted by a millimetre pulls with a few newtons)
-    # and kept there while the hand opens to clear the object: a wire that must cool for its
-    # spring to turn the joint back while the digit closes is too slow for its flexors
+    wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
+    # SMA-only coordinates first at the grasp's values from the pre-shape on, and kept there
+    # while the hand opens to clear the object: the wires then make their whole stroke with
+    # no load, not a small correction while the hand closes (a wire contracted by a
+    # millimetre pulls with a few newtons), and no wire has to cool for its spring to turn a
+    # joint back while the digit closes (too slow for its flexors)
     sma = sma_coordinates(hand)
-    held = [(o, np.where(sma, q_grasp, wide), sma) for o, wide in blends]
-    blends = held + [(o, wide, None) for o, wide in blends]
+    blends: list[tuple[float, np.ndarray, np.ndarray | None]] = [
+        (o, np.where(sma, q_grasp, wide), sma) for o, wide in wides]
+    blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
     tries = [(STANDOFF, o, wide, fixed, a) for a in _approach_directions(direction, down)
