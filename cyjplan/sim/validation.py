@@ -20,11 +20,11 @@ A grasp **succeeds** when the object was lifted (it rose at least
 :attr:`SimSettings.min_lift` with the hand's 10 cm lift) and every *required* direction
 passes: all six for a prehensile posture; for a non-prehensile one (hook, platform: their
 templates hold the weight in one direction only, ``Posture.lift``) the lifting direction,
-world :math:`-z`. The six results are reported either way. A prehensile grasp's rise is its
-object's origin's; a non-prehensile one's is that of the object's mesh vertex nearest the
-palm centre where the plan starts to lift (a mug hanging from a hook turns under its handle, and its
-centre rises less than the hand), and the directions are measured from where it hangs after
-the hold.
+world :math:`-z`. The six results are reported either way. A prehensile grasp's rise is that
+of its object's origin; a non-prehensile one's, that of the object's mesh vertex nearest the
+palm centre where the plan starts to lift (a mug hanging from a hook turns under its handle,
+and its centre rises less than the hand). Every direction is measured from where the object
+is after the hold.
 
 Units: [m], [rad], [s], [N].
 """
