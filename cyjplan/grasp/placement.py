@@ -20,6 +20,9 @@ from ..taxonomy import Posture
 
 PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 
+ELONGATED = 1.6
+"""An object whose longest extent is at least this many times the others is elongated."""
+
 
 @dataclass(frozen=True)
 class Handle:
@@ -52,7 +55,7 @@ def _bar_thickness(obj: GraspObject, handle: Handle) -> float:
 
 def _shape_class(obj: GraspObject) -> str:
     ex, ey, ez = obj.extents
-    if ez >= 1.6 * max(ex, ey):
+    if ez >= ELONGATED * max(ex, ey):
         return "elongated"
     if ez <= 0.35 * min(ex, ey):
         return "flat"

@@ -43,11 +43,11 @@ from .contact_geometry import (
     point_jacobian,
     self_distance_rows,
 )
+from .placement import ELONGATED
 from .support import TABLE_CLEARANCE
 
-ELONGATED = 1.6
 AXIAL_WEIGHT = 0.3
-"""An object whose longest extent is this many times the next is elongated (axial hold)."""
+"""Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
 
 
 @dataclass(frozen=True)

@@ -256,10 +256,7 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     closing = []
     for (q0, w0), (q1, w1) in zip(path[:-1], path[1:], strict=True):
         closing += _segment(q0, q1, w0, w1, label)
-    failure = checker.first_collision(approach + closing)
-    if failure:
-        raise NoSolutionFound(f"{template.id} on {obj.name}: {failure}")
-    return approach, closing
+    return approach, closing  # plan_motion checks every sample
 
 
 def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:

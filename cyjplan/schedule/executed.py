@@ -189,7 +189,6 @@ class Equilibrium:
         records = springs()
         self.spring_k = np.array([s.stiffness for s in records])
         self.spring_t0 = np.array([s.preload for s in records])
-        self.lower, self.upper = self.hand.lower, self.hand.upper
         # the energy is a sum over the digits (every term acts on one digit): a line search
         # per digit keeps a poor step on one digit from holding back the others
         digits = list(actuation.digits)
@@ -227,7 +226,7 @@ class Equilibrium:
         out += np.bincount(self.coordinate_digit, 0.5 * self.friction * d**2, self.n_digits)
         return out
 
-    def _step(self, q, previous, stretch, springs, jacobian, cap, force):
+    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper):
         """The minimizer, within the joint ranges, of the energy with linearized lengths.
 
         The tendon and spring lengths are linearized at ``q``. The model is convex and
@@ -250,8 +249,8 @@ class Equilibrium:
             g = base_g + R[taut].T @ (self.k * stretch[taut]) + R[yielded].T @ force[yielded]
             gradient = g + H @ step  # the model's gradient at the present step
             at = q + step
-            free = ~(((at <= self.lower + 1e-12) & (gradient > 0))
-                     | ((at >= self.upper - 1e-12) & (gradient < 0)))
+            free = ~(((at <= lower + 1e-12) & (gradient > 0))
+                     | ((at >= upper - 1e-12) & (gradient < 0)))
             direction = np.zeros(nq)
             if np.any(free):
                 Hf = H[np.ix_(free, free)]
@@ -271,7 +270,7 @@ class Equilibrium:
                     if np.any(crossing):
                         limits.append(float(t[crossing].min()))
             t = min(limits)
-            new = np.clip(q + step + t * direction, self.lower, self.upper) - q
+            new = np.clip(q + step + t * direction, lower, upper) - q
             if np.abs(new - step).max() < 1e-13:
                 break
             step = new
@@ -304,7 +303,6 @@ class Equilibrium:
                 ranges), e.g. with a grasped object's stops (:func:`object_stops`).
         """
         lower, upper = bounds if bounds is not None else (self.hand.lower, self.hand.upper)
-        self.lower, self.upper = lower, upper
         act = self.act
         zero = act.zero_length
         n = len(zero)
@@ -317,12 +315,12 @@ class Equilibrium:
         force[act.sma_index] = np.where(sma_y > 0.0, sma_force, 0.0)
         forces = np.concatenate([np.zeros(n), force])
         cap = np.concatenate([np.full(n, np.inf), force / self.k])
-        q = np.clip(np.array(guess, dtype=float), self.lower, self.upper)
+        q = np.clip(np.array(guess, dtype=float), lower, upper)
         stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
         energy = self._energy(q, previous, stretch, springs, cap, forces)
         active = np.ones(self.n_digits, dtype=bool)  # digits still converging
         for _ in range(iterations):
-            step = self._step(q, previous, stretch, springs, jacobian, cap, forces)
+            step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper)
             size = np.zeros(self.n_digits)
             np.maximum.at(size, self.coordinate_digit, np.abs(step))
             active &= size >= STEP_TOLERANCE
@@ -332,7 +330,7 @@ class Equilibrium:
             pending = active.copy()
             trial_alpha = 1.0
             while np.any(pending) and trial_alpha >= 1e-4:
-                trial = np.clip(q + trial_alpha * step, self.lower, self.upper)
+                trial = np.clip(q + trial_alpha * step, lower, upper)
                 t_stretch, t_springs, _ = self._pieces(trial, (stop, wire), False)
                 t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
                 accept = pending & (t_energy <= energy + 1e-15)
@@ -343,7 +341,7 @@ class Equilibrium:
             active &= alpha > 0.0
             if not np.any(active):
                 break
-            trial = np.clip(q + alpha[self.coordinate_digit] * step, self.lower, self.upper)
+            trial = np.clip(q + alpha[self.coordinate_digit] * step, lower, upper)
             moved = np.abs(trial - q).max()
             q = trial
             stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
@@ -442,9 +440,8 @@ def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
     if not closed or not squeezed or not starts:
         return None
     grasp, pressed = points[closed[-1]], points[squeezed[-1]]
-    lower, upper = hand.lower.copy(), hand.upper.copy()
-    upper = np.where(pressed > grasp + 1e-9, np.minimum(grasp, upper), upper)
-    lower = np.where(pressed < grasp - 1e-9, np.maximum(grasp, lower), lower)
+    upper = np.where(pressed > grasp + 1e-9, np.minimum(grasp, hand.upper), hand.upper)
+    lower = np.where(pressed < grasp - 1e-9, np.maximum(grasp, hand.lower), hand.lower)
     return ObjectStops(min(starts), grasp, lower, upper)
 
 
@@ -508,10 +505,11 @@ def reconstruct(
     previous = np.array(guess, dtype=float)
     stops = object_stops(hand, schedule) if with_object else None
     free = (hand.lower, hand.upper)
-    squeeze_start = stops.start if stops is not None else math.inf
+    squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
+        math.inf, free)
     for i in range(len(times)):
-        blocked = stops is not None and times[i] >= squeeze_start
-        bounds = (stops.lower, stops.upper) if stops is not None and blocked else free
+        blocked = times[i] >= squeeze_start
+        bounds = stopped if blocked else free
         first = blocked and (i == 0 or times[i - 1] < squeeze_start)
         if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
             np.array_equal(strokes[i], strokes[i - 1])
