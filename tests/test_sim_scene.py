@@ -122,7 +122,7 @@ def test_settings_are_checked():
     ("small_box", None), ("cd_disk", None), ("credit_card", None), ("bottle_550ml", None),
 ])
 def test_primitive_objects_collide_as_primitives(name, kind):
-    from cyjplan.sim.scene import object_primitive
+    from cyjplan.sim.object_body import object_primitive
 
     obj = load(name)
     found = object_primitive(obj)

@@ -1,0 +1,86 @@
+"""What the object of a validation scene rests on, as world geoms named ``table*``.
+
+The planner's support (:func:`cyjplan.grasp.support.support_of`): a table (a box whose top is
+the object's lowest point), a post (with three studs for a ball), a pen cup (smooth walls,
+friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an object put on the
+palm (:func:`cyjplan.sim.object_body.add_object_hold`).
+
+Units: [m].
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..grasp.support import HOLDER_WALL, STAND_HEIGHT, STUD_RADIUS, Support
+
+TABLE_SIZE = (0.6, 0.6, 0.02)
+"""Table box size (x, y, thickness) in [m]."""
+HOLDER_STAVES = 16  # boxes around a holder's tube
+HOLDER_FRICTION = 0.3  # a smooth plastic pen cup: its walls' friction overrides the object's
+COLOR = [0.55, 0.45, 0.35, 1.0]  # RGBA of the supports
+
+
+def add_support(spec: Any, support: Support, friction: list[float]) -> None:
+    """The table, the post (with studs for round objects) or the pen cup: world geoms table*.
+
+    Args:
+        spec: The ``mujoco.MjSpec`` of the scene.
+        support: The support (not ``"hand"``).
+        friction: MuJoCo's friction triple of a table or post (the object's).
+    """
+    import mujoco
+
+    if support.kind == "table":
+        size = np.array(TABLE_SIZE) / 2
+        spec.worldbody.add_geom(
+            name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=size.tolist(),
+            pos=[0.0, 0.0, support.top - size[2]], friction=friction, condim=3, rgba=COLOR)
+    elif support.kind == "holder":
+        _add_holder(spec, support)
+    else:
+        _add_post(spec, support, friction)
+
+
+def _add_holder(spec: Any, support: Support) -> None:
+    """A pen cup: a bottom disc and :data:`HOLDER_STAVES` boxes around it, smooth."""
+    import mujoco
+
+    ring = support.radius + 0.5 * HOLDER_WALL
+    half = 0.5 * support.height
+    spec.worldbody.add_geom(
+        name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[support.radius + HOLDER_WALL, 0.005, 0], pos=[0.0, 0.0, support.top - 0.005],
+        friction=[HOLDER_FRICTION, 0.0, 0.0], condim=3, rgba=COLOR, priority=2)
+    for k in range(HOLDER_STAVES):
+        angle = 2 * math.pi * k / HOLDER_STAVES
+        spec.worldbody.add_geom(
+            name=f"table_stave_{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.5 * HOLDER_WALL, 1.1 * math.pi * ring / HOLDER_STAVES, half],
+            pos=[ring * math.cos(angle), ring * math.sin(angle), support.top + half],
+            quat=[math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)],
+            friction=[HOLDER_FRICTION, 0.0, 0.0], condim=3, rgba=COLOR, priority=2)
+
+
+def _add_post(spec: Any, support: Support, friction: list[float]) -> None:
+    """A post :data:`~cyjplan.grasp.support.STAND_HEIGHT` high, with three studs for a ball."""
+    import mujoco
+
+    top = support.top
+    if support.studs:
+        # stud centres where a ball of the object's radius touches them
+        for k in range(3):
+            angle = 2 * math.pi * k / 3
+            spec.worldbody.add_geom(
+                name=f"table_stud_{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[STUD_RADIUS, 0, 0], friction=friction, condim=3, rgba=COLOR,
+                pos=[support.radius * math.cos(angle), support.radius * math.sin(angle),
+                     top - STUD_RADIUS])
+        top -= STUD_RADIUS
+    half = 0.5 * STAND_HEIGHT
+    spec.worldbody.add_geom(
+        name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[support.radius, half, 0],
+        pos=[0.0, 0.0, top - half], friction=friction, condim=3, rgba=COLOR)
