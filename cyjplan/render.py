@@ -1,6 +1,10 @@
-"""Offscreen pictures of the hand with MuJoCo (optional backend: imported only when rendering).
+"""Offscreen pictures of the hand alone or holding a planned grasp (``cyjplan render``).
 
-On CPU-only machines MuJoCo renders through Mesa with ``MUJOCO_GL=egl`` (the default set here).
+The hand's MJCF with lights and a backdrop (:func:`scene_spec`, also the base of the
+simulation's scene), drawn by MuJoCo's offscreen renderer (an optional backend: imported only
+when rendering). Pictures of a *simulated* scene and its video are
+:mod:`cyjplan.sim.camera`'s. On CPU-only machines MuJoCo renders through Mesa with
+``MUJOCO_GL=egl`` (the default set here).
 """
 
 from __future__ import annotations
@@ -49,6 +53,23 @@ def scene_spec(hand: Hand):
     return spec
 
 
+def offscreen_renderer(model, height: int, width: int):
+    """A ``mujoco.Renderer`` of ``height`` x ``width`` pixels for ``model``.
+
+    Raises:
+        RenderError: The GL backend cannot render offscreen (the message says what to set).
+    """
+    import mujoco
+
+    try:
+        return mujoco.Renderer(model, height, width)
+    except Exception as e:  # the GL backend raises several unrelated types
+        raise RenderError(
+            f"MuJoCo offscreen rendering failed ({e}); on a machine without a display set "
+            "MUJOCO_GL=egl (Mesa) or MUJOCO_GL=osmesa"
+        ) from e
+
+
 def set_qpos(hand: Hand, model, data, q: np.ndarray) -> None:
     """Write the hand configuration ``q`` [rad] into a MuJoCo ``data.qpos`` by joint name."""
     for name, angle in hand.joint_values(q).items():
@@ -72,13 +93,7 @@ def render_configurations(
     model = scene_spec(hand).compile()
     data = mujoco.MjData(model)
     height, width = size
-    try:
-        renderer = mujoco.Renderer(model, height, width)
-    except Exception as e:  # the GL backend raises several unrelated types
-        raise RenderError(
-            f"MuJoCo offscreen rendering failed ({e}); on a machine without a display set "
-            "MUJOCO_GL=egl (Mesa) or MUJOCO_GL=osmesa"
-        ) from e
+    renderer = offscreen_renderer(model, height, width)
     camera = mujoco.MjvCamera()
     azimuth, elevation, distance = VIEWS[view]
     camera.lookat[:] = [0.085, 0.0, -0.01]
@@ -94,11 +109,12 @@ def render_configurations(
         renderer.close()
     image = np.concatenate(tiles, axis=1)
     if labels:
-        image = _label(image, labels, width)
+        image = label_tiles(image, labels, width)
     return image
 
 
-def _label(image: np.ndarray, labels: Sequence[str], width: int) -> np.ndarray:
+def label_tiles(image: np.ndarray, labels: Sequence[str], width: int) -> np.ndarray:
+    """Write ``labels[i]`` at the top left of the i-th tile (``width`` pixels wide) of a row."""
     from PIL import Image, ImageDraw
 
     picture = Image.fromarray(image)
@@ -162,7 +178,7 @@ def render_grasp(
     data = mujoco.MjData(model)
     set_qpos(hand, model, data, grasp.q)
     mujoco.mj_kinematics(model, data)
-    renderer = mujoco.Renderer(model, 480, 480)
+    renderer = offscreen_renderer(model, 480, 480)
     camera = mujoco.MjvCamera()
     camera.lookat[:] = pose.translation
     tiles = []
@@ -175,4 +191,4 @@ def render_grasp(
     finally:
         renderer.close()
     labels = [f"{grasp.posture} / {grasp.object}"] + [""] * (len(tiles) - 1)
-    return save_png(_label(np.concatenate(tiles, axis=1), labels, 480), path)
+    return save_png(label_tiles(np.concatenate(tiles, axis=1), labels, 480), path)

@@ -1,12 +1,13 @@
-"""Pictures of a simulated grasp: a PNG of the scene and an optional video (imageio).
+"""Pictures of a simulated grasp: a camera on the scene, a PNG, and a video (imageio).
 
 Offscreen through MuJoCo's renderer (``MUJOCO_GL=egl`` on machines without a display, the
-default set by :mod:`cyjplan.render`). The camera looks at the object from a few views fixed
-to the world; tendons are drawn (group 3).
+default set by :mod:`cyjplan.render`, which draws the hand alone, outside a simulation). The
+camera looks at the object from a few views fixed to the world; tendons are drawn (group 3).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -14,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import RenderError
-from ..render import _label, save_png
+from ..render import label_tiles, offscreen_renderer, save_png
 from .scene import Scene
 
 # (azimuth, elevation) [deg] and distance [m] of the views, world frame
@@ -39,13 +40,7 @@ class SceneCamera:
         import mujoco
 
         self.scene = scene
-        try:
-            self.renderer = mujoco.Renderer(scene.model, height, width)
-        except Exception as e:  # the GL backend raises several unrelated types
-            raise RenderError(
-                f"MuJoCo offscreen rendering failed ({e}); on a machine without a display set "
-                "MUJOCO_GL=egl (Mesa) or MUJOCO_GL=osmesa"
-            ) from e
+        self.renderer = offscreen_renderer(scene.model, height, width)
         self.camera = mujoco.MjvCamera()
         self.option = mujoco.MjvOption()
         self.option.tendongroup[3] = 1
@@ -90,7 +85,7 @@ def render_scene(
     finally:
         camera.close()
     labels = [title] + [""] * (len(tiles) - 1)
-    return save_png(_label(np.concatenate(tiles, axis=1), labels, size), path)
+    return save_png(label_tiles(np.concatenate(tiles, axis=1), labels, size), path)
 
 
 def write_video(frames: Sequence[np.ndarray], path: str | Path, fps: int) -> Path:
@@ -115,3 +110,35 @@ def write_video(frames: Sequence[np.ndarray], path: str | Path, fps: int) -> Pat
     except (ValueError, RuntimeError, OSError) as e:
         raise RenderError(f"cannot write the video {path}: {e} (MP4 needs imageio-ffmpeg)") from e
     return path
+
+
+class VideoFrames:
+    """Video frames, :attr:`FPS` per second of simulated time (written by :meth:`save`).
+
+    CPU rendering (Mesa) costs tens of milliseconds a frame: a 40 s run at 20 frames per
+    second, 480 x 360, adds about half a minute.
+
+    Args:
+        scene: The scene.
+        path: MP4 (or GIF) file to write.
+    """
+
+    FPS = 20
+
+    def __init__(self, scene: Scene, path: str | Path):
+        self.path = Path(path)
+        self.camera = SceneCamera(scene, width=480, height=360)
+        self.frames: list[np.ndarray] = []
+        self.next_time = -math.inf
+
+    def capture(self, data: Any, t: float) -> None:
+        """Take a frame of ``data`` if one is due at ``t`` [s]."""
+        if t + 1e-9 < self.next_time:
+            return
+        self.frames.append(self.camera.render(data))
+        self.next_time = t + 1.0 / self.FPS
+
+    def save(self) -> None:
+        """Free the camera and write the video."""
+        self.camera.close()
+        write_video(self.frames, self.path, self.FPS)
