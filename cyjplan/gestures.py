@@ -18,15 +18,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .exceptions import NoSolutionFound, UnknownName
+from .exceptions import UnknownName
 from .hand import Hand
 from .ik import (
     CollisionLimit,
     Configuration,
     ConfigurationLimit,
+    Convergence,
     PostureTask,
     VelocityLimit,
-    solve_ik,
+    converge,
 )
 from .model.spec import DIGITS, FINGERS
 
@@ -127,34 +128,59 @@ def nominal_angles(name: str) -> dict[str, float]:
     return angles
 
 
-def _nominal_q(hand: Hand, angles: Mapping[str, float]) -> np.ndarray:
+def nominal_q(hand: Hand, angles: Mapping[str, float]) -> np.ndarray:
+    """The configuration [rad] of nominal joint angles [deg], clipped to the joint ranges."""
     q = hand.neutral()
     for joint, value in angles.items():
         q[hand.joint_index(joint)] = value * DEG
     return np.clip(q, hand.lower, hand.upper)
 
 
-def _reach(hand: Hand, nominal: np.ndarray, steps: int = 200) -> np.ndarray:
-    """Drive the open hand to ``nominal`` with the self-collision limit on."""
+def reach(
+    hand: Hand,
+    nominal: np.ndarray,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    ratchet: np.ndarray | None = None,
+    steps: int = 200,
+    record: bool = False,
+) -> Convergence:
+    """Drive the open hand to ``nominal`` [rad] with the self-collision limit on.
+
+    A posture task (gain 0.5) within the joint ranges, 1 rad/s and :data:`CLEARANCE` between
+    links, 50 ms steps, until a step moves no joint by 1e-6 rad.
+
+    Args:
+        hand: The hand.
+        nominal: The posture target [rad].
+        bounds: Joint bounds ``(lower, upper)`` [rad] (default the joint ranges).
+        ratchet: Per coordinate: +1 may only increase, -1 only decrease, 0 stays, any other
+            value free (default: all free).
+        steps: IK steps at most.
+        record: Keep every configuration (:attr:`~cyjplan.ik.Convergence.path`).
+    """
+    lower, upper = (hand.lower, hand.upper) if bounds is None else bounds
     posture = PostureTask(cost=1.0, gain=0.5)
     posture.set_target(nominal)
-    dt = 0.05
+    limit = ConfigurationLimit(hand)
+    limit.lower, limit.upper = np.array(lower), np.array(upper)
     limits = [
-        ConfigurationLimit(hand),
+        limit,
         VelocityLimit(hand, velocity=1.0),
         CollisionLimit(hand, safety_distance=CLEARANCE, influence_distance=6e-3, gain=0.3),
     ]
-    configuration = Configuration(hand, hand.neutral())
-    for _ in range(steps):
-        try:
-            velocity = solve_ik(configuration, [posture], dt, limits=limits, damping=1e-9)
-        except NoSolutionFound:
-            break
-        configuration.update(np.clip(configuration.integrate(velocity, dt), hand.lower,
-                                     hand.upper))
-        if float(np.abs(velocity).max()) * dt < 1e-6:
-            break
-    return configuration.q.copy()
+
+    def hold_ratchet(step: int, configuration: Configuration) -> None:
+        assert ratchet is not None
+        q = configuration.q
+        up, down, hold = ratchet == 1, ratchet == -1, ratchet == 0
+        limit.lower = np.where(up | hold, np.maximum(lower, q), lower)
+        limit.upper = np.where(down | hold, np.minimum(upper, q), upper)
+
+    return converge(
+        Configuration(hand, hand.neutral()), [posture], 0.05, damping=1e-9, limits=limits,
+        max_steps=steps, tolerance=1e-6, norm_ord=np.inf, bounds=(lower, upper),
+        before_step=None if ratchet is None else hold_ratchet, record=record,
+    )
 
 
 def gesture(hand: Hand, name: str) -> Gesture:
@@ -167,8 +193,8 @@ def gesture(hand: Hand, name: str) -> Gesture:
     description = INDEX_GESTURES[name][0] if name in INDEX_GESTURES else (
         describe(name) if name in COMBINATIONS else ""
     )
-    nominal = _nominal_q(hand, nominal_angles(name))
-    q = _reach(hand, nominal)
+    nominal = nominal_q(hand, nominal_angles(name))
+    q = np.array(reach(hand, nominal).q)
     distance, pair = hand.min_self_distance(q)
     return Gesture(name, description, q, hand.joint_values(q), nominal, distance, pair)
 
@@ -225,4 +251,6 @@ __all__ = [
     "gesture",
     "gestures",
     "nominal_angles",
+    "nominal_q",
+    "reach",
 ]

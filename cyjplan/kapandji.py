@@ -33,20 +33,20 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from .exceptions import NoSolutionFound, UnknownName
+from .exceptions import UnknownName
 from .hand import Hand
 from .ik import (
+    Bounds,
     CollisionLimit,
     Configuration,
     ConfigurationLimit,
+    Limit,
     PostureTask,
+    Task,
     VelocityLimit,
-    solve_ik,
+    converge,
 )
-from .ik.limits import Limit
-from .ik.tasks import Task
 from .ik.tasks.contact_task import skew
-from .ik.terms import Bounds
 
 #: Largest accepted distance of the thumb pad from the target [m].
 PAD_TOLERANCE = 2e-3
@@ -191,9 +191,11 @@ class RelativeContactTask(Task):
         frame: str,
         target_frame: str,
         target_normal: tuple[float, float, float],
+        *,
         local_normal: tuple[float, float, float] = _PALMAR,
         position_cost: float = 1.0,
         normal_cost: float = NORMAL_COST,
+        lm_damping: float = 0.0,
         gain: float = 1.0,
     ):
         """Define the task.
@@ -205,9 +207,10 @@ class RelativeContactTask(Task):
             local_normal: Outward normal of the contact in its frame's axes.
             position_cost: [cost/m].
             normal_cost: [cost] (the normal error is unitless).
+            lm_damping: Levenberg-Marquardt damping scale (unitless).
             gain: Task gain in (0, 1].
         """
-        super().__init__(gain)
+        super().__init__(gain=gain, lm_damping=lm_damping)
         self.frame = frame
         self.target_frame = target_frame
         self.target_normal = np.asarray(target_normal, dtype=float)
@@ -373,22 +376,18 @@ def solve_position(hand: Hand, position: int, steps: int = 300) -> KapandjiResul
         FrozenJoints(hand, _free_coordinates(hand, target.digit)),
         CollisionLimit(hand, safety_distance=SAFETY_DISTANCE, influence_distance=8e-3),
     ]
+
+    def approach(step: int, configuration: Configuration) -> None:
+        task.standoff = APPROACH * float(np.clip(1.0 - (step - steps / 4) / (steps / 4), 0, 1))
+
     best: KapandjiResult | None = None
     for start in _starts(hand, position):
-        configuration = Configuration(hand, start)
-        for step in range(steps):
-            task.standoff = APPROACH * float(np.clip(1.0 - (step - steps / 4) / (steps / 4), 0, 1))
-            try:
-                velocity = solve_ik(configuration, [task, posture], 1.0, limits=limits,
-                                    damping=1e-8, safety_break=False)
-            except NoSolutionFound:
-                break
-            configuration.update(
-                np.clip(configuration.integrate(velocity, 1.0), hand.lower, hand.upper)
-            )
-            if step > steps / 2 and np.linalg.norm(velocity) < 1e-7:
-                break
-        result = evaluate(hand, position, configuration.q)
+        reached = converge(
+            Configuration(hand, start), [task, posture], 1.0, damping=1e-8, limits=limits,
+            max_steps=steps, tolerance=1e-7, min_steps=steps // 2 + 1,
+            bounds=(hand.lower, hand.upper), before_step=approach, safety_break=False,
+        )
+        result = evaluate(hand, position, reached.q)
         if best is None or (result.passed, -result.pad_distance) > (
             best.passed, -best.pad_distance
         ):

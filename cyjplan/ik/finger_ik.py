@@ -34,12 +34,12 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.optimize import brentq, least_squares
 
-from ..exceptions import InvalidInput, NoSolutionFound, UnknownName, Unreachable
+from ..exceptions import InvalidInput, UnknownName, Unreachable
 from ..hand import Hand
 from ..model.spec import FINGERS
 from .configuration import Configuration
+from .converge import converge
 from .limits import ConfigurationLimit
-from .solve_ik import solve_ik
 from .tasks import FrameTask, PostureTask
 
 #: Joint-space tolerance on the ranges [rad]: a solution this far outside still counts.
@@ -231,23 +231,17 @@ def _thumb_ik(hand: Hand, target: np.ndarray, q: np.ndarray, tolerance: float) -
     posture = PostureTask(cost=1e-4)
     posture.set_target(middle)
     limits = [ConfigurationLimit(hand, gain=0.9)]
+
+    def release_posture(step: int, configuration: Configuration) -> None:
+        if float(np.linalg.norm(task.compute_error(configuration)[:3])) < 1e-3:
+            posture.set_target(configuration.q)  # stop biasing near the end
+
     best_error, best_q = np.inf, q
     for start in starts:
-        start = np.clip(start, hand.lower, hand.upper)
-        configuration = Configuration(hand, start)
-        for _ in range(200):
-            try:
-                velocity = solve_ik(
-                    configuration, [task, posture], 1.0, limits=limits, damping=1e-9
-                )
-            except NoSolutionFound:
-                break
-            configuration.update(np.clip(configuration.integrate(velocity, 1.0), hand.lower,
-                                         hand.upper))
-            if float(np.linalg.norm(task.compute_error(configuration)[:3])) < 1e-3:
-                posture.set_target(configuration.q)  # stop biasing near the end
-            if float(np.linalg.norm(velocity)) < 1e-12:
-                break
+        configuration = Configuration(hand, np.clip(start, hand.lower, hand.upper))
+        converge(configuration, [task, posture], 1.0, damping=1e-9, limits=limits,
+                 max_steps=200, tolerance=1e-12, bounds=(hand.lower, hand.upper),
+                 after_step=release_posture)
         error = float(np.linalg.norm(task.compute_error(configuration)[:3]))
         posture.set_target(middle)
         if error < best_error:

@@ -16,7 +16,6 @@ the equality :math:`A \Delta q = b`; the coupled model has it exactly through mi
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Iterable, Sequence
 
 import numpy as np
@@ -61,20 +60,24 @@ def build_ik(
     configuration: Configuration,
     tasks: Iterable[Task],
     dt: float,
-    limits: Sequence[Limit] | None = None,
     damping: float = 1e-12,
+    limits: Sequence[Limit] | None = None,
+    *,
     coupling: bool = True,
 ) -> qpsolvers.Problem:
     r"""Build the IK quadratic program at a configuration.
+
+    The positional parameters are pink's (``pink.build_ik``); ``coupling`` is cyjplan's own
+    and keyword-only.
 
     Args:
         configuration: Where the hand is.
         tasks: The tasks, weighted into the objective.
         dt: Integration step [s].
-        limits: Hard limits; None means joint ranges and joint speeds (:func:`default_limits`),
-            ``[]`` none at all.
         damping: Tikhonov damping :math:`\lambda` on :math:`\Delta q` [cost^2/rad^2], keeps
             the Hessian positive definite.
+        limits: Hard limits; None means joint ranges and joint speeds (:func:`default_limits`),
+            ``[]`` none at all.
         coupling: In the uncoupled model, constrain DIP = k PIP as an equality.
 
     Returns:
@@ -124,73 +127,8 @@ def build_ik(
     return qpsolvers.Problem(H, c, G, h, A_eq, b_eq, lower, upper)
 
 
-def _solve_daqp(problem: qpsolvers.Problem, **options) -> qpsolvers.Solution:
-    """DAQP called directly on the dense problem (what qpsolvers does, with less overhead)."""
-    import daqp
-
-    H, c, G, h, A, b = problem.P, problem.q, problem.G, problem.h, problem.A, problem.b
-    lower, upper = problem.lb, problem.ub
-    n = c.size
-    if G is None and A is None and lower is not None and upper is not None:
-        x, objective, exitflag, info = daqp.solve(
-            H, c, _no_rows(n), upper, lower, _zero_sense(n), **options
-        )
-        return _daqp_solution(problem, x, objective, exitflag, info, n, 0, 0)
-    blocks = [block for block in (G, A) if block is not None]
-    matrix = blocks[0] if len(blocks) == 1 else (
-        np.concatenate(blocks) if blocks else np.zeros((0, n))
-    )
-    m_box = 0 if lower is None and upper is None else n
-    m_ineq = 0 if G is None else G.shape[0]
-    m_eq = 0 if A is None else A.shape[0]
-    total = m_box + m_ineq + m_eq
-    b_upper = np.empty(total)
-    b_lower = np.full(total, -1e30)
-    if m_box:
-        b_upper[:n] = 1e30 if upper is None else upper
-        if lower is not None:
-            b_lower[:n] = lower
-    if m_ineq:
-        b_upper[m_box : m_box + m_ineq] = h
-    if m_eq:
-        b_upper[m_box + m_ineq :] = b
-        b_lower[m_box + m_ineq :] = b
-    sense = np.zeros(total, dtype=np.intc)
-    sense[m_box + m_ineq :] = 5
-    x, objective, exitflag, info = daqp.solve(
-        H, c, matrix, b_upper, b_lower, sense, **options
-    )
-    return _daqp_solution(problem, x, objective, exitflag, info, m_box, m_ineq, m_eq)
-
-
-@functools.cache
-def _no_rows(n: int) -> np.ndarray:
-    return np.zeros((0, n))
-
-
-@functools.cache
-def _zero_sense(n: int) -> np.ndarray:
-    return np.zeros(n, dtype=np.intc)
-
-
-def _daqp_solution(
-    problem: qpsolvers.Problem, x, objective, exitflag, info, m_box: int, m_ineq: int, m_eq: int
-) -> qpsolvers.Solution:
-    solution = qpsolvers.Solution(problem)
-    solution.found = exitflag > 0
-    solution.extras = {"exitflag": exitflag, **info}
-    if solution.found:
-        solution.x = x
-        solution.obj = objective
-        multipliers = info["lam"]
-        solution.z_box = multipliers[:m_box] if m_box else None
-        solution.z = multipliers[m_box : m_box + m_ineq] if m_ineq else None
-        solution.y = multipliers[m_box + m_ineq :] if m_eq else None
-    return solution
-
-
 def solve_problem(problem: qpsolvers.Problem, solver: str, **solver_options) -> qpsolvers.Solution:
-    """Solve an IK problem: DAQP directly, any other solver through qpsolvers.
+    """Solve an IK problem through ``qpsolvers.solve_problem``, naming a missing solver.
 
     Args:
         problem: A problem from :func:`build_ik`.
@@ -202,8 +140,6 @@ def solve_problem(problem: qpsolvers.Problem, solver: str, **solver_options) -> 
     """
     if solver not in qpsolvers.available_solvers:
         raise UnknownName("QP solver", solver, qpsolvers.available_solvers)
-    if solver == "daqp":
-        return _solve_daqp(problem, **solver_options)
     return qpsolvers.solve_problem(problem, solver=solver, **solver_options)
 
 
@@ -212,21 +148,26 @@ def solve_ik(
     tasks: Iterable[Task],
     dt: float,
     solver: str = DEFAULT_SOLVER,
-    limits: Sequence[Limit] | None = None,
     damping: float = 1e-12,
+    limits: Sequence[Limit] | None = None,
+    *,
     coupling: bool = True,
     safety_break: bool = True,
     **solver_options,
 ) -> np.ndarray:
     r"""Compute the joint velocity that best achieves the tasks within the limits.
 
+    The positional parameters are pink's (``pink.solve_ik``); ``coupling`` and
+    ``safety_break`` are keyword-only (pink's ``safety_break`` comes after parameters cyjplan
+    does not have).
+
     Args:
         configuration: Where the hand is.
         tasks: The tasks.
         dt: Integration step [s].
         solver: A QP solver name known to qpsolvers (``qpsolvers.available_solvers``).
-        limits: Hard limits; None means joint ranges and joint speeds.
         damping: Tikhonov damping [cost^2/rad^2].
+        limits: Hard limits; None means joint ranges and joint speeds.
         coupling: In the uncoupled model, constrain DIP = k PIP.
         safety_break: Raise :class:`~cyjplan.exceptions.OutOfLimits` if the configuration
             is outside the joint ranges.
@@ -241,7 +182,7 @@ def solve_ik(
     """
     if safety_break:
         configuration.check_limits()
-    problem = build_ik(configuration, tasks, dt, limits, damping, coupling)
+    problem = build_ik(configuration, tasks, dt, damping, limits, coupling=coupling)
     try:
         result = solve_problem(problem, solver, **solver_options)
     except UnknownName:

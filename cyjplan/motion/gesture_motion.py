@@ -1,9 +1,9 @@
 """``gesture_trajectory``: open hand -> gesture pose -> hold, as a :class:`Trajectory`.
 
 The path is the one the gesture library's QP IK takes from the open hand to the gesture
-(:mod:`cyjplan.gestures`: a posture task towards the nominal angles with the self-collision
-limit on), so it is collision-free by construction: the same loop is run and its
-configurations recorded, then thinned to the waypoints that keep the path within
+(:func:`cyjplan.gestures.reach`: a posture task towards the nominal angles with the
+self-collision limit on), so it is collision-free by construction: the same loop is run and
+its configurations recorded, then thinned to the waypoints that keep the path within
 :data:`PATH_TOLERANCE` of every recorded configuration (the straight segments between kept
 waypoints are checked for self-collision at :data:`MAX_JOINT_STEP` and split where needed).
 
@@ -30,16 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..exceptions import InvalidInput, NoSolutionFound, Unreachable
-from ..gestures import CLEARANCE, DEG, INDEX_GESTURES, describe, nominal_angles
+from ..gestures import INDEX_GESTURES, describe, nominal_angles, nominal_q, reach
 from ..hand import Hand
-from ..ik import (
-    CollisionLimit,
-    Configuration,
-    ConfigurationLimit,
-    PostureTask,
-    VelocityLimit,
-    solve_ik,
-)
 from ..tendons.reach import reachable_bounds, sma_coordinates
 from .trajectory import JOINT_SPEED, Trajectory
 
@@ -55,49 +47,6 @@ PATH_TOLERANCE = np.radians(0.5)
 
 MAX_JOINT_STEP = np.radians(1.0)
 """Joint step [rad] at which the thinned path's segments are checked for self-collision."""
-
-
-def _ik_path(hand: Hand, nominal: NDArray[np.float64], lower: NDArray[np.float64],
-             upper: NDArray[np.float64], ratchet: NDArray[np.int64] | None = None,
-             steps: int = 200) -> list[np.ndarray]:
-    """The configurations of the gesture library's IK loop (``cyjplan.gestures``).
-
-    Args:
-        hand: The hand.
-        nominal: The posture target [rad].
-        lower: Joint bounds [rad].
-        upper: Joint bounds [rad].
-        ratchet: Per coordinate: +1 may only increase, -1 only decrease, 0 stays, any other
-            value free (default: all free).
-        steps: IK steps at most.
-    """
-    posture = PostureTask(cost=1.0, gain=0.5)
-    posture.set_target(nominal)
-    dt = 0.05
-    bounds = ConfigurationLimit(hand)
-    bounds.lower, bounds.upper = lower.copy(), upper.copy()
-    limits = [
-        bounds,
-        VelocityLimit(hand, velocity=1.0),
-        CollisionLimit(hand, safety_distance=CLEARANCE, influence_distance=6e-3, gain=0.3),
-    ]
-    configuration = Configuration(hand, hand.neutral())
-    path = [configuration.q.copy()]
-    for _ in range(steps):
-        if ratchet is not None:
-            q = configuration.q
-            up, down, hold = ratchet == 1, ratchet == -1, ratchet == 0
-            bounds.lower = np.where(up | hold, np.maximum(lower, q), lower)
-            bounds.upper = np.where(down | hold, np.minimum(upper, q), upper)
-        try:
-            velocity = solve_ik(configuration, [posture], dt, limits=limits, damping=1e-9)
-        except NoSolutionFound:
-            break
-        configuration.update(np.clip(configuration.integrate(velocity, dt), lower, upper))
-        path.append(configuration.q.copy())
-        if float(np.abs(velocity).max()) * dt < 1e-6:
-            break
-    return path
 
 
 def _deviation(path: np.ndarray, first: int, last: int) -> tuple[float, int]:
@@ -182,10 +131,7 @@ def gesture_trajectory(hand: Hand, name: str, hold: float = 1.0) -> Trajectory:
     angles = nominal_angles(name)  # raises UnknownName
     description = INDEX_GESTURES[name][0] if name in INDEX_GESTURES else describe(name)
     lower, upper = reachable_bounds(hand)
-    nominal = hand.neutral()
-    for joint, value in angles.items():
-        nominal[hand.joint_index(joint)] = value * DEG
-    nominal = np.clip(nominal, hand.lower, hand.upper)
+    nominal = nominal_q(hand, angles)
     outside = np.maximum(lower - nominal, nominal - upper)
     if np.any(outside > UNREACHABLE_ANGLE):
         j = int(np.argmax(outside))
@@ -204,8 +150,8 @@ def gesture_trajectory(hand: Hand, name: str, hold: float = 1.0) -> Trajectory:
     # it holds a small deflection against its return spring only weakly.
     rest = hand.neutral()
     ratchet = np.where(sma_coordinates(hand), np.sign(np.round(goal - rest, 9)), 2).astype(int)
-    free = np.array(_ik_path(hand, goal, lower, upper))
-    path = np.array(_ik_path(hand, goal, lower, upper, ratchet))
+    free = np.array(reach(hand, goal, (lower, upper), record=True).path)
+    path = np.array(reach(hand, goal, (lower, upper), ratchet, record=True).path)
     if not _valid(hand, path[-1], goal, np.abs(free[-1] - goal).max() + RATCHET_SLACK):
         path = _monotone(hand, free)
     distance, pair = hand.min_self_distance(path[-1])

@@ -35,7 +35,7 @@ from ..grasp.object_parts import convex_parts
 from ..grasp.placement import HANDLES, nominal_placement
 from ..grasp.support import support_of
 from ..hand import Hand
-from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
+from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, converge
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
 from ..tendons.channels import TENDON_STIFFNESS
@@ -374,24 +374,15 @@ class _Checker:
         sma = sma_coordinates(self.hand)
         bounds.lower[sma] = np.minimum(q, target)[sma]
         bounds.upper[sma] = np.maximum(q, target)[sma]
-        limits = [bounds, limit]
-        waypoints = []
-        for _ in range(60):
-            if np.max(np.abs(target - configuration.q)) < np.radians(0.5):
-                break
-            try:
-                velocity = solve_ik(
-                    configuration, [task], 1.0, limits=limits, safety_break=False
-                )
-            except NoSolutionFound:
-                break  # the limits admit no step: as blocked
-            step = np.clip(velocity, -MAX_JOINT_STEP * 4, MAX_JOINT_STEP * 4)
-            if np.max(np.abs(step)) < 1e-5:
-                break  # blocked: the digit touches
-            configuration.integrate_inplace(step, 1.0)
-            waypoints.append(np.array(configuration.q))
-        waypoints.append(target)
-        return waypoints
+        # stops at the target, where a step is under 1e-5 rad (blocked: the digit touches)
+        # or where the limits admit no step (as blocked)
+        closed = converge(
+            configuration, [task], 1.0, limits=[bounds, limit], max_steps=60,
+            tolerance=1e-5, norm_ord=np.inf, apply_small_step=False,
+            max_displacement=MAX_JOINT_STEP * 4, safety_break=False, record=True,
+            goal=lambda c: bool(np.max(np.abs(target - c.q)) < np.radians(0.5)),
+        )
+        return [*closed.path[1:], target]
 
     def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
         """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.

@@ -51,9 +51,10 @@ class ContactTask(Task):
         frame: str,
         position_cost: float | Sequence[float],
         normal_cost: float,
+        *,
         local_normal: Sequence[float] = (0.0, 0.0, -1.0),
-        gain: float = 1.0,
         lm_damping: float = 0.0,
+        gain: float = 1.0,
     ):
         r"""Define the task.
 
@@ -63,10 +64,10 @@ class ContactTask(Task):
             normal_cost: Cost of a normal misalignment in [cost] (the error is unitless;
                 :math:`|n + n^*| = 2 \sin(\phi/2)` for an angle :math:`\phi` off opposition).
             local_normal: Outward normal of the contact in the frame's own axes.
-            gain: Task gain in (0, 1].
             lm_damping: Levenberg-Marquardt damping scale (unitless).
+            gain: Task gain in (0, 1].
         """
-        super().__init__(gain, lm_damping)
+        super().__init__(gain=gain, lm_damping=lm_damping)
         self.frame = frame
         self.local_normal = _unit(local_normal, "local_normal")
         self._weights = np.concatenate(

@@ -29,7 +29,15 @@ class FrameTask(Task):
 
     so a position cost of 1 [cost/m] and an orientation cost of 0.01 [cost/rad] price a 1 mm
     error like a 0.1 rad one. With a zero orientation cost the task is a pure position task
-    (3 rows); pink users can read it as pink's ``FrameTask``.
+    (3 rows).
+
+    The constructor takes pink's arguments in pink's order, but the error is not pink's: pink's
+    ``FrameTask`` uses the body twist :math:`\log_6(T^{*-1} T(q))`, whose translation part is
+    in the frame's (rotating) axes and couples with the rotation; here the position error is
+    :math:`p - p^*` in the fixed palm axes and the orientation error is :math:`\log_3` alone,
+    so ``position_cost`` per axis means per palm axis, and a position-only task does not depend
+    on the frame's orientation at all. At the target both errors vanish together, so both
+    conventions have the same fixed points; the steps towards them differ.
 
     Attributes:
         frame: Frame name.
@@ -41,8 +49,8 @@ class FrameTask(Task):
         frame: str,
         position_cost: float | Sequence[float],
         orientation_cost: float | Sequence[float],
-        gain: float = 1.0,
         lm_damping: float = 0.0,
+        gain: float = 1.0,
     ):
         """Define the task.
 
@@ -51,10 +59,10 @@ class FrameTask(Task):
             position_cost: Cost of position errors in [cost/m], scalar or per palm axis.
             orientation_cost: Cost of orientation errors in [cost/rad], scalar or per axis
                 of the frame.
-            gain: Task gain in (0, 1].
             lm_damping: Levenberg-Marquardt damping scale (unitless).
+            gain: Task gain in (0, 1].
         """
-        super().__init__(gain, lm_damping)
+        super().__init__(gain=gain, lm_damping=lm_damping)
         self.frame = frame
         self._target_placement: pin.SE3 | None = None
         self._weights = np.zeros(6)

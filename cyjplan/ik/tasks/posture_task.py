@@ -28,16 +28,16 @@ class PostureTask(Task):
     """
 
     def __init__(
-        self, cost: float | Sequence[float], gain: float = 1.0, lm_damping: float = 0.0
+        self, cost: float | Sequence[float], lm_damping: float = 0.0, gain: float = 1.0
     ):
-        """Define the task.
+        """Define the task (pink's ``PostureTask`` arguments, in pink's order).
 
         Args:
             cost: Cost of joint errors in [cost/rad], scalar or one per coordinate.
-            gain: Task gain in (0, 1].
             lm_damping: Levenberg-Marquardt damping scale (unitless).
+            gain: Task gain in (0, 1].
         """
-        super().__init__(gain, lm_damping)
+        super().__init__(gain=gain, lm_damping=lm_damping)
         self._cost = np.atleast_1d(np.asarray(cost, dtype=float))
         check_cost(self._cost, self._cost.size, "posture cost")
         self.target: np.ndarray | None = None
