@@ -9,8 +9,8 @@ the same model (coupled, 17 coordinates with mimic DIPs) and the same QP solver.
 Then the QP solvers alone on the problems cyjplan built: daqp, proxqp and osqp through
 qpsolvers, and OSQP's own API set up once and updated with warm starts.
 
-Usage: ``python benchmarks/bench_ik.py [--steps N] [--solver daqp]``. Prints median and p95
-per step [us] and the ratio cyjplan / pink.
+Usage: ``python benchmarks/bench_ik.py [--steps N] [--solver daqp] [--pose fist]``. Prints
+median and p95 per step [us] and the ratio cyjplan / pink.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from cyjplan.ik import (
     PostureTask,
     VelocityLimit,
     build_ik,
+    converge,
     solve_ik,
 )
 
@@ -47,41 +48,38 @@ def stats(samples: list[float]) -> tuple[float, float]:
     return float(np.median(array)), float(np.percentile(array, 95))
 
 
-def trajectory(hand, steps: int, collision: bool) -> tuple[list[np.ndarray], dict]:
-    """The configurations cyjplan's loop visits, from the open hand to a grasp-like pose."""
-    goal = hand.pose("pinch")
-    targets = {tip: hand.frame_placement(goal, tip).translation.copy() for tip in TIPS}
-    tasks = []
+def tip_tasks(hand, targets: dict[str, np.ndarray]) -> list:
+    """Fingertip position tasks on ``targets`` [m] and a posture task towards the open hand."""
+    tasks: list = []
     for tip in TIPS:
         task = FrameTask(tip, position_cost=1.0, orientation_cost=0.0)
         task.set_position_target(targets[tip])
         tasks.append(task)
     posture = PostureTask(cost=POSTURE_COST)
     posture.set_target(hand.neutral())
+    return [*tasks, posture]
+
+
+def limits_of(hand, collision: bool) -> list:
+    """Joint ranges and speeds, and the self-collision limit if ``collision``."""
     limits = [ConfigurationLimit(hand), VelocityLimit(hand)]
-    if collision:
-        limits.append(CollisionLimit(hand))
+    return [*limits, CollisionLimit(hand)] if collision else limits
+
+
+def trajectory(hand, steps: int, collision: bool, pose: str) -> tuple[list[np.ndarray], dict]:
+    """The configurations cyjplan's loop visits, from the open hand to a named pose's tips."""
+    goal = hand.pose(pose)
+    targets = {tip: hand.frame_placement(goal, tip).translation.copy() for tip in TIPS}
     configuration = Configuration(hand, hand.neutral())
-    visited = []
-    for _ in range(steps):
-        visited.append(configuration.q.copy())
-        velocity = solve_ik(configuration, [*tasks, posture], DT, limits=limits)
-        configuration.integrate_inplace(velocity, DT)
-    return visited, targets
+    result = converge(configuration, tip_tasks(hand, targets), DT,
+                      limits=limits_of(hand, collision), max_steps=steps, tolerance=0.0,
+                      record=True)
+    return list(result.path[:steps]), targets
 
 
 def time_cyjplan(hand, visited, targets, collision: bool, solver: str, repeats: int):
-    tasks = []
-    for tip in TIPS:
-        task = FrameTask(tip, position_cost=1.0, orientation_cost=0.0)
-        task.set_position_target(targets[tip])
-        tasks.append(task)
-    posture = PostureTask(cost=POSTURE_COST)
-    posture.set_target(hand.neutral())
-    all_tasks = [*tasks, posture]
-    limits = [ConfigurationLimit(hand), VelocityLimit(hand)]
-    if collision:
-        limits.append(CollisionLimit(hand))
+    all_tasks = tip_tasks(hand, targets)
+    limits = limits_of(hand, collision)
     configuration = Configuration(hand, visited[0])
     samples, velocities = [], []
     for _ in range(repeats):
@@ -234,6 +232,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=200, help="IK steps per trajectory")
     parser.add_argument("--repeats", type=int, default=5, help="passes over the trajectory")
     parser.add_argument("--solver", default="daqp", help="QP solver for both libraries")
+    parser.add_argument("--pose", default="fist", help="named pose: its fingertips are the targets")
     args = parser.parse_args()
     hand = cyjplan.load_hand()
     print(
@@ -242,7 +241,7 @@ def main() -> None:
     )
     print(f"hand: {hand}; 5 fingertip tasks + posture; dt = {DT} s; solver {args.solver}\n")
     for collision in (False, True):
-        visited, targets = trajectory(hand, args.steps, collision)
+        visited, targets = trajectory(hand, args.steps, collision, args.pose)
         ours, ours_v = time_cyjplan(hand, visited, targets, collision, args.solver, args.repeats)
         theirs, theirs_v = time_pink(hand, visited, targets, collision, args.solver, args.repeats)
         m_ours, p_ours = stats(ours)
@@ -253,18 +252,9 @@ def main() -> None:
         print(f"  pink     median {m_pink:8.1f} us   p95 {p_pink:8.1f} us")
         print(f"  ratio cyjplan / pink: median {m_ours / m_pink:.3f}, p95 {p_ours / p_pink:.3f}")
         print()
-    visited, targets = trajectory(hand, args.steps, True)
-    problems = []
-    tasks = []
-    for tip in TIPS:
-        task = FrameTask(tip, position_cost=1.0, orientation_cost=0.0)
-        task.set_position_target(targets[tip])
-        tasks.append(task)
-    posture = PostureTask(cost=POSTURE_COST)
-    posture.set_target(hand.neutral())
-    limits = [ConfigurationLimit(hand), VelocityLimit(hand), CollisionLimit(hand)]
-    for q in visited:
-        problems.append(build_ik(Configuration(hand, q), [*tasks, posture], DT, limits))
+    visited, targets = trajectory(hand, args.steps, True, args.pose)
+    tasks, limits = tip_tasks(hand, targets), limits_of(hand, True)
+    problems = [build_ik(Configuration(hand, q), tasks, DT, limits=limits) for q in visited]
     print(f"QP solvers alone on the {len(problems)} collision-limited problems (17 variables):")
     time_solvers(problems, max(1, args.repeats // 2))
 

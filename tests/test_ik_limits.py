@@ -184,7 +184,7 @@ def test_build_ik_stacks_the_collision_rows(hand):
     task.set_target(hand.neutral())
     limit = CollisionLimit(hand)
     problem = build_ik(configuration, [task], 0.01,
-                       [ConfigurationLimit(hand), VelocityLimit(hand), limit])
+                       limits=[ConfigurationLimit(hand), VelocityLimit(hand), limit])
     rows = limit.compute_qp_inequalities(configuration, 0.01)
     assert np.allclose(problem.G, rows.G) and np.allclose(problem.h, rows.h)
     assert problem.lb.shape == problem.ub.shape == (hand.nv,)
