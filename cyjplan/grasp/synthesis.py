@@ -32,6 +32,7 @@ import qpsolvers
 
 from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
+from ..ik.terms import Bounds, Constraint, Objective
 from ..model.spec import Box, Capsule
 from ..taxonomy import Posture
 from ..tendons.reach import held_angles, reachable_bounds, sma_coordinates
@@ -48,6 +49,9 @@ from .support import TABLE_CLEARANCE
 
 AXIAL_WEIGHT = 0.3
 """Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
+
+#: Least-squares rows of the synthesis objective: rows (each n = nv + 6), targets, weights.
+_Rows = tuple[list[np.ndarray], list[float], list[float]]
 
 
 @dataclass(frozen=True)
@@ -258,8 +262,37 @@ class GraspSynthesis:
     def _step(
         self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
     ) -> np.ndarray:
+        """One QP step ``x = (dq, xi)``: the objective, the constraints, the step's box."""
+        objective = self._objective(q, *self._objective_rows(pose, links, pads))
+        constraint = self._constraint(q, links, below)
+        G, h = (None, None) if constraint is None else constraint
+        bounds = self._step_bounds(q)
+        problem = qpsolvers.Problem(
+            objective.H, objective.c, G, h, lb=bounds.lower, ub=bounds.upper
+        )
+        solution = qpsolvers.solve_problem(problem, solver=self.settings.solver)
+        if not solution.found or solution.x is None:
+            raise NoSolutionFound("grasp synthesis step has no solution", problem, solution)
+        return np.asarray(solution.x)
+
+    def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
+        """Weighted least-squares rows: pads, opposition, across, axial, palm (in that order)."""
         s = self.settings
-        nv, n = self._nv, self._nv + 6
+        rows, targets, weights = self._pad_rows(pads)
+        for more, target, weight in (
+            (*self._opposition_rows(), s.alignment_weight),
+            (*self._across_rows(), s.across_weight),
+            (*self._axial_rows(pose, pads), s.axial_weight),
+            (*self._palm_rows(links), 1.0),
+        ):
+            rows.extend(more)
+            targets.extend(target)
+            weights.extend([weight] * len(target))
+        return rows, targets, weights
+
+    def _pad_rows(self, pads: list[Proximity]) -> _Rows:
+        """Per pad: its distance to the object [m], then its normal against the object's."""
+        s = self.settings
         rows, targets, weights = [], [], []
         for pad, local_normal in zip(pads, self._pad_normals, strict=True):
             rows.append(self._rate_row(pad))
@@ -275,27 +308,32 @@ class GraspSynthesis:
             rows.extend(block)
             targets.extend(-s.contact_gain * (normal + pad.normal))
             weights.extend([s.alignment_weight] * 3)
-        rows_o, target_o = self._opposition_rows()
-        rows.extend(rows_o)
-        targets.extend(target_o)
-        weights.extend([s.alignment_weight] * len(target_o))
-        rows_a, target_a = self._across_rows()
-        rows.extend(rows_a)
-        targets.extend(target_a)
-        weights.extend([s.across_weight] * len(target_a))
-        if s.axial_weight > 0.0 and self._axis is not None and pads:
-            axis = pose.rotation @ self._axis
-            centre = pose.translation
-            along = [float(axis @ p.point_hand) for p in pads]
-            middle = 0.5 * (min(along) + max(along))
-            rows.append(np.concatenate([np.zeros(nv), axis, np.cross(centre, axis)]))
-            targets.append(-s.contact_gain * (float(axis @ centre) - middle))
-            weights.append(s.axial_weight)
-        if self.posture.palm_contact:
-            palm = next(p for p in links if p.name == "palm")
-            rows.append(self._rate_row(palm))
-            targets.append(-s.contact_gain * (palm.distance - s.target_distance))
-            weights.append(1.0)
+        return rows, targets, weights
+
+    def _axial_rows(self, pose, pads: list[Proximity]):
+        """A wrap: the object's centre, along its axis, midway between the end pads [m]."""
+        s = self.settings
+        if not (s.axial_weight > 0.0 and self._axis is not None and pads):
+            return [], []
+        axis = pose.rotation @ self._axis
+        centre = pose.translation
+        along = [float(axis @ p.point_hand) for p in pads]
+        middle = 0.5 * (min(along) + max(along))
+        row = np.concatenate([np.zeros(self._nv), axis, np.cross(centre, axis)])
+        return [row], [-s.contact_gain * (float(axis @ centre) - middle)]
+
+    def _palm_rows(self, links: list[Proximity]):
+        """Power grasps with a palm contact: the palm's distance to the object [m]."""
+        if not self.posture.palm_contact:
+            return [], []
+        s = self.settings
+        palm = next(p for p in links if p.name == "palm")
+        return [self._rate_row(palm)], [-s.contact_gain * (palm.distance - s.target_distance)]
+
+    def _objective(self, q, rows, targets, weights) -> Objective:
+        """``H, c`` of the rows, the step damping and the holds on idle and spread joints."""
+        s = self.settings
+        nv, n = self._nv, self._nv + 6
         A = np.array(rows).reshape(-1, n)
         b = np.array(targets)
         W = np.array(weights)
@@ -310,7 +348,13 @@ class GraspSynthesis:
         hold[:nv][self._lateral & ~self._idle] = s.lateral_hold
         H += np.diag(damping + hold)
         c[:nv] -= hold[:nv] * (self._preshape - q)
+        return Objective(H, c)
 
+    def _constraint(
+        self, q, links: list[Proximity], below: list[Proximity]
+    ) -> Constraint | None:
+        """Velocity dampers: hand-object, hand-support and hand-hand distances [m]."""
+        s = self.settings
         G_rows, h_rows = [], []
         for link in links:
             if link.distance > s.influence:
@@ -327,8 +371,13 @@ class GraspSynthesis:
         for row, slack in self._self_rows(q):
             G_rows.append(-np.concatenate([row, np.zeros(6)]))
             h_rows.append(slack)
-        G = np.array(G_rows).reshape(-1, n) if G_rows else None
-        h = np.array(h_rows) if h_rows else None
+        if not G_rows:
+            return None
+        return Constraint(np.array(G_rows).reshape(-1, self._nv + 6), np.array(h_rows))
+
+    def _step_bounds(self, q) -> Bounds:
+        """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
+        s = self.settings
         lower = np.concatenate([
             np.maximum(self.lower - q, -s.max_joint_step),
             np.full(3, -s.max_object_step[0]), np.full(3, -s.max_object_step[1]),
@@ -337,11 +386,7 @@ class GraspSynthesis:
             np.minimum(self.upper - q, s.max_joint_step),
             np.full(3, s.max_object_step[0]), np.full(3, s.max_object_step[1]),
         ])
-        problem = qpsolvers.Problem(H, c, G, h, lb=lower, ub=upper)
-        solution = qpsolvers.solve_problem(problem, solver=s.solver)
-        if not solution.found or solution.x is None:
-            raise NoSolutionFound("grasp synthesis step has no solution", problem, solution)
-        return np.asarray(solution.x)
+        return Bounds(lower, upper)
 
     def _misalignment(self, pads: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
