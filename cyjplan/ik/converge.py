@@ -61,6 +61,12 @@ class Convergence:
     residual: float
     path: tuple[np.ndarray, ...] = field(default=(), repr=False)
 
+    def __post_init__(self) -> None:
+        """Store ``q`` as a read-only copy."""
+        q = np.array(self.q, dtype=float)
+        q.flags.writeable = False
+        object.__setattr__(self, "q", q)
+
     @property
     def converged(self) -> bool:
         """Whether the goal was met or the displacement fell under the tolerance."""
@@ -101,8 +107,7 @@ def converge(
         limits: Hard limits; None means joint ranges and joint speeds.
         max_steps: Largest number of steps.
         tolerance: A displacement with a norm under this [rad] stops the loop.
-        norm_ord: ``ord`` of ``numpy.linalg.norm`` for that test (None: Euclidean,
-            ``np.inf``: largest coordinate).
+        norm_ord: ``ord`` of ``numpy.linalg.norm`` for it (None: Euclidean, ``np.inf``: max).
         min_steps: The tolerance test applies from this 0-based step index on.
         apply_small_step: Whether the displacement that stops the loop is still integrated.
         max_displacement: Clip every coordinate of the displacement to this [rad].
@@ -112,15 +117,13 @@ def converge(
         after_step: Called after each integrated step.
         record: Keep the configurations in :attr:`Convergence.path`.
         coupling: In the uncoupled model, constrain DIP = k PIP.
-        safety_break: Raise :class:`~cyjplan.exceptions.OutOfLimits` if a configuration is
-            outside the joint ranges.
+        safety_break: Raise :class:`~cyjplan.exceptions.OutOfLimits` out of the joint ranges.
         **solver_options: Passed to the solver.
 
     Returns:
-        The final configuration, the step count, the reason for stopping and the last
-        displacement's norm.
+        The final configuration, the step count, why it stopped, the last step's norm.
     """
-    path = [configuration.q.copy()] if record else []
+    path = [configuration.q.copy()]  # cheap beside a QP; returned only with ``record``
     stop, steps, residual = Stop.MAX_STEPS, 0, np.inf
     for step in range(max_steps):
         if goal is not None and goal(configuration):
@@ -128,15 +131,12 @@ def converge(
             break
         if before_step is not None:
             before_step(step, configuration)
-        try:
-            velocity = solve_ik(configuration, tasks, dt, solver, damping, limits,
-                                coupling=coupling, safety_break=safety_break, **solver_options)
-        except NoSolutionFound:
+        displacement = _displacement(configuration, tasks, dt, max_displacement, solver=solver,
+                                     damping=damping, limits=limits, coupling=coupling,
+                                     safety_break=safety_break, **solver_options)
+        if displacement is None:
             stop = Stop.NO_SOLUTION
             break
-        displacement = velocity * dt
-        if max_displacement is not None:
-            displacement = np.clip(displacement, -max_displacement, max_displacement)
         residual = float(np.linalg.norm(displacement, norm_ord))
         small = step >= min_steps and residual < tolerance
         if small and not apply_small_step:
@@ -144,16 +144,26 @@ def converge(
             break
         _integrate(configuration, displacement, bounds)
         steps += 1
-        if record:
-            path.append(configuration.q.copy())
+        path.append(configuration.q.copy())
         if after_step is not None:
             after_step(step, configuration)
         if small:
             stop = Stop.TOLERANCE
             break
-    q = configuration.q.copy()
-    q.flags.writeable = False
-    return Convergence(q, steps, stop, residual, tuple(path))
+    return Convergence(configuration.q, steps, stop, residual, tuple(path) if record else ())
+
+
+def _displacement(configuration: Configuration, tasks: Iterable[Task], dt: float,
+                  max_displacement: float | None, **options) -> np.ndarray | None:
+    """The IK's displacement [rad], clipped to ``max_displacement``; None if no solution."""
+    try:
+        velocity = solve_ik(configuration, tasks, dt, **options)
+    except NoSolutionFound:
+        return None
+    displacement = velocity * dt
+    if max_displacement is None:
+        return displacement
+    return np.clip(displacement, -max_displacement, max_displacement)
 
 
 def _integrate(configuration: Configuration, displacement: np.ndarray,
