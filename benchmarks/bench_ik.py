@@ -201,7 +201,10 @@ def time_solvers(problems: list[qpsolvers.Problem], repeats: int) -> None:
                     start = time.perf_counter()
                     x = qpsolvers.solve_problem(problem, solver=solver).x
                     samples.append(time.perf_counter() - start)
-                    errors.append(float(np.abs(x - x_ref).max()))
+                    if x is None or x_ref is None:
+                        errors.append(np.inf)
+                    else:
+                        errors.append(float(np.abs(x - x_ref).max()))
         rows.append((f"{solver} (qpsolvers)", *stats(samples), max(errors)))
     try:
         max_rows = max(p.G.shape[0] if p.G is not None else 0 for p in problems)
