@@ -17,15 +17,14 @@ closing and the thumb's fallback IK are this loop with different parameters.
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..exceptions import NoSolutionFound
 from .configuration import Configuration
-from .limits import Limit
-from .solve_ik import DEFAULT_SOLVER, solve_ik
+from .solve_ik import solve_ik
 from .tasks import Task
 
 #: A per-step hook: the 0-based step index and the configuration.
@@ -77,9 +76,6 @@ def converge(
     configuration: Configuration,
     tasks: Iterable[Task],
     dt: float,
-    solver: str = DEFAULT_SOLVER,
-    damping: float = 1e-12,
-    limits: Sequence[Limit] | None = None,
     *,
     max_steps: int,
     tolerance: float,
@@ -92,9 +88,7 @@ def converge(
     before_step: StepHook | None = None,
     after_step: StepHook | None = None,
     record: bool = False,
-    coupling: bool = True,
-    safety_break: bool = True,
-    **solver_options,
+    **options,
 ) -> Convergence:
     r"""Step the IK from ``configuration`` (moved in place) until it settles (module docstring).
 
@@ -102,9 +96,6 @@ def converge(
         configuration: The start; it ends at the result.
         tasks: The tasks (their targets may change in the hooks).
         dt: Integration step [s].
-        solver: A QP solver name (``qpsolvers.available_solvers``).
-        damping: Tikhonov damping [cost^2/rad^2].
-        limits: Hard limits; None means joint ranges and joint speeds.
         max_steps: Largest number of steps.
         tolerance: A displacement with a norm under this [rad] stops the loop.
         norm_ord: ``ord`` of ``numpy.linalg.norm`` for it (None: Euclidean, ``np.inf``: max).
@@ -116,9 +107,8 @@ def converge(
         before_step: Called before each QP (e.g. to move a target or a bound).
         after_step: Called after each integrated step.
         record: Keep the configurations in :attr:`Convergence.path`.
-        coupling: In the uncoupled model, constrain DIP = k PIP.
-        safety_break: Raise :class:`~cyjplan.exceptions.OutOfLimits` out of the joint ranges.
-        **solver_options: Passed to the solver.
+        **options: Passed to :func:`~cyjplan.ik.solve_ik` at every step: ``solver``,
+            ``damping``, ``limits``, ``coupling``, ``safety_break``, solver options.
 
     Returns:
         The final configuration, the step count, why it stopped, the last step's norm.
@@ -131,9 +121,7 @@ def converge(
             break
         if before_step is not None:
             before_step(step, configuration)
-        displacement = _displacement(configuration, tasks, dt, max_displacement, solver=solver,
-                                     damping=damping, limits=limits, coupling=coupling,
-                                     safety_break=safety_break, **solver_options)
+        displacement = _displacement(configuration, tasks, dt, max_displacement, **options)
         if displacement is None:
             stop = Stop.NO_SOLUTION
             break
