@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+from enum import StrEnum
 from typing import Any
 
 
@@ -102,19 +103,37 @@ class MeshError(InvalidInput):
         super().__init__(f"mesh {self.source}: {problem}")
 
 
+class GraspFailure(StrEnum):
+    """Why no grasp of a posture was found: :attr:`GraspNotFound.reason`.
+
+    A member equals its value (``GraspFailure.COLLISION == "collision"``).
+    """
+
+    UNREACHABLE_CONTACT = "unreachable contact"
+    COLLISION = "collision"
+    NO_CLOSURE = "no closure"
+    ACTUATORS_TOO_WEAK = "actuators too weak"
+
+
 class GraspNotFound(CyjplanError):
     """No grasp of the posture satisfies its template on this object.
 
     Attributes:
-        reason: What failed: ``"unreachable contact"``, ``"collision"``, ``"no closure"``,
-            ``"actuators too weak"``, ...
+        posture: The posture's id.
+        object: The object's name.
+        reason: What failed first (:class:`GraspFailure`).
+        problems: Everything the best attempt fails, in words.
         best: The best attempt (a :class:`cyjplan.grasp.Grasp`) or None, for inspection.
     """
 
-    def __init__(self, message: str, reason: str, best: Any = None):
-        self.reason = reason
+    def __init__(self, posture: str, obj: str, reason: GraspFailure, problems: Iterable[str],
+                 best: Any = None):
+        self.posture = posture
+        self.object = obj
+        self.reason = GraspFailure(reason)
+        self.problems = tuple(problems)
         self.best = best
-        super().__init__(message)
+        super().__init__(f"no {posture} grasp of {obj}: " + "; ".join(self.problems))
 
 
 class Infeasible(NoSolutionFound):

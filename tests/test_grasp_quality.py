@@ -8,22 +8,22 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cyjplan.exceptions import InvalidInput
-from cyjplan.grasp import (
+from cyjplan.grasp.contact_model import contact_wrenches, default_torsion, primitive_sets
+from cyjplan.grasp.quality import (
     GraspQuality,
-    contact_wrenches,
-    default_torsion,
     ferrari_canny,
     force_closure,
     grasp_quality,
     gravity_wrench,
+    resists_wrench,
+    wrench_resistance,
+)
+from cyjplan.grasp.wrench_space import (
     hull_epsilon,
     linf_epsilon,
     minkowski_epsilon,
     positive_span_margin,
-    resists_wrench,
-    wrench_resistance,
 )
-from cyjplan.grasp.quality import _primitive_sets
 
 R = 0.03  # [m] sphere radius
 
@@ -215,7 +215,7 @@ def test_linf_search_matches_the_exact_minkowski_sum():
     checked = 0
     for seed in range(12):
         p, n = random_grasp(100 + seed, 3)
-        sets, _, _ = _primitive_sets(p, n, 0.8, 4, False, None, None, R)
+        sets = primitive_sets(p, n, 0.8, edges=4, soft=False, torque_scale=R).wrenches
         if hull_epsilon(sets.reshape(-1, 6)) == 0:
             continue
         eps = ferrari_canny(p, n, 0.8, torque_scale=R, edges=4, soft=False)
@@ -233,7 +233,7 @@ def test_linf_search_matches_the_exact_minkowski_sum():
 )
 def test_epsilon_is_the_largest_inscribed_ball(seed, n, mu, soft):
     p, normals = random_grasp(seed, n)
-    sets, _, _ = _primitive_sets(p, normals, mu, 8, soft, None, None, R)
+    sets = primitive_sets(p, normals, mu, edges=8, soft=soft, torque_scale=R).wrenches
     W = sets.reshape(-1, 6)
     eps = hull_epsilon(W)
     # Closure by hull and by linear program agree.

@@ -3,31 +3,30 @@
 Each concept is one module; this package re-exports their public names.
 """
 
+from .contact_model import DEFAULT_EDGES, PAD_PATCH_RADIUS, contact_wrenches, default_torsion
 from .grasp import Contact, Grasp
 from .holding import HoldingAllocation, holding_allocation, max_object_mass
 from .placement import HANDLES, Handle
 from .planner import plan_grasp, problems
 from .quality import (
-    CLOSURE_TOLERANCE,
-    DEFAULT_EDGES,
-    PAD_PATCH_RADIUS,
     Epsilon,
     GraspQuality,
     WrenchResistance,
-    contact_wrenches,
-    default_torsion,
     ferrari_canny,
     force_closure,
     grasp_quality,
     gravity_wrench,
-    hull_epsilon,
-    linf_epsilon,
-    minkowski_epsilon,
-    positive_span_margin,
     resists_wrench,
     wrench_resistance,
 )
 from .synthesis import SynthesisSettings
+from .wrench_space import (
+    CLOSURE_TOLERANCE,
+    hull_epsilon,
+    linf_epsilon,
+    minkowski_epsilon,
+    positive_span_margin,
+)
 
 __all__ = [
     # synthesis

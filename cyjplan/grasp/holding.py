@@ -110,6 +110,8 @@ class _Statics:
         self.stops = np.array(columns).T.reshape(nv, -1)
         self.t_min = np.array([c.min_tension for c in hand.channels])
         self.t_max = np.array([c.max_tension for c in hand.channels])
+        # Sizes of the unknowns: primitive coefficients, tensions, stop reactions.
+        self.n_lambda, self.n_tensions, self.n_stops = len(W), len(self.t_min), self.stops.shape[1]
 
     def gravity(self, direction) -> np.ndarray:
         """Unit-mass gravity wrench on the object (force, torque / scale), object frame."""
@@ -130,7 +132,7 @@ def max_object_mass(
     if len(contacts.links) == 0:
         return 0.0
     s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.W.shape[1], len(s.t_min), s.stops.shape[1]
+    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     best = np.inf
     for direction in directions:
         # x = (lambda, t, stop reactions, m); maximise m
@@ -177,7 +179,7 @@ def holding_allocation(
     is feasible only with tensions that satisfy the statics and the limits.
     """
     s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.W.shape[1], len(s.t_min), s.stops.shape[1]
+    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     feasible, rows = [], []
     P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
     for direction in directions:

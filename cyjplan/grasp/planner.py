@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import time
+from typing import NamedTuple
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import GraspNotFound, NoSolutionFound
+from ..exceptions import GraspFailure, GraspNotFound, NoSolutionFound
 from ..hand import Hand
 from ..objects import GraspObject, load
 from ..taxonomy import Posture
@@ -161,28 +162,49 @@ def _evaluate(hand: Hand, obj: GraspObject, posture: Posture, result, seed: int,
     )
 
 
-def problems(grasp: Grasp, posture: Posture) -> list[str]:
-    """Why a grasp does not satisfy its template (empty when it does)."""
+class _Problem(NamedTuple):
+    """One way a grasp fails its template: the typed reason and the numbers, in words."""
+
+    reason: GraspFailure
+    detail: str
+
+    def __str__(self) -> str:
+        return f"{self.reason}: {self.detail}"
+
+
+def _problems(grasp: Grasp, posture: Posture) -> list[_Problem]:
+    """Why a grasp does not satisfy its template (empty when it does), most serious first."""
     out = []
     if grasp.penetration > MAX_PENETRATION:
-        out.append(f"collision: penetration {grasp.penetration * 1e3:.2f} mm > 1 mm")
+        out.append(_Problem(GraspFailure.COLLISION,
+                           f"penetration {grasp.penetration * 1e3:.2f} mm > 1 mm"))
     if grasp.self_distance < 0.0:
-        out.append(f"collision: hand self-collision {grasp.self_distance * 1e3:.2f} mm")
+        out.append(_Problem(GraspFailure.COLLISION,
+                           f"hand self-collision {grasp.self_distance * 1e3:.2f} mm"))
     if grasp.support_clearance < 0.0:
-        out.append(f"collision: the hand hits the {grasp.support} the object rests on "
-                   f"({grasp.support_clearance * 1e3:.2f} mm)")
+        out.append(_Problem(GraspFailure.COLLISION,
+                           f"the hand hits the {grasp.support} the object rests on "
+                           f"({grasp.support_clearance * 1e3:.2f} mm)"))
     if not grasp.contacts:
-        out.append("unreachable contact: no link touches the object")
+        out.append(_Problem(GraspFailure.UNREACHABLE_CONTACT, "no link touches the object"))
     if posture.prehensile and not grasp.force_closure:
-        out.append("no closure: the contacts do not reach force closure")
+        out.append(_Problem(GraspFailure.NO_CLOSURE, "the contacts do not reach force closure"))
     if not posture.prehensile and not grasp.resists_load:
-        out.append("no closure: the contacts do not hold the weight in the lifting direction")
+        out.append(_Problem(GraspFailure.NO_CLOSURE,
+                           "the contacts do not hold the weight in the lifting direction"))
     if not grasp.feasible:
-        out.append(
-            f"actuators too weak: hold {grasp.max_object_mass:.3f} kg, object "
-            f"{grasp.allocation.mass:.3f} kg"
-        )
+        out.append(_Problem(GraspFailure.ACTUATORS_TOO_WEAK,
+                           f"hold {grasp.max_object_mass:.3f} kg, object "
+                           f"{grasp.allocation.mass:.3f} kg"))
     return out
+
+
+def problems(grasp: Grasp, posture: Posture) -> list[str]:
+    """Why a grasp does not satisfy its template (empty when it does).
+
+    Each entry reads ``"<reason>: <detail>"``, the reason a :class:`GraspFailure` value.
+    """
+    return [str(problem) for problem in _problems(grasp, posture)]
 
 
 def _margin(grasp: Grasp) -> float:
@@ -192,7 +214,7 @@ def _margin(grasp: Grasp) -> float:
 
 
 def _score(grasp: Grasp, posture: Posture) -> tuple:
-    return (-len(problems(grasp, posture)), _margin(grasp), grasp.quality.epsilon_l1)
+    return (-len(_problems(grasp, posture)), _margin(grasp), grasp.quality.epsilon_l1)
 
 
 def plan_grasp(
@@ -252,20 +274,15 @@ def plan_grasp(
         grasp = _evaluate(hand, obj, template, result, index, started, parts, support, below)
         if best is None or _score(grasp, template) > _score(best, template):
             best = grasp
-        if not problems(best, template) and _margin(best) >= HOLD_MARGIN:
+        if not _problems(best, template) and _margin(best) >= HOLD_MARGIN:
             break
     if best is None:
-        raise GraspNotFound(
-            f"no {template.id} grasp of {obj.name}: every start's QP became infeasible",
-            "collision",
-        )
+        raise GraspNotFound(template.id, obj.name, GraspFailure.COLLISION,
+                            ["every start's QP became infeasible"])
     best = _with_time(best, time.perf_counter() - started)
-    issues = problems(best, template)
+    issues = _problems(best, template)
     if issues and raise_on_failure:
-        reason = issues[0].split(":")[0]
-        raise GraspNotFound(
-            f"no {template.id} grasp of {obj.name}: " + "; ".join(issues), reason, best
-        )
+        raise GraspNotFound(template.id, obj.name, issues[0].reason, map(str, issues), best)
     return best
 
 

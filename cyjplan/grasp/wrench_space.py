@@ -1,0 +1,226 @@
+r"""The grasp wrench space: its epsilon (Ferrari and Canny, ICRA 1992) and positive span.
+
+The grasp wrench space under :math:`\sum_i f_{n,i} \le 1` is
+:math:`W_{L1} = \operatorname{conv}(\bigcup_i W_i)`, with :math:`W_i` the primitive wrenches of
+contact ``i`` (:mod:`cyjplan.grasp.contact_model`); under :math:`f_{n,i} \le 1` for every contact
+it is the Minkowski sum :math:`W_{L\infty} = \bigoplus_i \operatorname{conv}(\{0\} \cup W_i)`.
+Epsilon is the radius of the largest origin-centred ball inside the space (its distance to the
+nearest facet), 0 if the origin is not strictly inside. epsilon_L1 comes from the convex hull of
+the primitives (qhull, :func:`hull_epsilon`). The Minkowski sum has too many facets to build
+beyond two or three contacts (seconds for three, minutes for five), so epsilon_Linf minimises
+the sum's support function over directions by linear-programming descent from many starts
+(:func:`linf_epsilon`): exact with two contacts, and equal to the exact hull's value in the
+tests with three; in general an upper bound that is exact when a start reaches the nearest
+facet. Force closure: the origin is strictly inside :math:`W_{L1}` (a linear program,
+:func:`positive_span_margin`; the same answer as epsilon_L1 > :data:`CLOSURE_TOLERANCE`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import linprog
+from scipy.spatial import ConvexHull, QhullError
+
+#: Epsilon (in scaled wrench units, per newton of normal force) below which the origin is
+#: taken to lie on the boundary of the wrench space: no force closure.
+CLOSURE_TOLERANCE = 1e-9
+_RANK_TOLERANCE = 1e-9
+#: Start directions refined by the L-infinity epsilon's local search.
+LINF_STARTS = 8
+_SPHERE_SAMPLES = np.random.default_rng(20240605).normal(size=(512, 6))
+
+
+def _rank(points: np.ndarray) -> tuple[int, np.ndarray]:
+    if len(points) == 0:
+        return 0, np.zeros((0, points.shape[1]))
+    _, sv, vt = np.linalg.svd(points, full_matrices=False)
+    rank = int((sv > _RANK_TOLERANCE * max(1.0, sv[0])).sum())
+    return rank, vt[:rank]
+
+
+def hull_epsilon(points: np.ndarray) -> float:
+    """Distance from the origin to the boundary of ``conv(points)``, 0 if not strictly inside.
+
+    Args:
+        points: Wrenches, shape (m, 6) (any dimension d works).
+
+    Returns:
+        The radius of the largest origin-centred ball inside the hull; 0 for fewer than d + 1
+        points, a hull that does not span the space, or an origin outside or on it.
+    """
+    return _hull_facets(np.asarray(points, dtype=float))[0]
+
+
+def _hull_facets(points: np.ndarray) -> tuple[float, np.ndarray]:
+    """Epsilon of conv(points) and the hull's facet normals (none when epsilon is 0)."""
+    dim = points.shape[1] if points.ndim == 2 else 0
+    none = np.zeros((0, dim))
+    if dim == 0 or len(points) <= dim or _rank(points)[0] < dim:
+        return 0.0, none
+    hull = _hull(points)
+    if hull is None:
+        return 0.0, none
+    distance = float(np.min(-hull.equations[:, -1]))
+    if distance <= CLOSURE_TOLERANCE:
+        return 0.0, none
+    return distance, hull.equations[:, :-1]
+
+
+def l1_epsilon(sets: np.ndarray) -> tuple[float, np.ndarray]:
+    """Epsilon of the L1 space of per-contact primitives (n, k, 6), and its hull's facet normals.
+
+    The normals are start directions for :func:`linf_epsilon`.
+    """
+    return _hull_facets(sets.reshape(-1, sets.shape[-1]))
+
+
+def _hull(points: np.ndarray) -> ConvexHull | None:
+    """Qhull's hull of full-dimensional points; joggled ("QJ") if the exact run fails."""
+    for options in (None, "QJ"):
+        try:
+            return ConvexHull(points, qhull_options=options)
+        except (QhullError, ValueError):
+            continue
+    return None
+
+
+def _hull_vertices(points: np.ndarray) -> np.ndarray:
+    """The vertices of conv(points) (points containing the origin), in their linear span."""
+    points = np.unique(np.round(points, 12), axis=0)
+    rank, basis = _rank(points)
+    if rank == 0:
+        return points[:1]
+    coords = points @ basis.T
+    if rank == 1:
+        return points[[int(np.argmin(coords[:, 0])), int(np.argmax(coords[:, 0]))]]
+    if len(points) <= rank + 1:
+        return points
+    hull = _hull(coords)
+    return points if hull is None else points[hull.vertices]
+
+
+def minkowski_epsilon(sets: np.ndarray) -> float:
+    r"""Epsilon of :math:`\bigoplus_i \operatorname{conv}(\{0\} \cup W_i)` (the L-infinity space).
+
+    Args:
+        sets: Primitive wrenches per contact, shape (n, k, 6).
+
+    Returns:
+        Distance from the origin to the boundary of the Minkowski sum, 0 if not strictly
+        inside. The sum is built one contact at a time, keeping only hull vertices.
+    """
+    sets = np.asarray(sets, dtype=float)
+    if sets.ndim != 3 or len(sets) == 0:
+        return 0.0
+    dim = sets.shape[2]
+    total = np.zeros((1, dim))
+    for primitives in sets:
+        summand = np.vstack([np.zeros((1, dim)), primitives])
+        total = _hull_vertices((total[:, None, :] + summand[None, :, :]).reshape(-1, dim))
+    return hull_epsilon(total)
+
+
+def _linf_support(sets: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """Support function of the L-infinity space at each direction (q, 6): sum_i max(0, ...)."""
+    dots = np.einsum("qd,nkd->qnk", directions, sets)
+    return np.maximum(dots.max(axis=2), 0.0).sum(axis=1)
+
+
+def _unit_rows(vectors: np.ndarray) -> np.ndarray:
+    return vectors / np.linalg.norm(vectors, axis=1, keepdims=True)
+
+
+def linf_epsilon(
+    sets: np.ndarray,
+    directions: np.ndarray | None = None,
+    starts: int = LINF_STARTS,
+) -> float:
+    r"""Epsilon of the L-infinity grasp wrench space by local search over directions.
+
+    The Minkowski sum has too many facets to build for more than a few contacts, so this
+    minimises its support function :math:`h(u) = \sum_i \max(0, \max_j u \cdot w_{ij})` over
+    unit directions: from the best ``starts`` of the candidate directions, each step solves the
+    linear program :math:`\min h(u)` s.t. :math:`a \cdot u = 1` (``a`` the current direction)
+    and moves to :math:`u / |u|`, which never increases :math:`h`. The result is exact when a
+    search reaches the nearest facet (otherwise an upper bound); with two contacts the exact
+    :func:`minkowski_epsilon` is used.
+
+    Args:
+        sets: Primitive wrenches per contact, shape (n, k, 6); must be in force closure.
+        directions: Candidate start directions (q, 6), e.g. the L1 hull's facet normals; a
+            fixed set of 512 seeded random directions and the coordinate axes are always added.
+        starts: How many of the best candidates to refine.
+
+    Returns:
+        The epsilon (0 if the search finds a direction with zero support).
+    """
+    sets = np.asarray(sets, dtype=float)
+    n, k, dim = sets.shape
+    if n <= 2:
+        return minkowski_epsilon(sets)
+    candidates = [np.vstack([np.eye(dim), -np.eye(dim)]), _SPHERE_SAMPLES]
+    if directions is not None and len(directions):
+        candidates.append(np.asarray(directions, dtype=float))
+    unit = _unit_rows(np.vstack(candidates))
+    support = _linf_support(sets, unit)
+    order = np.argsort(support)
+    # LP in (u, s): min sum s  s.t.  w_ij . u - s_i <= 0,  s >= 0,  a . u = 1.
+    A_ub = np.hstack([sets.reshape(-1, dim), -np.repeat(np.eye(n), k, axis=0)])
+    b_ub = np.zeros(n * k)
+    cost = np.concatenate([np.zeros(dim), np.ones(n)])
+    bounds = [(None, None)] * dim + [(0.0, None)] * n
+    best = float(support[order[0]])
+    for start in order[:starts]:
+        direction, value = unit[start], float(support[start])
+        for _ in range(50):
+            result = linprog(
+                cost, A_ub=A_ub, b_ub=b_ub, A_eq=np.concatenate([direction, np.zeros(n)])[None],
+                b_eq=[1.0], bounds=bounds, method="highs",
+            )
+            if result.status != 0:
+                break
+            step = np.asarray(result.x[:dim])
+            step = step / np.linalg.norm(step)
+            new_value = float(_linf_support(sets, step[None])[0])
+            if new_value >= value - 1e-12:
+                break
+            direction, value = step, new_value
+        best = min(best, value)
+    return best if best > CLOSURE_TOLERANCE else 0.0
+
+
+def positive_span_margin(wrenches: np.ndarray) -> float:
+    r"""How strictly the origin lies inside the convex hull of ``wrenches`` (a linear program).
+
+    .. math:: t^* = \max_{\lambda, t} t \quad \text{s.t.} \quad W^T \lambda = 0,\;
+              \textstyle\sum_j \lambda_j = 1,\; \lambda_j \ge t .
+
+    With the wrenches spanning the whole space, :math:`t^* > 0` exactly when the origin is
+    strictly inside their hull (a strictly positive combination cancels), which is force
+    closure.
+
+    Args:
+        wrenches: Primitive wrenches, shape (m, 6).
+
+    Returns:
+        :math:`t^*` times ``m`` (1 when equal weights cancel), or 0 if the wrenches do not span
+        the space or no strictly positive combination cancels.
+    """
+    W = np.asarray(wrenches, dtype=float)
+    if W.ndim != 2 or len(W) <= W.shape[1] or _rank(W)[0] < W.shape[1]:
+        return 0.0
+    m, dim = W.shape
+    # variables (lambda_1..m, t): maximise t.
+    cost = np.zeros(m + 1)
+    cost[-1] = -1.0
+    A_eq = np.vstack([np.hstack([W.T, np.zeros((dim, 1))]), np.append(np.ones(m), 0.0)])
+    b_eq = np.append(np.zeros(dim), 1.0)
+    A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])  # t - lambda_j <= 0
+    result = linprog(
+        cost, A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=b_eq,
+        bounds=[(0.0, None)] * m + [(None, None)], method="highs",
+    )
+    if result.status != 0:
+        return 0.0
+    margin = float(result.x[-1]) * m
+    return margin if margin > CLOSURE_TOLERANCE else 0.0
