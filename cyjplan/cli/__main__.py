@@ -1,0 +1,5 @@
+"""``python -m cyjplan.cli``: the ``cyjplan`` script."""
+
+from . import main
+
+main()

@@ -1,0 +1,83 @@
+"""Grasps: ``plan`` one, ``validate`` one in MuJoCo (plan -> motion -> schedule -> simulation)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from ..exceptions import GraspNotFound
+from ..hand import load_hand
+from .common import console, titled_table, write_json
+
+
+def plan(
+    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
+    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    seed: int = typer.Option(0, help="Random seed of the starts."),
+    mass: float = typer.Option(0.2, help="Mass [kg] of a mesh file's object."),
+    render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
+) -> None:
+    """Plan a grasp of OBJECT in POSTURE and print its contacts and quality."""
+    from ..grasp.planner import plan_grasp
+    from ..objects import from_mesh, load
+
+    hand = load_hand()
+    target = from_mesh(obj, mass) if Path(obj).suffix else load(obj)
+    try:
+        grasp = plan_grasp(hand, target, posture, seed=seed)
+    except GraspNotFound as failure:
+        if render_to is not None and failure.best is not None:
+            from ..render import render_grasp
+
+            path = render_grasp(hand, target, failure.best, render_to)
+            console.print(f"wrote {path} (the best attempt, which fails)")
+        raise
+    table = titled_table(f"{grasp.posture} on {grasp.object}: {len(grasp.contacts)} contacts",
+                         ("link", "x [mm]", "y [mm]", "z [mm]", "distance [mm]"))
+    for c in grasp.contacts:
+        table.add_row(c.link, *(f"{v * 1e3:.1f}" for v in c.position), f"{c.distance * 1e3:.2f}")
+    console.print(table)
+    console.print(
+        f"force closure {grasp.force_closure}, epsilon (L1) {grasp.quality.epsilon_l1:.4f}, "
+        f"penetration {grasp.penetration * 1e3:.2f} mm, holds up to "
+        f"{grasp.max_object_mass:.3f} kg ({'feasible' if grasp.feasible else 'NOT feasible'} "
+        f"for {target.mass:.3f} kg), planned in {grasp.solve_time:.2f} s"
+    )
+    if render_to is not None:
+        from ..render import render_grasp
+
+        console.print(f"wrote {render_grasp(hand, target, grasp, render_to)}")
+
+
+def validate_command(
+    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog object name."),
+    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    seed: int = typer.Option(0, help="Seed of the grasp's starts and the object's placement."),
+    render_to: Path | None = typer.Option(None, "--render", help="PNG of the lifted grasp."),
+    video: Path | None = typer.Option(None, "--video", help="MP4 of the run (needs imageio)."),
+    json_path: Path | None = typer.Option(None, "--json", help="Write the report as JSON."),
+) -> None:
+    """Plan, compile and simulate a grasp in MuJoCo: lift, hold, six gravity directions."""
+    from ..grasp.planner import plan_grasp
+    from ..motion import plan_motion
+    from ..objects import load
+    from ..schedule import compile_schedule
+    from ..sim import validate
+
+    hand = load_hand()
+    target = load(obj)
+    grasp = plan_grasp(hand, target, posture, seed=seed)
+    schedule = compile_schedule(hand, plan_motion(hand, target, grasp))
+    report = validate(hand, target, schedule, posture=posture, seed=seed, render=render_to,
+                      video=video)
+    console.print(report.summary(), markup=False, highlight=False)
+    console.print(f"grasp: holds up to {grasp.max_object_mass:.3f} kg (object "
+                  f"{target.mass:.3f} kg)")
+    for path in (render_to, video):
+        if path is not None:
+            console.print(f"wrote {path}")
+    if json_path is not None:
+        write_json(json_path, report.as_dict())
+    if not report.success:
+        raise typer.Exit(1)
