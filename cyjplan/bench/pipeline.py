@@ -29,7 +29,7 @@ import warnings
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from functools import cache
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..exceptions import CyjplanError, GraspNotFound, InvalidInput
 from ..hand import Hand, load_hand
@@ -74,8 +74,16 @@ def _grasp_fields(grasp: Any) -> dict[str, Any]:
     }
 
 
-def _schedule(hand: Hand, trajectory: Any, run: _Run) -> tuple[Any, str]:
-    """Compile, validate on the executed path, verify it; (schedule, failure or "")."""
+class _Compiled(NamedTuple):
+    """A compiled schedule and its checks' verdict."""
+
+    schedule: Any
+    failure: str  # "" when it passed
+    unsafe: bool  # it breaks a safety rule: it must not be run
+
+
+def _schedule(hand: Hand, trajectory: Any, run: _Run) -> _Compiled:
+    """Compile, validate on the executed path, verify it."""
     from ..schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
 
     with run.step("schedule"):
@@ -98,8 +106,9 @@ def _schedule(hand: Hand, trajectory: Any, run: _Run) -> tuple[Any, str]:
     }
     if violations:
         rules = ", ".join(sorted({v.rule for v in violations}))
-        return schedule, f"unsafe schedule: {len(violations)} violation(s) of {rules}"
-    return schedule, "" if report.passed else str(report)
+        return _Compiled(schedule, f"unsafe schedule: {len(violations)} violation(s) of {rules}",
+                         True)
+    return _Compiled(schedule, "" if report.passed else str(report), False)
 
 
 def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
@@ -123,9 +132,10 @@ def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
     run.fields.update(_grasp_fields(grasp))
     with run.step("motion"):
         motion = plan_motion(hand, obj, grasp)
-    schedule, failure = _schedule(hand, Trajectory.from_samples(motion), run)
-    if failure.startswith("unsafe"):
-        return failure
+    compiled = _schedule(hand, Trajectory.from_samples(motion), run)
+    if compiled.unsafe:
+        return compiled.failure
+    schedule = compiled.schedule
     from ..sim import validate
 
     with run.step("sim"):
@@ -144,7 +154,7 @@ def run_gesture(hand: Hand, task: Task, run: _Run) -> str:
 
     with run.step("motion"):
         trajectory = gesture_trajectory(hand, task.name)
-    return _schedule(hand, trajectory, run)[1]
+    return _schedule(hand, trajectory, run).failure
 
 
 def run_kapandji(hand: Hand, task: Task, run: _Run) -> str:

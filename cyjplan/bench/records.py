@@ -14,6 +14,7 @@ import math
 import os
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import MISSING, asdict, dataclass, field, fields
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,14 @@ from ..exceptions import InvalidInput
 
 FORMAT = "cyjplan-bench"
 VERSION = 1
+
+
+def cyjplan_version() -> str:
+    """The version of the installed cyjplan (its package metadata); ``"unknown"`` if none."""
+    try:
+        return metadata.version("cyjplan")
+    except metadata.PackageNotFoundError:
+        return "unknown"
 
 
 def json_ready(value: Any) -> Any:
@@ -180,13 +189,11 @@ class Results:
 
     def save(self) -> Path:
         """Write the file atomically (a crash mid-write leaves the previous one)."""
-        from .. import __version__
-
         self.path.parent.mkdir(parents=True, exist_ok=True)
         document = {
             "format": FORMAT,
             "version": VERSION,
-            "cyjplan": __version__,
+            "cyjplan": cyjplan_version(),
             "units": "SI: m, rad, s, kg (docs/bench.md)",
             "records": [r.as_dict() for r in self],
         }

@@ -162,9 +162,7 @@ def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None
     if started_here:
         env_vars = dict(THREAD_VARIABLES)
         if address is None:  # a local Ray: its workers import this very cyjplan
-            import cyjplan
-
-            root = str(Path(cyjplan.__file__).resolve().parents[1])
+            root = str(Path(__file__).resolve().parents[2])
             env_vars["PYTHONPATH"] = os.pathsep.join(
                 p for p in (root, os.environ.get("PYTHONPATH")) if p)
         options: dict[str, Any] = {"runtime_env": {"env_vars": env_vars},

@@ -15,11 +15,12 @@ from collections import Counter, defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..hand import Hand
-from .records import Record
+from .records import Record, cyjplan_version
 
 SUMMARY = "summary.md"
 POSTURE_PLOT = "success_per_posture.png"
@@ -175,80 +176,128 @@ def markdown(records: Sequence[Record], hand: Hand | None = None, wall_time: flo
         wall_time: The run's wall time [s], if known.
         plots: Picture files (relative to the summary) to show at the end.
     """
-    from .. import __version__
-
-    counts = Counter(_result(r) for r in records)
-    lines = ["# cyjplan bench", ""]
-    run = f"; this run's wall time {wall_time:.1f} s" if wall_time is not None else ""
-    lines.append(
-        f"{len(records)} tasks: {counts['ok']} succeeded, {counts['FAIL']} failed, "
-        f"{counts['CRASH']} crashed. cyjplan {__version__}, Python {platform.python_version()}, "
-        f"{platform.machine()}; task time {sum(r.timings.get('total', 0.0) for r in records):.1f}"
-        f" s in all{run}. Units: the records are SI (m, rad, s, kg); tables print mm and deg."
-    )
+    lines = _header(records, wall_time)
     lines += ["", "## Compared with the paper", ""]
     lines += _table(("", "paper (the real hand)", "cyjplan (here)", "how cyjplan's figure is "
                      "measured"),
                     [(c.what, c.paper, c.ours, c.how) for c in comparison(records, hand)])
-
-    grasps = [r for r in records if r.kind == "grasp"]
-    if grasps:
-        lines += ["", "## Grasps", "",
-                  "grasp -> motion -> schedule -> MuJoCo; *stopped at* is the stage that failed.",
-                  ""]
-        lines += _table(
-            ("posture", "object", "seed", "result", "stopped at", "epsilon", "penetration [mm]",
-             "holds [kg]", "makespan ratio", "gravity tests passed", "time [s]"),
-            [(r.name, str(r.object), str(r.seed), _result(r), "" if r.success else r.stage,
-              _number(r.quality, digits=3), _number(r.penetration, 1e3),
-              _number(r.max_object_mass), _number(r.makespan_ratio), _directions(r),
-              _number(r.timings.get("total"), digits=1)) for r in grasps],
-        )
-        failed = [r for r in grasps if not r.success]
-        if failed:
-            lines += ["", "Why they stopped:", ""]
-            lines += [f"- `{r.id}` ({r.stage}): {_short(r.failure)}" for r in failed]
-    gestures = [r for r in records if r.kind == "gesture"]
-    if gestures:
-        lines += ["", "## Gestures", "",
-                  "motion -> schedule -> executed path (no MuJoCo: no object).", ""]
-        lines += _table(
-            ("gesture", "result", "makespan ratio", "executed final error [deg]",
-             "min self distance [mm]", "time [s]", "why not"),
-            [(r.name, _result(r), _number(r.makespan_ratio, digits=3),
-              _number((r.schedule or {}).get("executed_error"), 180.0 / math.pi),
-              _number((r.schedule or {}).get("executed_min_distance"), 1e3),
-              _number(r.timings.get("total")), _short(r.failure)) for r in gestures],
-        )
-    kapandji = [r for r in records if r.kind == "kapandji"]
-    if kapandji:
-        lines += ["", "## Kapandji test", ""]
-        lines += _table(
-            ("position", "target", "result", "pad to target [mm]", "min distance [mm]",
-             "time [s]"),
-            [(r.name, str((r.kapandji or {}).get("target", "-")), _result(r),
-              _number((r.kapandji or {}).get("pad_distance"), 1e3),
-              _number((r.kapandji or {}).get("min_distance"), 1e3),
-              _number(r.timings.get("total"))) for r in kapandji],
-        )
-    timings = timing_rows(records)
-    if timings:
-        lines += ["", "## Time per stage", ""]
-        lines += _table(
-            ("kind", "stage", "tasks", "median [s]", "p95 [s]", "max [s]"),
-            [(kind, stage, str(len(t)), f"{np.median(t):.2f}", f"{np.percentile(t, 95):.2f}",
-              f"{max(t):.2f}") for kind, stage, t in timings],
-        )
-    crashed = [r for r in records if r.crashed]
-    if crashed:
-        lines += ["", "## Crashes", ""]
-        for record in crashed:
-            lines += [f"### `{record.id}`", "", "```", (record.traceback or "").rstrip(), "```",
-                      ""]
+    for section in (_grasp_section, _gesture_section, _kapandji_section, _timing_section,
+                    _crash_section):
+        lines += section(records)
     if plots:
         lines += ["", "## Plots", ""]
         lines += [f"![{Path(p).stem}]({p})" for p in plots]
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _header(records: Sequence[Record], wall_time: float | None) -> list[str]:
+    """The title and the run's counts, versions and times."""
+    counts = Counter(_result(r) for r in records)
+    run = f"; this run's wall time {wall_time:.1f} s" if wall_time is not None else ""
+    return ["# cyjplan bench", "", (
+        f"{len(records)} tasks: {counts['ok']} succeeded, {counts['FAIL']} failed, "
+        f"{counts['CRASH']} crashed. cyjplan {cyjplan_version()}, Python "
+        f"{platform.python_version()}, {platform.machine()}; task time "
+        f"{sum(r.timings.get('total', 0.0) for r in records):.1f} s in all{run}. Units: the "
+        "records are SI (m, rad, s, kg); tables print mm and deg."
+    )]
+
+
+def _grasp_section(records: Sequence[Record]) -> list[str]:
+    """One row per grasp task, then why the failed ones stopped."""
+    grasps = [r for r in records if r.kind == "grasp"]
+    if not grasps:
+        return []
+    lines = ["", "## Grasps", "",
+             "grasp -> motion -> schedule -> MuJoCo; *stopped at* is the stage that failed.", ""]
+    lines += _table(
+        ("posture", "object", "seed", "result", "stopped at", "epsilon", "penetration [mm]",
+         "holds [kg]", "makespan ratio", "gravity tests passed", "time [s]"),
+        [(r.name, str(r.object), str(r.seed), _result(r), "" if r.success else r.stage,
+          _number(r.quality, digits=3), _number(r.penetration, 1e3),
+          _number(r.max_object_mass), _number(r.makespan_ratio), _directions(r),
+          _number(r.timings.get("total"), digits=1)) for r in grasps],
+    )
+    failed = [r for r in grasps if not r.success]
+    if failed:
+        lines += ["", "Why they stopped:", ""]
+        lines += [f"- `{r.id}` ({r.stage}): {_short(r.failure)}" for r in failed]
+    return lines
+
+
+def _gesture_section(records: Sequence[Record]) -> list[str]:
+    """One row per gesture task: its schedule's executed path."""
+    gestures = [r for r in records if r.kind == "gesture"]
+    if not gestures:
+        return []
+    lines = ["", "## Gestures", "", "motion -> schedule -> executed path (no MuJoCo: no object).",
+             ""]
+    return lines + _table(
+        ("gesture", "result", "makespan ratio", "executed final error [deg]",
+         "min self distance [mm]", "time [s]", "why not"),
+        [(r.name, _result(r), _number(r.makespan_ratio, digits=3),
+          _number((r.schedule or {}).get("executed_error"), 180.0 / math.pi),
+          _number((r.schedule or {}).get("executed_min_distance"), 1e3),
+          _number(r.timings.get("total")), _short(r.failure)) for r in gestures],
+    )
+
+
+def _kapandji_section(records: Sequence[Record]) -> list[str]:
+    """One row per Kapandji position."""
+    kapandji = [r for r in records if r.kind == "kapandji"]
+    if not kapandji:
+        return []
+    return ["", "## Kapandji test", ""] + _table(
+        ("position", "target", "result", "pad to target [mm]", "min distance [mm]", "time [s]"),
+        [(r.name, str((r.kapandji or {}).get("target", "-")), _result(r),
+          _number((r.kapandji or {}).get("pad_distance"), 1e3),
+          _number((r.kapandji or {}).get("min_distance"), 1e3),
+          _number(r.timings.get("total"))) for r in kapandji],
+    )
+
+
+def _timing_section(records: Sequence[Record]) -> list[str]:
+    """Median, p95 and largest time of each (kind, stage)."""
+    timings = timing_rows(records)
+    if not timings:
+        return []
+    return ["", "## Time per stage", ""] + _table(
+        ("kind", "stage", "tasks", "median [s]", "p95 [s]", "max [s]"),
+        [(kind, stage, str(len(t)), f"{np.median(t):.2f}", f"{np.percentile(t, 95):.2f}",
+          f"{max(t):.2f}") for kind, stage, t in timings],
+    )
+
+
+def _crash_section(records: Sequence[Record]) -> list[str]:
+    """The traceback of every crashed task."""
+    crashed = [r for r in records if r.crashed]
+    if not crashed:
+        return []
+    lines = ["", "## Crashes", ""]
+    for record in crashed:
+        lines += [f"### `{record.id}`", "", "```", (record.traceback or "").rstrip(), "```", ""]
+    return lines
+
+
+def _pyplot() -> Any:
+    """The pyplot module of matplotlib, on the Agg backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(figure: Any, path: str | Path) -> Path:
+    """Lay out, write at 110 dpi and close a figure."""
+    import matplotlib.pyplot as plt
+
+    figure.tight_layout()
+    path = Path(path)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
 
 
 def plot_postures(records: Sequence[Record], path: str | Path) -> Path | None:
@@ -260,10 +309,7 @@ def plot_postures(records: Sequence[Record], path: str | Path) -> Path | None:
     grasps = [r for r in records if r.kind == "grasp"]
     if not grasps:
         return None
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot()
     from matplotlib.ticker import MaxNLocator
 
     names = list(dict.fromkeys(r.name for r in grasps))
@@ -285,11 +331,7 @@ def plot_postures(records: Sequence[Record], path: str | Path) -> Path | None:
     axes.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes.set_title("grasps: outcome per posture (MuJoCo success, or the stage that failed)")
     axes.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
-    figure.tight_layout()
-    path = Path(path)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return path
+    return _save(figure, path)
 
 
 def plot_timings(records: Sequence[Record], path: str | Path) -> Path | None:
@@ -303,9 +345,7 @@ def plot_timings(records: Sequence[Record], path: str | Path) -> Path | None:
         return None
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     figure, axes = plt.subplots(figsize=(8.0, 0.4 * len(rows) + 1.4))
     data = [np.maximum(t, 1e-3) for _, _, t in rows]
     version = tuple(int(v) for v in matplotlib.__version__.split(".")[:2])
@@ -318,11 +358,7 @@ def plot_timings(records: Sequence[Record], path: str | Path) -> Path | None:
     axes.set_xscale("log")
     axes.set_xlabel("wall time [s]")
     axes.set_title("time per stage and task")
-    figure.tight_layout()
-    path = Path(path)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return path
+    return _save(figure, path)
 
 
 def write_summary(records: Sequence[Record], out: str | Path, hand: Hand | None = None,
