@@ -9,6 +9,7 @@ off); and the SMA's martensite fraction against temperature, the hysteresis loop
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -65,12 +66,22 @@ def plot_actuators(
     sma = sma or SmaParams()
     commands = np.r_[np.ones(int(20 / dt)), np.zeros(int(5 / dt)), -np.ones(int(10 / dt))]
     motor_run = simulate_motor(motor, commands.astype(int), dt)
-    relay = relay_schedule(sma, dt)
-    sma_run = simulate_sma(sma, relay, dt)
+    sma_run = simulate_sma(sma, relay_schedule(sma, dt), dt)
 
     figure, axes = plt.subplots(2, 2, figsize=(11, 7.5), constrained_layout=True)
-    ax = axes[0, 0]
-    ax.plot(motor_run.time, 1e3 * motor_run.position, color="tab:blue")
+    _motor_panel(axes[0, 0], motor, motor_run)
+    _temperature_panel(axes[0, 1], sma, sma_run)
+    _stroke_panel(axes[1, 0], sma, sma_run)
+    _hysteresis_panel(axes[1, 1], sma, sma_run)
+    output = Path(path)
+    figure.savefig(output, dpi=110)
+    plt.close(figure)
+    return output
+
+
+def _motor_panel(ax: Any, motor: MotorParams, run: Any) -> None:
+    """Tendon retraction under forward, stop, reverse; the stroke dashed."""
+    ax.plot(run.time, 1e3 * run.position, color="tab:blue")
     ax.axhline(1e3 * motor.stroke, color="grey", ls="--", lw=0.8)
     ax.set(
         title=f"Motor module: {1e3 * motor.speed:.2f} mm/s, self-locking at stop",
@@ -78,8 +89,10 @@ def plot_actuators(
         ylabel="tendon retraction [mm]",
     )
 
-    ax = axes[0, 1]
-    ax.plot(sma_run.time, sma_run.temperature, color="tab:red", label="wire")
+
+def _temperature_panel(ax: Any, sma: SmaParams, run: Any) -> None:
+    """Wire temperature under the relay, with the transformation and safety temperatures."""
+    ax.plot(run.time, run.temperature, color="tab:red", label="wire")
     for value, label in (
         (sma.austenite_finish, "Af"),
         (sma.austenite_start, "As"),
@@ -87,12 +100,12 @@ def plot_actuators(
         (sma.martensite_finish, "Mf"),
     ):
         ax.axhline(value, color="grey", lw=0.6, ls=":")
-        ax.text(sma_run.time[-1], value, f" {label}", va="center", fontsize=8)
+        ax.text(run.time[-1], value, f" {label}", va="center", fontsize=8)
     ax.axhline(sma.max_safe_temperature, color="black", lw=0.8, ls="--", label="safe limit")
     ax.fill_between(
-        sma_run.time,
+        run.time,
         0.0,
-        15.0 * sma_run.duty,
+        15.0 * run.duty,
         color="tab:orange",
         alpha=0.4,
         step="post",
@@ -105,34 +118,26 @@ def plot_actuators(
     )
     ax.legend(loc="upper right", fontsize=8)
 
-    ax = axes[1, 0]
-    ax.plot(sma_run.time, sma_run.martensite_fraction, color="tab:purple", label="martensite")
+
+def _stroke_panel(ax: Any, sma: SmaParams, run: Any) -> None:
+    """Martensite fraction and tendon stroke against time (two y axes)."""
+    ax.plot(run.time, run.martensite_fraction, color="tab:purple", label="martensite")
     ax.set(xlabel="time [s]", ylabel="martensite fraction", ylim=(-0.05, 1.05))
     twin = ax.twinx()
-    twin.plot(sma_run.time, 1e3 * sma_run.stroke, color="tab:green", label="stroke")
+    twin.plot(run.time, 1e3 * run.stroke, color="tab:green", label="stroke")
     twin.set_ylabel("tendon stroke [mm]")
     lines = ax.get_lines() + twin.get_lines()
     ax.legend(lines, [line.get_label() for line in lines], loc="center right", fontsize=8)
     ax.set_title(f"SMA stroke (max {1e3 * sma.stroke:.0f} mm) and phase")
 
-    ax = axes[1, 1]
-    heating = np.r_[True, np.diff(sma_run.temperature) > 0]
-    ax.plot(
-        sma_run.temperature[heating],
-        sma_run.martensite_fraction[heating],
-        ".",
-        ms=2,
-        color="tab:red",
-        label="heating",
-    )
-    ax.plot(
-        sma_run.temperature[~heating],
-        sma_run.martensite_fraction[~heating],
-        ".",
-        ms=2,
-        color="tab:blue",
-        label="cooling",
-    )
+
+def _hysteresis_panel(ax: Any, sma: SmaParams, run: Any) -> None:
+    """Martensite fraction against temperature: the heating and the cooling branch."""
+    heating = np.r_[True, np.diff(run.temperature) > 0]
+    for branch, color, label in ((heating, "tab:red", "heating"),
+                                 (~heating, "tab:blue", "cooling")):
+        ax.plot(run.temperature[branch], run.martensite_fraction[branch], ".", ms=2,
+                color=color, label=label)
     ax.set(
         title="Liang-Rogers hysteresis",
         xlabel="temperature [degC]",
@@ -140,8 +145,3 @@ def plot_actuators(
         xlim=(sma.martensite_finish - 15, sma.austenite_finish + 15),
     )
     ax.legend(fontsize=8)
-
-    output = Path(path)
-    figure.savefig(output, dpi=110)
-    plt.close(figure)
-    return output

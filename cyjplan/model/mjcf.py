@@ -117,20 +117,48 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
         spec: The hand.
         tendons: Spatial tendons to add (their sites are placed in their bodies).
     """
-    children: dict[str, list[Joint]] = defaultdict(list)
-    for joint in spec.joints:
-        children[joint.parent].append(joint)
-    links = {link.name: link for link in spec.links}
-    tendon_sites: dict[str, list[TendonSite]] = defaultdict(list)
-    for tendon in tendons:
-        if tendon.kind not in _TENDON_COLORS:
-            raise ModelError(f"tendon {tendon.name}: unknown kind {tendon.kind!r}")
-        for site in tendon.sites:
-            if site.body not in links:
-                raise ModelError(f"tendon site {site.name} on unknown body {site.body!r}")
-            tendon_sites[site.body].append(site)
+    tree = _BodyTree(spec, tendons)
+    out = [
+        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`."
+        " Do not edit. -->",
+        f'<mujoco model="{spec.name}">',
+        '  <compiler angle="radian" autolimits="true"/>',
+        '  <option timestep="0.001" integrator="implicitfast"/>',
+    ]
+    out += _defaults(bool(tendons))
+    out.append("  <worldbody>")
+    out += tree.body(tree.links["palm"], None, 2)
+    out.append("  </worldbody>")
+    out += _contact(spec)
+    out += _equality(spec)
+    if tendons:
+        out.append("  <tendon>")
+        for tendon in tendons:
+            out += _tendon(tendon)
+        out.append("  </tendon>")
+    out.append("</mujoco>")
+    return "\n".join(out) + "\n"
 
-    def body(link: Link, joint: Joint | None, depth: int) -> list[str]:
+
+class _BodyTree:
+    """The kinematic tree as nested ``<body>`` elements, with the tendon sites in their bodies."""
+
+    def __init__(self, spec: HandSpec, tendons: Sequence[SpatialTendon]):
+        self.children: dict[str, list[Joint]] = defaultdict(list)
+        for joint in spec.joints:
+            self.children[joint.parent].append(joint)
+        self.links = {link.name: link for link in spec.links}
+        self.sites: dict[str, list[TendonSite]] = defaultdict(list)
+        for tendon in tendons:
+            if tendon.kind not in _TENDON_COLORS:
+                raise ModelError(f"tendon {tendon.name}: unknown kind {tendon.kind!r}")
+            for site in tendon.sites:
+                if site.body not in self.links:
+                    raise ModelError(f"tendon site {site.name} on unknown body {site.body!r}")
+                self.sites[site.body].append(site)
+
+    def body(self, link: Link, joint: Joint | None, depth: int) -> list[str]:
+        """The element of ``link`` (moved by ``joint``, None at the root) and its subtree."""
         pad = "  " * depth
         if joint is None:
             lines = [f'{pad}<body name="{link.name}" childclass="cyj_hand0">']
@@ -144,22 +172,20 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
         lines += _geom(link, pad + "  ")
         for site, xyz in link.sites:
             lines.append(f'{pad}  <site name="{site}" pos="{fmt(*xyz)}"/>')
-        for anchor in tendon_sites[link.name]:
+        for anchor in self.sites[link.name]:
             lines.append(
                 f'{pad}  <site name="{anchor.name}" class="cyj_tendon_site" '
                 f'pos="{fmt(*anchor.position)}"/>'
             )
-        for child in children[link.name]:
-            lines += body(links[child.child], child, depth + 1)
+        for child in self.children[link.name]:
+            lines += self.body(self.links[child.child], child, depth + 1)
         lines.append(f"{pad}</body>")
         return lines
 
+
+def _defaults(tendons: bool) -> list[str]:
+    """The ``<default>`` classes: the hand's joints, geoms and sites, and the tendons'."""
     out = [
-        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`."
-        " Do not edit. -->",
-        f'<mujoco model="{spec.name}">',
-        '  <compiler angle="radian" autolimits="true"/>',
-        '  <option timestep="0.001" integrator="implicitfast"/>',
         "  <default>",
         '    <default class="cyj_hand0">',
         '      <joint damping="0.02" armature="0.0001"/>',
@@ -178,18 +204,20 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
                 f'        <tendon width="{fmt(TENDON_WIDTH)}" rgba="{color}" group="3"/>',
                 "      </default>",
             ]
-    out += [
-        "    </default>",
-        "  </default>",
-        "  <worldbody>",
-    ]
-    out += body(links["palm"], None, 2)
-    out.append("  </worldbody>")
-    out.append("  <contact>")
+    return out + ["    </default>", "  </default>"]
+
+
+def _contact(spec: HandSpec) -> list[str]:
+    """The body pairs that never collide (``<contact><exclude>``)."""
+    out = ["  <contact>"]
     for a, b in spec.excluded_pairs():
         out.append(f'    <exclude body1="{a}" body2="{b}"/>')
-    out.append("  </contact>")
-    out.append("  <equality>")
+    return out + ["  </contact>"]
+
+
+def _equality(spec: HandSpec) -> list[str]:
+    """The joint couplings (Eq. 1) as ``<equality><joint>`` constraints."""
+    out = ["  <equality>"]
     for joint in spec.joints:
         if joint.mimic is not None:
             source, k = joint.mimic
@@ -197,11 +225,4 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
                 f'    <joint name="{joint.name}_coupling" joint1="{joint.name}" joint2="{source}" '
                 f'polycoef="0 {fmt(k)} 0 0 0" solref="0.002 1"/>'
             )
-    out.append("  </equality>")
-    if tendons:
-        out.append("  <tendon>")
-        for tendon in tendons:
-            out += _tendon(tendon)
-        out.append("  </tendon>")
-    out.append("</mujoco>")
-    return "\n".join(out) + "\n"
+    return out + ["  </equality>"]

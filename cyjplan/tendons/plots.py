@@ -9,6 +9,7 @@ angle over 0-110 deg with a fitted straight line, (b) moment arm against PIP ang
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -41,28 +42,14 @@ def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -
     shortening = length[0] - length[-1]
 
     figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    left.plot(degrees, length, color="red", label="tendon length")
-    left.plot(
-        degrees,
-        np.polyval(length_fit, degrees),
-        color="black",
-        lw=0.8,
-        label=f"fit: {length_fit[0]:.3f} mm/deg",
-    )
+    _with_fit(left, degrees, length, "tendon length", length_fit)
     left.set(
         title=f"(a) length: shortens {shortening:.2f} mm over 0-110 deg",
         xlabel="PIP angle [deg]",
         ylabel="tendon length l [mm]",
     )
     left.legend()
-    right.plot(arm_degrees, arm, color="red", label="moment arm")
-    right.plot(
-        arm_degrees,
-        np.polyval(arm_fit, arm_degrees),
-        color="black",
-        lw=0.8,
-        label=f"fit: {arm_fit[0]:.3f} mm/deg",
-    )
+    _with_fit(right, arm_degrees, arm, "moment arm", arm_fit)
     right.set(
         title="(b) moment arm h (Eq. 10), 0-90 deg",
         xlabel="PIP angle [deg]",
@@ -79,3 +66,11 @@ def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -
     figure.savefig(output, dpi=110)
     plt.close(figure)
     return output
+
+
+def _with_fit(axes: Any, degrees: np.ndarray, values: np.ndarray, label: str,
+              fit: np.ndarray) -> None:
+    """A curve [mm] against the angle [deg], with its fitted straight line (slope in mm/deg)."""
+    axes.plot(degrees, values, color="red", label=label)
+    axes.plot(degrees, np.polyval(fit, degrees), color="black", lw=0.8,
+              label=f"fit: {fit[0]:.3f} mm/deg")
