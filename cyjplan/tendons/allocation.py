@@ -423,29 +423,51 @@ def solve_allocation(
         )
     data = _check(R, tau, f_min, f_max, weights, spring_torque)
     problem = _allocation_problem(data)
-    rows, joints = data.R.shape
     candidate = _assess(data, _run(problem, solver, solver_options))
     relaxed = candidate is None or candidate[2] > tolerance
     if relaxed:
-        relaxed_problem = _relaxed_problem(data, 1e-6)
-        y = _run(relaxed_problem, solver, solver_options)
-        candidate = _assess(data, y)
-        if candidate is None:
-            raise NoSolutionFound(
-                f"{solver} found no in-bound solution to the relaxed allocation problem",
-                relaxed_problem,
-                y,
-            )
+        candidate = _solve_relaxed(data, solver, solver_options)
     if candidate is None:  # unreachable: the relaxed branch raises instead
         raise NoSolutionFound("allocation failed", problem)
+    return _allocation(data, candidate, problem, solver, relaxed, tolerance,
+                       _names(channel_names, data.R.shape[0], "channel"),
+                       _names(joint_names, data.R.shape[1], "joint"))
+
+
+def _solve_relaxed(
+    data: _Inputs, solver: str, options: dict[str, Any]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """The relaxed problem's checked solution (it always has one, so a failure raises)."""
+    relaxed_problem = _relaxed_problem(data, 1e-6)
+    y = _run(relaxed_problem, solver, options)
+    candidate = _assess(data, y)
+    if candidate is None:
+        raise NoSolutionFound(
+            f"{solver} found no in-bound solution to the relaxed allocation problem",
+            relaxed_problem,
+            y,
+        )
+    return candidate
+
+
+def _allocation(
+    data: _Inputs,
+    candidate: tuple[NDArray[np.float64], NDArray[np.float64], float],
+    problem: qpsolvers.Problem,
+    solver: str,
+    relaxed: bool,
+    tolerance: float,
+    names: tuple[str, ...],
+    joint_labels: tuple[str, ...],
+) -> Allocation:
+    """The :class:`Allocation` of checked tensions: utilization, saturated and unmet names."""
     tensions, error, residual = candidate
     ok = residual <= tolerance
-    names = _names(channel_names, rows, "channel")
-    joint_labels = _names(joint_names, joints, "joint")
     if data.positive_max:
         utilization = tensions / data.f_max
     else:
-        utilization = np.divide(tensions, data.f_max, out=np.zeros(rows), where=data.f_max > 0.0)
+        utilization = np.divide(tensions, data.f_max, out=np.zeros(len(tensions)),
+                                where=data.f_max > 0.0)
     at_max = utilization >= 1.0 - _SATURATION
     for array in (tensions, error, utilization):
         array.flags.writeable = False
