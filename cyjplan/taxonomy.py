@@ -116,25 +116,34 @@ def _precision(id, title, digits, obj, approach: Approach = "tips", spread=False
     )
 
 
+def _power_round(id, title, obj):
+    """A power grasp of a round object: every digit's middle and distal pads, spread fingers."""
+    return Posture(
+        id, title, "power", "opposed", ("thumb", *FINGERS),
+        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
+        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST, obj,
+    )
+
+
+def _lateral(id, title, obj):
+    """The thumb's pad pressed on the index's radial side, the other fingers curled."""
+    return Posture(
+        id, title, "precision", "adducted", ("thumb", "index"),
+        ("thumb_distal_pad", "index_middle_radial"), False,
+        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
+             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
+        "lateral", _FINGERS_FIRST, obj,
+    )
+
+
 _POSTURES = (
     _wrap("schlesinger/cylindrical", "Cylindrical", "bottle_550ml"),
-    Posture(
-        "schlesinger/spherical", "Spherical", "power", "opposed", ("thumb", *FINGERS),
-        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
-        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST,
-        "tennis_ball",
-    ),
+    _power_round("schlesinger/spherical", "Spherical", "tennis_ball"),
     _precision(
         "schlesinger/three-finger-pinch", "Three-finger pinch", ("thumb", "index", "middle"),
         "sphere_40mm",
     ),
-    Posture(
-        "schlesinger/side-pinch", "Side pinch", "precision", "adducted", ("thumb", "index"),
-        ("thumb_distal_pad", "index_middle_radial"), False,
-        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
-             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
-        "lateral", _FINGERS_FIRST, "credit_card",
-    ),
+    _lateral("schlesinger/side-pinch", "Side pinch", "credit_card"),
     _precision(
         "schlesinger/two-finger-pinch", "Two-finger pinch", ("thumb", "index"), "pen",
     ),
@@ -166,17 +175,8 @@ _POSTURES = (
         "cutkosky/9-thumb-index-finger", "Thumb-index finger", ("thumb", "index"),
         "marble_15mm",
     ),
-    Posture(
-        "cutkosky/10-power-disk", "Power disk", "power", "opposed", ("thumb", *FINGERS),
-        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
-        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST, "jar_lid",
-    ),
-    Posture(
-        "cutkosky/11-power-sphere", "Power sphere", "power", "opposed", ("thumb", *FINGERS),
-        _pads(("thumb", *FINGERS), ("middle", "distal")), True,
-        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST,
-        "sphere_65mm",
-    ),
+    _power_round("cutkosky/10-power-disk", "Power disk", "jar_lid"),
+    _power_round("cutkosky/11-power-sphere", "Power sphere", "sphere_65mm"),
     _precision(
         "cutkosky/12-precision-disk", "Precision disk", ("thumb", *FINGERS), "cd_disk",
         spread=True,
@@ -192,13 +192,7 @@ _POSTURES = (
         _deg(), "platform", _FINGERS_FIRST, "small_box", lift=(0.0, 0.0, -1.0),
         notes="the object rests on the open palm facing up; the weight pushes into the palm",
     ),
-    Posture(
-        "cutkosky/16-lateral-pinch", "Lateral pinch", "precision", "adducted", ("thumb", "index"),
-        ("thumb_distal_pad", "index_middle_radial"), False,
-        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
-             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
-        "lateral", _FINGERS_FIRST, "key",
-    ),
+    _lateral("cutkosky/16-lateral-pinch", "Lateral pinch", "key"),
 )
 
 _BY_ID = {p.id: p for p in _POSTURES}

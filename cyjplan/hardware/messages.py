@@ -7,8 +7,9 @@ Every payload is a small immutable dataclass with ``pack() -> bytes`` and
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from enum import IntEnum, IntFlag
+from typing import Any, ClassVar, Self
 
 from ..exceptions import InvalidInput
 from .pinmap import N_CHANNELS, N_MOTORS, N_SMA
@@ -96,8 +97,25 @@ def _unpack(fmt: str, payload: bytes, name: str) -> tuple:
     return struct.unpack(fmt, payload)
 
 
+class _FlatPayload:
+    """A fixed-size payload of one ``FORMAT`` field per dataclass field, in their order."""
+
+    FORMAT: ClassVar[str]
+    NAME: ClassVar[str]  # the message, for errors
+    __dataclass_fields__: ClassVar[dict[str, Any]]  # set by @dataclass on each payload
+
+    def pack(self) -> bytes:
+        """The payload bytes."""
+        return struct.pack(self.FORMAT, *(getattr(self, f.name) for f in fields(self)))
+
+    @classmethod
+    def unpack(cls, payload: bytes) -> Self:
+        """Parse a payload."""
+        return cls(*_unpack(cls.FORMAT, payload, cls.NAME))
+
+
 @dataclass(frozen=True)
-class Hello:
+class Hello(_FlatPayload):
     """HELLO: the host's protocol version, pin-map hash and telemetry period [ms]."""
 
     version: int
@@ -105,15 +123,7 @@ class Hello:
     telemetry_period: int = 100
 
     FORMAT = "<BIH"
-
-    def pack(self) -> bytes:
-        """The payload bytes."""
-        return struct.pack(self.FORMAT, self.version, self.pin_map_hash, self.telemetry_period)
-
-    @classmethod
-    def unpack(cls, payload: bytes) -> Hello:
-        """Parse a payload."""
-        return cls(*_unpack(cls.FORMAT, payload, "HELLO"))
+    NAME = "HELLO"
 
 
 @dataclass(frozen=True)
@@ -221,7 +231,7 @@ class SetPositions:
 
 
 @dataclass(frozen=True)
-class BriefStatus:
+class BriefStatus(_FlatPayload):
     """ACK: what was acknowledged and where the device is."""
 
     acked_type: int
@@ -234,23 +244,19 @@ class BriefStatus:
     schedule_time: int  # [ms]
 
     FORMAT = "<BBBHHIII"
-
-    def pack(self) -> bytes:
-        """The payload bytes."""
-        return struct.pack(self.FORMAT, self.acked_type, self.state, self.outcome, self.flags,
-                           self.free, self.received, self.executed, self.schedule_time)
+    NAME = "ACK"
 
     @classmethod
     def unpack(cls, payload: bytes) -> BriefStatus:
         """Parse a payload."""
         acked, state, outcome, flags, free, received, executed, time = _unpack(
-            cls.FORMAT, payload, "ACK")
+            cls.FORMAT, payload, cls.NAME)
         return cls(acked, _enum(DeviceState, state), _enum(Outcome, outcome), Flag(flags), free,
                    received, executed, time)
 
 
 @dataclass(frozen=True)
-class Nack:
+class Nack(_FlatPayload):
     """NACK: the refused type, the reason and a reason-specific detail."""
 
     nacked_type: int
@@ -258,15 +264,7 @@ class Nack:
     detail: int
 
     FORMAT = "<BBH"
-
-    def pack(self) -> bytes:
-        """The payload bytes."""
-        return struct.pack(self.FORMAT, self.nacked_type, self.reason, self.detail)
-
-    @classmethod
-    def unpack(cls, payload: bytes) -> Nack:
-        """Parse a payload."""
-        return cls(*_unpack(cls.FORMAT, payload, "NACK"))
+    NAME = "NACK"
 
     @property
     def reason_name(self) -> str:
