@@ -97,6 +97,10 @@ class _Inputs(NamedTuple):
     positive_max: bool  # every f_max > 0
 
 
+_Candidate = tuple[NDArray[np.float64], NDArray[np.float64], float]
+"""Checked tensions [N], their torque error per joint [N.m] and its norm [N.m]."""
+
+
 def _check(
     R: ArrayLike,
     tau: ArrayLike,
@@ -425,18 +429,14 @@ def solve_allocation(
     problem = _allocation_problem(data)
     candidate = _assess(data, _run(problem, solver, solver_options))
     relaxed = candidate is None or candidate[2] > tolerance
-    if relaxed:
+    if candidate is None or relaxed:
         candidate = _solve_relaxed(data, solver, solver_options)
-    if candidate is None:  # unreachable: the relaxed branch raises instead
-        raise NoSolutionFound("allocation failed", problem)
     return _allocation(data, candidate, problem, solver, relaxed, tolerance,
                        _names(channel_names, data.R.shape[0], "channel"),
                        _names(joint_names, data.R.shape[1], "joint"))
 
 
-def _solve_relaxed(
-    data: _Inputs, solver: str, options: dict[str, Any]
-) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+def _solve_relaxed(data: _Inputs, solver: str, options: dict[str, Any]) -> _Candidate:
     """The relaxed problem's checked solution (it always has one, so a failure raises)."""
     relaxed_problem = _relaxed_problem(data, 1e-6)
     y = _run(relaxed_problem, solver, options)
@@ -450,16 +450,9 @@ def _solve_relaxed(
     return candidate
 
 
-def _allocation(
-    data: _Inputs,
-    candidate: tuple[NDArray[np.float64], NDArray[np.float64], float],
-    problem: qpsolvers.Problem,
-    solver: str,
-    relaxed: bool,
-    tolerance: float,
-    names: tuple[str, ...],
-    joint_labels: tuple[str, ...],
-) -> Allocation:
+def _allocation(data: _Inputs, candidate: _Candidate, problem: qpsolvers.Problem, solver: str,
+                relaxed: bool, tolerance: float, names: tuple[str, ...],
+                joint_labels: tuple[str, ...]) -> Allocation:
     """The :class:`Allocation` of checked tensions: utilization, saturated and unmet names."""
     tensions, error, residual = candidate
     ok = residual <= tolerance
@@ -486,9 +479,7 @@ def _allocation(
     )
 
 
-def _assess(
-    data: _Inputs, x: NDArray[np.float64] | None
-) -> tuple[NDArray[np.float64], NDArray[np.float64], float] | None:
+def _assess(data: _Inputs, x: NDArray[np.float64] | None) -> _Candidate | None:
     """Check a candidate: round-off on the bounds is clipped, the residual is recomputed.
 
     Returns:
