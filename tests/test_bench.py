@@ -146,6 +146,14 @@ def test_a_rerun_does_only_what_is_missing(tmp_path, counted):
     assert third[0] == first[0] and third[1].timings != first[1].timings  # only it re-ran
 
 
+def test_the_results_file_names_the_package_version(tmp_path):
+    import cyjplan
+
+    results = Results(tmp_path / "results.json")
+    results.save()
+    assert json.loads(results.path.read_text())["cyjplan"] == cyjplan.__version__
+
+
 def test_a_crashing_task_is_recorded_with_its_traceback_and_the_run_goes_on(tmp_path,
                                                                               monkeypatch):
     real = pipeline.PIPELINES["kapandji"]

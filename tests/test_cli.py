@@ -36,3 +36,14 @@ def test_render_unknown_pose_names_the_valid_ones(tmp_path):
     result = runner.invoke(app, ["render", "--pose", "nope", "-o", str(tmp_path / "x.png")])
     assert result.exit_code != 0
     assert "fist" in str(result.exception) or "fist" in result.output
+
+
+def test_python_m_runs_the_script():
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "cyjplan.cli", "--help"], capture_output=True,
+                         text=True)
+    assert run.returncode == 0, run.stderr
+    for command in ("info", "plan", "send", "bench", "plot", "firmware"):
+        assert command in run.stdout
