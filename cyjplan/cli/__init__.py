@@ -12,37 +12,32 @@ from __future__ import annotations
 import typer
 
 from ..exceptions import CyjplanError
-from .bench import bench
+from . import bench, demo, grasp, hand, hardware, kinematics, schedule
 from .common import console
-from .demo import demo
-from .grasp import plan, validate_command
-from .hand import info, plot_actuators, plot_tendons, postures, render
-from .hardware import firmware_build, send_command
-from .kinematics import gestures, kapandji
-from .schedule import export_command, gesture
 
 __all__ = ["app", "main"]
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="The ``cyjplan`` command line (typer).")
-for command in (info, render, demo, kapandji, gestures, postures, plan):
+for command in (hand.info, hand.render, demo.demo, kinematics.kapandji, kinematics.gestures,
+                hand.postures, grasp.plan):
     app.command()(command)
 
 plot_app = typer.Typer(no_args_is_help=True, help="Figures of the tendon and actuator models.")
 app.add_typer(plot_app, name="plot")
-plot_app.command("tendons")(plot_tendons)
-plot_app.command("actuators")(plot_actuators)
+plot_app.command("tendons")(hand.plot_tendons)
+plot_app.command("actuators")(hand.plot_actuators)
 
-app.command("send")(send_command)
+app.command("send")(hardware.send_command)
 
 firmware_app = typer.Typer(no_args_is_help=True, help="The Arduino Mega firmware.")
 app.add_typer(firmware_app, name="firmware")
-firmware_app.command("build")(firmware_build)
+firmware_app.command("build")(hardware.firmware_build)
 
-app.command()(gesture)
-app.command("export")(export_command)
-app.command("validate")(validate_command)
-app.command()(bench)
+app.command()(schedule.gesture)
+app.command("export")(schedule.export_command)
+app.command("validate")(grasp.validate_command)
+app.command()(bench.bench)
 
 
 def main() -> None:
