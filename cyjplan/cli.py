@@ -13,6 +13,7 @@ from rich.table import Table
 
 from .exceptions import CyjplanError, GraspNotFound, InvalidInput
 from .hand import Hand, load_hand
+from .hardware.link import BAUDRATE
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__)
 console = Console()
@@ -322,7 +323,7 @@ def send_command(
     schedule: Path = typer.Argument(..., help="Schedule JSON (docs/schedule-format.md)."),
     port: str = typer.Option("/dev/ttyACM0", "--port", help="Serial port of the Arduino Mega."),
     dry_run: bool = typer.Option(False, "--dry-run", help="Validate and encode; send nothing."),
-    baud: int = typer.Option(115200, "--baud", help="Link speed [bit/s]."),
+    baud: int = typer.Option(BAUDRATE, "--baud", help="Link speed [bit/s]."),
     check_positions: bool = typer.Option(
         True, "--check-positions/--no-check-positions",
         help="Let the device refuse if its motor positions differ from the schedule's start."),

@@ -17,12 +17,12 @@ from typing import Literal
 import numpy as np
 
 from .exceptions import UnknownName
+from .model.spec import FINGERS
 
 Kind = Literal["power", "precision", "non-prehensile"]
 Thumb = Literal["opposed", "adducted", "none"]
 Approach = Literal["wrap", "tips", "lateral", "hook", "platform"]
 
-FINGERS = ("index", "middle", "ring", "little")
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,6 @@ from .motor import (
     FINGERTIP_HELD_FORCE,
     FINGERTIP_OVERLOAD_FORCE,
     OVERLOAD_CALIBRATION_POSTURE,
-    OVERLOAD_TENSION,
     MotorParams,
     MotorState,
     MotorTrajectory,
@@ -62,3 +61,12 @@ __all__ = [
     "steady_state_temperature",
     "stroke",
 ]
+
+
+def __getattr__(name: str) -> float:
+    """``OVERLOAD_TENSION`` (:mod:`.motor`), read from the data file when asked."""
+    if name == "OVERLOAD_TENSION":
+        from . import motor
+
+        return motor.OVERLOAD_TENSION
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -40,26 +40,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidInput
-
-STANDARD_GRAVITY = 9.80665
-"""Standard gravity in [m/s^2], to turn the paper's kgf into [N]."""
+from ..units import STANDARD_GRAVITY
+from .defaults import from_file
 
 FINGERTIP_OVERLOAD_FORCE = 1.5 * STANDARD_GRAVITY
 """Fingertip load above which the paper's motor burned out: 1.5 kgf = 14.71 [N]."""
 
 FINGERTIP_HELD_FORCE = 1.2 * STANDARD_GRAVITY
 """Largest fingertip load the paper's universal finger held: 1.2 kgf = 11.77 [N]."""
-
-OVERLOAD_TENSION = 60.17
-"""Flexor tension at which a motor module overloads, in [N].
-
-The minimum over flexor-tension distributions of the largest flexor tension needed to
-hold :data:`FINGERTIP_OVERLOAD_FORCE` at the universal finger's tip in the calibration
-posture of ``docs/actuators.md`` (MCP 30 deg, PIP 60 deg, DIP = 2/3 PIP = 40 deg, load
-normal to the distal phalanx at the tip, pushing it dorsally; coupled statics R = M E;
-return springs included), with the routing of :mod:`cyjplan.tendons.channels`.
-Recomputed by ``tests/test_motor.py``.
-"""
 
 OVERLOAD_CALIBRATION_POSTURE: dict[str, float] = {
     "mcp": math.radians(30.0),
@@ -78,23 +66,30 @@ class MotorParams:
         stroke: Working stroke, in [m]. Paper: 20 mm.
         rated_force: Rated screw thrust, in [N]; forward motion stalls above it.
             Paper: 400 N.
-        overload_tension: Tendon tension above which driving the motor burns it, in [N].
+        overload_tension: Tendon tension above which driving the motor burns it, in [N]:
+            :data:`OVERLOAD_TENSION` (60.17 N), the flexor tension that holds 1.5 kgf at the
+            universal finger's tip in the calibration posture of ``docs/actuators.md`` (the
+            minimum over flexor-tension distributions of the largest flexor tension; coupled
+            statics, return springs included). Recomputed by ``tests/test_motor.py``.
+
+    Every default is the ``[motor]`` table of ``robots/cyj_hand0/actuation.toml``
+    (:mod:`cyjplan.actuators.defaults`), read on the first construction.
         voltage: Supply voltage, in [V]. Paper: 12 V.
         current: Rated current, in [A]. Paper: 0.18 A.
     """
 
-    speed: float = 100.0 / 60.0 * 0.7e-3
-    stroke: float = 20e-3
-    rated_force: float = 400.0
-    overload_tension: float = OVERLOAD_TENSION
-    voltage: float = 12.0
-    current: float = 0.18
+    speed: float = from_file("motor", "speed")
+    stroke: float = from_file("motor", "stroke")
+    rated_force: float = from_file("motor", "rated_force")
+    overload_tension: float = from_file("motor", "overload_tension")
+    voltage: float = from_file("motor", "voltage")
+    current: float = from_file("motor", "current")
 
     def __post_init__(self) -> None:
-        for field in ("speed", "stroke", "rated_force", "overload_tension", "voltage", "current"):
-            value = getattr(self, field)
+        for name in ("speed", "stroke", "rated_force", "overload_tension", "voltage", "current"):
+            value = getattr(self, name)
             if not math.isfinite(value) or value <= 0.0:
-                raise InvalidInput(f"MotorParams.{field} must be finite and > 0, got {value!r}")
+                raise InvalidInput(f"MotorParams.{name} must be finite and > 0, got {value!r}")
 
     @property
     def self_locking(self) -> bool:
@@ -228,3 +223,10 @@ def simulate_motor(
     for array in (result.time, result.position, result.burned):
         array.flags.writeable = False
     return result
+
+
+def __getattr__(name: str) -> float:
+    """``OVERLOAD_TENSION``: the ``[motor]`` table's ``overload_tension_n``, read when asked."""
+    if name == "OVERLOAD_TENSION":
+        return float(MotorParams().overload_tension)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

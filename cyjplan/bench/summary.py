@@ -87,7 +87,7 @@ def comparison(records: Sequence[Record], hand: Hand | None = None) -> tuple[Com
         records: The run's records.
         hand: The hand, for the fingertip load (default: :func:`cyjplan.load_hand`).
     """
-    from ..actuators.motor import STANDARD_GRAVITY
+    from ..units import STANDARD_GRAVITY
     from ..gestures import COMBINATIONS
     from ..hand import load_hand
 

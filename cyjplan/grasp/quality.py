@@ -56,6 +56,7 @@ from scipy.optimize import linprog
 from scipy.spatial import ConvexHull, QhullError
 
 from ..exceptions import InvalidInput
+from ..units import STANDARD_GRAVITY
 
 #: Default number of edges of the linearised friction cone.
 DEFAULT_EDGES = 8
@@ -66,8 +67,6 @@ HERTZ_TORSION = 3.0 * math.pi / 16.0
 #: Epsilon (in scaled wrench units, per newton of normal force) below which the origin is
 #: taken to lie on the boundary of the wrench space: no force closure.
 CLOSURE_TOLERANCE = 1e-9
-#: Standard gravity [m/s^2].
-STANDARD_GRAVITY = 9.80665
 _RANK_TOLERANCE = 1e-9
 #: Start directions refined by the L-infinity epsilon's local search.
 LINF_STARTS = 8

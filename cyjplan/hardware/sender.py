@@ -20,7 +20,7 @@ from typing import Any
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
 from .controller import Controller
 from .events import EventStream, encode_events, events_from_document
-from .link import Link, LinkStats, SerialPort
+from .link import BAUDRATE, Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
 from .pinmap import N_MOTORS, ChannelPins, hand_pin_map, pin_map_hash
 
@@ -178,7 +178,7 @@ def send(
     port: str | SerialPort,
     *,
     hand: Any = None,
-    baudrate: int = 115200,
+    baudrate: int = BAUDRATE,
     dry_run: bool = False,
     on_progress: Callable[[Progress], None] | None = None,
     on_telemetry: Callable[[Telemetry], None] | None = None,
@@ -235,7 +235,7 @@ def _send_prepared(
     prepared: PreparedSchedule,
     port: str | SerialPort,
     *,
-    baudrate: int = 115200,
+    baudrate: int = BAUDRATE,
     on_progress: Callable[[Progress], None] | None = None,
     on_telemetry: Callable[[Telemetry], None] | None = None,
     telemetry_period: float = 0.1,

@@ -15,14 +15,24 @@ import numpy as np
 
 from ..exceptions import ModelError
 from ..paths import robot_dir
+from ..units import DEG, GRAM, MM
 
-MM = 1e-3
-DEG = np.pi / 180.0
-GRAM = 1e-3
+DIGITS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "little")
+"""The five digits, thumb to little."""
+FINGERS: tuple[str, ...] = ("index", "middle", "ring", "little")
+"""The four fingers (the digits but the thumb)."""
+PHALANGES: tuple[str, ...] = ("proximal", "middle", "distal")
+"""A finger's phalanges, proximal first."""
 
-DIGITS = ("thumb", "index", "middle", "ring", "little")
-FINGERS = ("index", "middle", "ring", "little")
-PHALANGES = ("proximal", "middle", "distal")
+JOINT_NAMES: tuple[str, ...] = (
+    "thumb_cmc_abd",
+    "thumb_cmc_flex",
+    "thumb_cmc_rot",
+    "thumb_mcp",
+    "thumb_ip",
+    *(f"{finger}_{joint}" for finger in FINGERS for joint in ("mcp_abd", "mcp", "pip", "dip")),
+)
+"""The 21 joint angles, in the hand model's order (``Hand.joint_names``)."""
 
 
 @dataclass(frozen=True)

@@ -81,6 +81,7 @@ from ..grasp.support import HOLDER_WALL, STAND_HEIGHT, STUD_RADIUS, Support, sup
 from ..hand import Hand
 from ..objects import GraspObject
 from ..schedule.actuation import TENDON_STIFFNESS, Actuation
+from ..units import STANDARD_GRAVITY
 
 TABLE_SIZE = (0.6, 0.6, 0.02)
 """Table box size (x, y, thickness) in [m]."""
@@ -439,7 +440,7 @@ def build_scene(
     spec.option.impratio = settings.impratio
     spec.option.noslip_iterations = settings.noslip_iterations
     spec.option.iterations = settings.solver_iterations
-    spec.option.gravity = [0.0, 0.0, -9.80665]
+    spec.option.gravity = [0.0, 0.0, -STANDARD_GRAVITY]
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
 

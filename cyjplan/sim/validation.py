@@ -44,10 +44,10 @@ from ..exceptions import InvalidInput, SimulationError
 from ..grasp.support import support_of
 from ..hand import Hand
 from ..objects import GraspObject, load
+from ..units import STANDARD_GRAVITY
 from .actuation import SATURATION, Player, schedule_document, schedule_events
 from .scene import Scene, SimSettings, body_pose, build_scene, release
 
-STANDARD_GRAVITY = 9.80665
 DIRECTIONS: tuple[tuple[float, float, float], ...] = (
     (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0),
     (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0),

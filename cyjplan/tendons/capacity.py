@@ -43,7 +43,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..actuators.motor import STANDARD_GRAVITY
+from ..units import STANDARD_GRAVITY
 from ..exceptions import InvalidInput, NoSolutionFound, UnknownName
 from ..model.spec import DIGITS
 from .allocation import solve_allocation
