@@ -14,6 +14,8 @@ from .exceptions import InvalidInput, ModelError, UnknownName
 from .model.inertia import segment_rotation
 from .model.spec import DIGITS, Box, Capsule, HandSpec, load_spec
 from .paths import robot_dir
+from .tendons.actuation import Actuation
+from .tendons.actuation_spec import ActuationSpec, default_actuation_spec
 from .tendons.channels import Channel
 from .tendons.model import TendonModel
 
@@ -39,10 +41,20 @@ class Hand:
             collision pairs that can touch (adjacent links excluded).
         urdf_path: The URDF the model was built from.
         mjcf_path: The matching MuJoCo model.
+        actuation_spec: The actuator side (``actuation.toml``): channels and routing, springs,
+            tendon, motor and SMA modules, pin map, PWM period.
     """
 
-    def __init__(self, spec: HandSpec, urdf_path: Path, mjcf_path: Path, coupled: bool = True):
+    def __init__(
+        self,
+        spec: HandSpec,
+        urdf_path: Path,
+        mjcf_path: Path,
+        coupled: bool = True,
+        actuation_spec: ActuationSpec | None = None,
+    ):
         self.spec = spec
+        self.actuation_spec = actuation_spec
         self.coupled = coupled
         self.urdf_path = urdf_path
         self.mjcf_path = mjcf_path
@@ -230,7 +242,17 @@ class Hand:
     @cached_property
     def tendons(self) -> TendonModel:
         """The 32 channels and the springs routed through this hand (:mod:`cyjplan.tendons`)."""
-        return TendonModel(self.spec)
+        return TendonModel(self.spec, self.actuation_spec)
+
+    @cached_property
+    def actuation(self) -> Actuation:
+        """The hand's actuation model (:class:`~cyjplan.tendons.actuation.Actuation`), built once.
+
+        Zero lengths [m], roles, antagonists, holding tensions [N], the vectorised tendon table,
+        the equilibrium solver, and the spec's motor and SMA parameters, tendon stiffness
+        [N/m], springs, pin map and PWM period [s].
+        """
+        return Actuation(self)
 
     @property
     def channels(self) -> tuple[Channel, ...]:
@@ -311,4 +333,6 @@ def load_hand(coupled: bool = True) -> Hand:
     """
     folder = robot_dir("cyj_hand0")
     spec = load_spec(folder / "hand.toml")
-    return Hand(spec, folder / f"{spec.name}.urdf", folder / f"{spec.name}.xml", coupled)
+    actuation = default_actuation_spec()  # robots/cyj_hand0/actuation.toml, read once
+    return Hand(spec, folder / f"{spec.name}.urdf", folder / f"{spec.name}.xml", coupled,
+                actuation)

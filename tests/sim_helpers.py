@@ -15,7 +15,7 @@ import numpy as np
 
 from cyjplan.actuators.motor import MotorParams
 from cyjplan.actuators.sma import SmaParams, hold_duty, initial_state, sma_step, stroke
-from cyjplan.schedule.actuation import Actuation
+from cyjplan.tendons.actuation import Actuation
 
 DWELL = 3.0  # [s] after the pre-shape
 SMA_TICK = 0.005  # [s]

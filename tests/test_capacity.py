@@ -15,7 +15,7 @@ from cyjplan.actuators.motor import (
 )
 from cyjplan.actuators.sma import SmaParams, initial_state
 from cyjplan.tendons.capacity import POWER_GRASP, distal_normal
-from cyjplan.tendons.channels import LATERAL_POSITIVE, LATERAL_SPRING_PRELOAD, channel
+from cyjplan.tendons.channels import channel, routing, springs
 
 FINGERS = ("index", "middle", "ring", "little")
 
@@ -56,9 +56,10 @@ def test_single_joint_closed_form(request, model_name):
     q = hand.neutral()
     radial = hand.frame_placement(q, "index_knuckle").rotation[:, 1]
     capacity = fingertip_capacity(hand, q, "index", radial)
-    h = float(LATERAL_POSITIVE.moment_arm(0.0))
+    h = float(routing("lateral_positive").moment_arm(0.0))
+    preload = {s.name: s.preload for s in springs()}["index_abd_spring"]
     force = channel("index_lat_radial").max_tension
-    expected = h * (force - LATERAL_SPRING_PRELOAD) / (0.047 + 0.029 + 0.0235)
+    expected = h * (force - preload) / (0.047 + 0.029 + 0.0235)
     assert capacity == pytest.approx(expected, rel=1e-6)
     # without springs the SMA holds the whole load
     no_springs = fingertip_capacity(hand, q, "index", radial, include_springs=False)

@@ -240,7 +240,7 @@ def test_bad_joint_angles_raise(bad, error):
 
 
 def test_channel_validation():
-    routing = cm.FLEXOR_MAIN
+    routing = cm.routing("flexor_main")
     with pytest.raises(InvalidInput):
         cm.Channel("x", "pneumatic", (("index_pip", routing),), 0.02, 10.0)  # type: ignore[arg-type]
     with pytest.raises(InvalidInput):

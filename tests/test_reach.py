@@ -9,7 +9,7 @@ from cyjplan.actuators.sma import SmaParams, max_tension, stroke
 from cyjplan.actuators.sma import initial_state as sma_initial
 from cyjplan.grasp.planner import plan_grasp
 from cyjplan.motion import plan_motion
-from cyjplan.schedule.actuation import Actuation
+from cyjplan.tendons.actuation import Actuation
 from cyjplan.tendons.channels import spring_torques
 from cyjplan.tendons.reach import (
     ANGLE_STEP,

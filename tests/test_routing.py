@@ -10,11 +10,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cyjplan.exceptions import CyjplanError, InvalidInput
-from cyjplan.tendons.channels import FLEXOR_MAIN
+from cyjplan.tendons.channels import routing
 from cyjplan.tendons.routing import JointRouting
 
 MM = 1e-3
 DEG = math.pi / 180.0
+FLEXOR_MAIN = routing("flexor_main")  # actuation.toml [routing]
 
 lengths = st.floats(1.0, 20.0)
 offsets = st.floats(0.0, 8.0)

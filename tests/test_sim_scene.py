@@ -9,7 +9,7 @@ import pytest
 import cyjplan
 from cyjplan.exceptions import InvalidInput
 from cyjplan.objects import load
-from cyjplan.schedule.actuation import TENDON_STIFFNESS, Actuation
+from cyjplan.tendons.actuation import Actuation
 from cyjplan.sim import SimSettings, build_scene
 from cyjplan.sim.scene import body_pose
 
@@ -44,8 +44,8 @@ def test_actuators_match_the_hardware(hand, scene):
         assert model.actuator_trnid[a, 0] == scene.tendons[i]
         assert model.actuator_dyntype[a] == mujoco.mjtDyn.mjDYN_INTEGRATOR
         # f = k (s - L) - b dL/dt: a position servo on the tendon length, pulling only
-        assert model.actuator_gainprm[a, 0] == pytest.approx(TENDON_STIFFNESS)
-        assert model.actuator_biasprm[a, 1] == pytest.approx(-TENDON_STIFFNESS)
+        assert model.actuator_gainprm[a, 0] == pytest.approx(hand.actuation.tendon_stiffness)
+        assert model.actuator_biasprm[a, 1] == pytest.approx(-hand.actuation.tendon_stiffness)
         assert model.actuator_forcerange[a, 1] == 0.0
         assert model.actuator_forcerange[a, 0] == pytest.approx(-channel.max_tension)
         if channel.kind == "motor":

@@ -6,7 +6,8 @@ needs on top: the ATmega2560 port and bit behind every Arduino pin number
 (:data:`MEGA_PINS`, the Arduino core's ``variants/mega/pins_arduino.h``), the pin-map hash
 that HELLO exchanges (docs/protocol.md, section 8), and ``firmware/cyj_hand0/pinmap.h``.
 
-Pins 0 and 1 (UART0, the link to the host) and 13 (the status LED) are reserved.
+Pins 0 and 1 (UART0, the link to the host) and 13 (the status LED) are reserved
+(:data:`~cyjplan.schedule.pins.RESERVED_PINS`, ``actuation.toml`` ``[pins.reserved]``).
 """
 
 from __future__ import annotations
@@ -16,11 +17,11 @@ from collections.abc import Iterable, Mapping
 from typing import Any, Literal, NamedTuple
 
 from ..exceptions import InvalidInput
+from ..schedule.pins import RESERVED_PINS, channel_records
 
 N_MOTORS = 15
 N_SMA = 17
 N_CHANNELS = N_MOTORS + N_SMA
-RESERVED_PINS: Mapping[int, str] = {0: "UART0 RX", 1: "UART0 TX", 13: "status LED"}
 NO_PIN = 0xFF
 
 # Arduino Mega 2560 digital pin -> (port, bit): pins 0..69 (54..69 are A0..A15).
@@ -163,6 +164,4 @@ def pin_header(pins: tuple[ChannelPins, ...], source: str) -> str:
 
 def hand_pin_map() -> tuple[tuple[ChannelPins, ...], str]:
     """The hand's pin map in link order (``cyjplan.schedule.pins.PIN_MAP``), and its source."""
-    from ..schedule.pins import channel_records
-
     return channel_pins(channel_records()), "cyjplan.schedule.pins.PIN_MAP"

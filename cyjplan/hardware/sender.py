@@ -24,7 +24,6 @@ from .link import BAUDRATE, Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
 from .pinmap import N_MOTORS, ChannelPins, hand_pin_map, pin_map_hash
 
-DEFAULT_PWM_PERIOD = 0.255  # [s], when meta.sma_pwm_period is absent: duty k/255 = k ms on
 SAFETY_FLAGS = Flag.MOTOR_LIMIT | Flag.SMA_LOCKOUT | Flag.REFUSED_EVENT
 PWM_PERIOD_RANGE = (10, 255)  # [ms], docs/protocol.md 4.3
 QUERY_PERIOD = 0.1  # [s]
@@ -163,7 +162,7 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
             )
     stream = encode_events(events_from_document(document, pins))
     meta = document.get("meta", {}) or {}
-    pwm_period = float(meta.get("sma_pwm_period", DEFAULT_PWM_PERIOD))
+    pwm_period = float(meta.get("sma_pwm_period", hand.actuation.pwm_period))
     if not PWM_PERIOD_RANGE[0] <= round(pwm_period * 1000) <= PWM_PERIOD_RANGE[1]:
         raise InvalidInput(f"meta.sma_pwm_period {pwm_period!r} s is outside the firmware's "
                            f"{PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")

@@ -38,7 +38,6 @@ from ..hand import Hand
 from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, solve_ik
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
-from ..tendons.channels import TENDON_STIFFNESS
 from ..tendons.reach import (
     held_angles,
     reachable_bounds,
@@ -89,14 +88,14 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / TENDON_STIFFNESS`` beyond contact: the
+    until its motor tendons have taken up ``tension / hand.actuation.tendon_stiffness`` beyond contact: the
     tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
     within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
     held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
-    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / TENDON_STIFFNESS
+    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)

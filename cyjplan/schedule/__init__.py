@@ -8,7 +8,7 @@ Arduino Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule`
 it; ``export.py`` writes CSV and a Gantt chart.
 """
 
-from .actuation import TENDON_STIFFNESS, Actuation, ChannelActuation
+from ..tendons.actuation import Actuation, ChannelActuation
 from .compiler import compile_schedule
 from .executed import ExecutedPath, ExecutedReport, reconstruct, verify_executed
 from .format import ACTIONS, FORMAT, VERSION, Event, Schedule, ScheduleChannel
@@ -20,7 +20,6 @@ __all__ = [
     "FORMAT",
     "PIN_MAP",
     "RULES",
-    "TENDON_STIFFNESS",
     "VERSION",
     "Actuation",
     "ChannelActuation",

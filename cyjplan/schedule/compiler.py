@@ -3,10 +3,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
 1. **Path points.** The trajectory's samples, each segment split so that no joint moves more
    than :data:`MAX_JOINT_STEP` between two points (the path is linear in ``q`` between
    samples).
-2. **Actuator targets** at every point (:class:`~cyjplan.schedule.actuation.Actuation`): the
+2. **Actuator targets** at every point (:class:`~cyjplan.tendons.actuation.Actuation`): the
    motors' nut positions :math:`x = l^0 - l(q) + t/k` and the SMAs' contractions, with the
    tendon stretch :math:`t/k` that holding the springs needs added (tensions from
-   :meth:`~cyjplan.schedule.actuation.Actuation.holding_tensions`). A *spring*-role SMA holds
+   :meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`). A *spring*-role SMA holds
    its coordinate whenever it is off its rest; a *pair*-role SMA from the start of a pull to
    the start of the next release; an *extensor* takes up its tendon while its joint extends
    by at least :data:`ASSIST_MIN_RISE` (short of taut by :data:`EXTENSOR_MARGIN` plus
@@ -59,7 +59,7 @@ from ..actuators.sma import heating_time, initial_state, max_tension
 from ..exceptions import InvalidInput, Unreachable
 from ..hand import Hand
 from ..motion.trajectory import Trajectory
-from .actuation import Actuation
+from ..tendons.actuation import Actuation
 from .format import HAND, VERSION, Event, Schedule, ScheduleChannel
 from .motor_control import track
 from .pins import PIN_MAP
@@ -93,10 +93,6 @@ UNREACHABLE_ANGLE = np.radians(2.0)
 
 ASSIST_MIN_RISE = 0.5e-3
 """An extensor assists an extension only if it takes up at least this much tendon [m]."""
-
-PWM_PERIOD = 0.255
-"""SMA software-PWM period the schedule is planned for [s]: 255 ticks of 1 ms, so a duty
-k / 255 is exactly k ticks high per period."""
 
 TIMINGS = ("async", "sync")
 
@@ -645,7 +641,7 @@ class _Compiler:
             "duration": duration,
             "time_unit": "s",
             "time_resolution": 1e-3,
-            "sma_pwm_period": PWM_PERIOD,
+            "sma_pwm_period": act.pwm_period,
             "duty_levels": DUTY_LEVELS,
             "initial": {
                 "motor_position": {act.names[c]: float(self.X[0, k])
@@ -727,6 +723,6 @@ def compile_schedule(
         raise InvalidInput(f"tracking_tolerance must be > 0 [m], got {tracking_tolerance}")
     if timing not in TIMINGS:
         raise InvalidInput(f"timing must be one of {TIMINGS}, got {timing!r}")
-    act = actuation or Actuation(hand)
+    act = actuation or hand.actuation
     return _Compiler(hand, tr, act, float(tracking_tolerance), extensor_assist,
                      check_collisions, timing).run()

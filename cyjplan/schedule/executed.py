@@ -24,7 +24,7 @@ module's stop and :math:`l^0_e - y_e` at its wire), :math:`k` the tendon stiffne
 :math:`F_e = F_{max}(1 - \xi_e)` (beyond it the wire yields). The small term :math:`\mu`
 (:data:`FRICTION`) keeps a joint that nothing loads where it was (the thumb's CMC ab/ad when
 both its SMAs are cold). It is solved by Gauss-Newton on the tendon lengths
-(``hand.tendon_lengths``, evaluated by :class:`~cyjplan.schedule.actuation.TendonTable`) with
+(``hand.tendon_lengths``, evaluated by :class:`~cyjplan.tendons.actuation.TendonTable`) with
 the moment arms (``hand.moment_arms``) as the Jacobian: each step exactly minimizes the energy
 with the lengths linearized (an active-set walk over the slack / elastic / yielded pieces of
 the tendons) within the joint ranges, then a line search per digit (the digits do not
@@ -56,7 +56,8 @@ from numpy.typing import NDArray
 from ..actuators.sma import SmaState, initial_state, max_tension, sma_step
 from ..exceptions import InvalidInput
 from ..hand import Hand
-from .actuation import Actuation
+from ..tendons.actuation import Actuation
+from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION: documented here)
 from .format import Schedule
 from .sma_control import effective_stroke
 
@@ -65,12 +66,6 @@ SAMPLE_STEP = 0.05
 
 COLLISION_STEP = np.radians(1.0)
 """Largest joint motion between two self-collision checks [rad]."""
-
-FRICTION = 1e-5
-"""Stiffness that keeps an unloaded joint where it was, in [N.m/rad] (see module docstring)."""
-
-STEP_TOLERANCE = 1e-6
-"""The equilibrium is converged when a Gauss-Newton step is below this [rad]."""
 
 FINAL_TOLERANCE = np.radians(2.0)
 """Largest final joint error of a verified executed path, per joint [rad]."""
@@ -164,193 +159,6 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
         now = max(t, now)
         out.append(state)
     return out
-
-
-# ---- equilibrium --------------------------------------------------------------------------
-
-
-class Equilibrium:
-    """The quasi-static pose of the hand for given actuator states (module docstring).
-
-    Args:
-        actuation: The hand's actuation model.
-        friction: :data:`FRICTION` [N.m/rad].
-    """
-
-    def __init__(self, actuation: Actuation, friction: float = FRICTION):
-        from ..tendons.channels import springs
-
-        self.act = actuation
-        self.hand = actuation.hand
-        self.k = actuation.tendon_stiffness
-        self.friction = friction
-        tendons = self.hand.tendons
-        self.spring_rest = tendons.spring_lengths(self.hand.joint_angles(self.hand.neutral()))
-        records = springs()
-        self.spring_k = np.array([s.stiffness for s in records])
-        self.spring_t0 = np.array([s.preload for s in records])
-        # the energy is a sum over the digits (every term acts on one digit): a line search
-        # per digit keeps a poor step on one digit from holding back the others
-        digits = list(actuation.digits)
-        channel_digit = [digits.index(c.digit) for c in actuation.channels]
-        self.term_digit = np.array(channel_digit + channel_digit)
-        self.spring_digit = np.array([digits.index(s.name.split("_")[0]) for s in records])
-        self.coordinate_digit = np.array([digits.index(n.split("_")[0])
-                                          for n in self.hand.q_names])
-        self.n_digits = len(digits)
-
-    # Every actuated tendon contributes two one-sided elastic terms, a *stop* (the motor's
-    # nut, or the SMA module's end stop) and a *wire* (an SMA wire, whose pull is capped at
-    # the force its austenite holds). With s = l(q) - allowed length, a term's energy is
-    # k/2 s^2 for 0 < s < cap, F (s - cap/2) beyond the cap (the wire yields), 0 when slack.
-
-    def _pieces(self, q, allowed, need_jacobian: bool):
-        table = self.act.table
-        n = table.channels
-        if need_jacobian:
-            lengths, jacobian = table.lengths_and_jacobian(q)
-        else:
-            lengths, jacobian = table.lengths(q), None
-        stretch = np.concatenate([lengths[:n] - allowed[0], lengths[:n] - allowed[1]])
-        springs = lengths[n:] - self.spring_rest + self.spring_t0 / self.spring_k
-        return stretch, springs, jacobian
-
-    def _energy(self, q, previous, stretch, springs, cap, force) -> NDArray[np.float64]:
-        """The potential energy of each digit [J]."""
-        s = np.maximum(stretch, 0.0)
-        elastic = np.minimum(s, cap)
-        d = q - previous
-        terms = 0.5 * self.k * elastic**2 + force * (s - elastic)
-        out = np.bincount(self.term_digit, terms, self.n_digits).astype(float)
-        out += np.bincount(self.spring_digit, 0.5 * self.spring_k * springs**2, self.n_digits)
-        out += np.bincount(self.coordinate_digit, 0.5 * self.friction * d**2, self.n_digits)
-        return out
-
-    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper):
-        """The minimizer, within the joint ranges, of the energy with linearized lengths.
-
-        The tendon and spring lengths are linearized at ``q``. The model is convex and
-        piecewise quadratic in the step (each term slack, elastic or yielded); an active-set
-        walk finds it: Newton's step for the present pieces, taken only up to the first point
-        where a term changes piece, until no term changes.
-        """
-        n = self.act.table.channels
-        R = np.vstack([jacobian[:n], jacobian[:n]])
-        S = jacobian[n:]
-        nq = len(q)
-        base_H = (S.T * self.spring_k) @ S + self.friction * np.eye(nq)
-        base_g = S.T @ (self.spring_k * springs) + self.friction * (q - previous)
-        step = np.zeros(nq)
-        for _ in range(60):
-            s = stretch + R @ step
-            taut = (s > 0.0) & (s < cap)
-            yielded = s >= cap
-            H = base_H + (R[taut].T * self.k) @ R[taut]
-            g = base_g + R[taut].T @ (self.k * stretch[taut]) + R[yielded].T @ force[yielded]
-            gradient = g + H @ step  # the model's gradient at the present step
-            at = q + step
-            free = ~(((at <= lower + 1e-12) & (gradient > 0))
-                     | ((at >= upper - 1e-12) & (gradient < 0)))
-            direction = np.zeros(nq)
-            if np.any(free):
-                Hf = H[np.ix_(free, free)]
-                try:
-                    direction[free] = -np.linalg.solve(Hf, gradient[free])
-                except np.linalg.LinAlgError:
-                    direction[free] = -np.linalg.lstsq(Hf, gradient[free], rcond=None)[0]
-            if np.abs(direction).max() < 1e-13:
-                break
-            rate = R @ direction
-            limits = [1.0]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                for edge in (0.0, cap):
-                    t = (edge - s) / rate
-                    crossing = np.isfinite(t) & (t > 1e-12) & (t < 1.0) & (
-                        np.sign(edge - s) == np.sign(rate))
-                    if np.any(crossing):
-                        limits.append(float(t[crossing].min()))
-            t = min(limits)
-            new = np.clip(q + step + t * direction, lower, upper) - q
-            if np.abs(new - step).max() < 1e-13:
-                break
-            step = new
-        return step
-
-    def solve(
-        self,
-        guess: NDArray[np.float64],
-        previous: NDArray[np.float64],
-        motor_x: NDArray[np.float64],
-        sma_y: NDArray[np.float64],
-        sma_force: NDArray[np.float64],
-        iterations: int = 60,
-        bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Equilibrium configuration [rad] and the 32 tendon tensions [N].
-
-        Gauss-Newton on the tendon lengths: each step exactly minimizes the energy with the
-        lengths linearized (so tendons going taut or slack within the step are accounted
-        for), then a backtracking line search on the true energy.
-
-        Args:
-            guess: Starting configuration [rad].
-            previous: The previous sample's configuration (friction anchor) [rad].
-            motor_x: Nut positions [m], motor channel order (15).
-            sma_y: Effective SMA contractions [m], SMA channel order (17).
-            sma_force: Tension each SMA wire holds [N] (17).
-            iterations: Gauss-Newton iterations at most.
-            bounds: Lower and upper bounds of the coordinates [rad] (default: the joint
-                ranges), e.g. with a grasped object's stops (:func:`object_stops`).
-        """
-        lower, upper = bounds if bounds is not None else (self.hand.lower, self.hand.upper)
-        act = self.act
-        zero = act.zero_length
-        n = len(zero)
-        stop = np.full(n, np.inf)
-        wire = np.full(n, np.inf)
-        force = np.zeros(n)
-        stop[act.motor_index] = zero[act.motor_index] - motor_x
-        stop[act.sma_index] = zero[act.sma_index]
-        wire[act.sma_index] = np.where(sma_y > 0.0, zero[act.sma_index] - sma_y, np.inf)
-        force[act.sma_index] = np.where(sma_y > 0.0, sma_force, 0.0)
-        forces = np.concatenate([np.zeros(n), force])
-        cap = np.concatenate([np.full(n, np.inf), force / self.k])
-        q = np.clip(np.array(guess, dtype=float), lower, upper)
-        stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
-        energy = self._energy(q, previous, stretch, springs, cap, forces)
-        active = np.ones(self.n_digits, dtype=bool)  # digits still converging
-        for _ in range(iterations):
-            step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper)
-            size = np.zeros(self.n_digits)
-            np.maximum.at(size, self.coordinate_digit, np.abs(step))
-            active &= size >= STEP_TOLERANCE
-            if not np.any(active):
-                break
-            alpha = np.zeros(self.n_digits)
-            pending = active.copy()
-            trial_alpha = 1.0
-            while np.any(pending) and trial_alpha >= 1e-4:
-                trial = np.clip(q + trial_alpha * step, lower, upper)
-                t_stretch, t_springs, _ = self._pieces(trial, (stop, wire), False)
-                t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
-                accept = pending & (t_energy <= energy + 1e-15)
-                alpha[accept] = trial_alpha
-                pending &= ~accept
-                trial_alpha *= 0.5
-            # a digit with no descent has converged to within the kinks' resolution
-            active &= alpha > 0.0
-            if not np.any(active):
-                break
-            trial = np.clip(q + alpha[self.coordinate_digit] * step, lower, upper)
-            moved = np.abs(trial - q).max()
-            q = trial
-            stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
-            energy = self._energy(q, previous, stretch, springs, cap, forces)
-            if moved < STEP_TOLERANCE:
-                break
-        s = np.maximum(stretch, 0.0)
-        tension = self.k * np.minimum(s, cap)
-        return q, tension[:n] + tension[n:]
 
 
 # ---- the executed path --------------------------------------------------------------------
@@ -469,7 +277,7 @@ def reconstruct(
     """
     if not (math.isfinite(step) and step > 0.0):
         raise InvalidInput(f"step must be > 0 [s], got {step}")
-    act = actuation or Actuation(hand)
+    act = actuation or hand.actuation
     commands = Commands.from_schedule(schedule, act.names)
     duration = schedule.duration
     count = max(int(math.ceil(duration / step - 1e-9)), 1)

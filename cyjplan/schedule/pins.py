@@ -1,8 +1,9 @@
 """The Arduino Mega 2560 pin map of the 32 channels: :data:`PIN_MAP`.
 
-One source for the schedule JSON (each channel's ``"pins"``), the firmware's C header
-(``cyjplan.hardware.pinmap`` generates ``firmware/cyj_hand0/pinmap.h`` from it) and the docs
-(``docs/schedule-format.md``).
+The pins are the ``[pins]`` table of ``robots/cyj_hand0/actuation.toml``
+(``hand.actuation.pin_map``; read when first used). One source for the schedule JSON (each
+channel's ``"pins"``), the firmware's C header (``cyjplan.hardware.pinmap`` generates
+``firmware/cyj_hand0/pinmap.h`` from it) and the docs (``docs/schedule-format.md``).
 
 - **Motors** (15, channel order): each Tonkeys TKS-M8-P0 controller has two direction
   inputs, ``fwd`` (forward: the nut retracts, the flexor shortens) and ``rev`` (reverse: it
@@ -20,42 +21,27 @@ board through the ICSP header with the motor drivers powered.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from types import MappingProxyType
 from typing import Any
 
+from ..tendons.actuation_spec import LazyMapping, default_actuation_spec
 from ..tendons.channels import channels
 
-MOTOR_FIRST_PIN = 22
-"""Forward pin of motor 0; motor ``k`` uses ``22 + 2k`` (fwd) and ``23 + 2k`` (rev)."""
-
-SMA_PINS: tuple[int, ...] = (*range(2, 13), *range(54, 60))
-"""Relay pins of the 17 SMA channels, in channel order: D2..D12, A0..A5 (54..59)."""
-
-RESERVED_PINS: Mapping[int, str] = MappingProxyType({
-    0: "UART0 RX (host link)",
-    1: "UART0 TX (host link)",
-    13: "status LED",
-})
-"""Pins no channel may use."""
-
-
-def _build() -> Mapping[str, Mapping[str, int]]:
-    out: dict[str, Mapping[str, int]] = {}
-    motor = sma = 0
-    for channel in channels():
-        if channel.kind == "motor":
-            pins = {"fwd": MOTOR_FIRST_PIN + 2 * motor, "rev": MOTOR_FIRST_PIN + 2 * motor + 1}
-            motor += 1
-        else:
-            pins = {"relay": SMA_PINS[sma]}
-            sma += 1
-        out[channel.name] = MappingProxyType(pins)
-    return MappingProxyType(out)
-
-
-PIN_MAP: Mapping[str, Mapping[str, int]] = _build()
+PIN_MAP: Mapping[str, Mapping[str, int]] = LazyMapping(lambda: default_actuation_spec().pin_map)
 """``{channel name: pins}`` in channel order: ``{"fwd", "rev"}`` for a motor, ``{"relay"}`` for
-an SMA; Arduino Mega 2560 pin numbers (A0 = 54)."""
+an SMA; Arduino Mega 2560 pin numbers (A0 = 54). Motor ``k`` uses ``MOTOR_FIRST_PIN + 2k``
+(fwd) and ``MOTOR_FIRST_PIN + 2k + 1`` (rev); the SMAs use ``SMA_PINS`` in channel order."""
+
+RESERVED_PINS: Mapping[int, str] = LazyMapping(lambda: default_actuation_spec().pins.reserved)
+"""Pins no channel may use, and what they are for (``[pins.reserved]``)."""
+
+
+def __getattr__(name: str) -> Any:
+    """``MOTOR_FIRST_PIN`` and ``SMA_PINS`` (``[pins]``), read when asked."""
+    if name == "MOTOR_FIRST_PIN":
+        return default_actuation_spec().pins.motor_first
+    if name == "SMA_PINS":
+        return default_actuation_spec().pins.sma
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def channel_records() -> list[dict[str, Any]]:

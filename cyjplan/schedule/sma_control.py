@@ -359,7 +359,7 @@ def plan_sma(
 
     Args:
         params: The module.
-        role: Its role (:class:`~cyjplan.schedule.actuation.ChannelActuation`): ``"spring"``
+        role: Its role (:class:`~cyjplan.tendons.actuation.ChannelActuation`): ``"spring"``
             and ``"pair"`` hold a position (their contraction may also be lowered on purpose),
             ``"extensor"`` only assists and is switched off after each contraction.
         times: Knot times [ms], shape (m + 1,), non-decreasing.

@@ -57,7 +57,7 @@ import numpy as np
 from ..actuators.sma import heating_time, initial_state, sma_step, steady_state_temperature
 from ..exceptions import ScheduleFormatError
 from ..hand import Hand
-from .actuation import Actuation
+from ..tendons.actuation import Actuation
 from .executed import (
     Commands,
     ExecutedPath,
@@ -202,7 +202,7 @@ def _first(times: np.ndarray, mask: np.ndarray) -> float | None:
 def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
                        actuation: Actuation | None = None) -> list[Violation]:
     """The physical rules (module docstring) a structurally valid schedule breaks."""
-    act = actuation or Actuation(hand)
+    act = actuation or hand.actuation
     path = executed if executed is not None else reconstruct(hand, schedule, act)
     commands = Commands.from_schedule(schedule, act.names)
     out: list[Violation] = []

@@ -43,14 +43,14 @@ Tendon lengths in MuJoCo equal ``hand.tendon_lengths(q)`` (the tendon model's te
 setpoints below are computed with the tendon model.
 
 **Zero lengths and tendon stiffness** are the schedule compiler's
-(:class:`cyjplan.schedule.actuation.Actuation`, one source): a motor's setpoint starts at the
+(:class:`cyjplan.tendons.actuation.Actuation`, one source): a motor's setpoint starts at the
 tendon's length at the open hand (the nut fully paid out, motor position 0); an SMA module's
 tendon may be at most :math:`\ell_0 - \max(y, 0)` long, :math:`y` the thermal model's stroke
 (contraction positive) and :math:`\ell_0` its zero length (the longest length over the joint
 ranges for an extensor or a pair, so that a cold module never holds its antagonist back; for a
 module working against a return spring, the open hand's length less the spring's stretch, so
 that the cold module's end stop holds the open hand). Every actuated tendon stretches as
-:data:`~cyjplan.schedule.actuation.TENDON_STIFFNESS` (35 kN/m).
+``hand.actuation.tendon_stiffness`` (35 kN/m).
 
 **Joint friction** [design]: the flexion joints and the thumb's CMC ab/ad (held by two SMA
 modules that are both slack when cold) have a dry friction of
@@ -80,7 +80,8 @@ from ..exceptions import InvalidInput, ModelError
 from ..grasp.support import HOLDER_WALL, STAND_HEIGHT, STUD_RADIUS, Support, support_of
 from ..hand import Hand
 from ..objects import GraspObject
-from ..schedule.actuation import TENDON_STIFFNESS, Actuation
+from ..tendons.actuation import Actuation
+from ..tendons.channels import tendon_stiffness
 from ..units import STANDARD_GRAVITY
 
 TABLE_SIZE = (0.6, 0.6, 0.02)
@@ -126,7 +127,7 @@ class SimSettings:
 
     timestep: float = 0.003
     control_period: float = 0.021
-    tendon_stiffness: float = TENDON_STIFFNESS
+    tendon_stiffness: float = field(default_factory=tendon_stiffness)
     tendon_damping: float = 5.0
     joint_friction: float = 0.03
     lateral_friction: float = 0.005

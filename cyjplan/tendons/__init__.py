@@ -5,6 +5,8 @@ is not re-exported here, where its name would hide the :mod:`~cyjplan.tendons.ch
 module. Lengths in [m], angles in [rad], tensions in [N], torques in [N.m].
 """
 
+from .actuation import Actuation, ChannelActuation, TendonTable
+from .actuation_spec import ActuationSpec, PinSpec, default_actuation_spec, load_actuation_spec
 from .allocation import (
     DEFAULT_SOLVER,
     TORQUE_TOLERANCE,
@@ -18,7 +20,6 @@ from .capacity import POWER_GRASP, HandCapacity, distal_normal, fingertip_capaci
 from .channels import (
     JOINT_NAMES,
     JOINT_RANGES,
-    TENDON_BREAKING_TENSION,
     Channel,
     Spring,
     channel,
@@ -30,18 +31,29 @@ from .channels import (
     spring_tensions,
     spring_torques,
     springs,
+    tendon_breaking_tension,
     tendon_lengths,
+    tendon_stiffness,
 )
+from .equilibrium import Equilibrium
 from .model import CrossingPlane, TendonModel, TendonPath, crossing_plane
-from .routing import JointRouting
+from .routing import JointRouting, segment_lengths
 from .statics import HandStatics, allocate_tensions, spring_torque, tension_bounds
 
 __all__ = [
+    "Actuation",
+    "ActuationSpec",
+    "ChannelActuation",
+    "Equilibrium",
+    "PinSpec",
+    "TendonTable",
+    "default_actuation_spec",
+    "load_actuation_spec",
+    "segment_lengths",
     "DEFAULT_SOLVER",
     "JOINT_NAMES",
     "POWER_GRASP",
     "JOINT_RANGES",
-    "TENDON_BREAKING_TENSION",
     "TORQUE_TOLERANCE",
     "Allocation",
     "Channel",
@@ -71,6 +83,8 @@ __all__ = [
     "spring_torque",
     "spring_torques",
     "springs",
+    "tendon_breaking_tension",
     "tendon_lengths",
+    "tendon_stiffness",
     "tension_bounds",
 ]

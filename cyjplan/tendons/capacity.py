@@ -43,9 +43,9 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..units import STANDARD_GRAVITY
 from ..exceptions import InvalidInput, NoSolutionFound, UnknownName
 from ..model.spec import DIGITS
+from ..units import STANDARD_GRAVITY
 from .allocation import solve_allocation
 from .statics import HandStatics, SmaStates, tension_bounds
 

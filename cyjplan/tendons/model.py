@@ -59,9 +59,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidInput, ModelError, UnknownName
 from ..model.mjcf import SpatialTendon, TendonSite
-from ..model.spec import Box, Capsule, HandSpec, Joint
-from . import channels as channel_map
-from .channels import JOINT_NAMES, Channel, Crossing, Spring
+from ..model.spec import JOINT_NAMES, Box, Capsule, HandSpec, Joint
+from .actuation_spec import ActuationSpec, Channel, Spring, default_actuation_spec
+from .crossings import Crossing
 
 _DEGENERATE = 0.25
 """A link direction whose projection into a joint's plane is shorter than this (its angle
@@ -204,22 +204,29 @@ class TendonModel:
     Joint-angle arguments ``theta`` are the 21 joint angles in [rad] in ``spec.joint_names``
     order (``Hand.joint_names``), shape ``(..., 21)``.
 
+    Args:
+        spec: The hand.
+        actuation_spec: The channels and springs (default: ``actuation.toml``'s).
+
     Attributes:
         spec: The hand.
+        actuation_spec: The actuation spec the channels and springs come from.
         channels: The channel records, in :func:`~cyjplan.tendons.channels.channels` order.
         springs: The spring records.
         paths: ``{tendon name: TendonPath}`` for every channel and spring.
     """
 
-    def __init__(self, spec: HandSpec):
+    def __init__(self, spec: HandSpec, actuation_spec: ActuationSpec | None = None):
         if set(spec.joint_names) != set(JOINT_NAMES):
             raise ModelError(
                 f"the tendons route across the joints {JOINT_NAMES}; the spec has "
                 f"{spec.joint_names}"
             )
         self.spec = spec
-        self.channels: tuple[Channel, ...] = channel_map.channels()
-        self.springs: tuple[Spring, ...] = channel_map.springs()
+        self.actuation_spec = actuation_spec or default_actuation_spec()
+        self.channels: tuple[Channel, ...] = self.actuation_spec.channels
+        self.springs: tuple[Spring, ...] = self.actuation_spec.springs
+        self._tables = self.actuation_spec.tables
         # spec order -> JOINT_NAMES order (the layout of the crossing tables)
         self._order = np.array([spec.joint_names.index(name) for name in JOINT_NAMES])
         self._identity = bool(np.all(self._order == np.arange(len(JOINT_NAMES))))
@@ -405,27 +412,27 @@ class TendonModel:
 
     def lengths(self, theta: ArrayLike) -> NDArray[np.float64]:
         """Site-path length of every channel, in [m], shape ``(..., 32)``."""
-        return channel_map.tendon_lengths(self._internal(theta)) + self._channel_constants
+        return self._tables.channels.lengths(self._internal(theta)) + self._channel_constants
 
     def jacobian(self, theta: ArrayLike) -> NDArray[np.float64]:
         r""":math:`M = \partial L / \partial \theta`, [m/rad], shape ``(..., 32, 21)``."""
-        return self._spec_columns(channel_map.moment_arms_full(self._internal(theta)))
+        return self._spec_columns(self._tables.channels.jacobian(self._internal(theta)))
 
     def spring_lengths(self, theta: ArrayLike) -> NDArray[np.float64]:
         """Site-path length of every spring, in [m], shape ``(..., n_springs)``."""
-        return channel_map.spring_lengths(self._internal(theta)) + self._spring_constants
+        return self._tables.springs.lengths(self._internal(theta)) + self._spring_constants
 
     def spring_jacobian(self, theta: ArrayLike) -> NDArray[np.float64]:
         r""":math:`M_s = \partial L_s / \partial \theta`, [m/rad], ``(..., n_springs, 21)``."""
-        return self._spec_columns(channel_map.spring_moment_arms(self._internal(theta)))
+        return self._spec_columns(self._tables.springs.jacobian(self._internal(theta)))
 
     def spring_tensions(self, theta: ArrayLike) -> NDArray[np.float64]:
         r"""Spring tensions :math:`\max(0, t_0 + k (l - l(0)))`, in [N]."""
-        return channel_map.spring_tensions(self._internal(theta))
+        return self._tables.spring_tensions(self._internal(theta))
 
     def spring_torques(self, theta: ArrayLike) -> NDArray[np.float64]:
         r"""Joint torques of the springs :math:`-M_s^T t_s`, in [N.m], shape ``(..., 21)``."""
-        return self._spec_columns(channel_map.spring_torques(self._internal(theta)))
+        return self._spec_columns(self._tables.spring_torques(self._internal(theta)))
 
     # ---- MJCF -------------------------------------------------------------------------------
     def mjcf_tendons(self) -> tuple[SpatialTendon, ...]:

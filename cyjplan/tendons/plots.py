@@ -1,7 +1,7 @@
 """The paper's Fig. 9 from the chosen routing (matplotlib is imported only inside the function).
 
 :func:`plot_tendon_routing` draws the universal finger's PIP flexor (the middle-phalanx
-flexor, :data:`~cyjplan.tendons.channels.FLEXOR_MAIN`): (a) tendon length against PIP
+flexor, ``flexor_main`` of ``actuation.toml`` ``[routing]``): (a) tendon length against PIP
 angle over 0-110 deg with a fitted straight line, (b) moment arm against PIP angle over
 0-90 deg with a fitted straight line.
 """
@@ -12,20 +12,21 @@ from pathlib import Path
 
 import numpy as np
 
-from .channels import FLEXOR_MAIN
+from .channels import routing as routing_design
 from .routing import JointRouting
 
 
-def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -> Path:
+def plot_tendon_routing(path: str | Path, routing: JointRouting | None = None) -> Path:
     """Write a PNG reproducing Fig. 9 (tendon length and moment arm vs PIP angle).
 
     Args:
         path: Output file (PNG).
-        routing: The routing to draw (default: the PIP flexor).
+        routing: The routing to draw (default: the PIP flexor, ``flexor_main``).
 
     Returns:
         The path written.
     """
+    routing = routing or routing_design("flexor_main")
     import matplotlib
 
     matplotlib.use("Agg")

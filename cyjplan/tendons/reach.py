@@ -18,7 +18,14 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from ..hand import Hand
+from .actuation import Actuation, HandLike
+
+
+class Hand(HandLike):
+    """A hand with its actuation model (:class:`cyjplan.hand.Hand` is one)."""
+
+    @property
+    def actuation(self) -> Actuation: ...  # noqa: D102
 
 SPRING_MARGIN = 2.0
 """A held SMA-only coordinate's wires pull with at least this many times its spring's torque."""
@@ -80,12 +87,9 @@ def held_angles(hand: Hand) -> NDArray[np.float64]:
 
 @lru_cache(maxsize=4)
 def _held_angles(hand: Hand) -> NDArray[np.float64]:
-    from ..actuators.sma import SmaParams
-    from ..schedule.actuation import Actuation
-    from .channels import spring_torques
-
-    params = SmaParams()
-    zero = Actuation(hand).zero_length
+    actuation = hand.actuation
+    params = actuation.sma
+    zero = actuation.zero_length
     smas = [i for i, c in enumerate(hand.channels) if c.kind == "sma"]
     limits = np.array([c.max_tension for c in hand.channels])
     lower, upper = reachable_bounds(hand)
@@ -101,7 +105,8 @@ def _held_angles(hand: Hand) -> NDArray[np.float64]:
             stroke = np.maximum(zero[smas] - hand.tendon_lengths(q)[smas], 0.0)
             pull = np.minimum(params.max_force * stroke / params.stroke, limits[smas])
             wire = float(np.sum(pull * np.maximum(-side * arms, 0.0)))
-            spring = abs(float((hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q)))[j]))
+            torques = hand.tendons.spring_torques(hand.joint_angles(q))
+            spring = abs(float((hand.coupling_matrix.T @ torques)[j]))
             if wire >= SPRING_MARGIN * spring:
                 out[j] = side * angle
                 break

@@ -69,6 +69,39 @@ Side = Literal["flexor", "extensor"]
 SIDES: tuple[str, ...] = ("flexor", "extensor")
 
 
+def segment_lengths(
+    L1: ArrayLike, L2: ArrayLike, base: ArrayLike, sign: ArrayLike, theta: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    r"""Eq. (9) and its derivative, vectorised: the one place the law is written.
+
+    With :math:`\alpha = \beta - s\,\theta`, where :math:`\beta = \pi - \arctan(d_1/R_1) -
+    \arctan(d_2/R_2)` (``base``),
+
+    .. math::
+
+        l = \sqrt{L_1^2 + L_2^2 - 2 L_1 L_2 \cos\alpha}, \qquad
+        \frac{dl}{d\theta} = -s\,\frac{L_1 L_2 \sin\alpha}{l} = -s\,h.
+
+    Every argument broadcasts against the others (one crossing and many angles, or a table of
+    crossings and their joints' angles).
+
+    Args:
+        L1: Parent anchor distance from the axis, in [m].
+        L2: Child anchor distance from the axis, in [m].
+        base: :math:`\beta`, the interior angle at zero joint angle, in [rad].
+        sign: :math:`s`: +1 flexor, -1 extensor.
+        theta: Joint angle(s), in [rad].
+
+    Returns:
+        Segment lengths in [m] and :math:`dl/d\theta` in [m/rad].
+    """
+    alpha = base - sign * np.asarray(theta, dtype=float)
+    product = np.multiply(L1, L2)
+    squared = np.square(L1) + np.square(L2) - 2.0 * product * np.cos(alpha)
+    length = np.sqrt(np.maximum(squared, 0.0))
+    return length, -sign * product * np.sin(alpha) / length
+
+
 @dataclass(frozen=True)
 class JointRouting:
     """Where one tendon crosses one joint (Eq. 9-10, Fig. 8).
@@ -177,7 +210,15 @@ class JointRouting:
             :math:`\alpha` in [rad], same shape as ``theta``.
         """
         theta = np.asarray(theta, dtype=float)
-        return np.pi - self.offset_angle - self.sign * theta
+        return self.base_angle - self.sign * theta
+
+    @property
+    def base_angle(self) -> float:
+        r"""Interior angle :math:`\alpha` at zero joint angle, :math:`\pi -` the offset, [rad]."""
+        return math.pi - self.offset_angle
+
+    def _segment(self, theta: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return segment_lengths(self.L1, self.L2, self.base_angle, self.sign, theta)
 
     def length(self, theta: ArrayLike) -> NDArray[np.float64]:
         """Length of the segment between the two anchors, Eq. (9).
@@ -188,9 +229,7 @@ class JointRouting:
         Returns:
             Length(s) in [m], same shape as ``theta``.
         """
-        alpha = self.interior_angle(theta)
-        squared = self.L1**2 + self.L2**2 - 2.0 * self.L1 * self.L2 * np.cos(alpha)
-        return np.sqrt(np.maximum(squared, 0.0))
+        return self._segment(theta)[0]
 
     def moment_arm(self, theta: ArrayLike) -> NDArray[np.float64]:
         r"""Moment arm :math:`h = L_1 L_2 \sin\alpha / l` of Eq. (10).
@@ -204,8 +243,7 @@ class JointRouting:
         Returns:
             Moment arm(s) in [m], same shape as ``theta``.
         """
-        alpha = self.interior_angle(theta)
-        return self.L1 * self.L2 * np.sin(alpha) / self.length(theta)
+        return -self.sign * self._segment(theta)[1]
 
     def length_derivative(self, theta: ArrayLike) -> NDArray[np.float64]:
         r"""Exact derivative :math:`dl/d\theta = -s\,h` of the length.
@@ -217,7 +255,7 @@ class JointRouting:
             :math:`dl/d\theta` in [m/rad], same shape as ``theta``: negative for a
             flexor (it shortens as the joint flexes), positive for an extensor.
         """
-        return -self.sign * self.moment_arm(theta)
+        return self._segment(theta)[1]
 
     def is_valid_over(self, lower: float, upper: float) -> bool:
         r"""Whether Eq. (9)-(10) hold over a joint range.

@@ -1,4 +1,4 @@
-r"""From tendon lengths to actuator coordinates: :class:`Actuation`.
+r"""From tendon lengths to actuator coordinates: :class:`Actuation` (``hand.actuation``).
 
 Every channel's tendon runs from its actuator to the hand. The actuator decides how long the
 tendon may be; the springs and the antagonists pull it taut. With :math:`l_c(q)` the tendon
@@ -24,32 +24,68 @@ length (``hand.tendon_lengths``) and :math:`l^0_c` the channel's *zero length*:
     heat, and the joint moves only to the SMA's side of the open hand.
 
 **Tendon elasticity** [design]: a tendon stretches :math:`t / k` under tension :math:`t`, with
-:data:`TENDON_STIFFNESS` :math:`k = 35` kN/m (a 0.3 m run of the 0.55 mm braided line, about
-3.5 % elongation at its 392 N break load). The compiler adds the stretch that holding the
-springs needs to every position it commands; the executed-path reconstruction
-(:mod:`cyjplan.schedule.executed`) and the validator's tension estimate use the same law.
+:attr:`Actuation.tendon_stiffness` :math:`k = 35` kN/m (``actuation.toml`` ``[tendon]``: a
+0.3 m run of the 0.55 mm braided line, about 3.5 % elongation at its 392 N break load). The
+compiler adds the stretch that holding the springs needs to every position it commands; the
+executed-path reconstruction (:mod:`cyjplan.schedule.executed`, with
+:class:`~cyjplan.tendons.equilibrium.Equilibrium`) and the validator's tension estimate use the
+same law.
 
-Units: [m], [N], [rad].
+``Hand.actuation`` builds one :class:`Actuation` per hand, from the hand's
+:class:`~cyjplan.tendons.actuation_spec.ActuationSpec` (``hand.tendons.actuation_spec``): the
+motor and SMA parameters, the tendon stiffness, the springs, the pin map and the PWM period
+all come from there. This module does not import the hand: it takes anything shaped like
+one (:class:`HandLike`).
+
+Units: [m], [N], [rad], [s].
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..actuators.motor import MotorParams
-from ..actuators.sma import SmaParams
+from ..actuators.sma_params import SmaParams
 from ..exceptions import UnknownName
-from ..hand import Hand
+from .actuation_spec import ActuationSpec, Channel, Spring
+from .crossings import CrossingTable
+from .equilibrium import Equilibrium
+from .model import TendonModel
 
-TENDON_STIFFNESS = 3.5e4
-"""Axial stiffness of a tendon between its actuator and the hand, in [N/m] [design]."""
+
+class HandLike(Protocol):
+    """What the actuation model needs of a hand (:class:`cyjplan.hand.Hand` is one).
+
+    Angles in [rad], lengths in [m], moment arms in [m/rad].
+    """
+
+    joint_names: tuple[str, ...]
+    q_names: tuple[str, ...]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+
+    @property
+    def tendons(self) -> TendonModel: ...  # noqa: D102
+    @property
+    def nq(self) -> int: ...  # noqa: D102
+    @property
+    def digits(self) -> tuple[str, ...]: ...  # noqa: D102
+    @property
+    def channels(self) -> tuple[Channel, ...]: ...  # noqa: D102
+    @property
+    def coupling_matrix(self) -> NDArray[np.float64]: ...  # noqa: D102
+    def neutral(self) -> NDArray[np.float64]: ...  # noqa: D102
+    def joint_angles(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...  # noqa: D102
+    def tendon_lengths(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...  # noqa: D102
+    def moment_arms(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...  # noqa: D102
+
 
 Role = Literal["flexor", "extensor", "pair", "spring"]
 
@@ -91,34 +127,24 @@ class ChannelActuation:
 class TendonTable:
     r"""Tendon lengths and their Jacobians in the hand's coordinates, vectorized.
 
-    The same law as ``hand.tendon_lengths`` / ``hand.moment_arms`` (Eq. 9 per crossing, summed
-    along each tendon, plus its constant segments; :math:`R = M E`), for the 32 channels and
-    the return springs at once, without per-call input checks: the equilibrium solver calls
-    it thousands of times per schedule. ``tests/test_schedule_executed.py`` checks it equals
-    the hand's.
+    The same law as ``hand.tendon_lengths`` / ``hand.moment_arms`` (Eq. 9 per crossing through
+    :func:`~cyjplan.tendons.routing.segment_lengths`, summed along each tendon, plus its
+    constant segments; :math:`R = M E`), for the 32 channels and the return springs at once,
+    without per-call input checks: the equilibrium solver calls it thousands of times per
+    schedule. ``tests/test_schedule_executed.py`` checks it equals the hand's.
 
     Args:
         hand: The hand.
     """
 
-    def __init__(self, hand: Hand):
-        from ..tendons.channels import springs
-
+    def __init__(self, hand: HandLike):
         joints = list(hand.joint_names)
-        records = [c.crossings for c in hand.channels] + [s.crossings for s in springs()]
-        rows, columns, L1, L2, base, sign = [], [], [], [], [], []
-        for i, crossings in enumerate(records):
-            for joint, routing in crossings:
-                rows.append(i)
-                columns.append(joints.index(joint))
-                L1.append(routing.L1)
-                L2.append(routing.L2)
-                base.append(np.pi - routing.offset_angle)
-                sign.append(routing.sign)
-        self.rows = np.array(rows)
-        self.columns = np.array(columns)
-        self.L1, self.L2 = np.array(L1), np.array(L2)
-        self.base, self.sign = np.array(base), np.array(sign)
+        records = [c.crossings for c in hand.channels]
+        records += [s.crossings for s in hand.tendons.springs]
+        self.crossings = CrossingTable.build(records, joints)
+        self.rows = self.crossings.row
+        self.columns = self.crossings.joint
+        rows = self.rows
         self.count = len(records)
         self.channels = len(hand.channels)
         self.E = hand.coupling_matrix
@@ -137,11 +163,7 @@ class TendonTable:
 
     def _evaluate(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64],
                                                              NDArray[np.float64]]:
-        alpha = self.base - self.sign * theta[self.columns]
-        product = self.L1 * self.L2
-        segment = np.sqrt(np.maximum(self.L1**2 + self.L2**2 - 2.0 * product * np.cos(alpha),
-                                     1e-30))
-        derivative = -self.sign * product * np.sin(alpha) / segment
+        segment, derivative = self.crossings.segments(theta)
         return self._sum @ segment, derivative
 
     def lengths(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -160,24 +182,38 @@ class TendonTable:
 class Actuation:
     """The actuator side of a hand: zero lengths, roles, antagonists, holding tensions.
 
+    ``hand.actuation`` is the hand's own, built once; build one yourself only to try other
+    module parameters or another tendon stiffness.
+
     Args:
         hand: The hand.
-        motor: Motor module parameters (default: the paper's module).
-        sma: SMA module parameters (default: the designed module).
-        tendon_stiffness: Tendon stiffness, in [N/m].
+        motor: Motor module parameters (default: the actuation spec's).
+        sma: SMA module parameters (default: the actuation spec's).
+        tendon_stiffness: Tendon stiffness, in [N/m] (default: the actuation spec's).
+
+    Attributes:
+        spec: The actuation spec (``hand.tendons.actuation_spec``).
+        motor: The motor module's parameters.
+        sma: The SMA module's parameters.
+        tendon_stiffness: Axial tendon stiffness, in [N/m].
+        channels: One :class:`ChannelActuation` per channel, in channel order.
+        zero_length: The channels' zero lengths, in [m], read-only.
     """
 
     def __init__(
         self,
-        hand: Hand,
+        hand: HandLike,
         motor: MotorParams | None = None,
         sma: SmaParams | None = None,
-        tendon_stiffness: float = TENDON_STIFFNESS,
+        tendon_stiffness: float | None = None,
     ):
         self.hand = hand
-        self.motor = motor or MotorParams()
-        self.sma = sma or SmaParams()
-        self.tendon_stiffness = float(tendon_stiffness)
+        self.spec: ActuationSpec = hand.tendons.actuation_spec
+        self.motor = motor or self.spec.motor
+        self.sma = sma or self.spec.sma
+        self.tendon_stiffness = float(
+            self.spec.tendon_stiffness if tendon_stiffness is None else tendon_stiffness
+        )
         self.names: tuple[str, ...] = tuple(c.name for c in hand.channels)
         self.kinds: tuple[str, ...] = tuple(c.kind for c in hand.channels)
         self.motor_index = np.array([i for i, k in enumerate(self.kinds) if k == "motor"])
@@ -204,6 +240,36 @@ class Actuation:
     def table(self) -> TendonTable:
         """The vectorized tendon lengths and Jacobians of the hand."""
         return TendonTable(self.hand)
+
+    @cached_property
+    def equilibrium(self) -> Equilibrium:
+        """The quasi-static equilibrium solver of this actuation (tendons and springs)."""
+        return Equilibrium(self)
+
+    @property
+    def springs(self) -> tuple[Spring, ...]:
+        """The return springs (stiffness [N/m], preload [N], routing)."""
+        return self.spec.springs
+
+    @property
+    def pin_map(self) -> Mapping[str, Mapping[str, int]]:
+        """``{channel: pins}``: Arduino Mega pins, ``{"fwd", "rev"}`` or ``{"relay"}``."""
+        return self.spec.pin_map
+
+    @property
+    def reserved_pins(self) -> Mapping[int, str]:
+        """Pins no channel may use, and what they are for."""
+        return self.spec.pins.reserved
+
+    @property
+    def pwm_period(self) -> float:
+        """The SMA relays' PWM period, in [s]."""
+        return self.spec.pwm_period
+
+    @property
+    def tendon_breaking_tension(self) -> float:
+        """The tendon's nominal breaking pull, in [N]."""
+        return self.spec.tendon_breaking_tension
 
     # ---- construction -----------------------------------------------------------------------
     def _reference_arms(self) -> NDArray[np.float64]:

@@ -1,0 +1,250 @@
+r"""The quasi-static pose of the hand for given actuator states: :class:`Equilibrium`.
+
+The hand sits where its tendons and springs balance (quasi-static, no friction): the
+configuration that minimizes the potential energy
+
+.. math::
+
+    V(q) = \sum_{\text{motors}} \tfrac{k}{2}\,\sigma_c^2
+         + \sum_{\text{SMAs}} \left[\tfrac{k}{2}\,\sigma_{e,\text{stop}}^2
+           + H_{F_e}(\sigma_{e,\text{wire}})\right]
+         + \sum_{\text{springs}} \tfrac{k_s}{2} (l_s(q) - l_s^0)^2
+         + \tfrac{\mu}{2}\,\lVert q - q_{\text{prev}} \rVert^2,
+
+within the joint ranges, where :math:`\sigma = \max(0, l(q) - \text{allowed length})` is a
+tendon's stretch (allowed length: :math:`l^0_c - x_c` for a motor, :math:`l^0_e` at the SMA
+module's stop and :math:`l^0_e - y_e` at its wire), :math:`k` the tendon stiffness
+(``actuation.toml`` ``[tendon]``), and :math:`H_F` the Huber function that caps the wire's pull
+at what its austenite holds, :math:`F_e = F_{max}(1 - \xi_e)` (beyond it the wire yields). The
+small term :math:`\mu` (:data:`FRICTION`) keeps a joint that nothing loads where it was (the
+thumb's CMC ab/ad when both its SMAs are cold). It is solved by Gauss-Newton on the tendon
+lengths (:class:`~cyjplan.tendons.actuation.TendonTable`) with the moment arms as the
+Jacobian: each step exactly minimizes the energy with the lengths linearized (an active-set
+walk over the slack / elastic / yielded pieces of the tendons) within the joint ranges, then a
+line search per digit (the digits do not interact). Each tendon's tension is :math:`k \sigma`
+(the wire's capped).
+
+``hand.actuation.equilibrium`` is the hand's solver; the executed-path reconstruction
+(:mod:`cyjplan.schedule.executed`) uses it. Units: [m], [rad], [N], [N.m/rad].
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+class Actuated(Protocol):
+    """What the solver needs of an actuation model (:class:`~cyjplan.tendons.actuation.Actuation`).
+
+    Attributes:
+        hand: The hand (``tendons``, ``joint_angles``, ``neutral``, ``q_names``, bounds).
+        tendon_stiffness: In [N/m].
+        digits: The digits, thumb to little.
+        channels: Per channel a record with its ``digit``.
+        table: The vectorised tendon lengths (``lengths``, ``lengths_and_jacobian``).
+        zero_length: The channels' zero lengths, in [m].
+        motor_index: Channel indices of the motors.
+        sma_index: Channel indices of the SMAs.
+    """
+
+    hand: Any
+    tendon_stiffness: float
+    digits: tuple[str, ...]
+    channels: tuple[Any, ...]
+    zero_length: NDArray[np.float64]
+    motor_index: NDArray[np.intp]
+    sma_index: NDArray[np.intp]
+
+    @property
+    def table(self) -> Any: ...  # noqa: D102
+
+FRICTION = 1e-5
+"""Stiffness that keeps an unloaded joint where it was, in [N.m/rad] (see module docstring)."""
+
+STEP_TOLERANCE = 1e-6
+"""The equilibrium is converged when a Gauss-Newton step is below this [rad]."""
+
+
+class Equilibrium:
+    """The quasi-static pose of the hand for given actuator states (module docstring).
+
+    Args:
+        actuation: The hand's actuation model.
+        friction: :data:`FRICTION` [N.m/rad].
+    """
+
+    def __init__(self, actuation: Actuated, friction: float = FRICTION):
+        self.act = actuation
+        self.hand = actuation.hand
+        self.k = actuation.tendon_stiffness
+        self.friction = friction
+        tendons = self.hand.tendons
+        self.spring_rest = tendons.spring_lengths(self.hand.joint_angles(self.hand.neutral()))
+        records = tendons.springs
+        self.spring_k = np.array([s.stiffness for s in records])
+        self.spring_t0 = np.array([s.preload for s in records])
+        # the energy is a sum over the digits (every term acts on one digit): a line search
+        # per digit keeps a poor step on one digit from holding back the others
+        digits = list(actuation.digits)
+        channel_digit = [digits.index(c.digit) for c in actuation.channels]
+        self.term_digit = np.array(channel_digit + channel_digit)
+        self.spring_digit = np.array([digits.index(s.name.split("_")[0]) for s in records])
+        self.coordinate_digit = np.array([digits.index(n.split("_")[0])
+                                          for n in self.hand.q_names])
+        self.n_digits = len(digits)
+
+    # Every actuated tendon contributes two one-sided elastic terms, a *stop* (the motor's
+    # nut, or the SMA module's end stop) and a *wire* (an SMA wire, whose pull is capped at
+    # the force its austenite holds). With s = l(q) - allowed length, a term's energy is
+    # k/2 s^2 for 0 < s < cap, F (s - cap/2) beyond the cap (the wire yields), 0 when slack.
+
+    def _pieces(self, q, allowed, need_jacobian: bool):
+        table = self.act.table
+        n = table.channels
+        if need_jacobian:
+            lengths, jacobian = table.lengths_and_jacobian(q)
+        else:
+            lengths, jacobian = table.lengths(q), None
+        stretch = np.concatenate([lengths[:n] - allowed[0], lengths[:n] - allowed[1]])
+        springs = lengths[n:] - self.spring_rest + self.spring_t0 / self.spring_k
+        return stretch, springs, jacobian
+
+    def _energy(self, q, previous, stretch, springs, cap, force) -> NDArray[np.float64]:
+        """The potential energy of each digit [J]."""
+        s = np.maximum(stretch, 0.0)
+        elastic = np.minimum(s, cap)
+        d = q - previous
+        terms = 0.5 * self.k * elastic**2 + force * (s - elastic)
+        out = np.bincount(self.term_digit, terms, self.n_digits).astype(float)
+        out += np.bincount(self.spring_digit, 0.5 * self.spring_k * springs**2, self.n_digits)
+        out += np.bincount(self.coordinate_digit, 0.5 * self.friction * d**2, self.n_digits)
+        return out
+
+    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper):
+        """The minimizer, within the joint ranges, of the energy with linearized lengths.
+
+        The tendon and spring lengths are linearized at ``q``. The model is convex and
+        piecewise quadratic in the step (each term slack, elastic or yielded); an active-set
+        walk finds it: Newton's step for the present pieces, taken only up to the first point
+        where a term changes piece, until no term changes.
+        """
+        n = self.act.table.channels
+        R = np.vstack([jacobian[:n], jacobian[:n]])
+        S = jacobian[n:]
+        nq = len(q)
+        base_H = (S.T * self.spring_k) @ S + self.friction * np.eye(nq)
+        base_g = S.T @ (self.spring_k * springs) + self.friction * (q - previous)
+        step = np.zeros(nq)
+        for _ in range(60):
+            s = stretch + R @ step
+            taut = (s > 0.0) & (s < cap)
+            yielded = s >= cap
+            H = base_H + (R[taut].T * self.k) @ R[taut]
+            g = base_g + R[taut].T @ (self.k * stretch[taut]) + R[yielded].T @ force[yielded]
+            gradient = g + H @ step  # the model's gradient at the present step
+            at = q + step
+            free = ~(((at <= lower + 1e-12) & (gradient > 0))
+                     | ((at >= upper - 1e-12) & (gradient < 0)))
+            direction = np.zeros(nq)
+            if np.any(free):
+                Hf = H[np.ix_(free, free)]
+                try:
+                    direction[free] = -np.linalg.solve(Hf, gradient[free])
+                except np.linalg.LinAlgError:
+                    direction[free] = -np.linalg.lstsq(Hf, gradient[free], rcond=None)[0]
+            if np.abs(direction).max() < 1e-13:
+                break
+            rate = R @ direction
+            limits = [1.0]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                for edge in (0.0, cap):
+                    t = (edge - s) / rate
+                    crossing = np.isfinite(t) & (t > 1e-12) & (t < 1.0) & (
+                        np.sign(edge - s) == np.sign(rate))
+                    if np.any(crossing):
+                        limits.append(float(t[crossing].min()))
+            t = min(limits)
+            new = np.clip(q + step + t * direction, lower, upper) - q
+            if np.abs(new - step).max() < 1e-13:
+                break
+            step = new
+        return step
+
+    def solve(
+        self,
+        guess: NDArray[np.float64],
+        previous: NDArray[np.float64],
+        motor_x: NDArray[np.float64],
+        sma_y: NDArray[np.float64],
+        sma_force: NDArray[np.float64],
+        iterations: int = 60,
+        bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Equilibrium configuration [rad] and the 32 tendon tensions [N].
+
+        Gauss-Newton on the tendon lengths: each step exactly minimizes the energy with the
+        lengths linearized (so tendons going taut or slack within the step are accounted
+        for), then a backtracking line search on the true energy.
+
+        Args:
+            guess: Starting configuration [rad].
+            previous: The previous sample's configuration (friction anchor) [rad].
+            motor_x: Nut positions [m], motor channel order (15).
+            sma_y: Effective SMA contractions [m], SMA channel order (17).
+            sma_force: Tension each SMA wire holds [N] (17).
+            iterations: Gauss-Newton iterations at most.
+            bounds: Lower and upper bounds of the coordinates [rad] (default: the joint
+                ranges), e.g. with a grasped object's stops (:func:`object_stops`).
+        """
+        lower, upper = bounds if bounds is not None else (self.hand.lower, self.hand.upper)
+        act = self.act
+        zero = act.zero_length
+        n = len(zero)
+        stop = np.full(n, np.inf)
+        wire = np.full(n, np.inf)
+        force = np.zeros(n)
+        stop[act.motor_index] = zero[act.motor_index] - motor_x
+        stop[act.sma_index] = zero[act.sma_index]
+        wire[act.sma_index] = np.where(sma_y > 0.0, zero[act.sma_index] - sma_y, np.inf)
+        force[act.sma_index] = np.where(sma_y > 0.0, sma_force, 0.0)
+        forces = np.concatenate([np.zeros(n), force])
+        cap = np.concatenate([np.full(n, np.inf), force / self.k])
+        q = np.clip(np.array(guess, dtype=float), lower, upper)
+        stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
+        energy = self._energy(q, previous, stretch, springs, cap, forces)
+        active = np.ones(self.n_digits, dtype=bool)  # digits still converging
+        for _ in range(iterations):
+            step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper)
+            size = np.zeros(self.n_digits)
+            np.maximum.at(size, self.coordinate_digit, np.abs(step))
+            active &= size >= STEP_TOLERANCE
+            if not np.any(active):
+                break
+            alpha = np.zeros(self.n_digits)
+            pending = active.copy()
+            trial_alpha = 1.0
+            while np.any(pending) and trial_alpha >= 1e-4:
+                trial = np.clip(q + trial_alpha * step, lower, upper)
+                t_stretch, t_springs, _ = self._pieces(trial, (stop, wire), False)
+                t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
+                accept = pending & (t_energy <= energy + 1e-15)
+                alpha[accept] = trial_alpha
+                pending &= ~accept
+                trial_alpha *= 0.5
+            # a digit with no descent has converged to within the kinks' resolution
+            active &= alpha > 0.0
+            if not np.any(active):
+                break
+            trial = np.clip(q + alpha[self.coordinate_digit] * step, lower, upper)
+            moved = np.abs(trial - q).max()
+            q = trial
+            stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
+            energy = self._energy(q, previous, stretch, springs, cap, forces)
+            if moved < STEP_TOLERANCE:
+                break
+        s = np.maximum(stretch, 0.0)
+        tension = self.k * np.minimum(s, cap)
+        return q, tension[:n] + tension[n:]
