@@ -5,7 +5,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from cyjplan.model.generate import generated_files, stale_files
+from cyjplan.tendons.generate import generated_files, stale_files
 from cyjplan.model.spec import load_spec
 
 TABLE_DEG = {

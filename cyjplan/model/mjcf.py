@@ -155,7 +155,7 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
         return lines
 
     out = [
-        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`."
+        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.tendons.generate`."
         " Do not edit. -->",
         f'<mujoco model="{spec.name}">',
         '  <compiler angle="radian" autolimits="true"/>',

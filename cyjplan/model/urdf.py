@@ -68,7 +68,7 @@ def write_urdf(spec: HandSpec) -> str:
     """Return the URDF text of the hand; DIP joints carry ``<mimic>`` of their PIP (Eq. 1)."""
     parts = [
         '<?xml version="1.0"?>',
-        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`."
+        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.tendons.generate`."
         " Do not edit. -->",
         f'<robot name="{spec.name}">',
     ]

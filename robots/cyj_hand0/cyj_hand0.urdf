@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`. Do not edit. -->
+<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.tendons.generate`. Do not edit. -->
 <robot name="cyj_hand0">
   <link name="palm">
     <inertial>

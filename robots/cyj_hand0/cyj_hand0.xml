@@ -1,4 +1,4 @@
-<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`. Do not edit. -->
+<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.tendons.generate`. Do not edit. -->
 <mujoco model="cyj_hand0">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="implicitfast"/>
