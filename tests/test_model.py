@@ -5,8 +5,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from cyjplan.tendons.generate import generated_files, stale_files
 from cyjplan.model.spec import load_spec
+from cyjplan.tendons.generate import generated_files, stale_files
 
 TABLE_DEG = {
     "mcp_abd": (-15, 15),

@@ -9,9 +9,9 @@ import pytest
 import cyjplan
 from cyjplan.exceptions import InvalidInput
 from cyjplan.objects import load
-from cyjplan.tendons.actuation import Actuation
 from cyjplan.sim import SimSettings, build_scene
 from cyjplan.sim.scene import body_pose
+from cyjplan.tendons.actuation import Actuation
 
 
 @pytest.fixture(scope="module")

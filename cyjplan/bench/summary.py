@@ -87,9 +87,9 @@ def comparison(records: Sequence[Record], hand: Hand | None = None) -> tuple[Com
         records: The run's records.
         hand: The hand, for the fingertip load (default: :func:`cyjplan.load_hand`).
     """
-    from ..units import STANDARD_GRAVITY
     from ..gestures import COMBINATIONS
     from ..hand import load_hand
+    from ..units import STANDARD_GRAVITY
 
     kapandji = [r for r in records if r.kind == "kapandji"]
     gestures = [r for r in records if r.kind == "gesture" and r.name in COMBINATIONS]

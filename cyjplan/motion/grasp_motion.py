@@ -88,7 +88,7 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / hand.actuation.tendon_stiffness`` beyond contact: the
+    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
     tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
     within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
     """

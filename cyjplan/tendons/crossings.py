@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,8 +27,8 @@ from .routing import JointRouting, segment_lengths
 Crossing = tuple[str, JointRouting]
 
 
-def _frozen(values: Sequence[float] | Sequence[int], dtype: type) -> NDArray:
-    array = np.array(values, dtype=dtype)
+def _frozen(values: Sequence[float] | Sequence[int], dtype: type) -> NDArray[Any]:
+    array: NDArray[Any] = np.array(values, dtype=dtype)
     array.flags.writeable = False
     return array
 

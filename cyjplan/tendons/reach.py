@@ -14,6 +14,7 @@ wires hold :data:`SPRING_MARGIN` times the spring's torque.
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,11 +22,14 @@ from numpy.typing import NDArray
 from .actuation import Actuation, HandLike
 
 
-class Hand(HandLike):
+class Hand(HandLike, Protocol):
     """A hand with its actuation model (:class:`cyjplan.hand.Hand` is one)."""
 
     @property
+    def nv(self) -> int: ...  # noqa: D102
+    @property
     def actuation(self) -> Actuation: ...  # noqa: D102
+    def __hash__(self) -> int: ...  # noqa: D105
 
 SPRING_MARGIN = 2.0
 """A held SMA-only coordinate's wires pull with at least this many times its spring's torque."""

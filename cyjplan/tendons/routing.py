@@ -67,10 +67,11 @@ from ..exceptions import InvalidInput
 
 Side = Literal["flexor", "extensor"]
 SIDES: tuple[str, ...] = ("flexor", "extensor")
+Number = float | NDArray[np.float64]
 
 
 def segment_lengths(
-    L1: ArrayLike, L2: ArrayLike, base: ArrayLike, sign: ArrayLike, theta: ArrayLike
+    L1: Number, L2: Number, base: Number, sign: Number, theta: ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     r"""Eq. (9) and its derivative, vectorised: the one place the law is written.
 
@@ -98,8 +99,9 @@ def segment_lengths(
     alpha = base - sign * np.asarray(theta, dtype=float)
     product = np.multiply(L1, L2)
     squared = np.square(L1) + np.square(L2) - 2.0 * product * np.cos(alpha)
-    length = np.sqrt(np.maximum(squared, 0.0))
-    return length, -sign * product * np.sin(alpha) / length
+    length: NDArray[np.float64] = np.sqrt(np.maximum(squared, 0.0))
+    derivative: NDArray[np.float64] = -sign * product * np.sin(alpha) / length
+    return length, derivative
 
 
 @dataclass(frozen=True)
