@@ -62,7 +62,7 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..exceptions import InvalidInput, UnknownName
+from ..exceptions import UnknownName
 from ..model.spec import DIGITS, FINGERS, JOINT_NAMES
 from .actuation_spec import (
     Channel,
@@ -72,7 +72,7 @@ from .actuation_spec import (
     default_actuation_spec,
     joint_ranges,
 )
-from .crossings import Crossing, TendonTables
+from .crossings import Crossing, TendonTables, check_angles
 from .routing import JointRouting
 
 __all__ = [
@@ -164,13 +164,7 @@ def joint_angle_array(joint_angles: Mapping[str, float] | ArrayLike) -> NDArray[
             theta[JOINT_NAMES.index(name)] = value
     else:
         theta = np.array(joint_angles, dtype=float)
-        if theta.ndim == 0 or theta.shape[-1] != len(JOINT_NAMES):
-            raise InvalidInput(
-                f"joint angles must have shape (..., {len(JOINT_NAMES)}) in JOINT_NAMES order, "
-                f"got {theta.shape}"
-            )
-    if not np.all(np.isfinite(theta)):
-        raise InvalidInput("joint angles must be finite")
+    check_angles(theta)
     return theta
 
 

@@ -20,11 +20,26 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..exceptions import UnknownName
+from ..exceptions import InvalidInput, UnknownName
 from ..model.spec import JOINT_NAMES
 from .routing import JointRouting, segment_lengths
 
 Crossing = tuple[str, JointRouting]
+
+
+def check_angles(theta: NDArray[np.float64], order: str = "JOINT_NAMES") -> None:
+    """Check joint angles [rad] of shape ``(..., 21)`` (``order`` names the column order).
+
+    Raises:
+        InvalidInput: Wrong shape or non-finite values.
+    """
+    if theta.ndim == 0 or theta.shape[-1] != len(JOINT_NAMES):
+        raise InvalidInput(
+            f"joint angles must have shape (..., {len(JOINT_NAMES)}) in {order} order, "
+            f"got {theta.shape}"
+        )
+    if not np.all(np.isfinite(theta)):
+        raise InvalidInput("joint angles must be finite")
 
 
 def _frozen(values: Sequence[float] | Sequence[int], dtype: type) -> NDArray[Any]:

@@ -57,11 +57,11 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..exceptions import InvalidInput, ModelError, UnknownName
+from ..exceptions import ModelError, UnknownName
 from ..model.mjcf import SpatialTendon, TendonSite
 from ..model.spec import JOINT_NAMES, Box, Capsule, HandSpec, Joint
 from .actuation_spec import ActuationSpec, Channel, Spring, default_actuation_spec
-from .crossings import Crossing
+from .crossings import Crossing, check_angles
 
 _DEGENERATE = 0.25
 """A link direction whose projection into a joint's plane is shorter than this (its angle
@@ -394,13 +394,7 @@ class TendonModel:
     # ---- kinematics ---------------------------------------------------------------------------
     def _internal(self, theta: ArrayLike) -> NDArray[np.float64]:
         array = np.asarray(theta, dtype=float)
-        if array.ndim == 0 or array.shape[-1] != len(JOINT_NAMES):
-            raise InvalidInput(
-                f"joint angles must have shape (..., {len(JOINT_NAMES)}) in the spec's joint "
-                f"order, got {array.shape}"
-            )
-        if not np.all(np.isfinite(array)):
-            raise InvalidInput("joint angles must be finite")
+        check_angles(array, "the spec's joint")
         return array if self._identity else array[..., self._order]
 
     def _spec_columns(self, matrix: NDArray[np.float64]) -> NDArray[np.float64]:

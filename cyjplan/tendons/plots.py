@@ -16,6 +16,15 @@ from .channels import routing as routing_design
 from .routing import JointRouting
 
 
+def _panel(axes, degrees, values, fit, label: str, title: str, ylabel: str) -> None:
+    """One panel: ``values`` [mm] against the PIP angle [deg] and their linear ``fit``."""
+    axes.plot(degrees, values, color="red", label=label)
+    axes.plot(degrees, np.polyval(fit, degrees), color="black", lw=0.8,
+              label=f"fit: {fit[0]:.3f} mm/deg")
+    axes.set(title=title, xlabel="PIP angle [deg]", ylabel=ylabel)
+    axes.legend()
+
+
 def plot_tendon_routing(path: str | Path, routing: JointRouting | None = None) -> Path:
     """Write a PNG reproducing Fig. 9 (tendon length and moment arm vs PIP angle).
 
@@ -42,34 +51,10 @@ def plot_tendon_routing(path: str | Path, routing: JointRouting | None = None) -
     shortening = length[0] - length[-1]
 
     figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    left.plot(degrees, length, color="red", label="tendon length")
-    left.plot(
-        degrees,
-        np.polyval(length_fit, degrees),
-        color="black",
-        lw=0.8,
-        label=f"fit: {length_fit[0]:.3f} mm/deg",
-    )
-    left.set(
-        title=f"(a) length: shortens {shortening:.2f} mm over 0-110 deg",
-        xlabel="PIP angle [deg]",
-        ylabel="tendon length l [mm]",
-    )
-    left.legend()
-    right.plot(arm_degrees, arm, color="red", label="moment arm")
-    right.plot(
-        arm_degrees,
-        np.polyval(arm_fit, arm_degrees),
-        color="black",
-        lw=0.8,
-        label=f"fit: {arm_fit[0]:.3f} mm/deg",
-    )
-    right.set(
-        title="(b) moment arm h (Eq. 10), 0-90 deg",
-        xlabel="PIP angle [deg]",
-        ylabel="moment arm h [mm]",
-    )
-    right.legend()
+    _panel(left, degrees, length, length_fit, "tendon length",
+           f"(a) length: shortens {shortening:.2f} mm over 0-110 deg", "tendon length l [mm]")
+    _panel(right, arm_degrees, arm, arm_fit, "moment arm",
+           "(b) moment arm h (Eq. 10), 0-90 deg", "moment arm h [mm]")
     figure.suptitle(
         "Universal finger PIP flexor, Eq. (9)-(10): "
         f"L1={1e3 * routing.L1:.2f} L2={1e3 * routing.L2:.2f} R1={1e3 * routing.R1:.2f} "
