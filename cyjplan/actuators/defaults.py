@@ -3,8 +3,8 @@
 The ``[motor]`` and ``[sma]`` tables of ``robots/cyj_hand0/actuation.toml`` hold every
 default of :class:`~cyjplan.actuators.motor.MotorParams` and
 :class:`~cyjplan.actuators.sma_params.SmaParams`, with the unit in each key's name (SI
-already: [m], [s], [N], [V], [A], [ohm/m], [Pa], temperatures in [degC]). The file is read on
-the first call (never at import) and once.
+already: [m], [s], [N], [V], [A], [ohm/m], [Pa], temperatures in [degC]). The defaults are read
+on the first call (never at import) and once.
 """
 
 from __future__ import annotations
@@ -58,9 +58,8 @@ SMA_KEYS: Mapping[str, str] = MappingProxyType({
 """``SmaParams`` field -> key of the ``[sma]`` table."""
 
 
-@lru_cache(maxsize=8)
 def read_actuation_file(path: Path | None = None) -> Mapping[str, Any]:
-    """The parsed ``actuation.toml`` (default: the CYJ Hand-0's), read once per path.
+    """The parsed ``actuation.toml`` (default: the CYJ Hand-0's), read now.
 
     Raises:
         ModelError: The file is missing or not TOML.

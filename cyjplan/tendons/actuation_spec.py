@@ -276,7 +276,7 @@ def _crossings(name: str, raw: Mapping[str, str], routing: Mapping[str, JointRou
                ) -> tuple[Crossing, ...]:
     for design in raw.values():
         if design not in routing:
-            raise UnknownName(f"routing design (of {name})", design, tuple(routing))
+            raise UnknownName("routing design", design, tuple(routing))
     return tuple((joint, routing[design]) for joint, design in raw.items())
 
 
@@ -297,7 +297,7 @@ def _springs(raw: Mapping[str, Any], types: Mapping[str, Any],
     out = []
     for name, entry in raw.items():
         if entry["type"] not in types:
-            raise UnknownName(f"spring type (of {name})", entry["type"], tuple(types))
+            raise UnknownName("spring type", entry["type"], tuple(types))
         law = types[entry["type"]]
         out.append(Spring(name, _crossings(name, entry["crossings"], routing),
                           law["stiffness_n_per_m"], law["preload_n"]))
