@@ -15,7 +15,6 @@ import numpy as np
 
 from cyjplan.actuators.motor import MotorParams
 from cyjplan.actuators.sma import SmaParams, hold_duty, initial_state, sma_step, stroke
-from cyjplan.tendons.actuation import Actuation
 
 DWELL = 3.0  # [s] after the pre-shape
 SMA_TICK = 0.005  # [s]
@@ -33,7 +32,7 @@ class Timed:
 
 def rule_schedule(hand, motion, drop_flexors: bool = False):
     """``(schedule JSON mapping, trajectory on its clock)`` for a MotionSamples."""
-    actuation = Actuation(hand)
+    actuation = hand.actuation
     motor = MotorParams()
     sma = SmaParams()
     q = np.asarray(motion.q)

@@ -9,7 +9,6 @@ from cyjplan.actuators.sma import SmaParams, max_tension, stroke
 from cyjplan.actuators.sma import initial_state as sma_initial
 from cyjplan.grasp.planner import plan_grasp
 from cyjplan.motion import plan_motion
-from cyjplan.tendons.actuation import Actuation
 from cyjplan.tendons.channels import spring_torques
 from cyjplan.tendons.reach import (
     ANGLE_STEP,
@@ -23,7 +22,7 @@ from cyjplan.tendons.reach import (
 def _wire_and_spring(hand, j, angle):
     """Torques [N m] of the wires pulling coordinate j to ``angle``, and of its spring."""
     params = SmaParams()
-    zero = Actuation(hand).zero_length
+    zero = hand.actuation.zero_length
     q = hand.neutral()
     q[j] = angle
     lengths = hand.tendon_lengths(q)

@@ -11,7 +11,6 @@ from cyjplan.exceptions import InvalidInput
 from cyjplan.objects import load
 from cyjplan.sim import SimSettings, build_scene
 from cyjplan.sim.scene import body_pose
-from cyjplan.tendons.actuation import Actuation
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +34,7 @@ def test_tendon_lengths_are_the_tendon_model(hand, scene):
 
 def test_actuators_match_the_hardware(hand, scene):
     model = scene.model
-    zero = Actuation(hand).zero_length
+    zero = hand.actuation.zero_length
     assert np.allclose(scene.zero_lengths, zero)
     speed = cyjplan.actuators.MotorParams().speed
     for i, channel in enumerate(hand.channels):

@@ -44,21 +44,19 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidInput, NoSolutionFound, UnknownName
-from ..model.spec import DIGITS
-from ..units import STANDARD_GRAVITY
+from ..model.spec import DIGITS, FINGERS
+from ..units import DEG, STANDARD_GRAVITY
 from .allocation import solve_allocation
 from .statics import HandStatics, SmaStates, tension_bounds
 
-_DEG = math.pi / 180.0
-
 POWER_GRASP: Mapping[str, float] = MappingProxyType(
     {
-        **{f"{finger}_mcp": 30.0 * _DEG for finger in ("index", "middle", "ring", "little")},
-        **{f"{finger}_pip": 60.0 * _DEG for finger in ("index", "middle", "ring", "little")},
-        "thumb_cmc_abd": 30.5 * _DEG,
-        "thumb_cmc_flex": 50.7 * _DEG,
-        "thumb_mcp": 46.2 * _DEG,
-        "thumb_ip": 59.2 * _DEG,
+        **{f"{finger}_mcp": 30.0 * DEG for finger in FINGERS},
+        **{f"{finger}_pip": 60.0 * DEG for finger in FINGERS},
+        "thumb_cmc_abd": 30.5 * DEG,
+        "thumb_cmc_flex": 50.7 * DEG,
+        "thumb_mcp": 46.2 * DEG,
+        "thumb_ip": 59.2 * DEG,
     }
 )
 """Joint angles [rad] of the power grasp :func:`hand_capacity` evaluates (joints not named 0,
