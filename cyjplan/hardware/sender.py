@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
+from ..tendons.actuation_spec import default_actuation_spec
 from .controller import Controller
 from .events import EventStream, encode_events, events_from_document
 from .link import BAUDRATE, Link, LinkStats, SerialPort
@@ -162,7 +163,7 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
             )
     stream = encode_events(events_from_document(document, pins))
     meta = document.get("meta", {}) or {}
-    pwm_period = float(meta.get("sma_pwm_period", hand.actuation.pwm_period))
+    pwm_period = float(meta.get("sma_pwm_period", default_actuation_spec().pwm_period))
     if not PWM_PERIOD_RANGE[0] <= round(pwm_period * 1000) <= PWM_PERIOD_RANGE[1]:
         raise InvalidInput(f"meta.sma_pwm_period {pwm_period!r} s is outside the firmware's "
                            f"{PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")

@@ -58,6 +58,7 @@ from .actuation_spec import ActuationSpec, Channel, Spring
 from .crossings import CrossingTable
 from .equilibrium import Equilibrium
 from .model import TendonModel
+from .routing import JointRouting
 
 
 class HandLike(Protocol):
@@ -245,6 +246,11 @@ class Actuation:
     def equilibrium(self) -> Equilibrium:
         """The quasi-static equilibrium solver of this actuation (tendons and springs)."""
         return Equilibrium(self)
+
+    @property
+    def routing(self) -> Mapping[str, JointRouting]:
+        """The routing designs by name (distances in [m]); Eq. (9) is ``segment_lengths``."""
+        return self.spec.routing
 
     @property
     def springs(self) -> tuple[Spring, ...]:
