@@ -41,8 +41,8 @@ class Hand:
             collision pairs that can touch (adjacent links excluded).
         urdf_path: The URDF the model was built from.
         mjcf_path: The matching MuJoCo model.
-        actuation_spec: The actuator side (``actuation.toml``): channels and routing, springs,
-            tendon, motor and SMA modules, pin map, PWM period.
+        actuation_spec: The actuator side (default: ``robots/cyj_hand0/actuation.toml``):
+            channels and routing, springs, tendon, motor and SMA modules, pin map, PWM period.
     """
 
     def __init__(
@@ -54,7 +54,7 @@ class Hand:
         actuation_spec: ActuationSpec | None = None,
     ):
         self.spec = spec
-        self.actuation_spec = actuation_spec
+        self.actuation_spec = actuation_spec or default_actuation_spec()
         self.coupled = coupled
         self.urdf_path = urdf_path
         self.mjcf_path = mjcf_path
