@@ -22,7 +22,6 @@ FINGERS = ("index", "middle", "ring", "little")
 
 def calibration_q(hand, finger):
     posture = OVERLOAD_CALIBRATION_POSTURE
-    assert posture["dip"] == pytest.approx(hand.spec.coupling_k * posture["pip"], abs=1e-4)
     return hand.q_from_joints({f"{finger}_mcp": posture["mcp"], f"{finger}_pip": posture["pip"]})
 
 

@@ -107,8 +107,7 @@ def _calibration_statics(force: float):
     """
     t2 = OVERLOAD_CALIBRATION_POSTURE["mcp"]
     t3 = OVERLOAD_CALIBRATION_POSTURE["pip"]
-    t4 = OVERLOAD_CALIBRATION_POSTURE["dip"]
-    assert t4 == pytest.approx(K * t3)
+    t4 = K * t3  # DIP = k PIP
     theta = {"index_mcp": t2, "index_pip": t3, "index_dip": t4}
     columns = [JOINT_NAMES.index(f"index_{j}") for j in ("mcp", "pip", "dip")]
     rows = [channel_names().index(f"index_flex_{p}") for p in ("proximal", "middle", "distal")]

@@ -52,9 +52,11 @@ FINGERTIP_HELD_FORCE = 1.2 * STANDARD_GRAVITY
 OVERLOAD_CALIBRATION_POSTURE: dict[str, float] = {
     "mcp": math.radians(30.0),
     "pip": math.radians(60.0),
-    "dip": 0.6667 * math.radians(60.0),
 }
-"""Universal-finger joint angles in [rad] at which :data:`OVERLOAD_TENSION` is calibrated."""
+"""Universal-finger joint angles in [rad] at which :data:`OVERLOAD_TENSION` is calibrated.
+
+The DIP follows the PIP through the coupling, DIP = k PIP (``hand.toml`` ``coupling_k``,
+about 2/3: 40 deg here)."""
 
 
 @dataclass(frozen=True)
