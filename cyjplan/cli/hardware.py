@@ -10,6 +10,7 @@ import typer
 from rich.table import Table
 
 from ..hand import load_hand
+from ..hardware.link import BAUDRATE
 from .common import console
 
 #: The motor command in the two low bits of a channel's telemetry state.
@@ -23,7 +24,7 @@ def send_command(
     schedule: Path = typer.Argument(..., help="Schedule JSON (docs/schedule-format.md)."),
     port: str = typer.Option("/dev/ttyACM0", "--port", help="Serial port of the Arduino Mega."),
     dry_run: bool = typer.Option(False, "--dry-run", help="Validate and encode; send nothing."),
-    baud: int = typer.Option(115200, "--baud", help="Link speed [bit/s]."),
+    baud: int = typer.Option(BAUDRATE, "--baud", help="Link speed [bit/s]."),
     check_positions: bool = typer.Option(
         True, "--check-positions/--no-check-positions",
         help="Let the device refuse if its motor positions differ from the schedule's start."),

@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from ..exceptions import InvalidInput
+from ..units import STANDARD_GRAVITY
 from .contact_model import (
     ContactOptions,
     ContactShape,
@@ -32,9 +33,6 @@ from .contact_model import (
     primitive_sets,
 )
 from .wrench_space import l1_epsilon, linf_epsilon, positive_span_margin
-
-#: Standard gravity [m/s^2].
-STANDARD_GRAVITY = 9.80665
 
 
 class Epsilon(NamedTuple):

@@ -18,13 +18,13 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
+from ..tendons.actuation_spec import default_actuation_spec
 from .controller import Controller
 from .events import EventStream, encode_events, events_from_document
-from .link import Link, LinkStats, SerialPort
+from .link import BAUDRATE, Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
 from .pinmap import N_MOTORS, ChannelPins, hand_pin_map, pin_map_hash
 
-DEFAULT_PWM_PERIOD = 0.255  # [s], when meta.sma_pwm_period is absent: duty k/255 = k ms on
 SAFETY_FLAGS = Flag.MOTOR_LIMIT | Flag.SMA_LOCKOUT | Flag.REFUSED_EVENT
 PWM_PERIOD_RANGE = (10, 255)  # [ms], docs/protocol.md 4.3
 QUERY_PERIOD = 0.1  # [s]
@@ -163,7 +163,7 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
             )
     stream = encode_events(events_from_document(document, pins))
     meta = document.get("meta", {}) or {}
-    pwm_period = float(meta.get("sma_pwm_period", DEFAULT_PWM_PERIOD))
+    pwm_period = float(meta.get("sma_pwm_period", default_actuation_spec().pwm_period))
     if not PWM_PERIOD_RANGE[0] <= round(pwm_period * 1000) <= PWM_PERIOD_RANGE[1]:
         raise InvalidInput(f"meta.sma_pwm_period {pwm_period!r} s is outside the firmware's "
                            f"{PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")
@@ -178,7 +178,7 @@ def send(
     port: str | SerialPort,
     *,
     hand: Any = None,
-    baudrate: int = 115200,
+    baudrate: int = BAUDRATE,
     dry_run: bool = False,
     on_progress: Callable[[Progress], None] | None = None,
     on_telemetry: Callable[[Telemetry], None] | None = None,
@@ -235,7 +235,7 @@ def _send_prepared(
     prepared: PreparedSchedule,
     port: str | SerialPort,
     *,
-    baudrate: int = 115200,
+    baudrate: int = BAUDRATE,
     on_progress: Callable[[Progress], None] | None = None,
     on_telemetry: Callable[[Telemetry], None] | None = None,
     telemetry_period: float = 0.1,

@@ -119,7 +119,7 @@ def write_mjcf(spec: HandSpec, tendons: Sequence[SpatialTendon] = ()) -> str:
     """
     tree = _BodyTree(spec, tendons)
     out = [
-        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.model.generate`."
+        "<!-- Generated from robots/cyj_hand0/hand.toml by `python -m cyjplan.tendons.generate`."
         " Do not edit. -->",
         f'<mujoco model="{spec.name}">',
         '  <compiler angle="radian" autolimits="true"/>',

@@ -6,13 +6,13 @@ Units: [m], [rad], [s], [N], [kg].
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..exceptions import InvalidInput
-from ..schedule.actuation import TENDON_STIFFNESS
+from ..tendons.channels import tendon_stiffness
+from ..units import STANDARD_GRAVITY
 
-STANDARD_GRAVITY = 9.80665
-"""Standard gravity [m/s^2]: the scene's gravity and the test's."""
+__all__ = ["STANDARD_GRAVITY", "SimSettings"]
 
 
 @dataclass(frozen=True)
@@ -52,7 +52,7 @@ class SimSettings:
 
     timestep: float = 0.003
     control_period: float = 0.021
-    tendon_stiffness: float = TENDON_STIFFNESS
+    tendon_stiffness: float = field(default_factory=tendon_stiffness)
     tendon_damping: float = 5.0
     joint_friction: float = 0.03
     lateral_friction: float = 0.005

@@ -19,14 +19,14 @@ Tendon lengths in MuJoCo equal ``hand.tendon_lengths(q)`` (the tendon model's te
 setpoints are computed with the tendon model.
 
 **Zero lengths and tendon stiffness** are the schedule compiler's
-(:class:`cyjplan.schedule.actuation.Actuation`, one source): a motor's setpoint starts at the
+(:class:`cyjplan.tendons.actuation.Actuation`, one source): a motor's setpoint starts at the
 tendon's length at the open hand (the nut fully paid out, motor position 0); an SMA module's
 tendon may be at most :math:`\ell_0 - \max(y, 0)` long, :math:`y` the thermal model's stroke
 (contraction positive) and :math:`\ell_0` its zero length (the longest length over the joint
 ranges for an extensor or a pair, so that a cold module never holds its antagonist back; for a
 module working against a return spring, the open hand's length less the spring's stretch, so
 that the cold module's end stop holds the open hand). Every actuated tendon stretches as
-:data:`~cyjplan.schedule.actuation.TENDON_STIFFNESS` (35 kN/m).
+``hand.actuation.tendon_stiffness`` (35 kN/m).
 
 Units: [m], [s], [N].
 """
@@ -39,7 +39,7 @@ import numpy as np
 
 from ..actuators.motor import MotorParams
 from ..hand import Hand
-from ..schedule.actuation import Actuation
+from ..tendons.actuation import Actuation
 from .settings import SimSettings
 
 

@@ -1,7 +1,7 @@
 """The paper's Fig. 9 from the chosen routing (matplotlib is imported only inside the function).
 
 :func:`plot_tendon_routing` draws the universal finger's PIP flexor (the middle-phalanx
-flexor, :data:`~cyjplan.tendons.channels.FLEXOR_MAIN`): (a) tendon length against PIP
+flexor, ``flexor_main`` of ``actuation.toml`` ``[routing]``): (a) tendon length against PIP
 angle over 0-110 deg with a fitted straight line, (b) moment arm against PIP angle over
 0-90 deg with a fitted straight line.
 """
@@ -9,24 +9,33 @@ angle over 0-110 deg with a fitted straight line, (b) moment arm against PIP ang
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from .channels import FLEXOR_MAIN
+from .channels import routing as routing_design
 from .routing import JointRouting
 
 
-def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -> Path:
+def _panel(axes, degrees, values, fit, label: str, title: str, ylabel: str) -> None:
+    """One panel: ``values`` [mm] against the PIP angle [deg] and their linear ``fit``."""
+    axes.plot(degrees, values, color="red", label=label)
+    axes.plot(degrees, np.polyval(fit, degrees), color="black", lw=0.8,
+              label=f"fit: {fit[0]:.3f} mm/deg")
+    axes.set(title=title, xlabel="PIP angle [deg]", ylabel=ylabel)
+    axes.legend()
+
+
+def plot_tendon_routing(path: str | Path, routing: JointRouting | None = None) -> Path:
     """Write a PNG reproducing Fig. 9 (tendon length and moment arm vs PIP angle).
 
     Args:
         path: Output file (PNG).
-        routing: The routing to draw (default: the PIP flexor).
+        routing: The routing to draw (default: the PIP flexor, ``flexor_main``).
 
     Returns:
         The path written.
     """
+    routing = routing or routing_design("flexor_main")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -42,20 +51,10 @@ def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -
     shortening = length[0] - length[-1]
 
     figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    _with_fit(left, degrees, length, "tendon length", length_fit)
-    left.set(
-        title=f"(a) length: shortens {shortening:.2f} mm over 0-110 deg",
-        xlabel="PIP angle [deg]",
-        ylabel="tendon length l [mm]",
-    )
-    left.legend()
-    _with_fit(right, arm_degrees, arm, "moment arm", arm_fit)
-    right.set(
-        title="(b) moment arm h (Eq. 10), 0-90 deg",
-        xlabel="PIP angle [deg]",
-        ylabel="moment arm h [mm]",
-    )
-    right.legend()
+    _panel(left, degrees, length, length_fit, "tendon length",
+           f"(a) length: shortens {shortening:.2f} mm over 0-110 deg", "tendon length l [mm]")
+    _panel(right, arm_degrees, arm, arm_fit, "moment arm",
+           "(b) moment arm h (Eq. 10), 0-90 deg", "moment arm h [mm]")
     figure.suptitle(
         "Universal finger PIP flexor, Eq. (9)-(10): "
         f"L1={1e3 * routing.L1:.2f} L2={1e3 * routing.L2:.2f} R1={1e3 * routing.R1:.2f} "
@@ -66,11 +65,3 @@ def plot_tendon_routing(path: str | Path, routing: JointRouting = FLEXOR_MAIN) -
     figure.savefig(output, dpi=110)
     plt.close(figure)
     return output
-
-
-def _with_fit(axes: Any, degrees: np.ndarray, values: np.ndarray, label: str,
-              fit: np.ndarray) -> None:
-    """A curve [mm] against the angle [deg], with its fitted straight line (slope in mm/deg)."""
-    axes.plot(degrees, values, color="red", label=label)
-    axes.plot(degrees, np.polyval(fit, degrees), color="black", lw=0.8,
-              label=f"fit: {fit[0]:.3f} mm/deg")
