@@ -47,7 +47,7 @@ def measure(hand, name: str, trajectory, repeat: int) -> dict:
     return {
         "name": name, "median": median, "p95": p95, "check": check * 1e3,
         "events": len(schedule.events), "duration": schedule.duration,
-        "ratio": schedule.makespan["ratio"], "phase_ratio": schedule.makespan["phase_ratio"],
+        "ratio": schedule.makespan.ratio, "phase_ratio": schedule.makespan.phase_ratio,
         "error": float(np.degrees(report.max_error)), "valid": not violations,
         "passed": report.passed,
         "rules": sorted({v.rule for v in violations}),

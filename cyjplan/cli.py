@@ -123,7 +123,7 @@ def demo(
         f"holds up to {grasp.max_object_mass:.2f} kg in all 6 gravity directions"
     )
     console.print(f"wrote {render_grasp(hand, bottle, grasp, out / 'grasp.png')}")
-    phases = list(dict.fromkeys(p.split(":")[0] for p in motion.phases))
+    phases = list(dict.fromkeys(p.phase.value for p in motion.phases))
     console.print(f"motion: {len(motion.times)} collision-checked samples, {' -> '.join(phases)}")
     try:
         schedule = compile_schedule(hand, Trajectory.from_samples(motion))
@@ -418,10 +418,10 @@ def _schedule_report(hand: Hand, schedule, executed) -> Table:
     table.add_column("value", justify="right")
     table.add_row("events", str(len(schedule.events)))
     table.add_row("duration \\[s]", f"{schedule.duration:.3f}")
-    if makespan:
-        table.add_row("lower bound \\[s]", f"{makespan['lower_bound']:.3f}")
-        table.add_row("makespan / lower bound", f"{makespan['ratio']:.3f}")
-        table.add_row("makespan / phase lower bound", f"{makespan['phase_ratio']:.3f}")
+    if makespan is not None:
+        table.add_row("lower bound \\[s]", f"{makespan.lower_bound:.3f}")
+        table.add_row("makespan / lower bound", f"{makespan.ratio:.3f}")
+        table.add_row("makespan / phase lower bound", f"{makespan.phase_ratio:.3f}")
     if schedule.target is not None:
         report = verify_executed(hand, schedule, executed=executed)
         table.add_row("executed final error, max \\[deg]",

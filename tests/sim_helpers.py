@@ -15,6 +15,7 @@ import numpy as np
 
 from cyjplan.actuators.motor import MotorParams
 from cyjplan.actuators.sma import SmaParams, hold_duty, initial_state, sma_step, stroke
+from cyjplan.motion import Phase
 from cyjplan.schedule.actuation import Actuation
 
 DWELL = 3.0  # [s] after the pre-shape
@@ -47,13 +48,14 @@ def rule_schedule(hand, motion, drop_flexors: bool = False):
     events = []
     for i in range(1, len(q)):
         start = times[-1]
-        if motion.phases[i - 1] == "preshape" and motion.phases[i] != "preshape":
+        if motion.phases[i - 1].phase is Phase.PRESHAPE and (
+                motion.phases[i].phase is not Phase.PRESHAPE):
             start += DWELL
             times.append(start)
             rows.append(i - 1)
         delta = slack[i] - slack[i - 1]
-        if motion.phases[i] == "squeeze":
-            count = sum(p == "squeeze" for p in motion.phases)
+        if motion.phases[i].phase is Phase.SQUEEZE:
+            count = sum(p.phase is Phase.SQUEEZE for p in motion.phases)
             pulling = [j for j in motors if delta[j] > 0]
             delta[pulling] += SQUEEZE_TAKE_UP / count
         runs = np.abs(delta[motors]) / motor.speed
@@ -66,7 +68,7 @@ def rule_schedule(hand, motion, drop_flexors: bool = False):
         rows.append(i)
     times = np.array(times)
     q, wrist, slack = q[rows], wrist[rows], slack[rows]
-    phases = tuple(motion.phases[i] for i in rows)
+    phases = tuple(str(motion.phases[i]) for i in rows)
     # SMA: bang-bang on the thermal model along the timeline
     end = times[-1]
     ticks = np.arange(0.0, end + SMA_TICK, SMA_TICK)

@@ -26,7 +26,7 @@ def test_motion_of_a_grasp(hand, posture):
     obj = load(template.object)
     grasp, motion = plan_grasp_motion(hand, obj, template.id)
     # Phases appear in order, each at least once.
-    kinds = [phase.split(":")[0] for phase in motion.phases]
+    kinds = [label.phase.value for label in motion.phases]
     order = [PHASES.index(k) for k in kinds]
     assert order == sorted(order) and set(kinds) == set(PHASES)
     assert np.all(np.diff(motion.times) > 0)
@@ -68,7 +68,7 @@ def test_motion_refuses_a_grasp_it_cannot_reach(hand):
 def test_the_hook_comes_in_open_and_curls_round_the_bar(hand):
     obj = load("mug")
     grasp, motion = plan_grasp_motion(hand, obj, "schlesinger/hook")
-    kinds = [phase.split(":")[0] for phase in motion.phases]
+    kinds = [label.phase.value for label in motion.phases]
     entry = max(i for i, k in enumerate(kinds) if k == "approach")
     pip = [hand.q_names.index(f"{d}_pip") for d in ("index", "middle")]
     # it arrives with the hook opened, and the wrist moves on while the fingers curl
@@ -114,7 +114,7 @@ def test_wires_take_their_grasp_angles_before_the_approach(hand):
     from cyjplan.tendons.reach import sma_coordinates
 
     grasp, motion = plan_grasp_motion(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
-    kinds = [phase.split(":")[0] for phase in motion.phases]
+    kinds = [label.phase.value for label in motion.phases]
     sma = sma_coordinates(hand)
     start = kinds.index("approach")
     end = max(i for i, k in enumerate(kinds) if k == "close")

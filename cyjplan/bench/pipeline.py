@@ -81,15 +81,15 @@ def _schedule(hand: Hand, trajectory: Any, run: _Run) -> tuple[Any, str]:
     with run.step("schedule"):
         schedule = compile_schedule(hand, trajectory)
         makespan = schedule.makespan
-        run.fields["makespan_ratio"] = makespan.get("ratio")
+        run.fields["makespan_ratio"] = makespan.ratio if makespan else None
         executed = reconstruct(hand, schedule)
         violations = validate_schedule(hand, schedule, executed=executed)
         report = verify_executed(hand, schedule, executed=executed)
     run.fields["schedule"] = {
         "events": len(schedule.events),
         "duration": schedule.duration,
-        "lower_bound": makespan.get("lower_bound"),
-        "phase_ratio": makespan.get("phase_ratio"),
+        "lower_bound": makespan.lower_bound if makespan else None,
+        "phase_ratio": makespan.phase_ratio if makespan else None,
         "violations": sorted({v.rule for v in violations}),
         "executed_passed": report.passed,
         "executed_error": report.max_error,

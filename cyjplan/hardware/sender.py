@@ -24,7 +24,6 @@ from .link import Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
 from .pinmap import N_MOTORS, ChannelPins, hand_pin_map, pin_map_hash
 
-DEFAULT_PWM_PERIOD = 0.255  # [s], when meta.sma_pwm_period is absent: duty k/255 = k ms on
 SAFETY_FLAGS = Flag.MOTOR_LIMIT | Flag.SMA_LOCKOUT | Flag.REFUSED_EVENT
 PWM_PERIOD_RANGE = (10, 255)  # [ms], docs/protocol.md 4.3
 QUERY_PERIOD = 0.1  # [s]
@@ -64,9 +63,9 @@ class PreparedSchedule:
     Attributes:
         stream: The event stream.
         pins: The pin map in link order.
-        pwm_period: SMA PWM period, in [s] (``meta.sma_pwm_period``).
+        pwm_period: SMA PWM period, in [s] (``Schedule.sma_pwm_period``).
         start_positions: Motor positions the schedule starts from, in [m]
-            (``meta.initial.motor_position``, default 0).
+            (``Schedule.initial``, default 0).
         document: The schedule's JSON document.
     """
 
@@ -123,17 +122,18 @@ def _document(schedule: Any) -> dict[str, Any]:
 
 
 def validate(schedule: Any, hand: Any = None) -> None:
-    """Refuse an unsafe schedule: the schedule side's validator, ``Schedule.check``.
+    """Refuse an unsafe schedule: the schedule side's validator, ``check_schedule``.
 
     Raises:
         UnsafeSchedule: ``cyjplan.schedule.validate_schedule`` found violations.
         ScheduleFormatError: The document is not a schedule.
     """
-    from ..schedule import Schedule
+    from ..hand import load_hand
+    from ..schedule import Schedule, check_schedule
 
     if not isinstance(schedule, Schedule):
         schedule = Schedule.from_dict(_document(schedule))
-    schedule.check(hand)
+    check_schedule(hand if hand is not None else load_hand(), schedule)
 
 
 def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedSchedule:
@@ -162,14 +162,14 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
                 "(cyjplan.schedule.PIN_MAP); recompile the schedule for this pin map"
             )
     stream = encode_events(events_from_document(document, pins))
-    meta = document.get("meta", {}) or {}
-    pwm_period = float(meta.get("sma_pwm_period", DEFAULT_PWM_PERIOD))
+    from ..schedule import Schedule
+
+    parsed = schedule if isinstance(schedule, Schedule) else Schedule.from_dict(document)
+    pwm_period = parsed.sma_pwm_period
     if not PWM_PERIOD_RANGE[0] <= round(pwm_period * 1000) <= PWM_PERIOD_RANGE[1]:
-        raise InvalidInput(f"meta.sma_pwm_period {pwm_period!r} s is outside the firmware's "
+        raise InvalidInput(f"sma_pwm_period {pwm_period!r} s is outside the firmware's "
                            f"{PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")
-    initial = meta.get("initial", {}) or {}
-    starts = initial.get("motor_position", {}) or {}
-    start_positions = tuple(float(starts.get(channel.name, 0.0)) for channel in pins[:N_MOTORS])
+    start_positions = tuple(parsed.initial.position(channel.name) for channel in pins[:N_MOTORS])
     return PreparedSchedule(stream, pins, pwm_period, start_positions, document)
 
 

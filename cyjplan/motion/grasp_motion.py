@@ -18,8 +18,6 @@ at any sample.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pinocchio as pin
 from scipy.optimize import nnls
@@ -46,6 +44,8 @@ from ..tendons.reach import (
     sma_pair_coordinates,
 )
 from .hook_entry import hook_entry
+from .phase import PhaseLabel
+from .plan import Plan
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
 LIFT = 0.10  # [m]
@@ -59,14 +59,8 @@ CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
 
 
-@dataclass(frozen=True)
-class MotionSamples:
-    """The sampled motion: times [s], q (n, nq) [rad], wrist (n, 4, 4), phase labels."""
-
-    times: np.ndarray
-    q: np.ndarray
-    wrist: np.ndarray
-    phases: tuple[str, ...]
+MotionSamples = Plan
+"""The motion's old type name: :func:`plan_motion` returns a :class:`~cyjplan.motion.Plan`."""
 
 
 def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: str):
@@ -111,7 +105,7 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     return np.clip(out, lower, upper)
 
 
-def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSamples:
+def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
     """Plan the grasp's motion (see the module docstring).
 
     The approach is made along the posture family's direction (or that direction tilted by 30
@@ -129,6 +123,10 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
         hand: The hand.
         obj: The object (a catalog name or the :class:`~cyjplan.objects.GraspObject`).
         grasp: A grasp of it from :func:`cyjplan.plan_grasp`.
+
+    Returns:
+        The motion: the collision-checked samples with nominal times [s], the wrist in the
+        object's initial frame, a :class:`~cyjplan.motion.PhaseLabel` each.
 
     Raises:
         NoSolutionFound: No collision-free motion was found (the message says where).
@@ -154,11 +152,12 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> MotionSampl
     if failure:
         raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
     times = np.cumsum([dt for *_, dt in samples])
-    return MotionSamples(
+    return Plan(
         times=times,
         q=np.array([s[0] for s in samples]),
+        phases=tuple(PhaseLabel.parse(s[2]) for s in samples),
         wrist=np.array([s[1].homogeneous for s in samples]),
-        phases=tuple(s[2] for s in samples),
+        q_names=hand.q_names,
     )
 
 
@@ -439,7 +438,7 @@ class _Checker:
 
 def plan_grasp_motion(
     hand: Hand, obj: GraspObject | str, posture: str, attempts: int = 4
-) -> tuple[Grasp, MotionSamples]:
+) -> tuple[Grasp, Plan]:
     """Plan a grasp and its motion, trying grasp seeds until the motion is collision-free.
 
     Args:

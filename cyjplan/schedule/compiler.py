@@ -36,7 +36,7 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
-   ``meta.duration`` (as the firmware does after the last event).
+   ``Schedule.duration`` (as the firmware does after the last event).
 
 The makespan is reported against a lower bound that no schedule of this trajectory can beat:
 the phases' fixed durations plus the largest, over channels, of a motor's total travel over
@@ -58,13 +58,15 @@ from numpy.typing import NDArray
 from ..actuators.sma import heating_time, initial_state, max_tension
 from ..exceptions import InvalidInput, Unreachable
 from ..hand import Hand
-from ..motion.trajectory import Trajectory
+from ..motion.interpolation import interpolate
+from ..motion.phase import Phase, PhaseLabel
+from ..motion.plan import Plan
 from .actuation import Actuation
-from .format import HAND, VERSION, Event, Schedule, ScheduleChannel
+from .format import HAND, PWM_PERIOD, Event, Schedule, ScheduleChannel
 from .motor_control import track
 from .pins import PIN_MAP
+from .records import InitialState, Makespan, PhaseWindow, Timing
 from .sma_control import (
-    DUTY_LEVELS,
     DutyPlan,
     heat_target,
     heating_threshold,
@@ -94,10 +96,6 @@ UNREACHABLE_ANGLE = np.radians(2.0)
 ASSIST_MIN_RISE = 0.5e-3
 """An extensor assists an extension only if it takes up at least this much tendon [m]."""
 
-PWM_PERIOD = 0.255
-"""SMA software-PWM period the schedule is planned for [s]: 255 ticks of 1 ms, so a duty
-k / 255 is exactly k ticks high per period."""
-
 TIMINGS = ("async", "sync")
 
 CLOCK_CLEARANCE = 0.5e-3
@@ -109,7 +107,7 @@ clear as the trajectory itself), in [m]: the executed path deviates a little fro
 class _Block:
     """One phase of the trajectory: a run of path-point intervals."""
 
-    phase: str
+    phase: PhaseLabel
     first: int  # first interval index
     last: int  # one past the last interval index
     static: bool
@@ -150,11 +148,7 @@ def _assist(exact: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-def _as_trajectory(trajectory: Any) -> Trajectory:
-    return Trajectory.from_samples(trajectory)
-
-
-def _path_points(tr: Trajectory) -> tuple[NDArray[np.float64], NDArray[np.int64],
+def _path_points(tr: Plan) -> tuple[NDArray[np.float64], NDArray[np.int64],
                                           NDArray[np.int64], NDArray[np.float64]]:
     """Points, the sample each point interval comes from, sample -> point, nominal dt."""
     qs = [tr.q[0]]
@@ -175,7 +169,7 @@ def _path_points(tr: Trajectory) -> tuple[NDArray[np.float64], NDArray[np.int64]
 
 
 class _Compiler:
-    def __init__(self, hand: Hand, tr: Trajectory, act: Actuation, tolerance: float,
+    def __init__(self, hand: Hand, tr: Plan, act: Actuation, tolerance: float,
                  extensor_assist: bool, check_collisions: bool, timing: str):
         self.hand, self.tr, self.act = hand, tr, act
         self.tolerance = tolerance
@@ -332,7 +326,7 @@ class _Compiler:
                     least - wanted,
                 )
 
-    def _phase_of(self, point: int) -> str:
+    def _phase_of(self, point: int) -> PhaseLabel:
         for block in self.blocks:
             if block.first < point <= block.last:
                 return block.phase
@@ -341,7 +335,8 @@ class _Compiler:
     def _blocks(self) -> None:
         tr = self.tr
         blocks: list[_Block] = [
-            _Block("ready", 0, 1, True, False, np.zeros(1, dtype=np.int64), "sync")
+            _Block(PhaseLabel(Phase.READY), 0, 1, True, False, np.zeros(1, dtype=np.int64),
+                   "sync")
         ]
         motor_moves = np.abs(np.diff(self.X, axis=0)).max(axis=1) > 1e-9
         joint_moves = np.abs(np.diff(self.q, axis=0)).max(axis=1) > 1e-12
@@ -359,7 +354,7 @@ class _Compiler:
                      if static else np.zeros(last - first, dtype=np.int64))
             # digits that close in one phase meet the object together (a pinch pushes a light
             # object over if one side arrives first)
-            together = span.phase.startswith("close:") and "+" in span.phase
+            together = span.phase.phase is Phase.CLOSE and span.phase.together
             mode = "sync" if static or wrist or together else "async"
             blocks.append(_Block(span.phase, first, last, static, wrist, fixed, mode))
         self.blocks = blocks
@@ -477,19 +472,18 @@ class _Compiler:
         return timelines
 
     # ---- collision check of the planned path -------------------------------------------------
-    def _planned_at(self, timelines: dict[str, _Timeline], t: float) -> NDArray[np.float64]:
+    def _planned_paths(self, timelines: dict[str, _Timeline]
+                       ) -> dict[tuple[int, ...], tuple[NDArray[np.int64], NDArray[np.float64]]]:
+        """Per clock: its coordinates, and its knot times [ms] with their values [rad]."""
+        return {coordinates: (timelines[c].times, self.q[timelines[c].points][:, list(coordinates)])
+                for c, coordinates in self.clocks.items()}
+
+    def _planned_at(self, paths: dict[tuple[int, ...], tuple[NDArray[np.int64],
+                                                                NDArray[np.float64]]],
+                    t: float) -> NDArray[np.float64]:
         q = self.q[0].copy()
-        for clock, coordinates in self.clocks.items():
-            line = timelines[clock]
-            columns = list(coordinates)
-            i = int(np.searchsorted(line.times, t, side="right")) - 1
-            i = min(max(i, 0), len(line.times) - 1)
-            if i == len(line.times) - 1 or line.times[i + 1] == line.times[i]:
-                q[columns] = self.q[line.points[i], columns]
-                continue
-            s = (t - line.times[i]) / (line.times[i + 1] - line.times[i])
-            a, b = self.q[line.points[i], columns], self.q[line.points[i + 1], columns]
-            q[columns] = (1 - s) * a + s * b
+        for coordinates, (times, values) in paths.items():
+            q[list(coordinates)] = interpolate(times, values, t)
         return q
 
     def _own_distance(self, point: int) -> float:
@@ -517,8 +511,9 @@ class _Compiler:
             stamps = sorted({int(t) for c in moving for t in timelines[c].times
                              if block.start <= t <= block.end})
             last = None
+            paths = self._planned_paths(timelines)
             for i, t in enumerate(stamps):
-                q = self._planned_at(timelines, t)
+                q = self._planned_at(paths, t)
                 if last is not None and i < len(stamps) - 1 and np.abs(q - last).max() < (
                     MAX_JOINT_STEP
                 ):
@@ -586,8 +581,14 @@ class _Compiler:
                          for name, kind in zip(act.names, act.kinds, strict=True))
         records = tuple(Event(t / 1000.0, act.names[c], action, duty)
                         for t, c, action, duty in events)
-        meta = self._meta(timelines, end)
-        return Schedule(channels, records, meta, HAND, VERSION)
+        act = self.act
+        initial = InitialState({act.names[c]: float(self.X[0, k])
+                                for k, c in enumerate(act.motor_index)},
+                               act.sma.ambient_temperature)
+        return Schedule(channels, records, self._meta(), HAND, duration=end * 1e-3,
+                        sma_pwm_period=PWM_PERIOD, initial=initial,
+                        makespan=self._makespan(end * 1e-3), timing=self._phase_timing(),
+                        plan=self._plan(timelines))
 
     # ---- meta ----------------------------------------------------------------------------------
     def _bounds(self) -> tuple[float, float]:
@@ -613,11 +614,9 @@ class _Compiler:
             per_phase += part
         return fixed + overall, per_phase
 
-    def _meta(self, timelines: dict[str, _Timeline], end: int) -> dict[str, Any]:
-        act, tr = self.act, self.tr
-        duration = end * 1e-3
-        bound, phase_bound = self._bounds()
-        # the plan at every path point (after the zero-length "ready" copy of the first)
+    def _plan(self, timelines: dict[str, _Timeline]) -> Plan:
+        """The plan at every path point (after the zero-length "ready" copy of the first)."""
+        tr = self.tr
         points = range(1, self.n_points)
         point_times: dict[str, list[float]] = {}
         for clock in self.clocks:  # first knot reaching each point
@@ -629,29 +628,35 @@ class _Compiler:
         wrist_times = [max(point_times[c][i] for c in self.clocks) for i in range(len(points))]
         labels = [tr.phases[0]] + [tr.phases[int(i) + 1] for i in self.interval_sample[1:]]
         nominal = tr.times[0] + np.concatenate([[0.0], np.cumsum(self.nominal[1:])])
-        plan: dict[str, Any] = {
-            "q_names": list(self.hand.q_names),
-            "q": [[float(x) for x in self.q[p]] for p in points],
-            "phases": labels,
-            "clocks": {c: [self.hand.q_names[j] for j in coordinates]
-                       for c, coordinates in self.clocks.items()},
-            "t": {**point_times, "wrist": wrist_times},
-        }
+        wrist = None
         if tr.wrist is not None:
-            plan["wrist"] = [[float(x) for x in np.asarray(tr.wrist_at(float(t))).reshape(-1)]
-                             for t in nominal]
+            wrist = np.array([np.asarray(tr.wrist_at(float(t))) for t in nominal])
+        names = self.hand.q_names
+        return Plan(np.array(wrist_times), self.q[1:], tuple(labels), wrist, names,
+                    tr.description,
+                    {c: tuple(names[j] for j in coordinates) for c, coordinates in self.clocks.items()},
+                    {c: np.array(point_times[c]) for c in self.clocks})
+
+    def _phase_timing(self) -> Timing:
+        windows = tuple(
+            PhaseWindow(b.phase, b.start * 1e-3, b.end * 1e-3, "static" if b.static else b.mode,
+                        tuple(tuple(g) for g in b.groups)
+                        if b.mode == "async" and not b.static else ())
+            for b in self.blocks if b.end > b.start or b.phase.phase is not Phase.READY)
+        return Timing(windows, self.tolerance if math.isfinite(self.tolerance) else None,
+                      self.extensor_assist)
+
+    def _makespan(self, duration: float) -> Makespan:
+        bound, phase_bound = self._bounds()
+        return Makespan(duration, float(bound), float(duration / bound) if bound > 0 else 1.0,
+                        float(phase_bound),
+                        float(duration / phase_bound) if phase_bound > 0 else 1.0)
+
+    def _meta(self) -> dict[str, Any]:
+        """What the compiler assumed, for the reader: nothing reads it back."""
+        act = self.act
         return {
-            "description": tr.description,
-            "duration": duration,
-            "time_unit": "s",
-            "time_resolution": 1e-3,
-            "sma_pwm_period": PWM_PERIOD,
-            "duty_levels": DUTY_LEVELS,
-            "initial": {
-                "motor_position": {act.names[c]: float(self.X[0, k])
-                                   for k, c in enumerate(act.motor_index)},
-                "sma_temperature": act.sma.ambient_temperature,
-            },
+            "description": self.tr.description,
             "tendon": {
                 "zero_length": {c.name: c.zero_length for c in act.channels},
                 "stiffness": act.tendon_stiffness,
@@ -664,24 +669,6 @@ class _Compiler:
                 "sma_max_temperature": act.sma.max_safe_temperature,
                 "sma_hold_temperature": hold_temperature(act.sma),
             },
-            "makespan": {
-                "duration": duration,
-                "lower_bound": float(bound),
-                "ratio": float(duration / bound) if bound > 0 else 1.0,
-                "phase_lower_bound": float(phase_bound),
-                "phase_ratio": float(duration / phase_bound) if phase_bound > 0 else 1.0,
-            },
-            "timing": {
-                "tracking_tolerance": self.tolerance if math.isfinite(self.tolerance) else None,
-                "extensor_assist": self.extensor_assist,
-                "phases": [
-                    {"phase": b.phase, "start": b.start * 1e-3, "end": b.end * 1e-3,
-                     "mode": "static" if b.static else b.mode,
-                     **({"clocks": b.groups} if b.mode == "async" and not b.static else {})}
-                    for b in self.blocks if b.end > b.start or b.phase != "ready"
-                ],
-            },
-            "plan": plan,
             "compiler": "cyjplan.compile_schedule",
         }
 
@@ -699,7 +686,7 @@ def compile_schedule(
 
     Args:
         hand: The hand.
-        trajectory: A :class:`~cyjplan.motion.Trajectory` (or anything with ``times``, ``q``,
+        trajectory: A :class:`~cyjplan.motion.Plan` (or anything with ``times``, ``q``,
             ``phases`` and optionally ``wrist``, such as :func:`cyjplan.plan_motion`'s
             result).
         tracking_tolerance: Largest lead of a motor over its planned position [m] (> 0;
@@ -713,7 +700,7 @@ def compile_schedule(
         actuation: The actuation model (default: built from ``hand``).
 
     Returns:
-        The schedule; ``meta["makespan"]`` has its duration, lower bounds and ratios.
+        The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios.
 
     Raises:
         InvalidInput: A trajectory that does not fit the hand, or a bad option.
@@ -722,7 +709,7 @@ def compile_schedule(
             CMC rotation) on its return spring's side of the rest (``distance``: the tendon
             length missing [m]).
     """
-    tr = _as_trajectory(trajectory).check(hand)
+    tr = Plan.from_samples(trajectory).check(hand)
     if not (tracking_tolerance > 0.0):
         raise InvalidInput(f"tracking_tolerance must be > 0 [m], got {tracking_tolerance}")
     if timing not in TIMINGS:

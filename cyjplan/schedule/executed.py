@@ -31,7 +31,7 @@ the tendons) within the joint ranges, then a line search per digit (the digits d
 interact); warm-started from the previous sample. Each tendon's tension is
 :math:`k \sigma` (the wire's capped): the statics estimate the validator uses.
 
-**The object.** A grasp's object is not in the schedule, but its plan (``meta.plan``) says
+**The object.** A grasp's object is not in the schedule, but its plan (``Schedule.plan``) says
 where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
 bounded at its value at the end of the closing (:func:`object_stops`), so a pressing flexor
 stretches against the object instead of closing the digit on into free space.
@@ -47,7 +47,7 @@ Units: [s], [m], [rad], [N], [degC].
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,6 +56,7 @@ from numpy.typing import NDArray
 from ..actuators.sma import SmaState, initial_state, max_tension, sma_step
 from ..exceptions import InvalidInput
 from ..hand import Hand
+from ..motion.phase import Phase, PhaseLabel
 from .actuation import Actuation
 from .format import Schedule
 from .sma_control import effective_stroke
@@ -416,30 +417,23 @@ class ObjectStops:
 
 
 def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
-    """The grasped object as joint stops, from the schedule's plan (``meta.plan``, ``timing``).
+    """The grasped object as joint stops, from the schedule's plan and timing.
 
     A grasp's plan closes the digits onto the object, then commands them past it (the
     ``squeeze`` phase) so that the flexors press. The object itself is not in the schedule;
     where the hand would close on it, each coordinate the squeeze moves stops at its value at
     the end of the closing, on the side it is squeezed towards. None for a plan without a
-    squeeze (a gesture) or without the meta.
+    squeeze (a gesture), or a schedule without a plan or timing.
     """
-    plan, timing = schedule.meta.get("plan"), schedule.meta.get("timing")
-    if not isinstance(plan, Mapping) or not isinstance(timing, Mapping):
+    plan, timing = schedule.plan, schedule.timing
+    if plan is None or timing is None or plan.nq != hand.nq:
         return None
-    try:
-        points = np.array(plan["q"], dtype=float)
-        labels = [str(label) for label in plan["phases"]]
-        starts = [float(p["start"]) for p in timing["phases"] if p["phase"] == "squeeze"]
-    except (KeyError, TypeError, ValueError):
-        return None
-    if points.ndim != 2 or points.shape[1] != hand.nq or len(labels) != len(points):
-        return None
-    closed = [i for i, label in enumerate(labels) if label.startswith("close")]
-    squeezed = [i for i, label in enumerate(labels) if label == "squeeze"]
+    starts = timing.starts(Phase.SQUEEZE)
+    closed = [i for i, label in enumerate(plan.phases) if label.phase is Phase.CLOSE]
+    squeezed = [i for i, label in enumerate(plan.phases) if label.phase is Phase.SQUEEZE]
     if not closed or not squeezed or not starts:
         return None
-    grasp, pressed = points[closed[-1]], points[squeezed[-1]]
+    grasp, pressed = plan.q[closed[-1]].copy(), plan.q[squeezed[-1]]
     upper = np.where(pressed > grasp + 1e-9, np.minimum(grasp, hand.upper), hand.upper)
     lower = np.where(pressed < grasp - 1e-9, np.maximum(grasp, hand.lower), hand.lower)
     return ObjectStops(min(starts), grasp, lower, upper)
@@ -496,10 +490,8 @@ def reconstruct(
         temperatures[:, j] = [s.temperature for s in states]
         forces[:, j] = [max_tension(act.sma, s) for s in states]
     solver = Equilibrium(act)
-    start = schedule.target if schedule.target is not None else hand.neutral()
-    plan_start = schedule.planned_q(0.0)
-    guess = plan_start if plan_start is not None and len(plan_start) == hand.nq else (
-        start if len(start) == hand.nq else hand.neutral())
+    plan = schedule.plan
+    guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
     q = np.empty((len(times), hand.nq))
     tensions = np.empty((len(times), len(act.names)))
     previous = np.array(guess, dtype=float)
@@ -539,17 +531,8 @@ def reconstruct(
 
 
 def _initial_positions(schedule: Schedule, act: Actuation) -> NDArray[np.float64]:
-    """Motor positions at time 0 from ``meta.initial.motor_position`` (default 0) [m]."""
-    out = np.zeros(len(act.motor_index))
-    initial = schedule.meta.get("initial", {})
-    values = initial.get("motor_position", {}) if hasattr(initial, "get") else {}
-    for j, c in enumerate(act.motor_index):
-        value = values.get(act.names[int(c)], 0.0) if hasattr(values, "get") else 0.0
-        if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(
-            value
-        ):
-            out[j] = float(value)
-    return out
+    """Motor positions at time 0 from ``schedule.initial`` (default 0) [m]."""
+    return np.array([schedule.initial.position(act.names[int(c)]) for c in act.motor_index])
 
 
 @dataclass(frozen=True)
@@ -592,32 +575,23 @@ class ExecutedReport:
 def planned_clearance(hand: Hand, schedule: Schedule) -> Callable[[float], float]:
     """The self distance [m] below which the executed path collides, as a function of time.
 
-    0 where the schedule's plan (``meta.plan``) keeps the links apart; in a phase where the
-    plan itself makes links overlap (a grasp squeezing the fingers into the object, which is
-    not simulated), that overlap plus :data:`PLANNED_OVERLAP`.
+    0 where the schedule's plan keeps the links apart; in a phase where the plan itself makes
+    links overlap (a grasp squeezing the fingers into the object, which is not simulated),
+    that overlap plus :data:`PLANNED_OVERLAP`.
     """
-    plan = schedule.meta.get("plan")
-    timing = schedule.meta.get("timing")
-    if not isinstance(plan, Mapping) or not isinstance(timing, Mapping):
+    plan, timing = schedule.plan, schedule.timing
+    if plan is None or timing is None or plan.nq != hand.nq:
         return lambda t: 0.0
-    try:
-        points = np.array(plan["q"], dtype=float)
-        labels = list(plan["phases"])
-        phases = [(float(p["start"]), float(p["end"]), str(p["phase"]))
-                  for p in timing["phases"]]
-    except (KeyError, TypeError, ValueError):
-        return lambda t: 0.0
-    if points.ndim != 2 or points.shape[1] != hand.nq or len(labels) != len(points):
-        return lambda t: 0.0
-    own: dict[str, float] = {}
-    for label in set(labels):
-        chosen = [q for q, name in zip(points, labels, strict=True) if name == label]
+    own: dict[PhaseLabel, float] = {}
+    for label in set(plan.phases):
+        chosen = [q for q, name in zip(plan.q, plan.phases, strict=True) if name == label]
         own[label] = min(hand.min_self_distance(q)[0] for q in chosen)
+    windows = timing.phases
 
     def allowed(t: float) -> float:
-        for start, end, label in phases:
-            if start <= t <= end and label in own:
-                return min(own[label] - PLANNED_OVERLAP, 0.0)
+        for window in windows:
+            if window.start <= t <= window.end and window.phase in own:
+                return min(own[window.phase] - PLANNED_OVERLAP, 0.0)
         return 0.0
 
     return allowed
@@ -642,13 +616,13 @@ def verify_executed(
         tolerance: Largest final error per joint [rad].
 
     Raises:
-        InvalidInput: No target given and none in the schedule's ``meta``.
+        InvalidInput: No target given and the schedule has no plan.
     """
     stops = object_stops(hand, schedule)
     goal = target if target is not None else (
         stops.grasp if stops is not None else schedule.target)
     if goal is None:
-        raise InvalidInput("the schedule has no plan in its meta: pass the target q")
+        raise InvalidInput("the schedule has no plan: pass the target q")
     goal = hand.check_q(np.asarray(goal, dtype=float))
     path = executed if executed is not None else reconstruct(hand, schedule)
     errors = np.abs(hand.joint_angles(path.final) - hand.joint_angles(goal))

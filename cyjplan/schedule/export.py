@@ -9,20 +9,16 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from ..exceptions import UnsafeSchedule
 from ..hand import Hand, load_hand
 from .executed import ExecutedPath
 from .format import Schedule
-from .validator import validate_schedule
+from .validator import check_schedule
 
 
 def _checked(schedule: Schedule, hand: Hand | None, check: bool,
              executed: ExecutedPath | None = None) -> None:
-    if not check:
-        return
-    violations = validate_schedule(hand if hand is not None else load_hand(), schedule, executed)
-    if violations:
-        raise UnsafeSchedule(violations)
+    if check:
+        check_schedule(hand if hand is not None else load_hand(), schedule, executed)
 
 
 def write_csv(schedule: Schedule, path: str | Path, hand: Hand | None = None,
@@ -55,7 +51,7 @@ def write_gantt(schedule: Schedule, path: str | Path, hand: Hand | None = None,
     """Draw the schedule as a Gantt chart, one row per channel, and save it as PNG.
 
     Motors: green while ``fwd`` (pulling), red while ``rev``; SMAs: orange while on, the
-    shade showing the duty. Phase boundaries (``meta.timing.phases``) are dashed lines.
+    shade showing the duty. Phase boundaries (``schedule.timing``) are dashed lines.
 
     Args:
         schedule: The schedule.
@@ -88,10 +84,9 @@ def write_gantt(schedule: Schedule, path: str | Path, hand: Hand | None = None,
                 shade = 0.25 + 0.75 * float(event.duty)
                 ax.broken_barh([(event.t, width)], (row - 0.4, 0.8),
                                facecolors=(1.0, 0.55, 0.0, shade))
-    timing = schedule.meta.get("timing", {})
-    for phase in timing.get("phases", ()) if hasattr(timing, "get") else ():
-        ax.axvline(float(phase["start"]), color="0.5", linestyle="--", linewidth=0.8)
-        ax.text(float(phase["start"]), len(names) - 0.3, f" {phase['phase']}", fontsize=7,
+    for window in schedule.timing.phases if schedule.timing is not None else ():
+        ax.axvline(window.start, color="0.5", linestyle="--", linewidth=0.8)
+        ax.text(window.start, len(names) - 0.3, f" {window.phase}", fontsize=7,
                 color="0.3", va="bottom")
     ax.set_yticks(range(len(names)))
     ax.set_yticklabels(names, fontsize=7)

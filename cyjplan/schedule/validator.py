@@ -18,7 +18,7 @@ Structure (checked first; a schedule that breaks any of these is not simulated):
 Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.schedule.executed`):
 
 - ``motor_stroke``: a motor commanded past either end of its 20 mm stroke (its nut position,
-  the integral of its commands from ``meta.initial``, leaves [0, 20] mm).
+  the integral of its commands from ``Schedule.initial``, leaves [0, 20] mm).
 - ``sma_stroke``: an SMA contracting further than its usable stroke: the 18 mm of the module,
   or less where its tendon's joints reach the end of their range first (the wire would then
   pull its joint into the stop with its full recovery force).
@@ -38,7 +38,7 @@ Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.sched
   planner's holding analysis and the MuJoCo validation cover them).
 - ``self_collision``: the executed path passes through the hand itself, by more than
   :data:`~cyjplan.schedule.executed.PLANNED_OVERLAP` beyond what the schedule's own plan
-  (``meta.plan``) does in that phase (a grasp's squeeze presses the fingers into the object,
+  (``Schedule.plan``) does in that phase (a grasp's squeeze presses the fingers into the object,
   which stops them; without the object they would meet). Without a plan, any overlap.
 
 Times in [s].
@@ -55,7 +55,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..actuators.sma import heating_time, initial_state, sma_step, steady_state_temperature
-from ..exceptions import ScheduleFormatError
+from ..exceptions import ScheduleFormatError, UnsafeSchedule
 from ..hand import Hand
 from .actuation import Actuation
 from .executed import (
@@ -328,6 +328,25 @@ def validate_schedule(
     if not out:
         out = physics_violations(hand, parsed, executed, actuation)
     return sorted(out, key=lambda v: (-1.0 if v.time is None else v.time, v.rule))
+
+
+def check_schedule(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
+                   actuation: Actuation | None = None) -> Schedule:
+    """Raise :class:`~cyjplan.exceptions.UnsafeSchedule` if the schedule breaks any rule.
+
+    Args:
+        hand: The hand.
+        schedule: The schedule.
+        executed: Its reconstruction, if already made.
+        actuation: The actuation model (default: built from ``hand``).
+
+    Returns:
+        The schedule itself, when it is safe.
+    """
+    violations = validate_schedule(hand, schedule, executed, actuation)
+    if violations:
+        raise UnsafeSchedule(violations)
+    return schedule
 
 
 def violations_json(violations: list[Violation]) -> str:

@@ -43,7 +43,9 @@ import numpy as np
 from ..exceptions import InvalidInput, SimulationError
 from ..grasp.support import support_of
 from ..hand import Hand
+from ..motion.interpolation import interpolate
 from ..objects import GraspObject, load
+from ..schedule.format import Schedule
 from .actuation import SATURATION, Player, schedule_document, schedule_events
 from .scene import Scene, SimSettings, body_pose, build_scene, release
 
@@ -305,42 +307,27 @@ class _Plan:
 
 
 def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
-    """The plan from the schedule's ``meta["plan"]`` (the compiler's), else the trajectory."""
-    document = schedule_document(schedule)
-    meta = document.get("meta", {})
-    plan = meta.get("plan") if isinstance(meta, Mapping) else None
+    """The plan from ``Schedule.plan`` (the compiler's, with its wrist), else the trajectory."""
+    plan = _schedule(schedule).plan
     E = hand.coupling_matrix
-    if isinstance(plan, Mapping) and "wrist" in plan and "wrist" in plan.get("t", {}):
-        from ..schedule.format import Schedule
-
-        compiled = schedule if isinstance(schedule, Schedule) else Schedule.from_dict(document)
-        q = np.asarray(plan["q"], dtype=float)
-        if q.shape[1:] != (hand.nq,) or list(plan.get("q_names", hand.q_names)) != list(
-                hand.q_names):
+    if plan is not None and plan.wrist is not None:
+        if plan.nq != hand.nq or plan.q_names != hand.q_names:
             raise InvalidInput("the schedule's plan is for other coordinates than the hand's")
-        times = np.asarray(plan["t"]["wrist"], dtype=float)
-        wrist = np.asarray(plan["wrist"], dtype=float).reshape(-1, 4, 4)
-
-        def angles(t: float) -> np.ndarray | None:
-            value = compiled.planned_q(t)
-            return None if value is None else E @ value
-
-        return _Plan(times, q, wrist, tuple(plan["phases"]), angles)
+        return _Plan(plan.times, plan.q, plan.wrist, tuple(str(p) for p in plan.phases),
+                     lambda t: E @ plan.at(t))
     if trajectory is None:
         raise InvalidInput(
-            "the schedule carries no wrist path (meta.plan): pass the trajectory on its clock"
+            "the schedule carries no wrist path (Schedule.plan): pass the trajectory on its clock"
         )
     times, q, wrist, phases = _trajectory_arrays(hand, trajectory)
+    return _Plan(times, q, wrist, tuple(str(p) for p in phases),
+                 lambda t: E @ interpolate(times, q, t))
 
-    def interpolated(t: float) -> np.ndarray:
-        i = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 1))
-        if i >= len(times) - 1:
-            return E @ q[-1]
-        span = times[i + 1] - times[i]
-        s = 0.0 if span <= 0.0 else (t - times[i]) / span
-        return E @ ((1.0 - s) * q[i] + s * q[i + 1])
 
-    return _Plan(times, q, wrist, phases, interpolated)
+def _schedule(schedule: Any) -> Schedule:
+    """The schedule as a :class:`Schedule` (from a mapping, a JSON file or text)."""
+    return schedule if isinstance(schedule, Schedule) else Schedule.from_dict(
+        schedule_document(schedule))
 
 
 class _Recorder:
@@ -452,15 +439,10 @@ def _run(scene: Scene, data: Any, player: Player | None, wrist: _WristPath | Non
 
 
 def _initial_positions(hand: Hand, schedule: Any) -> np.ndarray:
-    """Motor nut positions at the schedule's start [m] (``meta.initial``; default 0)."""
-    meta = schedule_document(schedule).get("meta", {})
-    initial = meta.get("initial", {}) if isinstance(meta, Mapping) else {}
-    positions = initial.get("motor_position", {}) if isinstance(initial, Mapping) else {}
-    out = np.zeros(len(hand.channels))
-    for i, channel in enumerate(hand.channels):
-        if channel.kind == "motor" and isinstance(positions, Mapping):
-            out[i] = float(positions.get(channel.name, 0.0))
-    return out
+    """Motor nut positions at the schedule's start [m] (``Schedule.initial``; default 0)."""
+    initial = _schedule(schedule).initial
+    return np.array([initial.position(c.name) if c.kind == "motor" else 0.0
+                     for c in hand.channels])
 
 
 def _required_directions(posture: Any) -> tuple[bool, ...]:
