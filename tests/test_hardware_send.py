@@ -80,11 +80,25 @@ def test_a_pwm_period_the_firmware_cannot_run_is_refused():
         prepare(document(SMALL["events"], {"sma_pwm_period": 0.5}), check=False)
 
 
-def test_start_positions_come_from_meta_initial():
+def test_start_positions_come_from_the_initial_section():
+    version_2 = {**document(SMALL["events"]), "version": 2,
+                 "initial": {"motor_position": {"index_flex_middle": 0.004}},
+                 "sma_pwm_period": 0.2}
+    prepared = prepare(version_2, check=False)
+    assert prepared.start_positions[4] == 0.004 and sum(prepared.start_positions) == 0.004
+    assert prepared.pwm_period == 0.2
+    assert dry_run_summary(prepared)["events_per_channel"] == {"index_flex_middle": 2}
+    # meta is free-form: the sender takes nothing from it
+    ignored = {**document(SMALL["events"]), "version": 2, "meta": {"initial": {
+        "motor_position": {"index_flex_middle": 0.004}}, "sma_pwm_period": 0.5}}
+    prepared = prepare(ignored, check=False)
+    assert sum(prepared.start_positions) == 0.0 and prepared.pwm_period == 0.255
+
+
+def test_version_1_files_give_their_meta_initial():
     meta = {"initial": {"motor_position": {"index_flex_middle": 0.004}}}
     prepared = prepare(document(SMALL["events"], meta), check=False)
     assert prepared.start_positions[4] == 0.004 and sum(prepared.start_positions) == 0.004
-    assert dry_run_summary(prepared)["events_per_channel"] == {"index_flex_middle": 2}
 
 
 def test_cli_dry_run(tmp_path):

@@ -11,6 +11,7 @@ from cyjplan import (
 )
 from cyjplan.actuators.motor import MotorParams
 from cyjplan.gestures import GESTURE_NAMES
+from cyjplan.motion import Phase, PhaseLabel
 from cyjplan.schedule import Actuation, reconstruct, verify_executed
 from cyjplan.schedule.executed import Commands, motor_positions
 
@@ -44,9 +45,9 @@ def test_executed_gestures_end_within_2_deg_and_collision_free(compiled):
 
 
 def test_makespan_ratios_are_reported(compiled):
-    ratios = {name: s.makespan["ratio"] for name, (s, _, _) in compiled.items()}
+    ratios = {name: s.makespan.ratio for name, (s, _, _) in compiled.items()}
     assert all(r >= 1.0 - 1e-3 for r in ratios.values())
-    assert all(s.makespan["phase_ratio"] >= 1.0 - 1e-3 for s, _, _ in compiled.values())
+    assert all(s.makespan.phase_ratio >= 1.0 - 1e-3 for s, _, _ in compiled.values())
     # the finger-only gestures follow their bottleneck motor the whole way
     assert all(ratios[name] < 1.01 for name in REACHABLE if name[:1] == "0")
     assert np.median(list(ratios.values())) < 1.05
@@ -56,7 +57,7 @@ def _finger_flexion(hand, mcp_deg, hold=0.5):
     q = hand.neutral()
     q[hand.joint_index("index_mcp")] = np.radians(mcp_deg)
     return Trajectory.from_waypoints(hand, [hand.neutral(), q, q], [0.0, 1.0, 1.0 + hold],
-                                     ["open", "close", "hold"])
+                                     [Phase.OPEN, Phase.CLOSE, Phase.HOLD])
 
 
 def test_time_optimal_single_motor_motion(hand):
@@ -66,19 +67,19 @@ def test_time_optimal_single_motor_motion(hand):
     act = Actuation(hand)
     c = act.names.index("index_flex_proximal")
     travel = float(act.slack(tr.final)[c] - act.slack(tr.q[0])[c])
-    stretch = schedule.meta["initial"]["motor_position"]["index_flex_proximal"]
+    stretch = schedule.initial.position("index_flex_proximal")
     assert stretch == pytest.approx(0.0, abs=1e-9)
-    motion = schedule.meta["timing"]["phases"][0]
-    assert motion["phase"] == "close"
-    assert motion["end"] - motion["start"] == pytest.approx(travel / SPEED, abs=0.02)
+    motion = schedule.timing.phases[0]
+    assert motion.phase == PhaseLabel(Phase.CLOSE)
+    assert motion.end - motion.start == pytest.approx(travel / SPEED, abs=0.02)
     # the bottleneck runs without a stop from 0 to the end of the motion
     events = [(e.t, e.action) for e in schedule.events_for("index_flex_proximal")]
     assert events[0] == (0.0, "fwd") and events[1][1] == "stop"
-    assert events[1][0] == pytest.approx(motion["end"], abs=0.02)
-    hold = schedule.meta["timing"]["phases"][1]
-    assert hold["mode"] == "static" and hold["end"] - hold["start"] == pytest.approx(0.5)
-    assert schedule.duration == pytest.approx(hold["end"])
-    assert schedule.makespan["ratio"] == pytest.approx(1.0, abs=2e-3)
+    assert events[1][0] == pytest.approx(motion.end, abs=0.02)
+    hold = schedule.timing.phases[1]
+    assert hold.mode == "static" and hold.end - hold.start == pytest.approx(0.5)
+    assert schedule.duration == pytest.approx(hold.end)
+    assert schedule.makespan.ratio == pytest.approx(1.0, abs=2e-3)
 
 
 def test_motors_follow_their_plan_within_the_tolerance(hand):
@@ -90,7 +91,7 @@ def test_motors_follow_their_plan_within_the_tolerance(hand):
     times = np.linspace(0.0, schedule.duration, 400)
     for name in ("index_flex_proximal", "index_flex_middle", "index_flex_distal"):
         c = act.names.index(name)
-        start = schedule.meta["initial"]["motor_position"][name]
+        start = schedule.initial.position(name)
         x = motor_positions(commands, c, start, SPEED, 0.02, times)
         planned = np.array([act.slack(schedule.planned_q(t))[c] for t in times])
         lead = x - planned  # flexion only: the nut must never fall behind
@@ -104,9 +105,9 @@ def test_extension_uses_the_extensors_after_the_motors_pay_out(hand):
     q[hand.joint_index("index_mcp")] = np.radians(60.0)
     q[hand.joint_index("index_pip")] = np.radians(60.0)
     tr = Trajectory.from_waypoints(hand, [q, hand.neutral(), hand.neutral()],
-                                   [0.0, 2.0, 3.0], ["start", "open", "hold"])
+                                   [0.0, 2.0, 3.0], [Phase.OPEN, Phase.MOVE, Phase.HOLD])
     schedule = compile_schedule(hand, tr)
-    assert schedule.meta["initial"]["motor_position"]["index_flex_proximal"] > 5e-3
+    assert schedule.initial.position("index_flex_proximal") > 5e-3
     assert {e.action for e in schedule.events_for("index_ext_proximal")} >= {"on", "off"}
     path = reconstruct(hand, schedule)
     assert validate_schedule(hand, schedule, executed=path) == []
@@ -122,7 +123,7 @@ def test_extension_uses_the_extensors_after_the_motors_pay_out(hand):
 def test_sync_timing_keeps_one_clock(hand):
     tr = gesture_trajectory(hand, "11000")
     schedule = compile_schedule(hand, tr, timing="sync")
-    assert schedule.meta["timing"]["phases"][0]["mode"] == "sync"
+    assert schedule.timing.phases[0].mode == "sync"
     assert validate_schedule(hand, schedule) == []
 
 
@@ -139,7 +140,7 @@ def test_small_spreads_the_sma_cannot_hold_are_unreachable(hand):
     q = hand.neutral()
     q[hand.joint_index("index_mcp_abd")] = np.radians(3.0)
     tr = Trajectory.from_waypoints(hand, [hand.neutral(), q, q], [0.0, 1.0, 2.0],
-                                   ["open", "spread", "hold"])
+                                   [Phase.OPEN, Phase.MOVE, Phase.HOLD])
     with pytest.raises(Unreachable) as error:
         compile_schedule(hand, tr)
     assert "index_lat_radial" in str(error.value)

@@ -141,15 +141,15 @@ def test_verify_needs_a_target(hand):
 
 def test_the_grasped_object_stops_the_squeeze(hand, act):
     """A squeezed finger presses on the object; without it, it would close on into free space."""
-    from cyjplan.motion import Trajectory, gesture_trajectory, plan_grasp_motion
+    from cyjplan.motion import Phase, Trajectory, gesture_trajectory, plan_grasp_motion
     from cyjplan.schedule import compile_schedule
     from cyjplan.schedule.executed import FINAL_TOLERANCE, object_stops
 
     grasp, motion = plan_grasp_motion(hand, "pen", "cutkosky/8-thumb-2-finger")
     schedule = compile_schedule(hand, Trajectory.from_samples(motion))
     stops = object_stops(hand, schedule)
-    squeeze = [p for p in schedule.meta["timing"]["phases"] if p["phase"] == "squeeze"]
-    assert stops is not None and stops.start == pytest.approx(squeeze[0]["start"])
+    squeeze = schedule.timing.starts(Phase.SQUEEZE)
+    assert stops is not None and stops.start == pytest.approx(squeeze[0])
     assert np.allclose(stops.grasp, grasp.q, atol=1e-9)
     pressed = schedule.target > np.array(grasp.q) + 1e-9
     assert pressed.any() and np.allclose(stops.upper[pressed], np.array(grasp.q)[pressed])

@@ -8,7 +8,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cyjplan import CyjplanError, Schedule, ScheduleFormatError, Trajectory
-from cyjplan.schedule import FORMAT, PIN_MAP, Event, ScheduleChannel, channel_records
+from cyjplan.motion import Phase
+from cyjplan.schedule import (
+    FORMAT,
+    PIN_MAP,
+    VERSION,
+    Event,
+    InitialState,
+    ScheduleChannel,
+    channel_records,
+)
+from cyjplan.schedule.export import write_csv
 from cyjplan.schedule.pins import RESERVED_PINS, SMA_PINS
 
 
@@ -20,7 +30,7 @@ def small(hand):
     q = hand.neutral()
     q[hand.joint_index("index_mcp")] = np.radians(20.0)
     tr = Trajectory.from_waypoints(hand, [hand.neutral(), q, q], [0.0, 1.0, 1.5],
-                                   ["open", "close", "hold"])
+                                   [Phase.OPEN, Phase.CLOSE, Phase.HOLD])
     return compile_schedule(hand, tr)
 
 
@@ -42,18 +52,22 @@ def test_pin_map_is_47_distinct_mega_pins(hand):
 
 def test_document_layout(small):
     document = small.to_dict()
-    assert list(document) == ["format", "version", "hand", "channels", "events", "meta"]
-    assert document["format"] == FORMAT and document["version"] == 1
+    assert list(document) == ["format", "version", "hand", "channels", "events", "duration",
+                              "sma_pwm_period", "initial", "makespan", "timing", "plan", "meta"]
+    assert document["format"] == FORMAT and document["version"] == VERSION == 2
     assert document["hand"] == "cyj_hand0"
     times = [e["t"] for e in document["events"]]
     assert times == sorted(times)
     assert all(set(e) == ({"t", "channel", "action", "duty"} if e["action"] == "on"
                           else {"t", "channel", "action"}) for e in document["events"])
     assert all(abs(t * 1000 - round(t * 1000)) < 1e-9 for t in times)
-    meta = document["meta"]
-    assert meta["duration"] == pytest.approx(max(times))
-    assert set(meta["initial"]["motor_position"]) == {n for n in PIN_MAP if "_flex_" in n}
-    assert meta["makespan"]["ratio"] >= 1.0 - 1e-3  # knots are rounded to the ms
+    assert document["duration"] == pytest.approx(max(times))
+    assert set(document["initial"]["motor_position"]) == {n for n in PIN_MAP if "_flex_" in n}
+    assert document["makespan"]["ratio"] >= 1.0 - 1e-3  # knots are rounded to the ms
+    assert small.makespan is not None and small.makespan.ratio >= 1.0 - 1e-3
+    # nothing a reader trusts is in meta
+    assert not {"duration", "initial", "makespan", "timing", "plan", "sma_pwm_period"} & set(
+        document["meta"])
 
 
 def test_round_trip_through_a_file(small, tmp_path):
@@ -67,22 +81,72 @@ def test_round_trip_through_a_file(small, tmp_path):
 
 def test_schedule_is_immutable(small):
     with pytest.raises(TypeError):
-        small.meta["duration"] = 1.0  # type: ignore[index]
+        small.meta["description"] = "x"  # type: ignore[index]
     with pytest.raises(AttributeError):
         small.events = ()  # type: ignore[misc]
+    with pytest.raises(ValueError):
+        small.plan.q[0, 0] = 1.0
     document = small.to_dict()
-    document["meta"]["duration"] = -1.0
+    document["duration"] = -1.0
     assert small.duration > 0.0
 
 
 def test_planned_q_and_target(small):
-    assert np.allclose(small.target, np.array(small.meta["plan"]["q"][-1]))
-    assert np.allclose(small.planned_q(0.0), small.meta["plan"]["q"][0])
+    assert np.allclose(small.target, small.plan.q[-1])
+    assert np.allclose(small.planned_q(0.0), small.plan.q[0])
     assert np.allclose(small.planned_q(small.duration), small.target)
+    assert [label.phase for label in small.plan.phases][:2] == [Phase.OPEN, Phase.CLOSE]
+    assert [w.phase.phase for w in small.timing.phases] == [Phase.CLOSE, Phase.HOLD]
+
+
+def _as_version_1(document):
+    """The document as version 1 wrote it: the typed sections inside ``meta``."""
+    plan = document["plan"]
+    meta = {**document["meta"], "duration": document["duration"], "time_unit": "s",
+            "time_resolution": 1e-3, "sma_pwm_period": document["sma_pwm_period"],
+            "duty_levels": 255, "initial": document["initial"],
+            "makespan": document["makespan"], "timing": document["timing"],
+            "plan": {"q_names": plan["q_names"], "q": plan["q"], "phases": plan["phases"],
+                     "clocks": plan["clocks"],
+                     "t": {**plan["clock_times"], "wrist": plan["times"]}}}
+    return {"format": FORMAT, "version": 1, "hand": document["hand"],
+            "channels": document["channels"], "events": document["events"], "meta": meta}
+
+
+def test_version_1_files_are_read_into_the_typed_sections(small):
+    old = _as_version_1(small.to_dict())
+    assert Schedule.from_dict(old) == small
+    assert Schedule.from_dict(old).to_dict()["version"] == 2
+    # a version-1 field of the wrong type was ignored by version 1: it stays in meta, unread
+    old["meta"]["initial"] = "cold"
+    loaded = Schedule.from_dict(old)
+    assert loaded.initial == InitialState() and loaded.meta["initial"] == "cold"
+    # the earliest files: no clocks, a clock per digit named in t
+    old = _as_version_1(small.to_dict())
+    del old["meta"]["plan"]["clocks"]
+    old["meta"]["plan"]["t"] = {"index": old["meta"]["plan"]["t"]["index.motor"]}
+    plan = Schedule.from_dict(old).plan
+    assert plan.clocks["index"] == tuple(n for n in plan.q_names if n.startswith("index_"))
+
+
+def test_typed_sections_are_checked(small):
+    document = small.to_dict()
+    document["plan"]["phases"][1] = "grab"
+    with pytest.raises(ScheduleFormatError) as error:
+        Schedule.from_dict(document)
+    assert error.value.where == "plan.phases[1]"
+    document = small.to_dict()
+    document["initial"]["motor_position"]["index_flex_proximal"] = "far"
+    with pytest.raises(ScheduleFormatError, match="initial.motor_position"):
+        Schedule.from_dict(document)
+    document = small.to_dict()
+    document["timing"]["phases"][0]["mode"] = "fast"
+    with pytest.raises(ScheduleFormatError, match="timing.phases"):
+        Schedule.from_dict(document)
 
 
 def test_csv_export(small, tmp_path, hand):
-    path = small.to_csv(tmp_path / "s.csv")
+    path = write_csv(small, tmp_path / "s.csv")
     rows = list(csv.reader(path.open()))
     assert rows[0] == ["t", "channel", "kind", "action", "duty"]
     assert len(rows) == len(small.events) + 1
@@ -92,7 +156,7 @@ def test_csv_export(small, tmp_path, hand):
 
 @pytest.mark.parametrize("mutate, where", [
     (lambda d: d.update(format="other"), "format"),
-    (lambda d: d.update(version=2), "version"),
+    (lambda d: d.update(version=3), "version"),
     (lambda d: d.update(version=True), "version"),
     (lambda d: d.pop("events"), ""),
     (lambda d: d.update(extra=1), ""),
@@ -156,9 +220,22 @@ event_like = st.fixed_dictionaries(
 )
 
 
-def _base():
-    return {"format": FORMAT, "version": 1, "hand": "cyj_hand0",
-            "channels": channel_records(), "events": [], "meta": {}}
+def _base(version=1):
+    if version == 1:
+        return {"format": FORMAT, "version": 1, "hand": "cyj_hand0",
+                "channels": channel_records(), "events": [], "meta": {}}
+    return {"format": FORMAT, "version": 2, "hand": "cyj_hand0", "channels": channel_records(),
+            "events": [], "duration": 1.0, "sma_pwm_period": 0.255,
+            "initial": {"motor_position": {"index_flex_proximal": 0.001}},
+            "makespan": {"duration": 1.0, "lower_bound": 1.0, "ratio": 1.0,
+                         "phase_lower_bound": 1.0, "phase_ratio": 1.0},
+            "timing": {"tracking_tolerance": 5e-5, "extensor_assist": True,
+                       "phases": [{"phase": "close:index", "start": 0.0, "end": 1.0,
+                                   "mode": "async", "clocks": [["index.motor"]]}]},
+            "plan": {"q_names": ["a", "b"], "q": [[0.0, 0.0], [0.1, 0.2]],
+                     "phases": ["open", "close:index"], "times": [0.0, 1.0],
+                     "clocks": {"c": ["a"]}, "clock_times": {"c": [0.0, 0.5]}},
+            "meta": {"description": "two samples"}}
 
 
 @settings(max_examples=150, deadline=None)
@@ -171,11 +248,20 @@ def test_fuzz_any_json_value(value):
         pass
 
 
+def test_the_version_2_base_reads():
+    schedule = Schedule.from_dict(_base(2))
+    assert schedule.plan.at(0.25)[0] == pytest.approx(0.05) and schedule.plan.at(0.25)[1] == 0.2
+    assert schedule.initial.position("index_flex_proximal") == 0.001
+    assert Schedule.from_json(schedule.to_json()).to_dict() == _base(2)
+
+
 @settings(max_examples=150, deadline=None)
-@given(st.lists(event_like, max_size=6), st.sampled_from(list(_base())), json_values,
+@given(st.lists(event_like, max_size=6), st.sampled_from((1, 2)).flatmap(
+    lambda v: st.tuples(st.just(v), st.sampled_from(list(_base(v))))), json_values,
        st.booleans())
-def test_fuzz_mutated_documents(events, key, value, replace):
-    document = copy.deepcopy(_base())
+def test_fuzz_mutated_documents(events, where, value, replace):
+    version, key = where
+    document = copy.deepcopy(_base(version))
     document["events"] = events
     if replace:
         document[key] = value

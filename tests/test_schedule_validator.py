@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cyjplan import Schedule, UnsafeSchedule, validate_schedule
-from cyjplan.schedule import RULES, channel_records
+from cyjplan.schedule import RULES, channel_records, check_schedule
 from cyjplan.schedule.format import FORMAT
 
 
@@ -97,7 +97,7 @@ def test_every_rule_has_a_test():
 def test_check_raises_with_the_violations(hand):
     schedule = Schedule.from_dict(document(UNSAFE["motor_stroke"]))
     with pytest.raises(UnsafeSchedule) as error:
-        schedule.check(hand)
+        check_schedule(hand, schedule)
     assert error.value.violations[0].rule == "motor_stroke"
     assert "motor_stroke" in str(error.value)
 

@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 
 from cyjplan import InvalidInput, OutOfLimits, Trajectory, UnknownName, Unreachable
-from cyjplan.motion import gesture_trajectory
+from cyjplan.motion import Phase, PhaseLabel, Plan, gesture_trajectory, interpolate
 from cyjplan.tendons.reach import reachable_bounds, sma_coordinates
 
 
 def _simple(hand, n=3):
     qs = [hand.neutral() + s * 0.5 * (hand.upper - hand.lower) * 0.5 for s in np.linspace(0, 1, n)]
     qs = [np.clip(q, hand.lower, hand.upper) for q in qs]
-    return Trajectory.from_waypoints(hand, qs, phases=["open"] + ["close"] * (n - 1))
+    return Trajectory.from_waypoints(hand, qs, phases=[Phase.OPEN] + [Phase.CLOSE] * (n - 1))
 
 
 def test_from_waypoints_default_times_follow_the_nominal_speed(hand):
@@ -25,7 +25,8 @@ def test_interpolation_is_linear_and_held_outside(hand):
     t = 0.25 * tr.times[1] + 0.75 * tr.times[2]
     assert np.allclose(tr.at(t), 0.25 * tr.q[1] + 0.75 * tr.q[2])
     assert np.allclose(tr.at(-1.0), tr.q[0]) and np.allclose(tr.at(1e3), tr.q[-1])
-    assert tr.phase_at(0.0) == "open" and tr.phase_at(t) == "close"
+    assert tr.phase_at(0.0) == PhaseLabel(Phase.OPEN)
+    assert tr.phase_at(t).phase is Phase.CLOSE
 
 
 def test_arrays_are_read_only_copies(hand):
@@ -39,10 +40,13 @@ def test_arrays_are_read_only_copies(hand):
 
 def test_phase_spans_and_retiming(hand):
     qs = [hand.neutral()] * 5
-    tr = Trajectory.from_waypoints(hand, qs, np.arange(5.0), ["open", "a", "a", "b", "b"])
+    tr = Trajectory.from_waypoints(hand, qs, np.arange(5.0), ["open", "close:index",
+                                                               "close:index", "close:middle",
+                                                               "close:middle"])
     spans = tr.phase_spans()
-    assert [(s.phase, s.first, s.last) for s in spans] == [("open", 0, 0), ("a", 1, 2),
-                                                           ("b", 3, 4)]
+    assert [(str(s.phase), s.first, s.last) for s in spans] == [
+        ("open", 0, 0), ("close:index", 1, 2), ("close:middle", 3, 4)]
+    assert spans[1].phase == PhaseLabel(Phase.CLOSE, ("index",))
     assert spans[1].start_sample == 0
     assert tr.retimed(2 * tr.times).duration == pytest.approx(8.0)
 
@@ -65,6 +69,8 @@ def test_wrist_interpolation_is_a_geodesic(hand):
     dict(q=np.zeros((3, 17))),
     dict(phases=("open",)),
     dict(phases=("open", "")),
+    dict(phases=("open", "a")),
+    dict(phases=("open", "hold:index")),
     dict(wrist=np.zeros((2, 4, 4))),
 ])
 def test_bad_input_raises(hand, bad):
@@ -83,22 +89,69 @@ def test_check_against_the_hand(hand):
         Trajectory(np.zeros(1), np.zeros((1, 5)), ("open",)).check(hand)
 
 
-def test_from_samples_accepts_motion_samples(hand):
+def test_from_samples_converts_anything_with_samples(hand):
+    from types import SimpleNamespace
+
     from cyjplan.motion import MotionSamples
 
-    samples = MotionSamples(np.array([0.0, 1.0]), np.zeros((2, hand.nq)),
-                            np.tile(np.eye(4), (2, 1, 1)), ("open", "lift"))
+    assert MotionSamples is Plan and Trajectory is Plan
+    samples = SimpleNamespace(times=np.array([0.0, 1.0]), q=np.zeros((2, hand.nq)),
+                              wrist=np.tile(np.eye(4), (2, 1, 1)), phases=("open", "lift"))
     tr = Trajectory.from_samples(samples)
-    assert tr.wrist is not None and tr.phases == ("open", "lift")
+    assert tr.wrist is not None
+    assert tr.phases == (PhaseLabel(Phase.OPEN), PhaseLabel(Phase.LIFT))
     assert Trajectory.from_samples(tr) is tr
     with pytest.raises(InvalidInput):
         Trajectory.from_samples(object())
 
 
+def test_phase_labels_parse_and_print():
+    label = PhaseLabel.parse("close:thumb+index")
+    assert label.phase is Phase.CLOSE and label.digits == ("thumb", "index") and label.together
+    assert str(label) == "close:thumb+index" and PhaseLabel.parse(label) is label
+    assert PhaseLabel.parse(Phase.HOLD) == PhaseLabel(Phase.HOLD) and str(Phase.HOLD.value) == "hold"
+    with pytest.raises(InvalidInput, match="squeeze"):
+        PhaseLabel.parse("grab")
+    with pytest.raises(InvalidInput):
+        PhaseLabel(Phase.LIFT, ("index",))
+
+
+def test_interpolate_is_piecewise_linear_and_right_continuous():
+    times = np.array([0.0, 1.0, 1.0, 3.0])
+    values = np.array([[0.0], [2.0], [4.0], [8.0]])
+    assert interpolate(times, values, 0.5)[0] == pytest.approx(1.0)
+    assert interpolate(times, values, 1.0)[0] == 4.0  # of knots at one time, the last
+    assert interpolate(times, values, 2.0)[0] == pytest.approx(6.0)
+    assert interpolate(times, values, -1.0)[0] == 0.0 and interpolate(times, values, 9.0)[0] == 8.0
+    assert interpolate([5.0], values[:1], 0.0)[0] == 0.0
+    with pytest.raises(InvalidInput):
+        interpolate(times, values, float("nan"))
+
+
+def test_clocks_follow_their_own_times(hand):
+    names = hand.q_names
+    q = np.zeros((2, hand.nq))
+    q[1] = 0.1
+    index = tuple(n for n in names if n.startswith("index_"))
+    plan = Plan(np.array([0.0, 2.0]), q, ("open", "move"), q_names=names,
+                clocks={"index.motor": index}, clock_times={"index.motor": np.array([0.0, 1.0])})
+    at = plan.at(0.5)
+    columns = [names.index(n) for n in index]
+    assert np.allclose(at[columns], 0.05)
+    others = [j for j in range(hand.nq) if j not in columns]
+    assert np.allclose(at[others], 0.1)  # coordinates on no clock: at the end
+    with pytest.raises(InvalidInput):
+        Plan(np.array([0.0, 2.0]), q, ("open", "move"), q_names=names,
+             clocks={"index.motor": index}, clock_times={})
+    with pytest.raises(InvalidInput):
+        Plan(np.array([0.0, 2.0]), q, ("open", "move"), q_names=names,
+             clocks={"x": ("nope",)}, clock_times={"x": np.array([0.0, 1.0])})
+
+
 def test_gesture_trajectory_shape(hand):
     tr = gesture_trajectory(hand, "01100", hold=2.0)
-    assert tr.phases[0] == "open" and tr.phases[-1] == "hold"
-    assert set(tr.phases[1:-1]) == {"gesture"}
+    assert tr.phases[0].phase is Phase.OPEN and tr.phases[-1].phase is Phase.HOLD
+    assert set(tr.phases[1:-1]) == {PhaseLabel(Phase.GESTURE)}
     assert np.allclose(tr.q[0], hand.neutral())
     assert tr.times[-1] - tr.times[-2] == pytest.approx(2.0)
     assert np.array_equal(tr.q[-1], tr.q[-2])
