@@ -13,7 +13,7 @@ from cyjplan.actuators.motor import MotorParams
 from cyjplan.gestures import GESTURE_NAMES
 from cyjplan.motion import Phase, PhaseLabel
 from cyjplan.schedule import Actuation, reconstruct, verify_executed
-from cyjplan.schedule.executed import Commands, motor_positions
+from cyjplan.schedule.commands import Commands, motor_positions
 
 REACHABLE = [n for n in GESTURE_NAMES if n != "index_ulnar"]  # index_ulnar: test_trajectory.py
 SPEED = MotorParams().speed

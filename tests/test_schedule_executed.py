@@ -4,7 +4,8 @@ import pytest
 from cyjplan import InvalidInput, Schedule
 from cyjplan.actuators.sma import SmaParams, simulate_sma
 from cyjplan.schedule import Actuation, reconstruct, verify_executed
-from cyjplan.schedule.executed import Commands, Equilibrium, motor_positions, sma_states
+from cyjplan.schedule.commands import Commands, motor_positions, sma_states
+from cyjplan.schedule.executed import Equilibrium
 from cyjplan.schedule.format import FORMAT
 from cyjplan.schedule.pins import channel_records
 
@@ -143,7 +144,8 @@ def test_the_grasped_object_stops_the_squeeze(hand, act):
     """A squeezed finger presses on the object; without it, it would close on into free space."""
     from cyjplan.motion import Phase, Trajectory, gesture_trajectory, plan_grasp_motion
     from cyjplan.schedule import compile_schedule
-    from cyjplan.schedule.executed import FINAL_TOLERANCE, object_stops
+    from cyjplan.schedule.executed import object_stops
+    from cyjplan.schedule.verification import FINAL_TOLERANCE
 
     grasp, motion = plan_grasp_motion(hand, "pen", "cutkosky/8-thumb-2-finger")
     schedule = compile_schedule(hand, Trajectory.from_samples(motion))

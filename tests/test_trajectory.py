@@ -109,7 +109,7 @@ def test_phase_labels_parse_and_print():
     label = PhaseLabel.parse("close:thumb+index")
     assert label.phase is Phase.CLOSE and label.digits == ("thumb", "index") and label.together
     assert str(label) == "close:thumb+index" and PhaseLabel.parse(label) is label
-    assert PhaseLabel.parse(Phase.HOLD) == PhaseLabel(Phase.HOLD) and str(Phase.HOLD.value) == "hold"
+    assert PhaseLabel.parse(Phase.HOLD) == PhaseLabel(Phase.HOLD) and Phase.HOLD.value == "hold"
     with pytest.raises(InvalidInput, match="squeeze"):
         PhaseLabel.parse("grab")
     with pytest.raises(InvalidInput):

@@ -1,6 +1,6 @@
-"""Piecewise-linear interpolation of sampled values, the one used by every timed path.
+r"""Piecewise-linear interpolation of sampled values, the one used by every timed path.
 
-Between knots :math:`t_i \\le t < t_{i+1}` the value is :math:`(1 - s) v_i + s v_{i+1}` with
+Between knots :math:`t_i \le t < t_{i+1}` the value is :math:`(1 - s) v_i + s v_{i+1}` with
 :math:`s = (t - t_i) / (t_{i+1} - t_i)`; it is held at the first value before the first knot
 and at the last after the last.
 """

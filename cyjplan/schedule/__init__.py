@@ -1,21 +1,25 @@
 """Actuator schedules: compile a joint trajectory to motor and SMA events, check, export.
 
-:func:`compile_schedule` (``compiler.py``) turns a :class:`~cyjplan.motion.Trajectory` into a
-:class:`Schedule` (``format.py``, the versioned JSON of ``docs/schedule-format.md``) for the
-Arduino Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule`
-(``validator.py``) lists the hardware rules it breaks, :func:`reconstruct` and
-:func:`verify_executed` (``executed.py``) rebuild and check what the hand will really do with
-it; ``export.py`` writes CSV and a Gantt chart. The document's sections are typed
-(``records.py``, ``plan_record.py``; version-1 files: ``legacy.py``).
+:func:`compile_schedule` (``compiler.py``, its steps in ``path.py``, ``clocks.py``,
+``targets.py``, ``reachability.py``, ``blocks.py``, ``timing.py``, ``clock_check.py``,
+``makespan.py``) turns a :class:`~cyjplan.motion.Plan` into a :class:`Schedule`
+(``format.py``, the versioned JSON of ``docs/schedule-format.md``; its typed sections in
+``records.py`` and ``plan_record.py``, version-1 files read by ``legacy.py``) for the Arduino
+Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule` and
+:func:`check_schedule` (``validator.py``) list or refuse the hardware rules it breaks;
+:func:`reconstruct` (``executed.py``, from the command histories of ``commands.py``) and
+:func:`verify_executed` (``verification.py``) rebuild and check what the hand will really do
+with it; ``export.py`` writes CSV and a Gantt chart.
 """
 
 from .actuation import TENDON_STIFFNESS, Actuation, ChannelActuation
 from .compiler import compile_schedule
-from .executed import ExecutedPath, ExecutedReport, reconstruct, verify_executed
+from .executed import ExecutedPath, reconstruct
 from .format import ACTIONS, FORMAT, VERSION, Event, Schedule, ScheduleChannel
 from .pins import PIN_MAP, channel_records
 from .records import InitialState, Makespan, PhaseWindow, Timing
 from .validator import RULES, Violation, check_schedule, validate_schedule
+from .verification import ExecutedReport, verify_executed
 
 __all__ = [
     "ACTIONS",

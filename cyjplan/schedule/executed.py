@@ -47,17 +47,18 @@ Units: [s], [m], [rad], [N], [degC].
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, initial_state, max_tension, sma_step
+from ..actuators.sma import max_tension
 from ..exceptions import InvalidInput
 from ..hand import Hand
-from ..motion.phase import Phase, PhaseLabel
+from ..motion.phase import Phase
 from .actuation import Actuation
+from .commands import Commands, motor_positions, sma_states
 from .format import Schedule
 from .sma_control import effective_stroke
 
@@ -72,99 +73,6 @@ FRICTION = 1e-5
 
 STEP_TOLERANCE = 1e-6
 """The equilibrium is converged when a Gauss-Newton step is below this [rad]."""
-
-FINAL_TOLERANCE = np.radians(2.0)
-"""Largest final joint error of a verified executed path, per joint [rad]."""
-
-PLANNED_OVERLAP = 0.5e-3
-"""Overlap [m] beyond the plan's own at the same moment that counts as a collision (see
-:func:`verify_executed`)."""
-
-
-# ---- actuator histories -------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Commands:
-    """Piecewise-constant commands of every channel, from a schedule's events.
-
-    Attributes:
-        names: Channel names (the hand's order).
-        times: Per channel, the times [s] its command changes (sorted).
-        values: Per channel, the command from each change on: motor -1/0/+1, SMA duty.
-    """
-
-    names: tuple[str, ...]
-    times: tuple[NDArray[np.float64], ...]
-    values: tuple[NDArray[np.float64], ...]
-
-    @classmethod
-    def from_schedule(cls, schedule: Schedule, names: Sequence[str]) -> Commands:
-        """Read the events (stable-sorted by time; unknown channels are ignored)."""
-        index = {name: i for i, name in enumerate(names)}
-        per: list[list[tuple[float, int, float]]] = [[] for _ in names]
-        for order, event in enumerate(schedule.events):
-            i = index.get(event.channel)
-            if i is None:
-                continue
-            value = {"fwd": 1.0, "rev": -1.0, "stop": 0.0, "off": 0.0}.get(event.action)
-            if event.action == "on":
-                value = float(event.duty or 0.0)
-            if value is None:
-                continue
-            per[i].append((event.t, order, value))
-        times, values = [], []
-        for items in per:
-            items.sort()
-            times.append(np.array([t for t, _, _ in items], dtype=float))
-            values.append(np.array([v for _, _, v in items], dtype=float))
-        return cls(tuple(names), tuple(times), tuple(values))
-
-    def value_at(self, channel: int, t: float) -> float:
-        """The command of a channel at time ``t`` (0 before its first event)."""
-        times = self.times[channel]
-        i = int(np.searchsorted(times, t, side="right")) - 1
-        return float(self.values[channel][i]) if i >= 0 else 0.0
-
-
-def motor_positions(commands: Commands, channel: int, start: float, speed: float,
-                    stroke: float, times: NDArray[np.float64], clip: bool = True
-                    ) -> NDArray[np.float64]:
-    """Nut positions [m] of one motor at ``times`` [s] (held within its stroke if ``clip``)."""
-    changes, values = commands.times[channel], commands.values[channel]
-    knots = np.concatenate([[0.0], changes])
-    commands_after = np.concatenate([[0.0], values])
-    positions = np.empty(len(knots))
-    x = start
-    for i in range(len(knots)):
-        positions[i] = x
-        if i + 1 < len(knots):
-            x = x + commands_after[i] * speed * (knots[i + 1] - knots[i])
-            if clip:
-                x = min(max(x, 0.0), stroke)
-    at = np.clip(np.searchsorted(knots, times, side="right") - 1, 0, len(knots) - 1)
-    out = positions[at] + commands_after[at] * speed * (times - knots[at])
-    return np.clip(out, 0.0, stroke) if clip else out
-
-
-def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float64]
-               ) -> list[SmaState]:
-    """SMA states at ``times`` [s] (sorted), stepping the thermal model exactly."""
-    changes, values = commands.times[channel], commands.values[channel]
-    state = initial_state(params)
-    out: list[SmaState] = []
-    if len(changes) == 0:
-        return [state] * len(times)
-    now, duty, j = 0.0, 0.0, 0
-    for t in times:
-        while j < len(changes) and changes[j] <= t:
-            state = sma_step(params, state, duty, max(changes[j] - now, 0.0))
-            now, duty = max(changes[j], now), values[j]
-            j += 1
-        state = sma_step(params, state, duty, max(t - now, 0.0))
-        now = max(t, now)
-        out.append(state)
-    return out
 
 
 # ---- equilibrium --------------------------------------------------------------------------
@@ -439,6 +347,89 @@ def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
     return ObjectStops(min(starts), grasp, lower, upper)
 
 
+class _Histories(NamedTuple):
+    """The actuators at the samples: motors (m, 15), SMAs (m, 17)."""
+
+    motor_position: NDArray[np.float64]  # [m], within the stroke
+    motor_travel: NDArray[np.float64]  # [m], without the stroke's ends
+    motor_command: NDArray[np.float64]  # -1/0/+1
+    sma_stroke: NDArray[np.float64]  # [m]
+    sma_temperature: NDArray[np.float64]  # [degC]
+    sma_force: NDArray[np.float64]  # what each wire holds [N]
+
+
+def _histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) -> _Histories:
+    """Every actuator's state at ``times`` [s] under the schedule's commands."""
+    commands = Commands.from_schedule(schedule, act.names)
+    initial = _initial_positions(schedule, act)
+    speed, stroke = act.motor.speed, act.motor.stroke
+    n_motor, n_sma = len(act.motor_index), len(act.sma_index)
+    positions = np.empty((len(times), n_motor))
+    travel = np.empty((len(times), n_motor))
+    command = np.empty((len(times), n_motor))
+    for j, c in enumerate(act.motor_index):
+        positions[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times)
+        travel[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times,
+                                       clip=False)
+        command[:, j] = [commands.value_at(int(c), float(t)) for t in times]
+    strokes = np.zeros((len(times), n_sma))
+    temperatures = np.full((len(times), n_sma), act.sma.ambient_temperature)
+    forces = np.zeros((len(times), n_sma))
+    for j, c in enumerate(act.sma_index):
+        if len(commands.times[int(c)]) == 0:
+            continue
+        states = sma_states(commands, int(c), act.sma, times)
+        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
+        temperatures[:, j] = [s.temperature for s in states]
+        forces[:, j] = [max_tension(act.sma, s) for s in states]
+    return _Histories(positions, travel, command, strokes, temperatures, forces)
+
+
+def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: _Histories,
+           guess: NDArray[np.float64], stops: ObjectStops | None
+           ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The equilibrium configuration [rad] and tensions [N] at every sample."""
+    solver = Equilibrium(act)
+    positions, strokes, forces = (actuators.motor_position, actuators.sma_stroke,
+                                  actuators.sma_force)
+    q = np.empty((len(times), hand.nq))
+    tensions = np.empty((len(times), len(act.names)))
+    previous = np.array(guess, dtype=float)
+    free = (hand.lower, hand.upper)
+    squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
+        math.inf, free)
+    for i in range(len(times)):
+        blocked = times[i] >= squeeze_start
+        bounds = stopped if blocked else free
+        first = blocked and (i == 0 or times[i - 1] < squeeze_start)
+        if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
+            np.array_equal(strokes[i], strokes[i - 1])
+        ) and np.array_equal(forces[i], forces[i - 1]):
+            q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
+            continue
+        q[i], tensions[i] = solver.solve(previous, previous, positions[i], strokes[i], forces[i],
+                                         bounds=bounds)
+        previous = q[i]
+    return q, tensions
+
+
+def _self_distances(hand: Hand, q: NDArray[np.float64]
+                    ) -> tuple[list[int], list[float], list[tuple[str, str]]]:
+    """The samples checked for self-collision (module docstring), their distances [m], pairs."""
+    checked: list[int] = []
+    distances: list[float] = []
+    pairs: list[tuple[str, str]] = []
+    last = None
+    for i in range(len(q)):
+        if last is None or i == len(q) - 1 or np.abs(q[i] - q[last]).max() > COLLISION_STEP:
+            distance, pair = hand.min_self_distance(q[i])
+            checked.append(i)
+            distances.append(distance)
+            pairs.append(pair)
+            last = i
+    return checked, distances, pairs
+
+
 def reconstruct(
     hand: Hand,
     schedule: Schedule,
@@ -464,66 +455,17 @@ def reconstruct(
     if not (math.isfinite(step) and step > 0.0):
         raise InvalidInput(f"step must be > 0 [s], got {step}")
     act = actuation or Actuation(hand)
-    commands = Commands.from_schedule(schedule, act.names)
     duration = schedule.duration
     count = max(int(math.ceil(duration / step - 1e-9)), 1)
     times = np.linspace(0.0, duration, count + 1) if duration > 0 else np.zeros(1)
-    initial = _initial_positions(schedule, act)
-    speed, stroke = act.motor.speed, act.motor.stroke
-    n_motor, n_sma = len(act.motor_index), len(act.sma_index)
-    positions = np.empty((len(times), n_motor))
-    travel = np.empty((len(times), n_motor))
-    command = np.empty((len(times), n_motor))
-    for j, c in enumerate(act.motor_index):
-        positions[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times)
-        travel[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times,
-                                       clip=False)
-        command[:, j] = [commands.value_at(int(c), float(t)) for t in times]
-    strokes = np.zeros((len(times), n_sma))
-    temperatures = np.full((len(times), n_sma), act.sma.ambient_temperature)
-    forces = np.zeros((len(times), n_sma))
-    for j, c in enumerate(act.sma_index):
-        if len(commands.times[int(c)]) == 0:
-            continue
-        states = sma_states(commands, int(c), act.sma, times)
-        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
-        temperatures[:, j] = [s.temperature for s in states]
-        forces[:, j] = [max_tension(act.sma, s) for s in states]
-    solver = Equilibrium(act)
+    actuators = _histories(schedule, act, times)
     plan = schedule.plan
     guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
-    q = np.empty((len(times), hand.nq))
-    tensions = np.empty((len(times), len(act.names)))
-    previous = np.array(guess, dtype=float)
     stops = object_stops(hand, schedule) if with_object else None
-    free = (hand.lower, hand.upper)
-    squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
-        math.inf, free)
-    for i in range(len(times)):
-        blocked = times[i] >= squeeze_start
-        bounds = stopped if blocked else free
-        first = blocked and (i == 0 or times[i - 1] < squeeze_start)
-        if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
-            np.array_equal(strokes[i], strokes[i - 1])
-        ) and np.array_equal(forces[i], forces[i - 1]):
-            q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
-            continue
-        q[i], tensions[i] = solver.solve(previous, previous, positions[i], strokes[i], forces[i],
-                                         bounds=bounds)
-        previous = q[i]
-    checked, distances, pairs = [], [], []
-    if collisions:
-        last = None
-        for i in range(len(times)):
-            if last is None or i == len(times) - 1 or np.abs(q[i] - q[last]).max() > (
-                COLLISION_STEP
-            ):
-                distance, pair = hand.min_self_distance(q[i])
-                checked.append(i)
-                distances.append(distance)
-                pairs.append(pair)
-                last = i
-    arrays = (times, q, positions, command, travel, strokes, temperatures, tensions)
+    q, tensions = _poses(hand, act, times, actuators, guess, stops)
+    checked, distances, pairs = _self_distances(hand, q) if collisions else ([], [], [])
+    arrays = (times, q, actuators.motor_position, actuators.motor_command,
+              actuators.motor_travel, actuators.sma_stroke, actuators.sma_temperature, tensions)
     for array in arrays:
         array.flags.writeable = False
     return ExecutedPath(*arrays, np.array(checked, dtype=np.int64), np.array(distances),
@@ -533,109 +475,3 @@ def reconstruct(
 def _initial_positions(schedule: Schedule, act: Actuation) -> NDArray[np.float64]:
     """Motor positions at time 0 from ``schedule.initial`` (default 0) [m]."""
     return np.array([schedule.initial.position(act.names[int(c)]) for c in act.motor_index])
-
-
-@dataclass(frozen=True)
-class ExecutedReport:
-    """The verification of an executed path against a target.
-
-    Attributes:
-        final: Executed final configuration [rad].
-        target: The target [rad].
-        joint_errors: Final error of each of the 21 joints [rad] (``hand.joint_names``).
-        max_error: The largest [rad].
-        worst_joint: Where it is.
-        min_distance: Smallest self distance along the path [m] (negative: overlap).
-        closest_pair: Where.
-        collision_free: Whether the path stays clear of self-collision: no overlap, except
-            up to :data:`PLANNED_OVERLAP` beyond the plan's own overlap at the same moment
-            (a grasp's squeeze presses links into the object, which is not simulated).
-        passed: Collision-free and every final joint error within the tolerance.
-        tolerance: The tolerance [rad].
-    """
-
-    final: NDArray[np.float64]
-    target: NDArray[np.float64]
-    joint_errors: NDArray[np.float64]
-    max_error: float
-    worst_joint: str
-    min_distance: float
-    closest_pair: tuple[str, str]
-    collision_free: bool
-    passed: bool
-    tolerance: float
-
-    def __str__(self) -> str:
-        verdict = "passed" if self.passed else "FAILED"
-        return (f"executed path {verdict}: final error max {np.degrees(self.max_error):.2f} deg "
-                f"({self.worst_joint}), min self distance {self.min_distance * 1e3:.2f} mm "
-                f"({'-'.join(self.closest_pair)})")
-
-
-def planned_clearance(hand: Hand, schedule: Schedule) -> Callable[[float], float]:
-    """The self distance [m] below which the executed path collides, as a function of time.
-
-    0 where the schedule's plan keeps the links apart; in a phase where the plan itself makes
-    links overlap (a grasp squeezing the fingers into the object, which is not simulated),
-    that overlap plus :data:`PLANNED_OVERLAP`.
-    """
-    plan, timing = schedule.plan, schedule.timing
-    if plan is None or timing is None or plan.nq != hand.nq:
-        return lambda t: 0.0
-    own: dict[PhaseLabel, float] = {}
-    for label in set(plan.phases):
-        chosen = [q for q, name in zip(plan.q, plan.phases, strict=True) if name == label]
-        own[label] = min(hand.min_self_distance(q)[0] for q in chosen)
-    windows = timing.phases
-
-    def allowed(t: float) -> float:
-        for window in windows:
-            if window.start <= t <= window.end and window.phase in own:
-                return min(own[window.phase] - PLANNED_OVERLAP, 0.0)
-        return 0.0
-
-    return allowed
-
-
-def verify_executed(
-    hand: Hand,
-    schedule: Schedule,
-    target: NDArray[np.float64] | None = None,
-    executed: ExecutedPath | None = None,
-    tolerance: float = FINAL_TOLERANCE,
-) -> ExecutedReport:
-    """Verify a schedule's executed path: collision-free and ending at the target.
-
-    Args:
-        hand: The hand.
-        schedule: The schedule.
-        target: The configuration it must end at [rad] (default: the grasp, where the
-            object stops the hand (:func:`object_stops`); for a plan without a squeeze,
-            ``schedule.target``, its last sample).
-        executed: A reconstruction already made (default: :func:`reconstruct`).
-        tolerance: Largest final error per joint [rad].
-
-    Raises:
-        InvalidInput: No target given and the schedule has no plan.
-    """
-    stops = object_stops(hand, schedule)
-    goal = target if target is not None else (
-        stops.grasp if stops is not None else schedule.target)
-    if goal is None:
-        raise InvalidInput("the schedule has no plan: pass the target q")
-    goal = hand.check_q(np.asarray(goal, dtype=float))
-    path = executed if executed is not None else reconstruct(hand, schedule)
-    errors = np.abs(hand.joint_angles(path.final) - hand.joint_angles(goal))
-    worst = int(np.argmax(errors))
-    if len(path.distances):
-        k = int(np.argmin(path.distances))
-        distance, pair = float(path.distances[k]), path.pairs[k]
-    else:
-        distance, pair = hand.min_self_distance(path.final)
-    allowed = planned_clearance(hand, schedule)
-    free = not any(path.distances[k] <= allowed(float(path.times[int(path.checked[k])]))
-                   for k in np.flatnonzero(path.distances <= 0.0))
-    return ExecutedReport(
-        path.final.copy(), goal, errors, float(errors[worst]), hand.joint_names[worst],
-        distance, pair, free, bool(free and errors.max() <= tolerance), tolerance,
-    )

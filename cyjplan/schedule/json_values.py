@@ -49,6 +49,7 @@ def thaw(value: Any) -> Any:
 
 
 def number(value: Any, where: str) -> float:
+    """A finite JSON number."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ScheduleFormatError(where, f"expected a number, got {value!r}")
     number = float(value)
@@ -58,6 +59,7 @@ def number(value: Any, where: str) -> float:
 
 
 def string(value: Any, where: str) -> str:
+    """A non-empty JSON string."""
     if not isinstance(value, str) or not value:
         raise ScheduleFormatError(where, f"expected a non-empty string, got {value!r}")
     return value
@@ -65,6 +67,7 @@ def string(value: Any, where: str) -> str:
 
 def record(value: Any, where: str, required: Sequence[str], optional: Sequence[str] = ()
             ) -> Mapping[str, Any]:
+    """A JSON object with the ``required`` keys and no others than the ``optional`` ones."""
     if not isinstance(value, Mapping):
         raise ScheduleFormatError(where, f"expected an object, got {type(value).__name__}")
     missing = [key for key in required if key not in value]

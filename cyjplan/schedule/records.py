@@ -241,7 +241,8 @@ class PhaseWindow:
         groups = fields.get("clocks", ())
         if not isinstance(groups, (list, tuple)):
             raise ScheduleFormatError(f"{where}.clocks", "expected a list of clock groups")
-        return cls(label(fields["phase"], f"{where}.phase"), number(fields["start"], f"{where}.start"),
+        return cls(label(fields["phase"], f"{where}.phase"),
+                   number(fields["start"], f"{where}.start"),
                    number(fields["end"], f"{where}.end"), mode,
                    tuple(tuple(string_list(g, f"{where}.clocks[{i}]"))
                          for i, g in enumerate(groups)))

@@ -37,7 +37,7 @@ Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.sched
   executed pose. Loads from an object are not in a schedule and are not included (the grasp
   planner's holding analysis and the MuJoCo validation cover them).
 - ``self_collision``: the executed path passes through the hand itself, by more than
-  :data:`~cyjplan.schedule.executed.PLANNED_OVERLAP` beyond what the schedule's own plan
+  :data:`~cyjplan.schedule.verification.PLANNED_OVERLAP` beyond what the schedule's own plan
   (``Schedule.plan``) does in that phase (a grasp's squeeze presses the fingers into the object,
   which stops them; without the object they would meet). Without a plan, any overlap.
 
@@ -58,16 +58,12 @@ from ..actuators.sma import heating_time, initial_state, sma_step, steady_state_
 from ..exceptions import ScheduleFormatError, UnsafeSchedule
 from ..hand import Hand
 from .actuation import Actuation
-from .executed import (
-    Commands,
-    ExecutedPath,
-    motor_positions,
-    planned_clearance,
-    reconstruct,
-)
+from .commands import Commands, motor_positions
+from .executed import ExecutedPath, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
 from .pins import PIN_MAP
 from .sma_control import effective_stroke
+from .verification import planned_clearance
 
 RULES: Mapping[str, str] = {
     "format": "not the cyjplan.schedule JSON format",

@@ -1,0 +1,103 @@
+r"""A schedule's commands as piecewise-constant histories, and the actuators they drive.
+
+A motor's nut position is the integral of its commands, :math:`x(t) = x_0 + \int u\,v\,dt`
+(open loop, as the firmware dead-reckons it), held within its stroke by the module's ends. An
+SMA's state follows the lumped thermal model under the relay duties
+(:func:`~cyjplan.actuators.sma.sma_step`, exact for each constant-duty piece), starting cold.
+
+Units: [s], [m].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..actuators.sma import SmaState, initial_state, sma_step
+from .format import Schedule
+
+
+@dataclass(frozen=True)
+class Commands:
+    """Piecewise-constant commands of every channel, from a schedule's events.
+
+    Attributes:
+        names: Channel names (the hand's order).
+        times: Per channel, the times [s] its command changes (sorted).
+        values: Per channel, the command from each change on: motor -1/0/+1, SMA duty.
+    """
+
+    names: tuple[str, ...]
+    times: tuple[NDArray[np.float64], ...]
+    values: tuple[NDArray[np.float64], ...]
+
+    @classmethod
+    def from_schedule(cls, schedule: Schedule, names: Sequence[str]) -> Commands:
+        """Read the events (stable-sorted by time; unknown channels are ignored)."""
+        index = {name: i for i, name in enumerate(names)}
+        per: list[list[tuple[float, int, float]]] = [[] for _ in names]
+        for order, event in enumerate(schedule.events):
+            i = index.get(event.channel)
+            if i is None:
+                continue
+            value = {"fwd": 1.0, "rev": -1.0, "stop": 0.0, "off": 0.0}.get(event.action)
+            if event.action == "on":
+                value = float(event.duty or 0.0)
+            if value is None:
+                continue
+            per[i].append((event.t, order, value))
+        times, values = [], []
+        for items in per:
+            items.sort()
+            times.append(np.array([t for t, _, _ in items], dtype=float))
+            values.append(np.array([v for _, _, v in items], dtype=float))
+        return cls(tuple(names), tuple(times), tuple(values))
+
+    def value_at(self, channel: int, t: float) -> float:
+        """The command of a channel at time ``t`` (0 before its first event)."""
+        times = self.times[channel]
+        i = int(np.searchsorted(times, t, side="right")) - 1
+        return float(self.values[channel][i]) if i >= 0 else 0.0
+
+
+def motor_positions(commands: Commands, channel: int, start: float, speed: float,
+                    stroke: float, times: NDArray[np.float64], clip: bool = True
+                    ) -> NDArray[np.float64]:
+    """Nut positions [m] of one motor at ``times`` [s] (held within its stroke if ``clip``)."""
+    changes, values = commands.times[channel], commands.values[channel]
+    knots = np.concatenate([[0.0], changes])
+    commands_after = np.concatenate([[0.0], values])
+    positions = np.empty(len(knots))
+    x = start
+    for i in range(len(knots)):
+        positions[i] = x
+        if i + 1 < len(knots):
+            x = x + commands_after[i] * speed * (knots[i + 1] - knots[i])
+            if clip:
+                x = min(max(x, 0.0), stroke)
+    at = np.clip(np.searchsorted(knots, times, side="right") - 1, 0, len(knots) - 1)
+    out = positions[at] + commands_after[at] * speed * (times - knots[at])
+    return np.clip(out, 0.0, stroke) if clip else out
+
+
+def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float64]
+               ) -> list[SmaState]:
+    """SMA states at ``times`` [s] (sorted), stepping the thermal model exactly."""
+    changes, values = commands.times[channel], commands.values[channel]
+    state = initial_state(params)
+    out: list[SmaState] = []
+    if len(changes) == 0:
+        return [state] * len(times)
+    now, duty, j = 0.0, 0.0, 0
+    for t in times:
+        while j < len(changes) and changes[j] <= t:
+            state = sma_step(params, state, duty, max(changes[j] - now, 0.0))
+            now, duty = max(changes[j], now), values[j]
+            j += 1
+        state = sma_step(params, state, duty, max(t - now, 0.0))
+        now = max(t, now)
+        out.append(state)
+    return out
