@@ -47,6 +47,111 @@ def _stretch_ends(positions: NDArray[np.float64]) -> tuple[NDArray[np.int64], ND
     return direction, ends
 
 
+class _Tracker:
+    """A motor's nut and its command changes while it follows a profile (module docstring).
+
+    Args:
+        start: Nut position at the first knot [m].
+        speed: Nut speed when driven [m/s].
+        tolerance: Largest lead [m] (may be ``inf``).
+    """
+
+    def __init__(self, start: float, speed: float, tolerance: float):
+        self.v = speed * 1e-3  # [m/ms]
+        self.tolerance = tolerance
+        self.x = float(start)
+        self.command = 0
+        self.changes: list[tuple[int, int]] = []
+
+    def switch(self, t: int, new: int) -> None:
+        """Command ``new`` from ``t`` [ms] on (a change at the same time replaces the last)."""
+        if new == self.command:
+            return
+        if self.changes and self.changes[-1][0] == t:
+            self.changes.pop()
+            self.command = self.changes[-1][1] if self.changes else 0
+            if new != self.command:
+                self.changes.append((t, new))
+        else:
+            self.changes.append((t, new))
+        self.command = new
+
+    def rest(self, ta: int, tb: int, xa: float) -> None:
+        """The profile rests at ``xa`` [m] from ``ta`` to ``tb`` [ms]: finish a move, hold."""
+        if self.command == 0:
+            return
+        remaining = abs(xa - self.x)
+        if remaining > ARRIVED and np.sign(xa - self.x) == self.command:
+            run = min(round(remaining / self.v), tb - ta)
+            self.x += self.command * self.v * run
+            if run < tb - ta:
+                self.switch(ta + run, 0)
+            return
+        self.switch(ta, 0)
+
+    def _drive(self, t: float, tb: int, d: int, lead: float, slope: float, end: float,
+               m: float) -> float:
+        """Run until the nut is the tolerance ahead, at the stretch's end, or at ``tb``."""
+        gap = lead + self.tolerance - m
+        to_end = (end - m) / self.v
+        to_lead = gap / (self.v - slope) if self.v > slope and math.isfinite(gap) else math.inf
+        dt = min(to_end, to_lead)
+        if t + dt >= tb:
+            self.x += d * self.v * (tb - t)
+            return float(tb)
+        stop = max(int(round(t + dt)), int(t) + 1)
+        self.x += d * self.v * (stop - t)
+        self.switch(stop, 0)
+        return float(stop)
+
+    def _wait(self, t: float, tb: int, d: int, lag: float, slope: float) -> float | None:
+        """Stay stopped until the profile catches up; the time it starts, or None (not here)."""
+        if lag <= 0.0:
+            begin = int(round(t))
+            self.switch(begin, d)
+            return float(begin)
+        if slope <= 0.0:
+            return None
+        wait = lag / slope
+        if t + wait >= tb:
+            return None
+        begin = int(math.ceil(t + wait - 1e-9))
+        if begin >= tb:
+            return None
+        self.switch(begin, d)
+        return float(begin)
+
+    def follow(self, ta: int, tb: int, d: int, xa: float, xb: float, end: float) -> None:
+        """Follow a moving stretch of the profile, ``xa`` to ``xb`` [m] from ``ta`` to ``tb``.
+
+        ``d`` is its direction (+1, -1), ``end`` the stretch's end value times ``d`` [m].
+        """
+        slope = abs(xb - xa) / (tb - ta)  # [m/ms]
+        t = float(ta)
+        while t < tb - 1e-9:
+            m = d * self.x
+            if self.command == -d:
+                self.switch(int(round(t)), 0)
+            if m >= end - ARRIVED:
+                self.switch(int(round(t)), 0)
+                break
+            profile = d * (xa + (xb - xa) * (t - ta) / (tb - ta))
+            step = (self._drive(t, tb, d, profile, slope, end, m) if self.command == d
+                    else self._wait(t, tb, d, m - profile, slope))
+            if step is None:
+                break
+            t = step
+
+    def finish(self, t_end: int, final: float) -> None:
+        """Finish the last move at ``t_end`` [ms] (to the profile's final value [m]) and stop."""
+        if self.command == 0:
+            return
+        remaining = abs(final - self.x)
+        run = round(remaining / self.v) if remaining > ARRIVED else 0
+        self.x += self.command * self.v * run
+        self.switch(t_end + run, 0)
+
+
 def track(
     times: NDArray[np.int64],
     positions: NDArray[np.float64],
@@ -68,94 +173,18 @@ def track(
         ``(time [ms], command)`` changes (+1 forward, -1 reverse, 0 stop), in time order, and
         the nut position at the last knot [m].
     """
-    v = speed * 1e-3  # [m/ms]
     direction, ends = _stretch_ends(np.asarray(positions, dtype=float))
-    x = float(start)
-    command = 0
-    changes: list[tuple[int, int]] = []
-
-    def switch(t: int, new: int) -> None:
-        nonlocal command
-        if new == command:
-            return
-        if changes and changes[-1][0] == t:
-            changes.pop()
-            previous = changes[-1][1] if changes else 0
-            command = previous
-            if new != command:
-                changes.append((t, new))
-        else:
-            changes.append((t, new))
-        command = new
-
+    tracker = _Tracker(start, speed, tolerance)
     for k in range(len(times) - 1):
         ta, tb = int(times[k]), int(times[k + 1])
         if tb <= ta:
             continue
         d = int(direction[k])
         xa, xb = float(positions[k]), float(positions[k + 1])
-        slope = abs(xb - xa) / (tb - ta)  # [m/ms]
-        t = float(ta)
         if d == 0:
-            # The profile rests: finish a move still under way, then hold.
-            if command != 0:
-                remaining = abs(xa - x)
-                if remaining > ARRIVED and np.sign(xa - x) == command:
-                    run = min(round(remaining / v), tb - ta)
-                    x += command * v * run
-                    if run < tb - ta:
-                        switch(ta + run, 0)
-                    continue
-                switch(ta, 0)
-            continue
-        end = d * float(ends[k])
-
-        def profile(time: float) -> float:
-            return d * (xa + (xb - xa) * (time - ta) / (tb - ta))  # noqa: B023
-
-        while t < tb - 1e-9:
-            m = d * x
-            if command == -d:
-                switch(int(round(t)), 0)
-            if m >= end - ARRIVED:
-                switch(int(round(t)), 0)
-                break
-            if command == d:
-                gap = profile(t) + tolerance - m
-                to_end = (end - m) / v
-                to_lead = gap / (v - slope) if v > slope and math.isfinite(gap) else math.inf
-                dt = min(to_end, to_lead)
-                if t + dt >= tb:
-                    x += d * v * (tb - t)
-                    t = float(tb)
-                    break
-                stop = max(int(round(t + dt)), int(t) + 1)
-                x += d * v * (stop - t)
-                t = float(stop)
-                switch(stop, 0)
-            else:
-                lag = m - profile(t)
-                if lag <= 0.0:
-                    begin = int(round(t))
-                    t = float(begin)
-                    switch(begin, d)
-                    continue
-                if slope <= 0.0:
-                    break
-                wait = lag / slope
-                if t + wait >= tb:
-                    break
-                begin = int(math.ceil(t + wait - 1e-9))
-                if begin >= tb:
-                    break
-                t = float(begin)
-                switch(begin, d)
-    if command != 0 and len(times):
-        # Finish the last move (the profile's final value) and stop.
-        final = float(positions[-1])
-        remaining = abs(final - x)
-        t_end = int(times[-1])
-        run = round(remaining / v) if remaining > ARRIVED else 0
-        x += command * v * run
-        switch(t_end + run, 0)
-    return changes, x
+            tracker.rest(ta, tb, xa)
+        else:
+            tracker.follow(ta, tb, d, xa, xb, d * float(ends[k]))
+    if len(times):
+        tracker.finish(int(times[-1]), float(positions[-1]))
+    return tracker.changes, tracker.x
