@@ -54,11 +54,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..actuators.sma import heating_time, initial_state, sma_step, steady_state_temperature
+from ..actuators.sma import heating_time, steady_state_temperature
 from ..exceptions import ScheduleFormatError, UnsafeSchedule
 from ..hand import Hand
 from .actuation import Actuation
-from .commands import Commands, motor_positions
+from .commands import Commands, motor_positions, sma_states
 from .executed import ExecutedPath, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
 from .pins import PIN_MAP
@@ -195,14 +195,11 @@ def _first(times: np.ndarray, mask: np.ndarray) -> float | None:
     return float(times[index[0]]) if len(index) else None
 
 
-def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
-                       actuation: Actuation | None = None) -> list[Violation]:
-    """The physical rules (module docstring) a structurally valid schedule breaks."""
-    act = actuation or Actuation(hand)
-    path = executed if executed is not None else reconstruct(hand, schedule, act)
-    commands = Commands.from_schedule(schedule, act.names)
+def _motor_violations(act: Actuation, schedule: Schedule, path: ExecutedPath,
+                      commands: Commands) -> list[Violation]:
+    """``motor_stroke`` and ``motor_overload``."""
     out: list[Violation] = []
-    motor, sma = act.motor, act.sma
+    motor = act.motor
     stroke = motor.stroke
     for j, c in enumerate(act.motor_index):
         name = act.names[int(c)]
@@ -223,58 +220,72 @@ def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | 
             out.append(Violation("motor_overload", name, when,
                                  f"driven at {value:.1f} N, above the {motor.overload_tension:.2f}"
                                  " N overload tension"))
+    return out
+
+
+def _on_time_violations(act: Actuation, name: str, changes: np.ndarray, values: np.ndarray,
+                        duration: float) -> list[Violation]:
+    """``sma_on_time``: runs of unsafe duties longer than they take to heat a cold wire."""
+    sma = act.sma
     safe = sma.max_safe_temperature
+    out: list[Violation] = []
+    bounds = np.append(changes, max(duration, changes[-1]))
+    for i in range(len(changes)):
+        level = float(values[i])
+        if steady_state_temperature(sma, level) <= safe:
+            continue
+        run_end = i
+        while run_end + 1 < len(changes) and steady_state_temperature(
+            sma, float(values[run_end + 1])
+        ) > safe:
+            run_end += 1
+        if i > 0 and steady_state_temperature(sma, float(values[i - 1])) > safe:
+            continue  # inside a run already checked
+        length = float(bounds[run_end + 1] - changes[i])
+        lowest = float(min(values[i:run_end + 1]))
+        limit = heating_time(sma, safe, lowest)
+        if length > limit + 1e-3:
+            out.append(Violation("sma_on_time", name, float(changes[i]),
+                                 f"on for {length:.2f} s at duty >= {lowest:.2f}, longer "
+                                 f"than the {limit:.2f} s that heats a cold wire to "
+                                 f"{safe:.0f} degC"))
+    return out
+
+
+def _sma_violations(act: Actuation, schedule: Schedule, path: ExecutedPath,
+                    commands: Commands) -> list[Violation]:
+    """``sma_temperature``, ``sma_stroke`` and ``sma_on_time``."""
+    sma = act.sma
+    safe = sma.max_safe_temperature
+    out: list[Violation] = []
     for c in act.sma_index:
         name = act.names[int(c)]
         changes, values = commands.times[int(c)], commands.values[int(c)]
         if len(changes) == 0:
             continue
-        record = act.channels[int(c)]
         # exact states at every change and sample: the extremes of T and y lie at them
         times = np.unique(np.concatenate([changes, path.times]))
-        state, now, duty, k = initial_state(sma), 0.0, 0.0, 0
-        temperatures, strokes = [], []
-        for t in times:
-            while k < len(changes) and changes[k] <= t:
-                state = sma_step(sma, state, duty, max(changes[k] - now, 0.0))
-                now, duty = max(now, changes[k]), values[k]
-                k += 1
-            state = sma_step(sma, state, duty, max(t - now, 0.0))
-            now = max(now, t)
-            temperatures.append(state.temperature)
-            strokes.append(effective_stroke(sma, state))
-        temperatures_a, strokes_a = np.array(temperatures), np.array(strokes)
-        when = _first(times, temperatures_a > safe + 1e-6)
+        states = sma_states(commands, int(c), sma, times)
+        temperatures = np.array([state.temperature for state in states])
+        strokes = np.array([effective_stroke(sma, state) for state in states])
+        when = _first(times, temperatures > safe + 1e-6)
         if when is not None:
             out.append(Violation("sma_temperature", name, when,
-                                 f"wire at {temperatures_a.max():.1f} degC, above its {safe:.0f} "
+                                 f"wire at {temperatures.max():.1f} degC, above its {safe:.0f} "
                                  "degC limit"))
-        usable = record.usable_stroke
-        when = _first(times, strokes_a > usable + SMA_STROKE_TOLERANCE)
+        usable = act.channels[int(c)].usable_stroke
+        when = _first(times, strokes > usable + SMA_STROKE_TOLERANCE)
         if when is not None:
             out.append(Violation("sma_stroke", name, when,
-                                 f"contracts {strokes_a.max() * 1e3:.2f} mm, beyond its usable "
+                                 f"contracts {strokes.max() * 1e3:.2f} mm, beyond its usable "
                                  f"{usable * 1e3:.2f} mm"))
-        bounds = np.append(changes, max(schedule.duration, changes[-1]))
-        for i in range(len(changes)):
-            level = float(values[i])
-            if steady_state_temperature(sma, level) <= safe:
-                continue
-            run_end = i
-            while run_end + 1 < len(changes) and steady_state_temperature(
-                sma, float(values[run_end + 1])
-            ) > safe:
-                run_end += 1
-            if i > 0 and steady_state_temperature(sma, float(values[i - 1])) > safe:
-                continue  # inside a run already checked
-            length = float(bounds[run_end + 1] - changes[i])
-            lowest = float(min(values[i:run_end + 1]))
-            limit = heating_time(sma, safe, lowest)
-            if length > limit + 1e-3:
-                out.append(Violation("sma_on_time", name, float(changes[i]),
-                                     f"on for {length:.2f} s at duty >= {lowest:.2f}, longer "
-                                     f"than the {limit:.2f} s that heats a cold wire to "
-                                     f"{safe:.0f} degC"))
+        out += _on_time_violations(act, name, changes, values, schedule.duration)
+    return out
+
+
+def _antagonist_violations(act: Actuation, path: ExecutedPath) -> list[Violation]:
+    """``antagonists``: two channels pulling against each other."""
+    out: list[Violation] = []
     for a, b in act.antagonist_pairs:
         both = (path.tensions[:, a] > ANTAGONIST_TENSION) & (
             path.tensions[:, b] > ANTAGONIST_TENSION)
@@ -285,17 +296,34 @@ def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | 
                                  f"{act.names[a]} ({path.tensions[i, a]:.1f} N) and "
                                  f"{act.names[b]} ({path.tensions[i, b]:.1f} N) pull against "
                                  "each other"))
+    return out
+
+
+def _collision_violations(hand: Hand, schedule: Schedule, path: ExecutedPath
+                          ) -> list[Violation]:
+    """``self_collision``: the first overlap beyond what the plan itself does there."""
     allowed = planned_clearance(hand, schedule) if np.any(path.distances < 0.0) else None
     for overlap in np.flatnonzero(path.distances < 0.0):
         k = int(overlap)
         i = int(path.checked[k])
         if allowed is not None and path.distances[k] < allowed(float(path.times[i])):
             pair = path.pairs[k]
-            out.append(Violation("self_collision", None, float(path.times[i]),
-                                 f"{pair[0]} and {pair[1]} overlap by "
-                                 f"{-path.distances[k] * 1e3:.2f} mm"))
-            break
-    return out
+            return [Violation("self_collision", None, float(path.times[i]),
+                              f"{pair[0]} and {pair[1]} overlap by "
+                              f"{-path.distances[k] * 1e3:.2f} mm")]
+    return []
+
+
+def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
+                       actuation: Actuation | None = None) -> list[Violation]:
+    """The physical rules (module docstring) a structurally valid schedule breaks."""
+    act = actuation or Actuation(hand)
+    path = executed if executed is not None else reconstruct(hand, schedule, act)
+    commands = Commands.from_schedule(schedule, act.names)
+    return (_motor_violations(act, schedule, path, commands)
+            + _sma_violations(act, schedule, path, commands)
+            + _antagonist_violations(act, path)
+            + _collision_violations(hand, schedule, path))
 
 
 def validate_schedule(
