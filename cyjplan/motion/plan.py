@@ -179,8 +179,9 @@ class Plan:
                 raise InvalidInput(f"speed must be > 0 [rad/s], got {speed}")
             steps = np.abs(np.diff(q, axis=0)).max(axis=1) if len(q) > 1 else np.zeros(0)
             times = np.concatenate([[0.0], np.cumsum(np.maximum(steps / speed, 1e-3))])
-        labels = (tuple(phases) if phases is not None
-                  else (Phase.OPEN,) + (Phase.MOVE,) * (len(q) - 1))
+        given = phases if phases is not None else (
+            [Phase.OPEN] + [Phase.MOVE] * (len(q) - 1))
+        labels = tuple(PhaseLabel.parse(p) for p in given)
         trajectory = cls(np.asarray(times, dtype=float), q, labels,
                          None if wrist is None else np.asarray(wrist, dtype=float),
                          hand.q_names, description)
