@@ -31,6 +31,7 @@ Temperatures in [degC], times in [ms] on the firmware's 1 ms grid, strokes in [m
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -186,6 +187,22 @@ def cooling_threshold(params: SmaParams, state: SmaState) -> float:
     return state.temperature
 
 
+def _bisect(reached: Callable[[float], bool], good: float, bad: float) -> float:
+    """Where ``reached`` starts to hold between ``good`` and ``bad`` [degC], to 1e-7 K.
+
+    ``reached(good)`` holds and ``reached(bad)`` does not; the result is on the good side.
+    """
+    for _ in range(60):
+        middle = 0.5 * (good + bad)
+        if reached(middle):
+            good = middle
+        else:
+            bad = middle
+        if abs(good - bad) < 1e-7:
+            break
+    return good
+
+
 def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bool) -> float:
     """Peak temperature [degC] at which heating from ``state`` reaches ``contraction`` [m].
 
@@ -215,15 +232,7 @@ def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bo
     low = max(low, min(heating_threshold(params, state), high))
     if reached(low):
         return low
-    for _ in range(60):
-        middle = 0.5 * (low + high)
-        if reached(middle):
-            high = middle
-        else:
-            low = middle
-        if high - low < 1e-7:
-            break
-    return high
+    return _bisect(reached, high, low)
 
 
 def cool_target(params: SmaParams, state: SmaState, contraction: float) -> float:
@@ -243,15 +252,7 @@ def cool_target(params: SmaParams, state: SmaState, contraction: float) -> float
         return high
     if not reached(low):
         return low
-    for _ in range(60):
-        middle = 0.5 * (low + high)
-        if reached(middle):
-            low = middle
-        else:
-            high = middle
-        if high - low < 1e-7:
-            break
-    return low
+    return _bisect(reached, low, high)
 
 
 # ---- segments on the millisecond grid ---------------------------------------------------
