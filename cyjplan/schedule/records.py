@@ -269,10 +269,6 @@ class Timing:
         """The start times [s] of the windows of ``phase``."""
         return [w.start for w in self.phases if w.phase.phase is phase]
 
-    def window_at(self, t: float) -> PhaseWindow | None:
-        """The first window that contains ``t`` [s] (ends included), or None."""
-        return next((w for w in self.phases if w.start <= t <= w.end), None)
-
     def to_dict(self) -> dict[str, Any]:
         """The JSON record."""
         return {"tracking_tolerance": self.tracking_tolerance,
