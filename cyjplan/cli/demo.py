@@ -43,7 +43,7 @@ def demo(
         f"holds up to {grasp.max_object_mass:.2f} kg in all 6 gravity directions"
     )
     console.print(f"wrote {render_grasp(hand, bottle, grasp, out / 'grasp.png')}")
-    phases = list(dict.fromkeys(p.split(":")[0] for p in motion.phases))
+    phases = list(dict.fromkeys(p.phase.value for p in motion.phases))
     console.print(f"motion: {len(motion.times)} collision-checked samples, {' -> '.join(phases)}")
     try:
         schedule = compile_schedule(hand, Trajectory.from_samples(motion))
