@@ -33,6 +33,7 @@ from ..exceptions import InvalidInput, NoSolutionFound, Unreachable
 from ..gestures import INDEX_GESTURES, describe, nominal_angles, nominal_q, reach
 from ..hand import Hand
 from ..tendons.reach import reachable_bounds, sma_coordinates
+from .phase import Phase, PhaseLabel
 from .trajectory import JOINT_SPEED, Trajectory
 
 UNREACHABLE_ANGLE = np.radians(2.0)
@@ -167,7 +168,8 @@ def gesture_trajectory(hand: Hand, name: str, hold: float = 1.0) -> Trajectory:
     steps = np.abs(np.diff(np.array(qs), axis=0)).max(axis=1)
     times = np.concatenate([[0.0], np.cumsum(np.maximum(steps / JOINT_SPEED, 1e-3))])
     times[-1] = times[-2] + hold
-    phases = ["open"] + ["gesture"] * (len(qs) - 2) + ["hold"]
+    phases = ([PhaseLabel(Phase.OPEN)] + [PhaseLabel(Phase.GESTURE)] * (len(qs) - 2)
+              + [PhaseLabel(Phase.HOLD)])
     return Trajectory.from_waypoints(
         hand, qs, times, phases, description=f"gesture {name}: {description}"
     )

@@ -43,7 +43,7 @@ from ..tendons.reach import (
     sma_pair_coordinates,
 )
 from .hook_entry import hook_entry
-from .phase import PhaseLabel
+from .phase import Phase, PhaseLabel
 from .plan import Plan
 
 STANDOFF = 0.08  # [m] distance the wrist starts away from the grasp, along the approach
@@ -62,7 +62,7 @@ MotionSamples = Plan
 """The motion's old type name: :func:`plan_motion` returns a :class:`~cyjplan.motion.Plan`."""
 
 
-def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: str):
+def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: PhaseLabel):
     """Samples from (q0, w0) to (q1, w1), excluding the start, and their nominal duration."""
     travel = np.linalg.norm(w1.translation - w0.translation)
     angle = np.linalg.norm(pin.log3(w0.rotation.T @ w1.rotation))
@@ -145,8 +145,8 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
     samples = approach + closing
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     squeezed = squeeze(hand, grasp, template.digits)
-    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, "squeeze")
-    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, "lift")
+    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
+    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(samples) or ""
     if failure:
         raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
@@ -154,7 +154,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
     return Plan(
         times=times,
         q=np.array([s[0] for s in samples]),
-        phases=tuple(PhaseLabel.parse(s[2]) for s in samples),
+        phases=tuple(s[2] for s in samples),
         wrist=np.array([s[1].homogeneous for s in samples]),
         q_names=hand.q_names,
     )
@@ -190,9 +190,9 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
             fixed=fixed,
         ), q_grasp)
-        approach = [(hand.neutral(), standoff, "open", 0.0)]
-        approach += _segment(hand.neutral(), q_open, standoff, standoff, "preshape")
-        approach += _segment(q_open, q_open, standoff, wrist_grasp, "approach")
+        approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
+        approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
+        approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
         failure = checker.first_collision(approach) or ""
         if failure:
             failures.append(failure)
@@ -208,8 +208,9 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
                 digit = "+".join(group) if len(group) > 1 else group[0]
                 mask = np.array([name.split("_")[0] in group for name in hand.q_names])
                 target = np.where(mask, q_grasp, q)
+                label = PhaseLabel(Phase.CLOSE, (digit,))
                 for step in checker.closing_path(q, target, wrist_grasp):
-                    closing += _segment(q, step, wrist_grasp, wrist_grasp, f"close:{digit}")
+                    closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
                     q = step
             failure = checker.first_collision(closing) or ""
             if not failure:
@@ -246,11 +247,11 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     q_entry, entry = path[0]
     standoff = pin.SE3(entry.rotation, entry.translation + STANDOFF * way)
     above = checker.raised(standoff, hand.neutral())  # the open hand clear of the support
-    approach = [(hand.neutral(), above, "open", 0.0)]
-    approach += _segment(hand.neutral(), q_entry, above, above, "preshape")
-    approach += _segment(q_entry, q_entry, above, standoff, "approach")
-    approach += _segment(q_entry, q_entry, standoff, entry, "approach")
-    label = "close:" + "+".join(hooked)
+    approach = [(hand.neutral(), above, PhaseLabel(Phase.OPEN), 0.0)]
+    approach += _segment(hand.neutral(), q_entry, above, above, PhaseLabel(Phase.PRESHAPE))
+    approach += _segment(q_entry, q_entry, above, standoff, PhaseLabel(Phase.APPROACH))
+    approach += _segment(q_entry, q_entry, standoff, entry, PhaseLabel(Phase.APPROACH))
+    label = PhaseLabel(Phase.CLOSE, tuple(hooked))
     closing = []
     for (q0, w0), (q1, w1) in zip(path[:-1], path[1:], strict=True):
         closing += _segment(q0, q1, w0, w1, label)
@@ -405,7 +406,7 @@ class _Checker:
         """
         hand = self.hand
         for q, wrist, phase, _ in samples:
-            physical = self.grasp.q if phase in ("squeeze", "lift") else q
+            physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
             self_distance, pair = hand.min_self_distance(physical)
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
@@ -414,7 +415,7 @@ class _Checker:
                 if low.distance < CLEARANCE - 1e-4:
                     return (f"{low.name} hits what the object rests on "
                             f"({low.distance * 1e3:.1f} mm) in phase {phase}")
-            if phase == "lift":
+            if phase.phase is Phase.LIFT:
                 continue  # the object moves with the hand
             for link in self.distances.links(physical, wrist.inverse()):
                 floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4

@@ -16,11 +16,12 @@ from typing import Any
 import numpy as np
 
 from ..hand import Hand
+from ..motion.phase import Phase, PhaseLabel
 from ..objects import GraspObject
 
 
 def lift_point(hand: Hand, obj: GraspObject, posture: Any, wrist: np.ndarray,
-               phases: Sequence[str], rest: np.ndarray) -> np.ndarray:
+               phases: Sequence[PhaseLabel], rest: np.ndarray) -> np.ndarray:
     """The point (object frame) [m] whose rise measures the lift (module docstring).
 
     Args:
@@ -31,11 +32,12 @@ def lift_point(hand: Hand, obj: GraspObject, posture: Any, wrist: np.ndarray,
         phases: The plan's phase per sample.
         rest: The object's settled pose (4x4) [m], world.
     """
-    if posture is None or getattr(posture, "prehensile", True) or "lift" not in phases:
+    kinds = [label.phase for label in phases]
+    if posture is None or getattr(posture, "prehensile", True) or Phase.LIFT not in kinds:
         return np.zeros(3)
     # a hook lets its object hang: it is lifted where the hand holds it
     palm = hand.frame_placement(hand.neutral(), "palm_center").homogeneous
-    at_palm = wrist[phases.index("lift")] @ palm
+    at_palm = wrist[kinds.index(Phase.LIFT)] @ palm
     centre = (np.linalg.inv(rest) @ at_palm)[:3, 3]
     vertices = np.asarray(obj.mesh.vertices)
     return vertices[np.argmin(np.linalg.norm(vertices - centre, axis=1))]

@@ -10,10 +10,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ..motion.phase import Phase, PhaseLabel
 from .actuation import SATURATION
 from .scene import Scene
 
-FREE_PHASES = ("open", "preshape", "approach")
+FREE_PHASES = (Phase.OPEN, Phase.PRESHAPE, Phase.APPROACH)
 """Trajectory phases in which the hand moves without touching anything."""
 PAIRS = (("hand-object", (1, 2)), ("hand-table", (1, 3)), ("object-table", (2, 3)),
          ("hand-hand", (1, 1)))
@@ -31,7 +32,7 @@ class PlannedMotion(Protocol):
     def end(self) -> float:
         """The plan's last time [s]."""
 
-    def phase_at(self, t: float) -> str:
+    def phase_at(self, t: float) -> PhaseLabel:
         """The phase at ``t`` [s]."""
 
     def reference(self, t: float) -> np.ndarray | None:
@@ -86,7 +87,7 @@ class Recorder:
             self.trace["palm"].append(np.array(data.xpos[self.scene.palm_body]))
             self.trace["joints"].append(self.scene.joint_angles(data))
             self.trace["tensions"].append(tensions)
-        if t <= self.plan.end and self.plan.phase_at(t) in FREE_PHASES:
+        if t <= self.plan.end and self.plan.phase_at(t).phase in FREE_PHASES:
             reference = self.plan.reference(t)
             if reference is not None:
                 error = np.abs(self.scene.joint_angles(data) - reference)

@@ -44,6 +44,7 @@ from ..exceptions import InvalidInput
 from ..grasp.support import Support, support_of
 from ..hand import Hand
 from ..motion.interpolation import interpolate
+from ..motion.phase import Phase, PhaseLabel
 from ..objects import GraspObject, load
 from ..schedule.format import Schedule
 from ..taxonomy import posture as get_posture
@@ -61,11 +62,11 @@ if TYPE_CHECKING:  # the camera imports the renderer: only when a picture is mad
 
 
 def _trajectory_arrays(hand: Hand, trajectory: Any) -> tuple[np.ndarray, np.ndarray,
-                                                             np.ndarray, tuple[str, ...]]:
+                                                             np.ndarray, tuple[PhaseLabel, ...]]:
     try:
         times = np.asarray(trajectory.times, dtype=float)
         q = np.asarray(trajectory.q, dtype=float)
-        phases = tuple(trajectory.phases)
+        phases = tuple(PhaseLabel.parse(p) for p in trajectory.phases)
         wrist = trajectory.wrist
     except AttributeError as e:
         raise InvalidInput(
@@ -90,14 +91,14 @@ class _Plan:
     times: np.ndarray  # when the hand reaches each sample (all its clocks) [s]
     q: np.ndarray  # (n, nq) [rad]
     wrist: np.ndarray  # (n, 4, 4) [m], world
-    phases: tuple[str, ...]
+    phases: tuple[PhaseLabel, ...]
     angles: Any  # t -> the 21 planned joint angles [rad] at t
 
     @property
     def end(self) -> float:
         return float(self.times[-1])
 
-    def phase_at(self, t: float) -> str:
+    def phase_at(self, t: float) -> PhaseLabel:
         i = int(np.searchsorted(self.times, t, side="left"))
         return self.phases[min(max(i, 0), len(self.phases) - 1)]
 
@@ -112,14 +113,14 @@ def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
     if plan is not None and plan.wrist is not None:
         if plan.nq != hand.nq or plan.q_names != hand.q_names:
             raise InvalidInput("the schedule's plan is for other coordinates than the hand's")
-        return _Plan(plan.times, plan.q, plan.wrist, tuple(str(p) for p in plan.phases),
+        return _Plan(plan.times, plan.q, plan.wrist, plan.phases,
                      lambda t: E @ plan.at(t))
     if trajectory is None:
         raise InvalidInput(
             "the schedule carries no wrist path (Schedule.plan): pass the trajectory on its clock"
         )
     times, q, wrist, phases = _trajectory_arrays(hand, trajectory)
-    return _Plan(times, q, wrist, tuple(str(p) for p in phases),
+    return _Plan(times, q, wrist, phases,
                  lambda t: E @ interpolate(times, q, t))
 
 
@@ -234,7 +235,7 @@ def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorde
     end = max(float(plan.times[-1]), player.end)
     t = 0.0
     if support.kind == "hand":
-        arrived = [plan.times[i] for i, p in enumerate(plan.phases) if p in FREE_PHASES]
+        arrived = [plan.times[i] for i, p in enumerate(plan.phases) if p.phase in FREE_PHASES]
         t = run_until(scene, data, player, path, 0.0, float(max(arrived, default=0.0)),
                       recorder, frames)
         release(scene, data)
@@ -257,7 +258,7 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
     risen = recorder.peak_height - rest[2, 3]
     lifted = height >= settings.min_lift
     error = np.abs(recorder.samples - plan.q @ hand.coupling_matrix.T)
-    closing = [i for i, p in enumerate(plan.phases) if p.startswith("close")]
+    closing = [i for i, p in enumerate(plan.phases) if p.phase is Phase.CLOSE]
     last = closing[-1] if closing else len(plan.phases) - 1
     joint_errors = {n: float(e) for n, e in zip(hand.joint_names, error[last], strict=True)}
     names = [c.name for c in hand.channels]
