@@ -6,6 +6,7 @@ hardware and Ray live in their own modules and are imported when used.
 
 from .exceptions import (
     CyjplanError,
+    GraspFailure,
     GraspNotFound,
     Infeasible,
     InvalidInput,
@@ -32,11 +33,14 @@ from .ik import (
     PostureTask,
     VelocityLimit,
     build_ik,
+    converge,
     finger_ik,
     solve_ik,
 )
 from .motion.gesture_motion import gesture_trajectory
 from .motion.grasp_motion import plan_grasp_motion, plan_motion
+from .motion.phase import Phase, PhaseLabel
+from .motion.plan import Plan
 from .motion.trajectory import Trajectory
 from .schedule import Schedule, Violation, compile_schedule, validate_schedule
 from .taxonomy import Posture, postures
@@ -74,6 +78,7 @@ __all__ = [
     "PostureTask",
     "VelocityLimit",
     "build_ik",
+    "converge",
     "finger_ik",
     "solve_ik",
     "Infeasible",
@@ -85,6 +90,7 @@ __all__ = [
     "fingertip_capacity",
     "hand_capacity",
     "Grasp",
+    "GraspFailure",
     "GraspNotFound",
     "Posture",
     "plan_grasp",
@@ -92,6 +98,9 @@ __all__ = [
     "Schedule",
     "ScheduleFormatError",
     "Trajectory",
+    "Phase",
+    "PhaseLabel",
+    "Plan",
     "plan_grasp_motion",
     "plan_motion",
     "UnsafeSchedule",
