@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -11,8 +12,14 @@ def stale(files: dict[Path, str]) -> list[Path]:
     return [path for path, text in files.items() if not path.exists() or path.read_text() != text]
 
 
-def run(generate: Callable[[], dict[Path, str]], argv: list[str]) -> int:
-    """Write the generated files, or with ``--check`` report the stale ones (exit status 1)."""
+def run(generate: Callable[[], dict[Path, str]], argv: list[str] | None = None) -> int:
+    """Write the generated files, or with ``--check`` report the stale ones (exit status 1).
+
+    Args:
+        generate: Returns ``{path: fresh text}``.
+        argv: Command-line arguments (default: the process's).
+    """
+    argv = sys.argv[1:] if argv is None else argv
     files = generate()
     if "--check" in argv:
         for path in stale(files):

@@ -5,8 +5,9 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from cyjplan.generated import stale
 from cyjplan.model.spec import load_spec
-from cyjplan.tendons.generate import generated_files, stale_files
+from cyjplan.tendons.generate import generated_files
 
 TABLE_DEG = {
     "mcp_abd": (-15, 15),
@@ -17,7 +18,7 @@ TABLE_DEG = {
 
 
 def test_regenerating_changes_nothing():
-    assert stale_files() == []
+    assert stale(generated_files()) == []
 
 
 def test_generation_is_deterministic():

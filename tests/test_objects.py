@@ -8,7 +8,8 @@ import trimesh
 
 from cyjplan import objects
 from cyjplan.exceptions import CyjplanError, InvalidInput, MeshError, UnknownName
-from cyjplan.objects.build import generated_files, stale_files
+from cyjplan.generated import stale
+from cyjplan.objects.build import generated_files
 
 # The numbers (mm, g), independent of objects/catalog.toml.
 DOCUMENTED = {
@@ -95,7 +96,7 @@ def test_cd_has_its_15mm_hole_and_the_mug_a_loop_handle():
 
 
 def test_regenerating_the_meshes_changes_nothing():
-    assert stale_files() == []
+    assert stale(generated_files()) == []
 
 
 def test_generation_is_deterministic():

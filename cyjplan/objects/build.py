@@ -10,7 +10,6 @@ OBJ with vertices in [m], rounded to 0.1 um.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -18,7 +17,7 @@ import numpy as np
 import trimesh
 
 from ..exceptions import ModelError
-from ..generated import run, stale
+from ..generated import run
 from . import shapes
 from .catalog import CatalogEntry, _entries, objects_dir
 
@@ -78,15 +77,5 @@ def generated_files(folder: Path | None = None) -> dict[Path, str]:
     return files
 
 
-def stale_files(folder: Path | None = None) -> list[Path]:
-    """Return the meshes whose committed text differs from a fresh generation."""
-    return stale(generated_files(folder))
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Write the meshes, or with ``--check`` report stale ones (exit 1)."""
-    return run(generated_files, sys.argv[1:] if argv is None else argv)
-
-
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(generated_files))

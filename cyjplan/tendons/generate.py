@@ -12,11 +12,10 @@ tendon layer.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from ..actuators.defaults import ACTUATION_FILE
-from ..generated import run, stale
+from ..generated import run
 from ..model.mjcf import write_mjcf
 from ..model.spec import load_spec
 from ..model.urdf import write_urdf
@@ -36,15 +35,5 @@ def generated_files(folder: Path | None = None) -> dict[Path, str]:
     }
 
 
-def stale_files(folder: Path | None = None) -> list[Path]:
-    """Return the generated files whose committed text differs from a fresh generation."""
-    return stale(generated_files(folder))
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Write the files, or with ``--check`` report stale ones (exit 1)."""
-    return run(generated_files, sys.argv[1:] if argv is None else argv)
-
-
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(generated_files))
