@@ -1,8 +1,8 @@
 """Write the firmware's generated headers: ``python -m cyjplan.hardware.generate [--check]``.
 
 ``firmware/cyj_hand0/pinmap.h`` comes from the hand's pin map
-(:func:`cyjplan.hardware.pinmap.hand_pin_map`), ``limits.h`` from the actuator models
-(:func:`cyjplan.hardware.limits.device_limits`). ``--check`` exits 1 if a committed header
+(:func:`cyjplan.hardware.pinmap.hand_pin_map`), ``limits.h`` from the actuator models and the hand
+(:func:`cyjplan.hardware.limits.device_limits`, :func:`~cyjplan.hardware.limits.drive_limits`). ``--check`` exits 1 if a committed header
 differs from what would be generated.
 """
 
@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from .firmware import firmware_dir
-from .limits import device_limits, limits_header
+from .limits import device_limits, drive_limits, limits_header
 from .pinmap import hand_pin_map, pin_header
 
 
@@ -22,7 +22,7 @@ def headers() -> dict[str, str]:
     pins, source = hand_pin_map()
     return {
         "pinmap.h": pin_header(pins, source),
-        "limits.h": limits_header(device_limits()),
+        "limits.h": limits_header(device_limits(), drive_limits()),
     }
 
 

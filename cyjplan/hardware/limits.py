@@ -19,15 +19,33 @@ The device checks these on its own, whatever the host sends (docs/protocol.md, s
   locks out when the wire would reach :data:`TRIP_TEMPERATURE` and is released when it has
   cooled below :math:`M_f` (fully martensite). :func:`simulate_heat` is the same integer
   arithmetic in Python, for tests and for predicting a lockout.
+- **SMA on-time budget** (:func:`simulate_budget`): a leaky bucket of relay-on time that
+  leaks at the duty :math:`d_s` holding the wire at its safe temperature (130 degC) and faults
+  when it holds the heat :math:`H_s = d_s \tau` of that temperature. While the model keeps
+  the wire at or below 130 degC, :math:`\dot H = u - H/\tau \ge u - d_s`, so the bucket
+  never holds more than :math:`H`: no schedule the validator accepts can exhaust it. It
+  bounds the long-run duty at :math:`d_s` where the heat lockout (135 degC, released at 62
+  degC) would let a wire cycle or sit above 130 degC. A fault forces a cool-down: no ``ON``
+  until the bucket has emptied (:math:`H_s / d_s = \tau`, 6.4 s).
+- **Motor forward drive** (:func:`drive_limits`, per motor): forward drive beyond the last
+  position the host declared (SET_POSITIONS; 0 at power-on) may reach the tendon's usable
+  stroke (its joints all at their flexion stops) plus the stretch that carries the overload
+  tension (60.17 N / 35 kN/m = 1.72 mm): beyond it the tendon is certainly overloaded. One
+  continuous forward drive may last at most the time that travel takes.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..actuators.motor import MotorParams
-from ..actuators.sma import SmaParams
+from ..actuators.sma import SmaParams, hold_duty
 from ..exceptions import InvalidInput
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 TRAVEL_MARGIN = 0.1e-3
 """Slack of the travel window beyond the stroke, each side, in [m]."""
@@ -53,6 +71,9 @@ class DeviceLimits:
         sma_release_heat: Release level of :math:`H`, in [1/256 ms].
         trip_temperature: Wire temperature at the trip level, in [degC].
         release_temperature: Wire temperature at the release level, in [degC].
+        sma_budget_refill: Leak of the on-time budget per tick, in [1/256 ms]: the duty that
+            holds the wire at its safe temperature, rounded up.
+        sma_budget: The budget, in [1/256 ms]: the heat of the wire at its safe temperature.
     """
 
     motor_speed_nm_per_ms: int
@@ -64,6 +85,8 @@ class DeviceLimits:
     sma_release_heat: int
     trip_temperature: float
     release_temperature: float
+    sma_budget_refill: int
+    sma_budget: int
 
     @property
     def trip_heat_ms(self) -> int:
@@ -94,6 +117,8 @@ def device_limits(motor: MotorParams | None = None, sma: SmaParams | None = None
                  * HEAT_SCALE)
     release = round((release_temperature - sma.ambient_temperature) * seconds_per_kelvin
                     * 1e3 * HEAT_SCALE)
+    budget = round((sma.max_safe_temperature - sma.ambient_temperature) * seconds_per_kelvin
+                   * 1e3 * HEAT_SCALE)
     limits = DeviceLimits(
         motor_speed_nm_per_ms=speed,
         travel_min_nm=-round(TRAVEL_MARGIN * 1e9),
@@ -104,6 +129,8 @@ def device_limits(motor: MotorParams | None = None, sma: SmaParams | None = None
         sma_release_heat=release,
         trip_temperature=trip_temperature,
         release_temperature=release_temperature,
+        sma_budget_refill=math.ceil(HEAT_SCALE * hold_duty(sma, sma.max_safe_temperature)),
+        sma_budget=budget,
     )
     if (trip + HEAT_SCALE) * decay_k >= 2**32:
         raise InvalidInput(f"SMA heat {trip} x K {decay_k} overflows the firmware's 32 bits")
@@ -136,11 +163,91 @@ def simulate_heat(limits: DeviceLimits, relay: list[bool] | tuple[bool, ...],
     return out
 
 
-def limits_header(limits: DeviceLimits) -> str:
+@dataclass(frozen=True)
+class DriveLimits:
+    """Per-motor forward-drive limits compiled into the firmware, motor order.
+
+    Attributes:
+        names: The motor channels.
+        advance_max_nm: Forward travel beyond the last declared position at which the
+            firmware faults, in [nm].
+        run_max_ms: Longest continuous forward drive, in [ms] (``advance_max_nm`` at the
+            dead-reckoning speed, rounded up).
+    """
+
+    names: tuple[str, ...]
+    advance_max_nm: tuple[int, ...]
+    run_max_ms: tuple[int, ...]
+
+
+def drive_limits(hand: Hand | None = None, motor: MotorParams | None = None) -> DriveLimits:
+    """The firmware's forward-drive limits for this hand (default: the CYJ Hand-0).
+
+    Each motor may pull its tendon through the usable stroke (``zero_length -
+    min_length``: every joint it crosses at its flexion stop) plus the stretch at which the
+    tendon carries the motor's overload tension; one continuous forward drive may last as
+    long as that travel takes.
+
+    Raises:
+        InvalidInput: A limit that does not fit the firmware's integers.
+    """
+    from ..hand import load_hand
+    from ..schedule.actuation import Actuation
+
+    motor = motor or MotorParams()
+    actuation = Actuation(hand if hand is not None else load_hand())
+    speed = round(motor.speed * 1e6)  # [nm/ms], as the dead reckoning
+    stretch = motor.overload_tension / actuation.tendon_stiffness
+    records = [r for r in actuation.channels if r.kind == "motor"]
+    advance = tuple(round((r.usable_stroke + stretch) * 1e9) for r in records)
+    run = tuple(math.ceil(a / speed) for a in advance)
+    if not all(0 < a < 2**31 for a in advance) or not all(r < 2**16 for r in run):
+        raise InvalidInput(f"forward-drive limits out of the firmware's ranges: {advance}")
+    return DriveLimits(tuple(r.name for r in records), advance, run)
+
+
+def simulate_budget(limits: DeviceLimits, relay: list[bool] | tuple[bool, ...],
+                    budget: int = 0) -> list[int]:
+    """The firmware's SMA on-time budget, tick by tick, for a relay waveform.
+
+    Args:
+        limits: The device limits.
+        relay: Relay state during each millisecond.
+        budget: Initial content of the bucket, in [1/256 ms].
+
+    Returns:
+        The bucket after each millisecond, in [1/256 ms] (the firmware faults when it reaches
+        ``limits.sma_budget``).
+    """
+    out = []
+    for high in relay:
+        if high:
+            budget += HEAT_SCALE
+        budget = max(budget - limits.sma_budget_refill, 0)
+        out.append(budget)
+    return out
+
+
+def _drive_lines(drive: DriveLimits) -> list[str]:
+    rows = [f"    {a}L, /* {name} */ \\" for name, a in zip(drive.names, drive.advance_max_nm,
+                                                          strict=True)]
+    return [
+        "/* motor forward drive, motor order: fault beyond the declared position + ADVANCE_MAX",
+        " * [nm] (usable stroke + overload stretch), or after RUN_MAX [ms] of continuous forward",
+        " * drive (ADVANCE_MAX at the dead-reckoning speed) */",
+        "#define CYJ_MOTOR_ADVANCE_MAX_NM { \\",
+        *rows,
+        "}",
+        "#define CYJ_MOTOR_RUN_MAX_MS {" + ", ".join(f"{r}U" for r in drive.run_max_ms) + "}",
+    ]
+
+
+def limits_header(limits: DeviceLimits, drive: DriveLimits) -> str:
     """The text of ``firmware/cyj_hand0/limits.h``."""
     return "\n".join([
         "/* Generated by `python -m cyjplan.hardware.generate` from cyjplan.actuators",
-        " * (MotorParams, SmaParams) through cyjplan.hardware.limits.device_limits.",
+        " * (MotorParams, SmaParams) and the hand's tendons through",
+        " * cyjplan.hardware.limits.device_limits and drive_limits.",
         " * Do not edit: regenerate. `--check` proves this file is up to date. */",
         "#ifndef CYJ_LIMITS_H",
         "#define CYJ_LIMITS_H",
@@ -157,6 +264,13 @@ def limits_header(limits: DeviceLimits) -> str:
         f"#define CYJ_SMA_DECAY_K {limits.sma_decay_k}UL",
         f"#define CYJ_SMA_TRIP_HEAT {limits.sma_trip_heat}UL",
         f"#define CYJ_SMA_RELEASE_HEAT {limits.sma_release_heat}UL",
+        "",
+        "/* SMA on-time budget [1/256 ms]: B += 256 while on, B -= REFILL each ms (floor 0);",
+        " * fault at B >= BUDGET (the heat at the safe temperature), then no ON until B = 0 */",
+        f"#define CYJ_SMA_BUDGET_REFILL {limits.sma_budget_refill}UL",
+        f"#define CYJ_SMA_BUDGET {limits.sma_budget}UL",
+        "",
+        *_drive_lines(drive),
         "",
         "#endif",
         "",

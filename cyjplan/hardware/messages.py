@@ -68,6 +68,7 @@ class Outcome(IntEnum):
     STOPPED = 3
     WATCHDOG = 4
     UNDERRUN = 5
+    FAULT = 6
 
 
 class Flag(IntFlag):
@@ -79,6 +80,13 @@ class Flag(IntFlag):
     FRAME_ERROR = 1 << 3
     WATCHDOG = 1 << 4
     REFUSED_EVENT = 1 << 5
+    MOTOR_RUN = 1 << 6
+    MOTOR_ADVANCE = 1 << 7
+    SMA_BUDGET = 1 << 8
+
+
+FAULT_FLAGS = Flag.MOTOR_RUN | Flag.MOTOR_ADVANCE | Flag.SMA_BUDGET
+"""The flags of the firmware's faults: each ends the run with :attr:`Outcome.FAULT`."""
 
 
 class HelloResult(IntEnum):

@@ -2,7 +2,8 @@
  *
  * Timer1 (CTC, prescaler 8, OCR1A = 1999) interrupts at exactly 1 kHz. Each tick:
  *   1. integrates the millisecond that just ended (motor dead reckoning, SMA heat),
- *   2. applies the limits (travel window, SMA trip / release),
+ *   2. applies the limits (travel window, SMA trip / release) and the faults (forward
+ *      drive, SMA on-time budget: every output off, the run ends with OUTCOME_FAULT),
  *   3. advances the SMA software PWM,
  *   4. executes the events that are due (in stream order),
  *   5. runs the host watchdog.
@@ -50,6 +51,9 @@ static uint8_t run_started;            /* schedule time 0 has passed */
 static volatile uint8_t in_tick;
 volatile uint16_t missed_ticks;
 
+static const int32_t advance_max[CYJ_N_MOTORS] = CYJ_MOTOR_ADVANCE_MAX_NM;
+static const uint16_t run_max[CYJ_N_MOTORS] = CYJ_MOTOR_RUN_MAX_MS;
+
 /* ---- outputs of one channel ---------------------------------------------------------- */
 
 static void motor_pins(uint8_t m, uint8_t action)
@@ -63,6 +67,8 @@ static void motor_pins(uint8_t m, uint8_t action)
         out_write(motor_forward[m], 1);
     else if (action == ACTION_REV)
         out_write(motor_reverse[m], 1);
+    if (action != ACTION_FWD)
+        motors[m].run_ms = 0;
     motors[m].command = action;
 }
 
@@ -90,6 +96,18 @@ static void all_off(void)
         out_write(sma_relay[s], 0);    /* unconditionally, whatever the bookkeeping says */
         smas[s].high = 0;
         sma_off(s);
+    }
+}
+
+/* A protection tripped: every output off at once; a running schedule ends with FAULT. */
+static void fault(uint16_t flag)
+{
+    all_off();
+    led_write(0);
+    flags |= flag;
+    if (state == STATE_RUNNING || state == STATE_LOADING) {
+        outcome = OUTCOME_FAULT;
+        state = STATE_IDLE;
     }
 }
 
@@ -130,7 +148,7 @@ static void apply_event(uint8_t op, uint8_t duty)
         sma_off(s);
         return;
     }
-    if (sma->locked) {
+    if (sma->locked || sma->cooling) {
         flags |= FLAG_REFUSED_EVENT;
         return;
     }
@@ -200,18 +218,37 @@ static void run_tick(void)
 
 /* ---- the tick ------------------------------------------------------------------------ */
 
+/* Forward drive of the millisecond that ended: the travel window stops the motor; too
+ * long a continuous drive or too far beyond the declared position is a fault. */
+static void motor_forward_tick(uint8_t m)
+{
+    motor_t *motor = &motors[m];
+    motor->position += CYJ_MOTOR_SPEED_NM_PER_MS;
+    if (motor->run_ms != 0xFFFF)
+        motor->run_ms++;
+    if (motor->position >= CYJ_TRAVEL_MAX_NM) {
+        motor->position = CYJ_TRAVEL_MAX_NM;
+        motor_pins(m, ACTION_OFF);
+        motor->limited = 1;
+        flags |= FLAG_MOTOR_LIMIT;
+    }
+    uint16_t fault_flag = 0;
+    if (motor->run_ms > run_max[m])
+        fault_flag = FLAG_MOTOR_RUN;
+    else if (motor->position - motor->declared > advance_max[m])
+        fault_flag = FLAG_MOTOR_ADVANCE;
+    if (fault_flag) {
+        motor->limited = 1;
+        fault(fault_flag);
+    }
+}
+
 static void motors_tick(void)
 {
     for (uint8_t m = 0; m < CYJ_N_MOTORS; m++) {
         motor_t *motor = &motors[m];
         if (motor->command == ACTION_FWD) {
-            motor->position += CYJ_MOTOR_SPEED_NM_PER_MS;
-            if (motor->position >= CYJ_TRAVEL_MAX_NM) {
-                motor->position = CYJ_TRAVEL_MAX_NM;
-                motor_pins(m, ACTION_OFF);
-                motor->limited = 1;
-                flags |= FLAG_MOTOR_LIMIT;
-            }
+            motor_forward_tick(m);
         } else if (motor->command == ACTION_REV) {
             motor->position -= CYJ_MOTOR_SPEED_NM_PER_MS;
             if (motor->position <= CYJ_TRAVEL_MIN_NM) {
@@ -229,9 +266,19 @@ static void smas_tick(void)
     for (uint8_t s = 0; s < CYJ_N_SMA; s++) {
         sma_t *sma = &smas[s];
         /* heat of the millisecond that ended: H += u, H -= H / tau (fixed point, 1/256 ms) */
-        if (sma->high)
+        if (sma->high) {
             sma->heat += 256;
+            sma->budget += 256;
+        }
         sma->heat -= (sma->heat * CYJ_SMA_DECAY_K) >> 24;
+        sma->budget = sma->budget > CYJ_SMA_BUDGET_REFILL ? sma->budget - CYJ_SMA_BUDGET_REFILL
+                                                          : 0;
+        if (sma->cooling && sma->budget == 0)
+            sma->cooling = 0;
+        else if (!sma->cooling && sma->budget >= CYJ_SMA_BUDGET) {
+            sma->cooling = 1;
+            fault(FLAG_SMA_BUDGET);
+        }
         if (sma->command == ACTION_ON && sma->on_ms != 0xFFFF)
             sma->on_ms++;
         if (sma->locked) {
@@ -403,7 +450,7 @@ uint8_t executor_channel_state(uint8_t channel)
         value = sma->command == ACTION_ON ? 1 : 0;
         if (sma->high)
             value |= CHANNEL_HIGH;
-        if (sma->locked)
+        if (sma->locked || sma->cooling)
             value |= CHANNEL_LIMITED;
     }
     return value;

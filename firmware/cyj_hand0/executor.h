@@ -10,7 +10,7 @@ enum { STATE_DISCONNECTED = 0, STATE_IDLE = 1, STATE_LOADING = 2, STATE_RUNNING 
 
 enum {
     OUTCOME_NONE = 0, OUTCOME_RUNNING = 1, OUTCOME_COMPLETED = 2,
-    OUTCOME_STOPPED = 3, OUTCOME_WATCHDOG = 4, OUTCOME_UNDERRUN = 5,
+    OUTCOME_STOPPED = 3, OUTCOME_WATCHDOG = 4, OUTCOME_UNDERRUN = 5, OUTCOME_FAULT = 6,
 };
 
 enum {
@@ -20,6 +20,10 @@ enum {
     FLAG_FRAME_ERROR = 1 << 3,
     FLAG_WATCHDOG = 1 << 4,
     FLAG_REFUSED_EVENT = 1 << 5,
+    /* faults: every output off, the run ends with OUTCOME_FAULT */
+    FLAG_MOTOR_RUN = 1 << 6,           /* continuous forward drive over its limit */
+    FLAG_MOTOR_ADVANCE = 1 << 7,       /* forward beyond the declared position + its limit */
+    FLAG_SMA_BUDGET = 1 << 8,          /* an SMA's on-time budget exhausted */
 };
 
 enum { ACTION_OFF = 0, ACTION_FWD = 1, ACTION_REV = 2, ACTION_ON = 3 };
@@ -29,8 +33,10 @@ enum { CHANNEL_HIGH = 1 << 2, CHANNEL_LIMITED = 1 << 3 };
 
 typedef struct {
     uint8_t command;   /* ACTION_OFF / FWD / REV */
-    uint8_t limited;   /* stopped at a travel limit */
+    uint8_t limited;   /* stopped at a travel limit, or its fault */
+    uint16_t run_ms;   /* continuous forward drive so far, saturating */
     int32_t position;  /* [nm], dead reckoning */
+    int32_t declared;  /* [nm], the position last declared (SET_POSITIONS; 0 at boot) */
 } motor_t;
 
 typedef struct {
@@ -38,11 +44,13 @@ typedef struct {
     uint8_t duty;      /* 0..255 */
     uint8_t high;      /* relay pin now */
     uint8_t locked;    /* thermal lockout */
+    uint8_t cooling;   /* forced cool-down after a budget fault: until budget is 0 */
     uint16_t on_ticks; /* ticks high in the current PWM period */
     uint16_t phase;    /* tick within the PWM period */
     uint16_t carry;    /* duty x period not yet given [1/255 tick]: dithers on_ticks */
     uint16_t on_ms;    /* since commanded on, saturating */
     uint32_t heat;     /* [1/256 ms of full-power heating] */
+    uint32_t budget;   /* on-time budget used [1/256 ms] */
 } sma_t;
 
 /* Shared with the tick interrupt: the main loop changes these only with interrupts off. */

@@ -263,6 +263,7 @@ static uint32_t on_set_positions(const uint8_t *p)
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
         for (uint8_t m = 0; m < CYJ_N_MOTORS; m++) {
             motors[m].position = (int32_t)(int16_t)get16(p + 2 * m) * 1000;
+            motors[m].declared = motors[m].position;
             motors[m].limited = 0;
         }
     }
