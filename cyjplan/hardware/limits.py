@@ -56,6 +56,9 @@ TRIP_MARGIN = 5.0
 HEAT_SCALE = 256
 """Fixed-point units of the heat estimate per millisecond."""
 
+BUDGET_SCALE = 4096
+"""Fixed-point units of the SMA on-time budget per millisecond (its leak is a duty: finer)."""
+
 
 @dataclass(frozen=True)
 class DeviceLimits:
@@ -71,9 +74,9 @@ class DeviceLimits:
         sma_release_heat: Release level of :math:`H`, in [1/256 ms].
         trip_temperature: Wire temperature at the trip level, in [degC].
         release_temperature: Wire temperature at the release level, in [degC].
-        sma_budget_refill: Leak of the on-time budget per tick, in [1/256 ms]: the duty that
+        sma_budget_refill: Leak of the on-time budget per tick, in [1/4096 ms]: the duty that
             holds the wire at its safe temperature, rounded up.
-        sma_budget: The budget, in [1/256 ms]: the heat of the wire at its safe temperature.
+        sma_budget: The budget, in [1/4096 ms]: the heat of the wire at its safe temperature.
     """
 
     motor_speed_nm_per_ms: int
@@ -118,7 +121,7 @@ def device_limits(motor: MotorParams | None = None, sma: SmaParams | None = None
     release = round((release_temperature - sma.ambient_temperature) * seconds_per_kelvin
                     * 1e3 * HEAT_SCALE)
     budget = round((sma.max_safe_temperature - sma.ambient_temperature) * seconds_per_kelvin
-                   * 1e3 * HEAT_SCALE)
+                   * 1e3 * BUDGET_SCALE)
     limits = DeviceLimits(
         motor_speed_nm_per_ms=speed,
         travel_min_nm=-round(TRAVEL_MARGIN * 1e9),
@@ -129,11 +132,13 @@ def device_limits(motor: MotorParams | None = None, sma: SmaParams | None = None
         sma_release_heat=release,
         trip_temperature=trip_temperature,
         release_temperature=release_temperature,
-        sma_budget_refill=math.ceil(HEAT_SCALE * hold_duty(sma, sma.max_safe_temperature)),
+        sma_budget_refill=math.ceil(BUDGET_SCALE * hold_duty(sma, sma.max_safe_temperature)),
         sma_budget=budget,
     )
     if (trip + HEAT_SCALE) * decay_k >= 2**32:
         raise InvalidInput(f"SMA heat {trip} x K {decay_k} overflows the firmware's 32 bits")
+    if budget + BUDGET_SCALE >= 2**32:
+        raise InvalidInput(f"SMA budget {budget} overflows the firmware's 32 bits")
     if not 0 < release < trip or not 0 < speed < 2**16 or tau_ms >= 2**16:
         raise InvalidInput(f"device limits out of the firmware's ranges: {limits}")
     if max(abs(limits.travel_min_nm), limits.travel_max_nm) // 1000 >= 2**15:
@@ -213,16 +218,16 @@ def simulate_budget(limits: DeviceLimits, relay: list[bool] | tuple[bool, ...],
     Args:
         limits: The device limits.
         relay: Relay state during each millisecond.
-        budget: Initial content of the bucket, in [1/256 ms].
+        budget: Initial content of the bucket, in [1/4096 ms].
 
     Returns:
-        The bucket after each millisecond, in [1/256 ms] (the firmware faults when it reaches
+        The bucket after each millisecond, in [1/4096 ms] (the firmware faults when it reaches
         ``limits.sma_budget``).
     """
     out = []
     for high in relay:
         if high:
-            budget += HEAT_SCALE
+            budget += BUDGET_SCALE
         budget = max(budget - limits.sma_budget_refill, 0)
         out.append(budget)
     return out
@@ -265,7 +270,7 @@ def limits_header(limits: DeviceLimits, drive: DriveLimits) -> str:
         f"#define CYJ_SMA_TRIP_HEAT {limits.sma_trip_heat}UL",
         f"#define CYJ_SMA_RELEASE_HEAT {limits.sma_release_heat}UL",
         "",
-        "/* SMA on-time budget [1/256 ms]: B += 256 while on, B -= REFILL each ms (floor 0);",
+        "/* SMA on-time budget [1/4096 ms]: B += 4096 while on, B -= REFILL each ms (floor 0);",
         " * fault at B >= BUDGET (the heat at the safe temperature), then no ON until B = 0 */",
         f"#define CYJ_SMA_BUDGET_REFILL {limits.sma_budget_refill}UL",
         f"#define CYJ_SMA_BUDGET {limits.sma_budget}UL",

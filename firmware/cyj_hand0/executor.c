@@ -268,7 +268,7 @@ static void smas_tick(void)
         /* heat of the millisecond that ended: H += u, H -= H / tau (fixed point, 1/256 ms) */
         if (sma->high) {
             sma->heat += 256;
-            sma->budget += 256;
+            sma->budget += 4096;
         }
         sma->heat -= (sma->heat * CYJ_SMA_DECAY_K) >> 24;
         sma->budget = sma->budget > CYJ_SMA_BUDGET_REFILL ? sma->budget - CYJ_SMA_BUDGET_REFILL

@@ -50,7 +50,7 @@ typedef struct {
     uint16_t carry;    /* duty x period not yet given [1/255 tick]: dithers on_ticks */
     uint16_t on_ms;    /* since commanded on, saturating */
     uint32_t heat;     /* [1/256 ms of full-power heating] */
-    uint32_t budget;   /* on-time budget used [1/256 ms] */
+    uint32_t budget;   /* on-time budget used [1/4096 ms] */
 } sma_t;
 
 /* Shared with the tick interrupt: the main loop changes these only with interrupts off. */

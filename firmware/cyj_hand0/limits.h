@@ -17,10 +17,10 @@
 #define CYJ_SMA_TRIP_HEAT 519322UL
 #define CYJ_SMA_RELEASE_HEAT 174681UL
 
-/* SMA on-time budget [1/256 ms]: B += 256 while on, B -= REFILL each ms (floor 0);
+/* SMA on-time budget [1/4096 ms]: B += 4096 while on, B -= REFILL each ms (floor 0);
  * fault at B >= BUDGET (the heat at the safe temperature), then no ON until B = 0 */
-#define CYJ_SMA_BUDGET_REFILL 78UL
-#define CYJ_SMA_BUDGET 495717UL
+#define CYJ_SMA_BUDGET_REFILL 1238UL
+#define CYJ_SMA_BUDGET 7931465UL
 
 /* motor forward drive, motor order: fault beyond the declared position + ADVANCE_MAX
  * [nm] (usable stroke + overload stretch), or after RUN_MAX [ms] of continuous forward
