@@ -133,11 +133,11 @@ def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
 def test_sub_millisecond_pulses_are_stopped_at_the_same_travel(mega):
     """fwd at (2k + 0.4999) ms, stop at (2k + 0.5001) ms (issue 16, item 2): what the
     host's millisecond rounding turns them into, forward at 2k ms and stop at 2k + 1 ms,
-    8500 times, streamed while it runs. Each pulse is one tick; the firmware counts every tick
+    17000 times (17 s forward, 19.8 mm), streamed while it runs. Each pulse is one tick; the firmware counts every tick
     a pin is high, so it faults at the same travel as for any other pulse train."""
     motor = NAMES.index("index_flex_proximal")
     events = []
-    for k in range(8500):
+    for k in range(17000):
         events += [Event(round(2 * k + 0.4999), motor, Action.FWD),
                    Event(round(2 * k + 0.5001), motor, Action.OFF)]
     forward_ms = _forward_ms_to_fault(motor)
