@@ -14,9 +14,17 @@ import time
 import pytest
 from hil_helpers import CYCLES_PER_MS, schedule_start
 
+from cyjplan.exceptions import DeviceRefused
 from cyjplan.hardware import Controller, Outcome, send
 from cyjplan.hardware.events import Action, Event, encode_events
-from cyjplan.hardware.limits import device_limits, drive_limits, simulate_budget, simulate_heat
+from cyjplan.hardware.limits import (
+    BUDGET_SCALE,
+    HEAT_SCALE,
+    device_limits,
+    drive_limits,
+    simulate_budget,
+    simulate_heat,
+)
 from cyjplan.hardware.messages import FAULT_FLAGS, Flag, LoadBegin
 from cyjplan.hardware.pinmap import N_MOTORS, hand_pin_map, pin_map_hash
 from cyjplan.hardware.simulator import channel_pin_set, expected_pin_changes
@@ -43,7 +51,12 @@ def _run(controller, events, pwm_period=100, timeout=60.0):
     while time.monotonic() < deadline:
         if offset < len(stream.data):
             chunk = stream.chunk_at(offset, CHUNK)
-            status, _ = controller.load(offset, chunk)
+            try:
+                status, _ = controller.load(offset, chunk)
+            except DeviceRefused as e:  # BAD_STATE: the run has ended (a fault)
+                assert started and e.reason == "BAD_STATE", e
+                offset = len(stream.data)
+                continue
             if status is not None:
                 offset += len(chunk)
                 continue
@@ -133,8 +146,9 @@ def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
 def test_sub_millisecond_pulses_are_stopped_at_the_same_travel(mega):
     """fwd at (2k + 0.4999) ms, stop at (2k + 0.5001) ms (issue 16, item 2): what the
     host's millisecond rounding turns them into, forward at 2k ms and stop at 2k + 1 ms,
-    17000 times (17 s forward, 19.8 mm), streamed while it runs. Each pulse is one tick; the firmware counts every tick
-    a pin is high, so it faults at the same travel as for any other pulse train."""
+    17000 times (17 s forward, 19.8 mm), streamed while it runs. Each pulse is one tick;
+    the firmware counts every tick a pin is high, so it faults at the same travel as for any
+    other pulse train."""
     motor = NAMES.index("index_flex_proximal")
     events = []
     for k in range(17000):
@@ -233,9 +247,77 @@ def thumb(hand):
     return compile_schedule(hand, gesture_trajectory(hand, "10000"))
 
 
+def _motor_peaks(events):
+    """Per motor: the largest net forward advance [nm] and the longest forward drive [ms]
+    of an event stream, from 0 (the firmware's dead reckoning)."""
+    speed = device_limits().motor_speed_nm_per_ms
+    position, advance, run, command, since = ([0] * N_MOTORS for _ in range(5))
+    for event in events:
+        m = event.channel
+        if m >= N_MOTORS:
+            continue
+        if command[m] == Action.FWD:
+            position[m] += speed * (event.time - since[m])
+            run[m] = max(run[m], event.time - since[m])
+        elif command[m] == Action.REV:
+            position[m] -= speed * (event.time - since[m])
+        advance[m] = max(advance[m], position[m])
+        if not (command[m] == Action.FWD and event.action == Action.FWD):
+            since[m], command[m] = event.time, event.action
+    return advance, run
+
+
 def test_a_compiled_schedule_completes_with_no_fault(mega, thumb, hand):
-    """The thumb gesture (motors and SMA PWM) runs to COMPLETED with no flag: the limits
-    leave room for it (tests/test_hardware_limits.py measures how much)."""
+    """The thumb gesture (motors and SMA PWM) runs to COMPLETED with no flag, and leaves
+    most of every limit unused."""
+    from cyjplan.hardware.sender import prepare
+
+    prepared = prepare(thumb, hand)
+    drive, limits = drive_limits(hand), device_limits()
+    advance, run = _motor_peaks(prepared.stream.events)
+    assert all(a < 0.7 * limit for a, limit in zip(advance, drive.advance_max_nm, strict=True))
+    assert all(r < 0.5 * limit for r, limit in zip(run, drive.run_max_ms, strict=True))
+    period, end = round(prepared.pwm_period * 1000), prepared.stream.events[-1].time
+    for channel in {e.channel for e in prepared.stream.events if e.channel >= N_MOTORS}:
+        relay = _relay_waveform(prepared.stream.events, channel, period, end)
+        assert max(simulate_budget(limits, relay)) < 0.6 * limits.sma_budget
     result = send(thumb, mega.port, hand=hand)
     assert result.outcome is Outcome.COMPLETED
     assert result.flags == Flag(0)
+
+
+def test_the_budget_never_runs_ahead_of_the_heat_while_the_wire_is_safe():
+    """Random relay waveforms: as long as the heat estimate has stayed at or below the
+    budget (the wire at or below 130 degC), the bucket holds no more than the heat, so a
+    schedule the thermal model accepts can never exhaust it."""
+    import random
+
+    limits = device_limits()
+    rng = random.Random(16)
+    for _ in range(40):
+        relay = []
+        while len(relay) < 20_000:
+            on, off = rng.randrange(0, 400), rng.randrange(0, 900)
+            relay += [True] * on + [False] * off
+        heat, budget = simulate_heat(limits, relay), simulate_budget(limits, relay)
+        for h, b in zip(heat, budget, strict=True):
+            if h * BUDGET_SCALE > limits.sma_budget * HEAT_SCALE:
+                break  # the wire passed 130 degC: the proof no longer holds, nor matters
+            assert b * HEAT_SCALE <= h * BUDGET_SCALE, (h, b)
+
+
+def test_drive_limits_are_the_usable_stroke_plus_the_overload_stretch(hand):
+    from cyjplan.actuators.motor import OVERLOAD_TENSION
+    from cyjplan.schedule.actuation import Actuation
+
+    actuation = Actuation(hand)
+    drive = drive_limits(hand)
+    stretch = OVERLOAD_TENSION / actuation.tendon_stiffness
+    assert stretch == pytest.approx(1.719e-3, abs=1e-6)
+    for name, advance, run in zip(drive.names, drive.advance_max_nm, drive.run_max_ms,
+                                  strict=True):
+        usable = actuation.channel(name).usable_stroke
+        assert advance == round((usable + stretch) * 1e9)
+        assert (run - 1) * 1167 < advance <= run * 1167
+    assert drive.advance_max_nm[NAMES.index("index_flex_proximal")] == pytest.approx(
+        14.83e6, abs=0.01e6)  # the 30/20 ms attack reaches 19.88 mm

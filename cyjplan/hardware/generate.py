@@ -1,8 +1,9 @@
 """Write the firmware's generated headers: ``python -m cyjplan.hardware.generate [--check]``.
 
 ``firmware/cyj_hand0/pinmap.h`` comes from the hand's pin map
-(:func:`cyjplan.hardware.pinmap.hand_pin_map`), ``limits.h`` from the actuator models and the hand
-(:func:`cyjplan.hardware.limits.device_limits`, :func:`~cyjplan.hardware.limits.drive_limits`). ``--check`` exits 1 if a committed header
+(:func:`cyjplan.hardware.pinmap.hand_pin_map`), ``limits.h`` from the actuator models and the
+hand's tendons (:func:`cyjplan.hardware.limits.device_limits`,
+:func:`~cyjplan.hardware.limits.drive_limits`). ``--check`` exits 1 if a committed header
 differs from what would be generated.
 """
 
