@@ -13,6 +13,7 @@ import time
 
 import pytest
 from hil_helpers import CYCLES_PER_MS, schedule_start
+from test_hil_firmware import _telemetry_after
 
 from cyjplan.exceptions import DeviceRefused
 from cyjplan.hardware import Controller, Outcome, send
@@ -71,17 +72,6 @@ def _run(controller, events, pwm_period=100, timeout=60.0):
     raise AssertionError("the run did not end")
 
 
-def _telemetry_after(controller, status, timeout=2.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        telemetry = controller.telemetry
-        if telemetry is not None and telemetry.state != 3 and \
-                telemetry.schedule_time == status.schedule_time:
-            return telemetry
-        time.sleep(0.02)
-    raise AssertionError("no STATUS after the run")
-
-
 def _pin_times(log, pin, start):
     """(time [ms] since schedule time 0, value) of every change of a pin from ``start``."""
     return [((c.cycle - start) / CYCLES_PER_MS, c.value) for c in log.for_pin(pin)
@@ -105,20 +95,23 @@ def _forward_ms_to_fault(motor):
     return drive_limits().advance_max_nm[motor] // speed + 1
 
 
-def _check_motor_fault(mega, controller, status, motor, expected_ms, flag, n_events):
+def _check_fault(mega, controller, status, channel, expected_ms, flag, n_events):
+    """The run ended with FAULT and only this fault's flag, in the tick ``expected_ms`` of
+    schedule time: the channel's first pin (forward or relay) went low then and no channel
+    pin rose again. Returns the first STATUS after the run and the cycle of the fault."""
     telemetry = _telemetry_after(controller, status)
     assert status.outcome is Outcome.FAULT
     assert status.flags & flag and not status.flags & (FAULT_FLAGS & ~flag)
     assert status.executed < n_events  # the rest of the attack never ran
-    assert telemetry.channel_state[motor] & 0x08  # the faulting channel is marked
+    assert telemetry.channel_state[channel] & 0x08  # the faulting channel is marked
     log = mega.log()
     start = schedule_start(log)
-    forward = PINS[motor].pins[0]
-    changes = _pin_times(log, forward, start)
+    changes = _pin_times(log, PINS[channel].pins[0], start)
     assert changes[-1][1] == 0
     assert changes[-1][0] == pytest.approx(expected_ms, abs=1.5)
-    _assert_all_off_after(log, start + round(expected_ms * CYCLES_PER_MS))
-    return telemetry
+    off = start + round(expected_ms * CYCLES_PER_MS)
+    _assert_all_off_after(log, off)
+    return telemetry, off
 
 
 def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
@@ -135,8 +128,8 @@ def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
     expected = 50 * pulses + rest + 1
     with _controller(mega) as controller:
         status = _run(controller, events)
-        telemetry = _check_motor_fault(mega, controller, status, motor, expected,
-                                       Flag.MOTOR_ADVANCE, len(events))
+        telemetry, _ = _check_fault(mega, controller, status, motor, expected,
+                                    Flag.MOTOR_ADVANCE, len(events))
     assert telemetry.motor_position[motor] == pytest.approx(
         drive_limits().advance_max_nm[motor] / 1000, abs=2)
     print(f"\n30/20 ms pulse train: FAULT {Flag(status.flags)!r} at {expected} ms, nut at "
@@ -158,8 +151,8 @@ def test_sub_millisecond_pulses_are_stopped_at_the_same_travel(mega):
     expected = 2 * (forward_ms - 1) + 1
     with _controller(mega) as controller:
         status = _run(controller, events)
-        _check_motor_fault(mega, controller, status, motor, expected, Flag.MOTOR_ADVANCE,
-                           len(events))
+        _check_fault(mega, controller, status, motor, expected, Flag.MOTOR_ADVANCE,
+                     len(events))
 
 
 def test_a_continuous_forward_drive_longer_than_any_motion_faults(mega):
@@ -175,8 +168,8 @@ def test_a_continuous_forward_drive_longer_than_any_motion_faults(mega):
     with _controller(mega) as controller:
         controller.set_positions(tuple(positions))
         status = _run(controller, events)
-        telemetry = _check_motor_fault(mega, controller, status, motor, 4300 + run_max + 1,
-                                       Flag.MOTOR_RUN, len(events))
+        telemetry, _ = _check_fault(mega, controller, status, motor, 4300 + run_max + 1,
+                                    Flag.MOTOR_RUN, len(events))
     assert 0 < telemetry.motor_position[motor] < 5000 + drive_limits().advance_max_nm[motor]
 
 
@@ -219,23 +212,15 @@ def test_an_sma_held_above_its_safe_temperature_exhausts_its_budget(mega):
     assert max(simulate_heat(limits, relay[:fault_ms])) < limits.sma_trip_heat
     with _controller(mega) as controller:
         status = _run(controller, events, pwm_period=10, timeout=fault_ms / 1000 + 20)
-        telemetry = _telemetry_after(controller, status)
-        assert status.outcome is Outcome.FAULT
-        assert status.flags & Flag.SMA_BUDGET and not status.flags & Flag.SMA_LOCKOUT
-        assert telemetry.channel_state[channel] & 0x08
-        log = mega.log()
-        start = schedule_start(log)
-        relay_pin = PINS[channel].pins[0]
-        changes = _pin_times(log, relay_pin, start)
-        assert changes[-1][1] == 0
-        assert changes[-1][0] == pytest.approx(fault_ms, abs=1.5)
-        off = start + round(fault_ms * CYCLES_PER_MS)
-        _assert_all_off_after(log, off)
+        _, off = _check_fault(mega, controller, status, channel, fault_ms, Flag.SMA_BUDGET,
+                              len(events))
+        assert not status.flags & Flag.SMA_LOCKOUT
         # the forced cool-down: a new schedule's ON is not carried out
         again = _run(controller, [Event(0, channel, Action.ON, 255),
                                   Event(500, channel, Action.OFF)])
     assert again.outcome is Outcome.COMPLETED and again.flags & Flag.REFUSED_EVENT
-    assert not [c for c in mega.log().for_pin(relay_pin) if c.cycle > off + CYCLES_PER_MS]
+    assert not [c for c in mega.log().for_pin(PINS[channel].pins[0])
+                if c.cycle > off + CYCLES_PER_MS]
     print(f"\nSMA budget: FAULT after {fault_ms} ms ({burst} ms at full power, then duty 80/255)")
 
 
