@@ -128,8 +128,14 @@ def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
     expected = 50 * pulses + rest + 1
     with _controller(mega) as controller:
         status = _run(controller, events)
-        telemetry, _ = _check_fault(mega, controller, status, motor, expected,
-                                    Flag.MOTOR_ADVANCE, len(events))
+        telemetry, off = _check_fault(mega, controller, status, motor, expected,
+                                      Flag.MOTOR_ADVANCE, len(events))
+        # at its limit, a new schedule's forward drive faults at once, without moving
+        again = _run(controller, [Event(0, motor, Action.FWD), Event(300, motor, Action.OFF)])
+    assert again.outcome is Outcome.FAULT and again.flags & Flag.MOTOR_ADVANCE
+    assert again.schedule_time == 0
+    assert not [c for c in mega.log().for_pin(PINS[motor].pins[0])
+                if c.cycle > off + CYCLES_PER_MS]
     assert telemetry.motor_position[motor] == pytest.approx(
         drive_limits().advance_max_nm[motor] / 1000, abs=2)
     print(f"\n30/20 ms pulse train: FAULT {Flag(status.flags)!r} at {expected} ms, nut at "

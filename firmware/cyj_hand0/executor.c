@@ -138,6 +138,11 @@ static void apply_event(uint8_t op, uint8_t duty)
             flags |= FLAG_REFUSED_EVENT;
             return;
         }
+        if (action == ACTION_FWD && motor->position - motor->declared >= advance_max[channel]) {
+            motor->limited = 1;        /* already at its advance limit: a fault at once */
+            fault(FLAG_MOTOR_ADVANCE);
+            return;
+        }
         motor->limited = 0;
         motor_pins(channel, action);
         return;
@@ -211,6 +216,8 @@ static void run_tick(void)
         apply_event(next_op, next_duty);
         executed++;
         have_next = 0;
+        if (state != STATE_RUNNING)
+            return;                    /* a fault ended the run: nothing more this tick */
     }
     if (!have_next && event_used == 0)
         finish(received == stream_bytes ? OUTCOME_COMPLETED : OUTCOME_UNDERRUN);
