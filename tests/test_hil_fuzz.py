@@ -37,11 +37,20 @@ class RawPort:
             os.write(self.fd, data[i:i + pace])
             time.sleep(len(data[i:i + pace]) / 11000)
 
-    def frames(self, wait=0.3):
-        out, deadline = [], time.monotonic() + wait
-        next_beat = time.monotonic()
-        while time.monotonic() < deadline:
-            if self.beat and time.monotonic() >= next_beat:
+    def frames(self, wait=0.3, patience=0.0):
+        """Frames received within ``wait`` [s].
+
+        With ``patience`` [s]: if none has come by then, wait for the first up to ``patience``
+        (a loaded machine slows simavr), and for ``wait`` more after a late first one.
+        """
+        out, start = [], time.monotonic()
+        deadline = start + wait
+        next_beat = start
+        while True:
+            now = time.monotonic()
+            if now >= deadline and (out or now >= start + patience):
+                return out
+            if self.beat and now >= next_beat:
                 os.write(self.fd, encode_frame(MessageType.HEARTBEAT, 0))
                 next_beat += 0.05
             try:
@@ -49,8 +58,10 @@ class RawPort:
             except BlockingIOError:
                 time.sleep(0.01)
                 continue
-            out += list(self.decoder.feed(data))
-        return out
+            new = list(self.decoder.feed(data))
+            if new and not out and now > deadline:
+                deadline = now + wait
+            out += new
 
     def close(self):
         os.close(self.fd)
@@ -117,7 +128,7 @@ def test_malformed_frames_are_refused_one_by_one(mega):
     heartbeat = encode_frame(MessageType.HEARTBEAT, 0)
     for type_, seq, payload, reason in cases:
         port.write(heartbeat + encode_frame(type_, seq, payload))
-        nacks = _nacks(port.frames(0.08))
+        nacks = _nacks(port.frames(0.08, patience=2.0))
         assert [n.reason for n in nacks] == [reason], (type_, seq, payload.hex(), nacks)
     # a stream announced, then chunks with bad events: each refused, nothing stored
     port.write(heartbeat + encode_frame(0x03, 1, begin))
