@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import tempfile
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from importlib import metadata
@@ -197,7 +198,18 @@ class Results:
             "units": "SI: m, rad, s, kg (docs/bench.md)",
             "records": [r.as_dict() for r in self],
         }
-        temporary = self.path.with_name(self.path.name + ".tmp")
-        temporary.write_text(json.dumps(document, indent=1, allow_nan=False) + "\n")
-        os.replace(temporary, self.path)
+        text = json.dumps(document, indent=1, allow_nan=False) + "\n"
+        # A temporary file of this writer's own in the same folder, then one rename: a
+        # reader sees the old file or the new one, and two writers never share a name.
+        handle, temporary = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name + ".",
+                                             suffix=".tmp")
+        try:
+            with os.fdopen(handle, "w") as file:
+                file.write(text)
+            mode = self.path.stat().st_mode & 0o777 if self.path.exists() else 0o644
+            os.chmod(temporary, mode)  # mkstemp makes it 0600
+            os.replace(temporary, self.path)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
         return self.path

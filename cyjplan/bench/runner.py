@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import InvalidInput, MissingExtra
+from .lock import folder_lock
 from .pipeline import crash_record, run_task
 from .records import Record, Results
 from .suite import Task
@@ -109,7 +110,8 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
             alone = bool(suspects)
             batch = [suspects.pop(0)] if alone else pending
             pool = ProcessPoolExecutor(max_workers=1 if alone else jobs, mp_context=context,
-                                       max_tasks_per_child=None if mp_context == "fork" else 1)
+                                       max_tasks_per_child=None if mp_context == "fork" else 1,
+                                       initializer=_ignore_interrupts)
             finished: set[str] = set()
             broken = False
             try:
@@ -124,6 +126,10 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                             continue
                         finished.add(record.id)
                         yield record
+            except KeyboardInterrupt:  # Ctrl-C: the workers ignore it; end them here
+                broken = True
+                _terminate(pool)
+                raise
             finally:
                 pool.shutdown(wait=not broken, cancel_futures=True)
             left = [t for t in batch if t.id not in finished]
@@ -148,6 +154,21 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                 suspects += were_running
     with suppress(OSError):  # not empty: another run uses the folder
         running.rmdir()
+
+
+def _ignore_interrupts() -> None:
+    """A worker's start: Ctrl-C goes to the run's process, which ends the workers."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """End the pool's worker processes now (their running tasks are lost)."""
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        with suppress(Exception):
+            process.terminate()
 
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
@@ -211,7 +232,8 @@ def run_suite(
     """Run the tasks that have no record in ``out/results.json`` yet, and return all of them.
 
     Each record is saved as soon as its task ends: an interrupted run keeps what it
-    finished, and a rerun with the same folder does only the rest.
+    finished, and a rerun with the same folder does only the rest. One run at a time per
+    folder: a second one is refused while the first holds ``out/.lock``.
 
     Args:
         tasks: The suite (:func:`cyjplan.bench.build_suite`).
@@ -232,7 +254,8 @@ def run_suite(
 
     Raises:
         UnknownName: An unknown executor.
-        InvalidInput: ``jobs`` < 1, ``address`` without Ray, an unreadable results file.
+        InvalidInput: ``jobs`` < 1, ``address`` without Ray, an unreadable results file,
+            another run using ``out`` (:func:`cyjplan.bench.lock.folder_lock`).
         MissingExtra: The Ray executor without Ray installed.
     """
     from ..exceptions import UnknownName
@@ -245,18 +268,19 @@ def run_suite(
     if address is not None and executor != "ray":
         raise InvalidInput("--address is the Ray cluster's: use it with --executor ray")
     out = Path(out)
-    results = Results(out / RESULTS)
-    if retry_crashed:
-        results.remove([t.id for t in tasks if t.id in results and results[t.id].crashed])
-    todo = [t for t in dict.fromkeys(tasks) if t.id not in results]
-    if on_start is not None:
-        on_start(len(todo), len(tasks) - len(todo))
-    if todo:
-        records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
-                                     mp_context=mp_context)
-        for record in records:
-            results.add(record)
-            if on_record is not None:
-                on_record(record)
+    with folder_lock(out):
+        results = Results(out / RESULTS)
+        if retry_crashed:
+            results.remove([t.id for t in tasks if t.id in results and results[t.id].crashed])
+        todo = [t for t in dict.fromkeys(tasks) if t.id not in results]
+        if on_start is not None:
+            on_start(len(todo), len(tasks) - len(todo))
+        if todo:
+            records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
+                                         mp_context=mp_context)
+            for record in records:
+                results.add(record)
+                if on_record is not None:
+                    on_record(record)
     return [results[t.id] for t in tasks]
 

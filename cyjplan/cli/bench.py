@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
-from ..hand import load_hand
 from .common import console, titled_table
+
+if TYPE_CHECKING:
+    from ..bench.records import Record
 
 
 def bench(
@@ -34,12 +38,16 @@ def bench(
     """Run a benchmark suite: grasps (plan -> motion -> schedule -> MuJoCo), gestures, Kapandji.
 
     Writes OUT/results.json (one record per task; a rerun does only the missing ones),
-    OUT/summary.md (with the paper's table next to ours) and plots (docs/bench.md).
+    OUT/summary.md (with the paper's table next to ours) and plots (docs/bench.md). One run
+    per OUT at a time. Ctrl-C stops it: the summary of the tasks done is written, exit 130.
     """
     import time
 
-    from ..bench import build_suite, comparison, parse_seeds, run_suite, write_summary
+    from ..bench import build_suite, parse_seeds, run_suite
+    from ..bench.lock import folder_lock
     from ..bench.progress import BenchProgress
+    from ..bench.records import Results
+    from ..bench.runner import RESULTS
     from ..bench.suite import split_names
 
     started = time.perf_counter()
@@ -47,15 +55,32 @@ def bench(
                         postures=split_names(postures),
                         seeds=parse_seeds(seeds) if seeds is not None else None,
                         kinds=split_names(kinds))
-    with BenchProgress(console) as progress:
-        records = run_suite(suite, out, executor=executor, jobs=jobs, address=address,
-                            retry_crashed=retry_crashed, on_start=progress.on_start,
-                            on_record=progress.on_record)
+    with folder_lock(out):
+        try:
+            with BenchProgress(console) as progress:
+                records = run_suite(suite, out, executor=executor, jobs=jobs, address=address,
+                                    retry_crashed=retry_crashed, on_start=progress.on_start,
+                                    on_record=progress.on_record)
+        except KeyboardInterrupt:
+            done = Results(out / RESULTS)
+            records = [done[t.id] for t in suite if t.id in done]
+            console.print(f"[yellow]interrupted:[/yellow] {len(records)} of {len(suite)} "
+                          "tasks recorded; run again with the same --out for the rest")
+            _report(records, out, time.perf_counter() - started)
+            raise typer.Exit(130) from None
+        _report(records, out, time.perf_counter() - started)
+
+
+def _report(records: Sequence[Record], out: Path, wall_time: float) -> None:
+    """Print the paper's table beside ours; write the summary and its plots."""
+    from ..bench import comparison, write_summary
+    from ..hand import load_hand
+    
     hand = load_hand()
     table = titled_table(f"{len(records)} tasks: {sum(r.success for r in records)} succeeded, "
                          f"{sum(r.crashed for r in records)} crashed", ("", "paper", "cyjplan"))
     for row in comparison(records, hand):
         table.add_row(row.what, row.paper, row.ours)
     console.print(table)
-    written = write_summary(records, out, hand, time.perf_counter() - started)
+    written = write_summary(records, out, hand, wall_time)
     console.print(f"wrote {out / 'results.json'}, " + ", ".join(str(p) for p in written))

@@ -11,6 +11,7 @@ from rich.console import Console
 from rich.table import Table
 
 console = Console()
+error_console = Console(stderr=True)
 
 
 def titled_table(title: str, columns: Iterable[str]) -> Table:
