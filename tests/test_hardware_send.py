@@ -109,7 +109,7 @@ def test_cli_refuses_an_unsafe_schedule(tmp_path):
             main()
     finally:
         sys.argv = argv
-    assert exit_.value.code == 2
+    assert exit_.value.code == 1
 
 
 def test_cli_firmware_build_reports_memory(hil_build):

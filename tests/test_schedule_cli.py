@@ -39,11 +39,11 @@ def test_export_refuses_an_unsafe_schedule(tmp_path):
     result = runner.invoke(app, ["export", str(path), "--gantt", str(tmp_path / "x.png")])
     assert isinstance(result.exception, UnsafeSchedule)
     assert not (tmp_path / "x.png").exists()
-    # through the console script: one line of error, exit code 2
+    # through the console script: one line of error, exit code 1
     code = ("import sys; from cyjplan.cli import main; "
             f"sys.argv = ['cyjplan', 'export', {str(path)!r}]; main()")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert run.returncode == 2 and "sma_on_time" in run.stdout
+    assert run.returncode == 1 and "sma_on_time" in run.stderr
 
 
 def test_unreachable_gesture_is_an_error():

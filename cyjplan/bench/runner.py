@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager, suppress
@@ -105,55 +105,71 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
     context = multiprocessing.get_context(mp_context)
     pending = list(tasks)
     suspects: list[Task] = []  # running when a worker died, with others: each goes again alone
-    with _environment(THREAD_VARIABLES):
-        while pending or suspects:
-            alone = bool(suspects)
-            batch = [suspects.pop(0)] if alone else pending
-            pool = ProcessPoolExecutor(max_workers=1 if alone else jobs, mp_context=context,
-                                       max_tasks_per_child=None if mp_context == "fork" else 1,
-                                       initializer=_ignore_interrupts)
-            finished: set[str] = set()
-            broken = False
-            try:
-                waiting = {pool.submit(execute, task, str(running)) for task in batch}
-                while waiting:
-                    done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
-                    for future in done:
-                        try:
-                            record = future.result()
-                        except BrokenProcessPool:
-                            broken = True
-                            continue
-                        finished.add(record.id)
-                        yield record
-            except KeyboardInterrupt:  # Ctrl-C: the workers ignore it; end them here
-                broken = True
-                _terminate(pool)
-                raise
-            finally:
-                pool.shutdown(wait=not broken, cancel_futures=True)
-            left = [t for t in batch if t.id not in finished]
-            # A worker died: the tasks that left a marker were running (the pool then stops
-            # the other workers too); the rest go again.
-            were_running = [t for t in left if (running / _marker_name(t)).exists()]
-            for task in were_running:
-                (running / _marker_name(task)).unlink()
-            if not alone:
-                pending = [t for t in left if t not in were_running]
-            if not broken:
-                continue
-            if not were_running:  # it broke outside any task (starting up): do not loop
-                for task in left:
-                    yield crash_record(task, "the process pool broke before the task ran")
-                pending = []
-            elif alone or len(were_running) == 1:
+    try:
+        with _environment(THREAD_VARIABLES):
+            while pending or suspects:
+                alone = bool(suspects)
+                batch = [suspects.pop(0)] if alone else pending
+                finished: set[str] = set()
+                broken = yield from _batch(batch, 1 if alone else jobs, context, running,
+                                           finished)
+                left = [t for t in batch if t.id not in finished]
+                # A worker died: the tasks that left a marker were running (the pool then
+                # stops the other workers too); the rest go again.
+                were_running = [t for t in left if (running / _marker_name(t)).exists()]
                 for task in were_running:
-                    yield crash_record(task, "its worker process died while running it "
-                                             "(BrokenProcessPool: a segfault, or killed)")
-            else:
-                suspects += were_running
-    with suppress(OSError):  # not empty: another run uses the folder
-        running.rmdir()
+                    (running / _marker_name(task)).unlink()
+                if not alone:
+                    pending = [t for t in left if t not in were_running]
+                if not broken:
+                    continue
+                if not were_running:  # it broke outside any task (starting up): do not loop
+                    for task in left:
+                        yield crash_record(task, "the process pool broke before the task ran")
+                    pending = []
+                elif alone or len(were_running) == 1:
+                    for task in were_running:
+                        yield crash_record(task, "its worker process died while running it "
+                                                 "(BrokenProcessPool: a segfault, or killed)")
+                else:
+                    suspects += were_running
+    finally:
+        with suppress(OSError):  # not empty: another run uses the folder
+            running.rmdir()
+
+
+def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
+           finished: set[str]) -> Generator[Record, None, bool]:
+    """Run ``batch`` in a new pool of ``workers``: yield the records (their ids go into
+    ``finished``) and return whether the pool broke (a worker died)."""
+    fork = context.get_start_method() == "fork"
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                               max_tasks_per_child=None if fork else 1,
+                               initializer=_ignore_interrupts)
+    broken = stopped = False
+    try:
+        waiting = {pool.submit(execute, task, str(running)) for task in batch}
+        while waiting:
+            done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+            for future in done:
+                try:
+                    record = future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    continue
+                finished.add(record.id)
+                yield record
+    except BaseException:  # Ctrl-C (the workers ignore it) or the caller stopped: end them
+        stopped = True
+        _terminate(pool)
+        for task in batch:
+            (running / _marker_name(task)).unlink(missing_ok=True)
+        raise
+    finally:
+        # Waiting for terminated workers is quick; not waiting races the pool's own thread
+        # (it may be starting a worker, max_tasks_per_child=1).
+        pool.shutdown(wait=stopped or not broken, cancel_futures=True)
+    return broken
 
 
 def _ignore_interrupts() -> None:

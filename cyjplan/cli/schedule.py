@@ -73,7 +73,7 @@ def export_command(
 ) -> None:
     """Validate a schedule file and export it as CSV and/or a Gantt chart.
 
-    An unsafe schedule is refused (exit code 2) with its violations listed.
+    An unsafe schedule is refused (exit code 1) with its violations listed.
     """
     from ..schedule import Schedule, reconstruct, validate_schedule
 
