@@ -28,6 +28,22 @@ from .messages import (
 from .pinmap import N_MOTORS
 
 
+RUN_MARGIN = 5.0
+"""Fixed part of a run's deadline after START, in [s] (:func:`run_deadline`)."""
+RUN_MARGIN_FRACTION = 0.1
+"""Part of a run's deadline proportional to the schedule's duration, [-]."""
+
+
+def run_deadline(duration: float) -> float:
+    """How long after START a run may last before the host stops it, in [s].
+
+    The schedule's ``duration`` [s] plus :data:`RUN_MARGIN` and :data:`RUN_MARGIN_FRACTION`
+    of it (the device's clock, the link's latency, the last QUERY): a device still RUNNING
+    then is stuck, and its heartbeat-fed watchdog will not stop it.
+    """
+    return duration * (1.0 + RUN_MARGIN_FRACTION) + RUN_MARGIN
+
+
 def open_port(port: str, baudrate: int = BAUDRATE, timeout: float = 0.01) -> SerialPort:
     """Open a serial port (or a pyserial URL) for the link.
 
@@ -91,6 +107,7 @@ class Controller:
                 frame, _ = self.link.request(MessageType.HELLO, payload, seq=seq, attempts=1)
                 break
             except LinkError:
+                self.link.check_port()  # a failed port does not come back: no retrying
                 if time.monotonic() > deadline:
                     raise LinkError(f"the device did not answer HELLO within {timeout:.1f} s; "
                                     "is it running the cyj_hand0 firmware at "
@@ -157,6 +174,19 @@ class Controller:
         """STOP: every output off at once."""
         frame, _ = self.link.request(MessageType.STOP, attempts=attempts)
         return BriefStatus.unpack(frame.payload)
+
+    def stop_quietly(self, attempts: int = 3) -> bool:
+        """Best-effort STOP (after a failure): True if the device acknowledged it.
+
+        Never raises: a link that is gone, or a device that does not answer, is why it is
+        called; the device's watchdog switches everything off 200 ms after the heartbeats
+        stop anyway.
+        """
+        try:
+            self.stop(attempts=attempts)
+        except Exception:
+            return False
+        return True
 
     def query(self) -> BriefStatus:
         """QUERY: the brief status."""

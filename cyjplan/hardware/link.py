@@ -113,6 +113,7 @@ class Link:
         self.seq = 0
         self.telemetry: Telemetry | None = None
         self.telemetry_time = 0.0
+        self.port_error: OSError | None = None
         self._answers: queue.Queue[Frame] = queue.Queue()
         self._write_lock = threading.Lock()
         self._request_lock = threading.Lock()
@@ -132,9 +133,11 @@ class Link:
         while not self._closed.is_set():
             try:  # a blocking read of 1 byte, then whatever else is waiting: low latency
                 data = self.port.read(max(1, getattr(self.port, "in_waiting", 0)))
-            except Exception:  # the port went away: requests time out and say so
+            except Exception as error:  # the port went away: the next request says so
                 if self._closed.is_set():
                     return
+                if isinstance(error, OSError) and self.port_error is None:
+                    self.port_error = error  # pyserial's SerialException is an OSError
                 time.sleep(0.01)
                 continue
             if not data:
@@ -178,9 +181,29 @@ class Link:
     # ---- writing -------------------------------------------------------------------
 
     def write(self, data: bytes) -> None:
-        """Write bytes atomically with respect to the other writers."""
+        """Write bytes atomically with respect to the other writers.
+
+        Raises:
+            LinkError: The port failed (unplugged, closed by the system), now or before.
+        """
+        self.check_port()
         with self._write_lock:
-            self.port.write(data)
+            try:
+                self.port.write(data)
+            except OSError as error:  # pyserial's SerialException is an OSError
+                if self.port_error is None:
+                    self.port_error = error
+        self.check_port()
+
+    def check_port(self) -> None:
+        """Raise :class:`LinkError` if reading or writing the port has failed.
+
+        Raises:
+            LinkError: The port's error, in words (it does not come back: reopen the port).
+        """
+        if self.port_error is not None:
+            raise LinkError(f"the serial port failed: {self.port_error} (unplugged? reconnect "
+                            "the hand and run again)", self.stats) from self.port_error
 
     def heartbeats(self, on: bool) -> None:
         """Start or stop the periodic HEARTBEAT."""
@@ -254,15 +277,15 @@ class Link:
         """The matching answer, or None to retransmit (timeout or NACK BAD_FRAME)."""
         deadline = time.monotonic() + timeout
         while True:
+            self.check_port()
             left = deadline - time.monotonic()
             if left <= 0:
                 self.stats.timeouts += 1
                 return None
             try:
-                frame = self._answers.get(timeout=left)
+                frame = self._answers.get(timeout=min(left, 0.05))
             except queue.Empty:
-                self.stats.timeouts += 1
-                return None
+                continue
             try:
                 if frame.type == MessageType.NACK:
                     nack = Nack.unpack(frame.payload)
@@ -290,6 +313,8 @@ class Link:
         self._beater.join(timeout=1.0)
         try:
             self.port.close()
+        except OSError:  # a port that failed may fail to close too: it is gone either way
+            pass
         finally:
             self._reader.join(timeout=1.0)
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
-from .controller import Controller
+from .controller import Controller, run_deadline
 from .events import EventStream, encode_events, events_from_document
 from .link import Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
@@ -257,10 +257,7 @@ def _send_prepared(
         return _run(controller, prepared, started, on_progress, on_telemetry, telemetry_period,
                     chunk_size, check_positions, position_tolerance, hello_timeout)
     except BaseException:
-        try:
-            controller.stop(attempts=3)
-        except Exception:
-            pass
+        controller.stop_quietly()
         raise
     finally:
         controller.close()
@@ -304,7 +301,10 @@ def _run(controller: Controller, prepared: PreparedSchedule, started: float,
     report("load", status)
     status = controller.start()
     last_query = time.monotonic()
+    deadline = last_query + run_deadline(stream.duration)
     while status.state == DeviceState.RUNNING:
+        if time.monotonic() > deadline:
+            _stuck(controller, status, stream)
         if loader.offset < total:  # streaming: the LOAD answers carry the status
             try:
                 status = loader.fill(status)
@@ -326,9 +326,38 @@ def _run(controller: Controller, prepared: PreparedSchedule, started: float,
         executed=status.executed, duration=stream.duration,
         wall_time=time.monotonic() - started, flags=status.flags, hello=hello,
         stats=controller.link.stats, telemetry=controller.link.telemetry)
+    return _checked(result, status)
+
+
+def _stuck(controller: Controller, status: BriefStatus, stream: EventStream) -> None:
+    """The run outlived its deadline: STOP (best effort), then raise.
+
+    Raises:
+        LinkError: Always.
+    """
+    stopped = controller.stop_quietly()
+    raise LinkError(
+        f"the device still reports RUNNING after {run_deadline(stream.duration):.1f} s (the "
+        f"schedule lasts {stream.duration:.2f} s; {status.executed}/{stream.n_events} events "
+        f"executed, device time {status.schedule_time / 1000:.2f} s): "
+        + ("STOP sent and acknowledged" if stopped else "STOP sent, not acknowledged"),
+        controller.link.stats)
+
+
+def _checked(result: SendResult, status: BriefStatus) -> SendResult:
+    """The result of a run that ended, if it did what the schedule says.
+
+    Raises:
+        RunFailed: It did not complete, it completed without executing every event, or the
+            device's safety limits intervened.
+    """
+    if status.outcome == Outcome.COMPLETED and status.executed != result.n_events:
+        raise RunFailed(f"the device reports COMPLETED after {status.executed} of the "
+                        f"{result.n_events} events sent: the hand did not do what the "
+                        "schedule says", status.outcome, result)
     if status.outcome != Outcome.COMPLETED:
         raise RunFailed(f"the schedule did not complete: outcome {status.outcome!r} after "
-                        f"{status.executed}/{stream.n_events} events (flags "
+                        f"{status.executed}/{result.n_events} events (flags "
                         f"{Flag(status.flags)!r})", status.outcome, result)
     intervened = Flag(status.flags) & SAFETY_FLAGS
     if intervened:
