@@ -4,8 +4,8 @@ Executors (``executor=``):
 
 - ``"process"``: a :class:`concurrent.futures.ProcessPoolExecutor` of ``jobs`` workers;
 - ``"ray"``: Ray tasks, one CPU each (``pip install "cyjplan[ray]"``): on the cluster at
-  ``address``, or on a local Ray started here with ``jobs`` CPUs (and stopped at the end);
-  Ray is imported only here;
+  ``address``, or on a local Ray started here with ``jobs`` CPUs, listening on 127.0.0.1
+  only (and stopped at the end); :mod:`~cyjplan.bench.ray_executor`, where Ray is imported;
 - ``"serial"``: in this process, one task at a time (debugging; a crash that kills the
   process ends the run, and the records may differ from the others' in the last digits, see
   below).
@@ -24,69 +24,26 @@ was running, and the others go on in a new pool.
 
 from __future__ import annotations
 
-import logging
 import os
 from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager, suppress
+from contextlib import suppress
 from pathlib import Path
 from typing import Any
 
-from ..exceptions import InvalidInput, MissingExtra
+from ..exceptions import InvalidInput
 from .lock import folder_lock
 from .pipeline import crash_record, run_task
 from .records import Record, Results
 from .suite import Task
+from .worker import THREAD_VARIABLES, environment, execute, marker_name
 
 EXECUTORS = ("process", "ray", "serial")
 """The executors :func:`run_suite` knows."""
 
-THREAD_VARIABLES = {
-    "OMP_NUM_THREADS": "1",
-    "OPENBLAS_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-}
-"""Environment of every worker: one BLAS/OpenMP thread."""
-
 RESULTS = "results.json"
 """The results file's name in the output folder."""
-
-
-def execute(task: Task, running: str | None = None) -> Record:
-    """Run one task in a worker (:func:`run_task`), leaving a marker while it runs.
-
-    Args:
-        task: The task.
-        running: Folder of the markers of running tasks (the process executor finds there
-            which task a dead worker was running), or None.
-    """
-    marker = Path(running) / _marker_name(task) if running else None
-    if marker is not None:
-        marker.write_text(str(os.getpid()))
-    record = run_task(task)
-    if marker is not None:
-        marker.unlink(missing_ok=True)
-    return record
-
-
-def _marker_name(task: Task) -> str:
-    return task.id.replace("/", "__")
-
-
-@contextmanager
-def _environment(values: dict[str, str]) -> Iterator[None]:
-    """Set environment variables for the processes started inside (restored after)."""
-    saved = {name: os.environ.get(name) for name in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for name, value in saved.items():
-            if value is None:
-                os.environ.pop(name, None)
-            else:
-                os.environ[name] = value
 
 
 def _serial(tasks: Sequence[Task], jobs: int, out: Path, **_: Any) -> Iterator[Record]:
@@ -106,7 +63,7 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
     pending = list(tasks)
     suspects: list[Task] = []  # running when a worker died, with others: each goes again alone
     try:
-        with _environment(THREAD_VARIABLES):
+        with environment(THREAD_VARIABLES):
             while pending or suspects:
                 alone = bool(suspects)
                 batch = [suspects.pop(0)] if alone else pending
@@ -116,9 +73,9 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                 left = [t for t in batch if t.id not in finished]
                 # A worker died: the tasks that left a marker were running (the pool then
                 # stops the other workers too); the rest go again.
-                were_running = [t for t in left if (running / _marker_name(t)).exists()]
+                were_running = [t for t in left if (running / marker_name(t)).exists()]
                 for task in were_running:
-                    (running / _marker_name(task)).unlink()
+                    (running / marker_name(task)).unlink()
                 if not alone:
                     pending = [t for t in left if t not in were_running]
                 if not broken:
@@ -140,8 +97,11 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
 
 def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
            finished: set[str]) -> Generator[Record, None, bool]:
-    """Run ``batch`` in a new pool of ``workers``: yield the records (their ids go into
-    ``finished``) and return whether the pool broke (a worker died)."""
+    """Run ``batch`` in a new pool of ``workers``.
+
+    Yields the records (their ids go into ``finished``); returns whether the pool broke (a
+    worker died).
+    """
     fork = context.get_start_method() == "fork"
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                max_tasks_per_child=None if fork else 1,
@@ -163,7 +123,7 @@ def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
         stopped = True
         _terminate(pool)
         for task in batch:
-            (running / _marker_name(task)).unlink(missing_ok=True)
+            (running / marker_name(task)).unlink(missing_ok=True)
         raise
     finally:
         # Waiting for terminated workers is quick; not waiting races the pool's own thread
@@ -189,41 +149,9 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
          **_: Any) -> Iterator[Record]:
-    try:
-        import ray
-        import ray.exceptions
-    except ImportError as error:
-        raise MissingExtra("ray", "the Ray executor") from error
+    from .ray_executor import run_on_ray
 
-    started_here = not ray.is_initialized()
-    if started_here:
-        env_vars = dict(THREAD_VARIABLES)
-        if address is None:  # a local Ray: its workers import this very cyjplan
-            root = str(Path(__file__).resolve().parents[2])
-            env_vars["PYTHONPATH"] = os.pathsep.join(
-                p for p in (root, os.environ.get("PYTHONPATH")) if p)
-        options: dict[str, Any] = {"runtime_env": {"env_vars": env_vars},
-                                   "log_to_driver": False, "logging_level": logging.WARNING}
-        if address is None:
-            options.update(num_cpus=jobs, include_dashboard=False)
-        else:
-            options["address"] = address
-        ray.init(**options)
-    remote: Any = ray.remote(num_cpus=1, max_retries=0, max_calls=1)(execute)
-    try:
-        refs = {remote.remote(task): task for task in tasks}
-        waiting = list(refs)
-        while waiting:
-            done, waiting = ray.wait(waiting, num_returns=1)
-            for ref in done:
-                try:
-                    record = ray.get(ref)
-                except ray.exceptions.RayError as error:
-                    record = crash_record(refs[ref], f"Ray: {type(error).__name__}", str(error))
-                yield record
-    finally:
-        if started_here:
-            ray.shutdown()
+    return run_on_ray(tasks, jobs, address)
 
 
 _RUNNERS: dict[str, Callable[..., Iterator[Record]]] = {

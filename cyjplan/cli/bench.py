@@ -75,7 +75,7 @@ def _report(records: Sequence[Record], out: Path, wall_time: float) -> None:
     """Print the paper's table beside ours; write the summary and its plots."""
     from ..bench import comparison, write_summary
     from ..hand import load_hand
-    
+
     hand = load_hand()
     table = titled_table(f"{len(records)} tasks: {sum(r.success for r in records)} succeeded, "
                          f"{sum(r.crashed for r in records)} crashed", ("", "paper", "cyjplan"))

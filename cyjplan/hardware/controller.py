@@ -27,7 +27,6 @@ from .messages import (
 )
 from .pinmap import N_MOTORS
 
-
 RUN_MARGIN = 5.0
 """Fixed part of a run's deadline after START, in [s] (:func:`run_deadline`)."""
 RUN_MARGIN_FRACTION = 0.1
