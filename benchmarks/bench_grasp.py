@@ -5,7 +5,9 @@ when it passes every check of :func:`cyjplan.grasp.planner.problems` (penetratio
 closure or load resistance, tendon feasibility). Prints per posture the median and p95 planning
 time and the verified fraction, then the throughput of a process pool with ``--jobs`` workers.
 
-Run: ``python benchmarks/bench_grasp.py [--seeds 3] [--jobs 2]``
+``--quick``: one seed of the three-finger pinch of the 40 mm sphere, in one process.
+
+Run: ``python benchmarks/bench_grasp.py [--seeds 3] [--jobs 2] [--quick]``
 """
 
 from __future__ import annotations
@@ -41,17 +43,22 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--quick", action="store_true",
+                        help="One seed of one posture (a few seconds).")
     args = parser.parse_args()
-    from cyjplan.taxonomy import postures
+    from cyjplan.taxonomy import posture, postures
 
-    tasks = [(p.id, seed) for p in postures() for seed in range(args.seeds)]
+    chosen = [posture("schlesinger/three-finger-pinch")] if args.quick else list(postures())
+    if args.quick:
+        args.seeds, args.jobs = 1, 1
+    tasks = [(p.id, seed) for p in chosen for seed in range(args.seeds)]
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         results = list(pool.map(_task, tasks))
     wall = time.perf_counter() - started
     print(f"{'posture':34s} {'median [s]':>10s} {'p95 [s]':>8s} {'verified':>9s}")
     times = []
-    for p in postures():
+    for p in chosen:
         rows = [r for r in results if r[0] == p.id]
         t = np.array([r[2] for r in rows])
         times.extend(t)

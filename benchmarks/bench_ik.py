@@ -233,6 +233,7 @@ def time_solvers(problems: list[qpsolvers.Problem], repeats: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=200, help="IK steps per trajectory")
+    parser.add_argument("--quick", action="store_const", const=10, dest="steps", help="10 steps")
     parser.add_argument("--repeats", type=int, default=5, help="passes over the trajectory")
     parser.add_argument("--solver", default="daqp", help="QP solver for both libraries")
     parser.add_argument("--pose", default="fist", help="named pose: its fingertips are the targets")

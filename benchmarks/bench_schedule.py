@@ -8,7 +8,8 @@ p95), events, duration, the makespan ratio against the lower bound (``meta.makes
 phases' fixed durations plus the largest motor travel over speed or SMA heating) and against
 the phase-wise bound, the executed final error and whether it validates; then the medians.
 
-Usage: ``python benchmarks/bench_schedule.py [--repeat 3] [--no-grasps] [--only 01100 ...]``.
+Usage: ``python benchmarks/bench_schedule.py [--repeat 3] [--no-grasps] [--only 01100 ...]``;
+``--quick``: the gesture 01100 compiled once, no grasps.
 """
 
 from __future__ import annotations
@@ -93,7 +94,10 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="compilations timed per item")
     parser.add_argument("--no-grasps", action="store_true", help="gestures only")
     parser.add_argument("--only", nargs="*", help="these gestures only")
+    parser.add_argument("--quick", action="store_true", help="01100 once, no grasps")
     args = parser.parse_args()
+    if args.quick:
+        args.only, args.repeat = ["01100"], 1
     print(f"cyjplan {cyjplan.__version__}, Python {platform.python_version()}, "
           f"{platform.machine()}")
     hand = cyjplan.load_hand()

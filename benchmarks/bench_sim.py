@@ -4,7 +4,10 @@ Two stages, each over a process pool of ``--jobs`` workers (2 cores on the proje
 
 1. **plan**: grasp (:func:`cyjplan.plan_grasp`), motion (:func:`cyjplan.plan_motion`) and
    schedule (:func:`cyjplan.compile_schedule`) per posture on its canonical object; the
-   schedules are saved under ``--cache`` (a later run with the same cache skips this stage);
+   schedules are saved under ``--cache`` (a later run with the same cache skips this stage;
+   default: ``cyjplan/bench-sim`` in the user's cache folder, ``$XDG_CACHE_HOME`` or
+   ``~/.cache``, never a fixed name in the shared temporary folder: another user could plant
+   schedules there);
 2. **validate**: :func:`cyjplan.sim.validate` on every schedule: the figure the issue asks
    for is this stage's wall time for all 22, and each run's real-time factor (simulated time
    over that run's wall time, scene building included).
@@ -17,7 +20,10 @@ then the median and p95 real-time factor and both stages' wall times.
 take-up, bang-bang SMA heating): a stand-in that measures the simulation where the compiler
 refuses a motion, and shows what a firmer squeeze does. Its rows are not the pipeline's result.
 
-Run: ``nice python benchmarks/bench_sim.py [--jobs 2] [--cache /tmp/cyjplan-bench-sim]``
+``--quick`` plans and validates one grasp (three-finger pinch of the 40 mm sphere) in a
+fresh temporary cache, removed after.
+
+Run: ``nice python benchmarks/bench_sim.py [--jobs 2] [--cache DIR] [--quick]``
 """
 
 from __future__ import annotations
@@ -25,6 +31,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
+import tempfile
 import time
 import warnings
 from concurrent.futures import ProcessPoolExecutor
@@ -112,6 +120,15 @@ def _validate(args: tuple[str, str, int, bool]) -> dict:
     }
 
 
+QUICK_POSTURE = "schlesinger/three-finger-pinch"
+
+
+def default_cache() -> Path:
+    """This user's cache folder for the planned schedules."""
+    root = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(root) / "cyjplan" / "bench-sim"
+
+
 def _path(cache: str, posture_id: str) -> Path:
     return Path(cache) / (posture_id.replace("/", "__") + ".json")
 
@@ -119,16 +136,34 @@ def _path(cache: str, posture_id: str) -> Path:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
-    parser.add_argument("--cache", default="/tmp/cyjplan-bench-sim")
+    parser.add_argument("--cache", default=None, help="Folder of the planned schedules "
+                        "(default: cyjplan/bench-sim in the user's cache folder).")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--posture", action="append", help="Only these postures.")
     parser.add_argument("--json", help="Write the rows as JSON.")
     parser.add_argument("--rule", action="store_true",
                         help="Play the simple-rule schedule instead of the compiler's.")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"Only {QUICK_POSTURE}, one process, a fresh temporary cache.")
     args = parser.parse_args()
+    if not args.quick:
+        run(args)
+        return
+    args.posture, args.jobs = [QUICK_POSTURE], 1
+    args.cache = tempfile.mkdtemp(prefix="cyjplan-bench-sim-")
+    try:
+        run(args)
+    finally:
+        shutil.rmtree(args.cache, ignore_errors=True)
+        shutil.rmtree(args.cache + "-rule", ignore_errors=True)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Plan (what the cache lacks), validate, print the rows."""
     from cyjplan.taxonomy import postures
 
     ids = args.posture or [p.id for p in postures()]
+    args.cache = str(args.cache or default_cache())
     Path(args.cache).mkdir(parents=True, exist_ok=True)
     if args.rule:
         args.cache += "-rule"
