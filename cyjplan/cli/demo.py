@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
 from ..exceptions import CyjplanError
-from ..hand import Hand, load_hand
-from .common import console
+from .common import console, load_hand
 from .hand import channel_table, joint_table
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 def demo(

@@ -7,15 +7,14 @@ from pathlib import Path
 import typer
 
 from ..exceptions import GraspNotFound
-from ..hand import load_hand
-from .common import console, titled_table, write_json
+from .common import console, load_hand, titled_table, write_json
 
 
 def plan(
     obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
     posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
     seed: int = typer.Option(0, help="Random seed of the starts."),
-    mass: float = typer.Option(0.2, help="Mass [kg] of a mesh file's object."),
+    mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
 ) -> None:
     """Plan a grasp of OBJECT in POSTURE and print its contacts and quality."""

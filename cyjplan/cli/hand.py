@@ -3,15 +3,20 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import typer
+from rich import box
 from rich.table import Table
 
 from ..exceptions import InvalidInput
-from ..hand import Hand, load_hand
-from .common import console, titled_table
+from .common import console, load_hand, titled_table
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 def joint_table(hand: Hand) -> Table:
@@ -89,10 +94,37 @@ def postures() -> None:
     """List the 22 grasp posture templates (Schlesinger and Cutkosky)."""
     from ..taxonomy import postures as all_postures
 
-    table = titled_table("grasp postures", ("id", "kind", "thumb", "digits", "approach", "object"))
-    for p in all_postures():
-        table.add_row(p.id, p.kind, p.thumb, " ".join(p.digits), p.approach, p.object)
-    console.print(table)
+    console.print(posture_table(all_postures(), console.width))
+
+
+#: Below this width [characters] the posture table joins its short columns (ids stay whole).
+POSTURE_TABLE_WIDTH = 100
+
+
+def posture_table(templates: Sequence[Any], width: int) -> Table:
+    """The posture templates, one row each, for a terminal ``width`` characters wide.
+
+    Below :data:`POSTURE_TABLE_WIDTH`, kind, thumb and approach share one column that wraps
+    and digits are initials; ids are never cut.
+    """
+    longest = max(len(p.id) for p in templates)
+    if width >= POSTURE_TABLE_WIDTH:
+        table = titled_table("grasp postures",
+                             ("id", "kind", "thumb", "digits", "approach", "object"))
+        table.columns[0].no_wrap, table.columns[0].min_width = True, longest
+        for p in templates:
+            table.add_row(p.id, p.kind, p.thumb, " ".join(p.digits), p.approach, p.object)
+        return table
+    table = Table(title="grasp postures", box=box.SIMPLE_HEAD, pad_edge=False,
+                  caption="digits: T thumb, I index, M middle, R ring, L little")
+    table.add_column("id", no_wrap=True, min_width=longest)
+    table.add_column("kind, thumb, approach")
+    table.add_column("digits", no_wrap=True)
+    table.add_column("object", no_wrap=True)
+    for p in templates:
+        table.add_row(p.id, f"{p.kind}, {p.thumb}, {p.approach}",
+                      "".join(digit[0].upper() for digit in p.digits), p.object)
+    return table
 
 
 def plot_tendons(

@@ -7,10 +7,10 @@ from pathlib import Path
 from typing import Any
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
-from ..hand import load_hand
-from .common import console
+from .common import console, load_hand
 
 #: The motor command in the two low bits of a channel's telemetry state.
 _COMMANDS = {0: "stop", 1: "fwd", 2: "rev"}
@@ -23,7 +23,7 @@ def send_command(
     schedule: Path = typer.Argument(..., help="Schedule JSON (docs/schedule-format.md)."),
     port: str = typer.Option("/dev/ttyACM0", "--port", help="Serial port of the Arduino Mega."),
     dry_run: bool = typer.Option(False, "--dry-run", help="Validate and encode; send nothing."),
-    baud: int = typer.Option(115200, "--baud", help="Link speed [bit/s]."),
+    baud: int = typer.Option(115200, "--baud", help="Link speed \\[bit/s]."),
     check_positions: bool = typer.Option(
         True, "--check-positions/--no-check-positions",
         help="Let the device refuse if its motor positions differ from the schedule's start."),
@@ -83,7 +83,7 @@ def _telemetry_table(t: Any, names: Sequence[str]) -> Table:
     table = Table(title=f"device {getattr(t.state, 'name', t.state)}, {t.executed} events, "
                         f"flags {int(t.flags):#04x}, {t.frame_errors} bad frames")
     for column in ("motor", "command", "position [mm]", "SMA", "duty", "heat [ms]"):
-        table.add_column(column)
+        table.add_column(escape(column))
     for row in range(17):
         motor = ("", "", "")
         if row < 15:

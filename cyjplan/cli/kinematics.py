@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import typer
 
-from ..hand import Hand, load_hand
-from .common import console, titled_table, write_json
+from .common import console, load_hand, titled_table, write_json
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 def kapandji(

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.table import Table
 
-from ..hand import Hand, load_hand
-from .common import console
+from .common import console, load_hand
+
+if TYPE_CHECKING:
+    from ..hand import Hand
 
 
 def _schedule_report(hand: Hand, schedule, executed) -> Table:
@@ -49,7 +52,7 @@ def gesture(
     export: Path | None = typer.Option(None, "--export", help="Schedule JSON to write."),
     csv_path: Path | None = typer.Option(None, "--csv", help="Events as CSV."),
     gantt: Path | None = typer.Option(None, "--gantt", help="Gantt chart PNG."),
-    hold: float = typer.Option(1.0, help="How long the gesture is held at the end [s]."),
+    hold: float = typer.Option(1.0, help="How long the gesture is held at the end \\[s]."),
 ) -> None:
     """Compile a gesture (open hand -> gesture -> hold) into an actuator schedule.
 
