@@ -10,6 +10,7 @@ lock behind. The file holds the holder's pid, for the message of the run that is
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -66,9 +67,7 @@ def folder_lock(out: str | Path) -> Iterator[Path]:
 
 def _try_lock(handle: IO[str]) -> bool:
     """Take the exclusive lock of an open file without waiting; False if another holds it."""
-    try:
-        import fcntl
-    except ImportError:  # pragma: no cover - Windows
+    if sys.platform == "win32":  # pragma: no cover
         import msvcrt
 
         try:
@@ -76,6 +75,8 @@ def _try_lock(handle: IO[str]) -> bool:
         except OSError:
             return False
         return True
+    import fcntl
+
     try:
         fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:

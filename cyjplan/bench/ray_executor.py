@@ -77,7 +77,7 @@ def _local_only(ray: Any, on: bool) -> Iterator[None]:
     Ray reads the variable once, into ``ray._private.ray_constants.ENABLE_RAY_CLUSTER``, which
     it looks up when it picks the node's address; :func:`_start` checks the address it got.
     """
-    constants = getattr(getattr(ray, "_private", None), "ray_constants", None)
+    constants: Any = getattr(getattr(ray, "_private", None), "ray_constants", None)
     saved = getattr(constants, "ENABLE_RAY_CLUSTER", None)
     if on and saved is not None:
         constants.ENABLE_RAY_CLUSTER = False
