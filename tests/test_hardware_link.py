@@ -1,12 +1,12 @@
 """The host's link rules (docs/protocol.md, 7.2) against a scripted device, no simulator."""
 
-import threading
 import time
 
 import pytest
+from link_helpers import ScriptedPort
 
 from cyjplan.exceptions import DeviceRefused, LinkError
-from cyjplan.hardware.frames import FrameDecoder, encode_frame
+from cyjplan.hardware.frames import encode_frame
 from cyjplan.hardware.link import Link
 from cyjplan.hardware.messages import (
     BriefStatus,
@@ -17,48 +17,6 @@ from cyjplan.hardware.messages import (
     NackReason,
     Outcome,
 )
-
-
-class ScriptedPort:
-    """A port whose 'device' answers each sequenced frame through ``script(frame, n)``, where
-    n counts the transmissions of that (type, seq); it returns the frames to send back."""
-
-    def __init__(self, script):
-        self.script = script
-        self.decoder = FrameDecoder()
-        self.inbox = bytearray()
-        self.lock = threading.Condition()
-        self.seen = {}
-        self.heartbeats = 0
-        self.closed = False
-
-    def write(self, data):
-        for frame in self.decoder.feed(data):
-            if frame.type == MessageType.HEARTBEAT:
-                self.heartbeats += 1
-                continue
-            key = (frame.type, frame.seq)
-            self.seen[key] = self.seen.get(key, 0) + 1
-            with self.lock:
-                for answer in self.script(frame, self.seen[key]):
-                    self.inbox += answer
-                self.lock.notify_all()
-        return len(data)
-
-    def read(self, size=1):
-        with self.lock:
-            if not self.inbox:
-                self.lock.wait(0.01)
-            data = bytes(self.inbox[:size])
-            del self.inbox[:size]
-        return data
-
-    @property
-    def in_waiting(self):
-        return len(self.inbox)
-
-    def close(self):
-        self.closed = True
 
 
 def ack(frame):

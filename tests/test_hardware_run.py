@@ -4,27 +4,16 @@ Every failure ends as a :class:`LinkError` or :class:`RunFailed` (never a raw OS
 the host sends STOP first when the device can still hear it.
 """
 
-import threading
 import time
 
 import pytest
+from link_helpers import ScriptedPort
 
 from cyjplan.exceptions import LinkError, RunFailed
 from cyjplan.hardware import controller as controller_module
-from cyjplan.hardware import send
-from cyjplan.hardware.frames import FrameDecoder, encode_frame
-from cyjplan.hardware.messages import (
-    PROTOCOL_VERSION,
-    BriefStatus,
-    DeviceState,
-    Flag,
-    Hello,
-    HelloAck,
-    Load,
-    LoadBegin,
-    MessageType,
-    Outcome,
-)
+from cyjplan.hardware import DeviceState, Flag, MessageType, Outcome, send
+from cyjplan.hardware.frames import encode_frame
+from cyjplan.hardware.messages import PROTOCOL_VERSION, BriefStatus, Hello, HelloAck, Load, LoadBegin
 from cyjplan.schedule.pins import channel_records
 
 SMALL = {"format": "cyjplan.schedule", "version": 1, "hand": "cyj_hand0",
@@ -38,7 +27,7 @@ class PortLost(OSError):
     """What pyserial raises when the device is unplugged (``SerialException`` is an OSError)."""
 
 
-class FakeDevice:
+class FakeDevice(ScriptedPort):
     """A port whose device follows the protocol's requests, then ends the run as ``ending``:
 
     ``"complete"`` (every event executed), ``"short"`` (COMPLETED after 0 events),
@@ -46,10 +35,8 @@ class FakeDevice:
     """
 
     def __init__(self, ending):
+        super().__init__(lambda frame, _: [self.answer(frame)])
         self.ending = ending
-        self.decoder = FrameDecoder()
-        self.inbox = bytearray()
-        self.lock = threading.Condition()
         self.received = self.n_events = 0
         self.state = DeviceState.IDLE
         self.outcome = Outcome.NONE
@@ -85,24 +72,13 @@ class FakeDevice:
     def write(self, data):
         if self.lost:
             raise PortLost(5, "Input/output error")
-        for frame in self.decoder.feed(data):
-            if frame.type == MessageType.HEARTBEAT:
-                continue
-            with self.lock:
-                self.inbox += self.answer(frame)
-                self.lock.notify_all()
-        return len(data)
+        return super().write(data)
 
     def read(self, size=1):
         if self.lost:
             time.sleep(0.01)
             raise PortLost(5, "Input/output error")
-        with self.lock:
-            if not self.inbox:
-                self.lock.wait(0.01)
-            data = bytes(self.inbox[:size])
-            del self.inbox[:size]
-        return data
+        return super().read(size)
 
     def close(self):
         if self.lost:
