@@ -10,10 +10,17 @@ import pytest
 from link_helpers import ScriptedPort
 
 from cyjplan.exceptions import LinkError, RunFailed
-from cyjplan.hardware import controller as controller_module
 from cyjplan.hardware import DeviceState, Flag, MessageType, Outcome, send
+from cyjplan.hardware import controller as controller_module
 from cyjplan.hardware.frames import encode_frame
-from cyjplan.hardware.messages import PROTOCOL_VERSION, BriefStatus, Hello, HelloAck, Load, LoadBegin
+from cyjplan.hardware.messages import (
+    PROTOCOL_VERSION,
+    BriefStatus,
+    Hello,
+    HelloAck,
+    Load,
+    LoadBegin,
+)
 from cyjplan.schedule.pins import channel_records
 
 SMALL = {"format": "cyjplan.schedule", "version": 1, "hand": "cyj_hand0",
