@@ -27,7 +27,8 @@ def bench(
     kinds: list[str] | None = typer.Option(
         None, "--kinds", help="grasp, gesture, kapandji (default all; grasp only with "
                               "--objects/--postures)."),
-    quick: bool = typer.Option(False, "--quick", help="A small subset (about 15 s on 2 cores)."),
+    quick: bool = typer.Option(False, "--quick", help="A small subset (15 s on 2 idle cores, "
+                                                      "about a minute on busy ones)."),
     jobs: int = typer.Option(os.cpu_count() or 1, "--jobs", help="Tasks run at once."),
     executor: str = typer.Option("process", "--executor", help="process, ray or serial."),
     address: str | None = typer.Option(
