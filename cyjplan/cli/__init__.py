@@ -67,7 +67,7 @@ app.command()(bench.bench)
 
 
 def main() -> None:
-    """Entry point of the ``cyjplan`` script; its exit codes (listed in the README too):
+    """Entry point of the ``cyjplan`` script, and its exit codes (the README lists them too).
 
     0 on success; 1 on a failure (any :class:`~cyjplan.exceptions.CyjplanError`: an unsafe
     schedule, no grasp found, a refused run; ``validate`` FAILED); 2 on a usage error (an
