@@ -214,10 +214,12 @@ def send(
     Raises:
         UnsafeSchedule: The validator found violations (nothing was sent).
         HandshakeError: The firmware has another protocol version or pin map.
-        LinkError: The device stopped answering.
+        LinkError: The device stopped answering, the port failed (unplugged), or the run
+            outlived :func:`~cyjplan.hardware.controller.run_deadline` (STOP sent).
         DeviceRefused: The device refused a request.
-        RunFailed: The run ended STOPPED, WATCHDOG or UNDERRUN, or the device's safety
-            limits intervened (a motor at its travel limit, an SMA locked out).
+        RunFailed: The run ended STOPPED, WATCHDOG or UNDERRUN, it reported COMPLETED with
+            fewer events executed than sent, or the device's safety limits intervened (a
+            motor at its travel limit, an SMA locked out).
     """
     prepared = prepare(schedule, hand)
     stream = prepared.stream
