@@ -4,8 +4,8 @@ Executors (``executor=``):
 
 - ``"process"``: a :class:`concurrent.futures.ProcessPoolExecutor` of ``jobs`` workers;
 - ``"ray"``: Ray tasks, one CPU each (``pip install "cyjplan[ray]"``): on the cluster at
-  ``address``, or on a local Ray started here with ``jobs`` CPUs (and stopped at the end);
-  Ray is imported only here;
+  ``address``, or on a local Ray started here with ``jobs`` CPUs, listening on 127.0.0.1
+  only (and stopped at the end); :mod:`~cyjplan.bench.ray_executor`, where Ray is imported;
 - ``"serial"``: in this process, one task at a time (debugging; a crash that kills the
   process ends the run, and the records may differ from the others' in the last digits, see
   below).
@@ -24,68 +24,26 @@ was running, and the others go on in a new pool.
 
 from __future__ import annotations
 
-import logging
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager, suppress
+from contextlib import suppress
 from pathlib import Path
 from typing import Any
 
-from ..exceptions import InvalidInput, MissingExtra
+from ..exceptions import InvalidInput
+from .lock import folder_lock
 from .pipeline import crash_record, run_task
 from .records import Record, Results
 from .suite import Task
+from .worker import THREAD_VARIABLES, environment, execute, marker_name
 
 EXECUTORS = ("process", "ray", "serial")
 """The executors :func:`run_suite` knows."""
 
-THREAD_VARIABLES = {
-    "OMP_NUM_THREADS": "1",
-    "OPENBLAS_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-}
-"""Environment of every worker: one BLAS/OpenMP thread."""
-
 RESULTS = "results.json"
 """The results file's name in the output folder."""
-
-
-def execute(task: Task, running: str | None = None) -> Record:
-    """Run one task in a worker (:func:`run_task`), leaving a marker while it runs.
-
-    Args:
-        task: The task.
-        running: Folder of the markers of running tasks (the process executor finds there
-            which task a dead worker was running), or None.
-    """
-    marker = Path(running) / _marker_name(task) if running else None
-    if marker is not None:
-        marker.write_text(str(os.getpid()))
-    record = run_task(task)
-    if marker is not None:
-        marker.unlink(missing_ok=True)
-    return record
-
-
-def _marker_name(task: Task) -> str:
-    return task.id.replace("/", "__")
-
-
-@contextmanager
-def _environment(values: dict[str, str]) -> Iterator[None]:
-    """Set environment variables for the processes started inside (restored after)."""
-    saved = {name: os.environ.get(name) for name in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for name, value in saved.items():
-            if value is None:
-                os.environ.pop(name, None)
-            else:
-                os.environ[name] = value
 
 
 def _serial(tasks: Sequence[Task], jobs: int, out: Path, **_: Any) -> Iterator[Record]:
@@ -104,89 +62,96 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
     context = multiprocessing.get_context(mp_context)
     pending = list(tasks)
     suspects: list[Task] = []  # running when a worker died, with others: each goes again alone
-    with _environment(THREAD_VARIABLES):
-        while pending or suspects:
-            alone = bool(suspects)
-            batch = [suspects.pop(0)] if alone else pending
-            pool = ProcessPoolExecutor(max_workers=1 if alone else jobs, mp_context=context,
-                                       max_tasks_per_child=None if mp_context == "fork" else 1)
-            finished: set[str] = set()
-            broken = False
-            try:
-                waiting = {pool.submit(execute, task, str(running)) for task in batch}
-                while waiting:
-                    done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
-                    for future in done:
-                        try:
-                            record = future.result()
-                        except BrokenProcessPool:
-                            broken = True
-                            continue
-                        finished.add(record.id)
-                        yield record
-            finally:
-                pool.shutdown(wait=not broken, cancel_futures=True)
-            left = [t for t in batch if t.id not in finished]
-            # A worker died: the tasks that left a marker were running (the pool then stops
-            # the other workers too); the rest go again.
-            were_running = [t for t in left if (running / _marker_name(t)).exists()]
-            for task in were_running:
-                (running / _marker_name(task)).unlink()
-            if not alone:
-                pending = [t for t in left if t not in were_running]
-            if not broken:
-                continue
-            if not were_running:  # it broke outside any task (starting up): do not loop
-                for task in left:
-                    yield crash_record(task, "the process pool broke before the task ran")
-                pending = []
-            elif alone or len(were_running) == 1:
+    try:
+        with environment(THREAD_VARIABLES):
+            while pending or suspects:
+                alone = bool(suspects)
+                batch = [suspects.pop(0)] if alone else pending
+                finished: set[str] = set()
+                broken = yield from _batch(batch, 1 if alone else jobs, context, running,
+                                           finished)
+                left = [t for t in batch if t.id not in finished]
+                # A worker died: the tasks that left a marker were running (the pool then
+                # stops the other workers too); the rest go again.
+                were_running = [t for t in left if (running / marker_name(t)).exists()]
                 for task in were_running:
-                    yield crash_record(task, "its worker process died while running it "
-                                             "(BrokenProcessPool: a segfault, or killed)")
-            else:
-                suspects += were_running
-    with suppress(OSError):  # not empty: another run uses the folder
-        running.rmdir()
+                    (running / marker_name(task)).unlink()
+                if not alone:
+                    pending = [t for t in left if t not in were_running]
+                if not broken:
+                    continue
+                if not were_running:  # it broke outside any task (starting up): do not loop
+                    for task in left:
+                        yield crash_record(task, "the process pool broke before the task ran")
+                    pending = []
+                elif alone or len(were_running) == 1:
+                    for task in were_running:
+                        yield crash_record(task, "its worker process died while running it "
+                                                 "(BrokenProcessPool: a segfault, or killed)")
+                else:
+                    suspects += were_running
+    finally:
+        with suppress(OSError):  # not empty: another run uses the folder
+            running.rmdir()
+
+
+def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
+           finished: set[str]) -> Generator[Record, None, bool]:
+    """Run ``batch`` in a new pool of ``workers``.
+
+    Yields the records (their ids go into ``finished``); returns whether the pool broke (a
+    worker died).
+    """
+    fork = context.get_start_method() == "fork"
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                               max_tasks_per_child=None if fork else 1,
+                               initializer=_ignore_interrupts)
+    broken = stopped = False
+    try:
+        waiting = {pool.submit(execute, task, str(running)) for task in batch}
+        while waiting:
+            done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+            for future in done:
+                try:
+                    record = future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    continue
+                finished.add(record.id)
+                yield record
+    except BaseException:  # Ctrl-C (the workers ignore it) or the caller stopped: end them
+        stopped = True
+        _terminate(pool)
+        for task in batch:
+            (running / marker_name(task)).unlink(missing_ok=True)
+        raise
+    finally:
+        # Waiting for terminated workers is quick; not waiting races the pool's own thread
+        # (it may be starting a worker, max_tasks_per_child=1).
+        pool.shutdown(wait=stopped or not broken, cancel_futures=True)
+    return broken
+
+
+def _ignore_interrupts() -> None:
+    """A worker's start: Ctrl-C goes to the run's process, which ends the workers."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """End the pool's worker processes now (their running tasks are lost)."""
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        with suppress(Exception):
+            process.terminate()
 
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
          **_: Any) -> Iterator[Record]:
-    try:
-        import ray
-        import ray.exceptions
-    except ImportError as error:
-        raise MissingExtra("ray", "the Ray executor") from error
+    from .ray_executor import run_on_ray
 
-    started_here = not ray.is_initialized()
-    if started_here:
-        env_vars = dict(THREAD_VARIABLES)
-        if address is None:  # a local Ray: its workers import this very cyjplan
-            root = str(Path(__file__).resolve().parents[2])
-            env_vars["PYTHONPATH"] = os.pathsep.join(
-                p for p in (root, os.environ.get("PYTHONPATH")) if p)
-        options: dict[str, Any] = {"runtime_env": {"env_vars": env_vars},
-                                   "log_to_driver": False, "logging_level": logging.WARNING}
-        if address is None:
-            options.update(num_cpus=jobs, include_dashboard=False)
-        else:
-            options["address"] = address
-        ray.init(**options)
-    remote: Any = ray.remote(num_cpus=1, max_retries=0, max_calls=1)(execute)
-    try:
-        refs = {remote.remote(task): task for task in tasks}
-        waiting = list(refs)
-        while waiting:
-            done, waiting = ray.wait(waiting, num_returns=1)
-            for ref in done:
-                try:
-                    record = ray.get(ref)
-                except ray.exceptions.RayError as error:
-                    record = crash_record(refs[ref], f"Ray: {type(error).__name__}", str(error))
-                yield record
-    finally:
-        if started_here:
-            ray.shutdown()
+    return run_on_ray(tasks, jobs, address)
 
 
 _RUNNERS: dict[str, Callable[..., Iterator[Record]]] = {
@@ -211,7 +176,8 @@ def run_suite(
     """Run the tasks that have no record in ``out/results.json`` yet, and return all of them.
 
     Each record is saved as soon as its task ends: an interrupted run keeps what it
-    finished, and a rerun with the same folder does only the rest.
+    finished, and a rerun with the same folder does only the rest. One run at a time per
+    folder: a second one is refused while the first holds ``out/.lock``.
 
     Args:
         tasks: The suite (:func:`cyjplan.bench.build_suite`).
@@ -232,7 +198,8 @@ def run_suite(
 
     Raises:
         UnknownName: An unknown executor.
-        InvalidInput: ``jobs`` < 1, ``address`` without Ray, an unreadable results file.
+        InvalidInput: ``jobs`` < 1, ``address`` without Ray, an unreadable results file,
+            another run using ``out`` (:func:`cyjplan.bench.lock.folder_lock`).
         MissingExtra: The Ray executor without Ray installed.
     """
     from ..exceptions import UnknownName
@@ -245,18 +212,19 @@ def run_suite(
     if address is not None and executor != "ray":
         raise InvalidInput("--address is the Ray cluster's: use it with --executor ray")
     out = Path(out)
-    results = Results(out / RESULTS)
-    if retry_crashed:
-        results.remove([t.id for t in tasks if t.id in results and results[t.id].crashed])
-    todo = [t for t in dict.fromkeys(tasks) if t.id not in results]
-    if on_start is not None:
-        on_start(len(todo), len(tasks) - len(todo))
-    if todo:
-        records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
-                                     mp_context=mp_context)
-        for record in records:
-            results.add(record)
-            if on_record is not None:
-                on_record(record)
+    with folder_lock(out):
+        results = Results(out / RESULTS)
+        if retry_crashed:
+            results.remove([t.id for t in tasks if t.id in results and results[t.id].crashed])
+        todo = [t for t in dict.fromkeys(tasks) if t.id not in results]
+        if on_start is not None:
+            on_start(len(todo), len(tasks) - len(todo))
+        if todo:
+            records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
+                                         mp_context=mp_context)
+            for record in records:
+                results.add(record)
+                if on_record is not None:
+                    on_record(record)
     return [results[t.id] for t in tasks]
 
