@@ -10,7 +10,6 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from ..hardware.link import BAUDRATE
 from .common import console, load_hand
 
 #: The motor command in the two low bits of a channel's telemetry state.
@@ -24,7 +23,8 @@ def send_command(
     schedule: Path = typer.Argument(..., help="Schedule JSON (docs/schedule-format.md)."),
     port: str = typer.Option("/dev/ttyACM0", "--port", help="Serial port of the Arduino Mega."),
     dry_run: bool = typer.Option(False, "--dry-run", help="Validate and encode; send nothing."),
-    baud: int = typer.Option(BAUDRATE, "--baud", help="Link speed \\[bit/s]."),
+    baud: int | None = typer.Option(
+        None, "--baud", help="Link speed \\[bit/s] (default: the firmware's)."),
     check_positions: bool = typer.Option(
         True, "--check-positions/--no-check-positions",
         help="Let the device refuse if its motor positions differ from the schedule's start."),
@@ -34,6 +34,7 @@ def send_command(
     from rich.live import Live
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from ..hardware.link import BAUDRATE
     from ..hardware.messages import Telemetry
     from ..hardware.sender import Progress as SendProgress
     from ..hardware.sender import dry_run_summary, prepare
@@ -58,7 +59,7 @@ def send_command(
         live.update(Group(progress, _telemetry_table(t, names)))
 
     with live:
-        result = send_schedule(prepared.document, port, hand=hand, baudrate=baud,
+        result = send_schedule(prepared.document, port, hand=hand, baudrate=baud or BAUDRATE,
                                on_progress=on_progress, on_telemetry=on_telemetry,
                                check_positions=check_positions)
     console.print(
