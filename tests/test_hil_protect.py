@@ -299,9 +299,8 @@ def test_the_budget_never_runs_ahead_of_the_heat_while_the_wire_is_safe():
 
 def test_drive_limits_are_the_usable_stroke_plus_the_overload_stretch(hand):
     from cyjplan.actuators.motor import OVERLOAD_TENSION
-    from cyjplan.schedule.actuation import Actuation
 
-    actuation = Actuation(hand)
+    actuation = hand.actuation
     drive = drive_limits(hand)
     stretch = OVERLOAD_TENSION / actuation.tendon_stiffness
     assert stretch == pytest.approx(1.719e-3, abs=1e-6)

@@ -197,10 +197,9 @@ def drive_limits(hand: Hand | None = None, motor: MotorParams | None = None) -> 
         InvalidInput: A limit that does not fit the firmware's integers.
     """
     from ..hand import load_hand
-    from ..schedule.actuation import Actuation
 
     motor = motor or MotorParams()
-    actuation = Actuation(hand if hand is not None else load_hand())
+    actuation = (hand if hand is not None else load_hand()).actuation
     speed = round(motor.speed * 1e6)  # [nm/ms], as the dead reckoning
     stretch = motor.overload_tension / actuation.tendon_stiffness
     records = [r for r in actuation.channels if r.kind == "motor"]

@@ -204,11 +204,10 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         for order in orders:
             closing, q = [], q_open.copy()
             for digits in order:
-                group = (digits,) if isinstance(digits, str) else digits
-                digit = "+".join(group) if len(group) > 1 else group[0]
+                group = (digits,) if isinstance(digits, str) else tuple(digits)
                 mask = np.array([name.split("_")[0] in group for name in hand.q_names])
                 target = np.where(mask, q_grasp, q)
-                label = PhaseLabel(Phase.CLOSE, (digit,))
+                label = PhaseLabel(Phase.CLOSE, group)
                 for step in checker.closing_path(q, target, wrist_grasp):
                     closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
                     q = step
