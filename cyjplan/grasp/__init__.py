@@ -4,7 +4,9 @@ Each concept is one module; this package re-exports their public names.
 """
 
 from .contact_model import DEFAULT_EDGES, PAD_PATCH_RADIUS, contact_wrenches, default_torsion
-from .grasp import Contact, Grasp
+from .grasp import Contact, Grasp, GraspRecord, read_grasp
+from .grasp_format import GraspFormatError, ObjectReference
+from .grasp_set import GraspEntry, GraspSet
 from .holding import HoldingAllocation, holding_allocation, max_object_mass
 from .placement import HANDLES, Handle
 from .planner import plan_grasp, problems
@@ -34,6 +36,13 @@ __all__ = [
     "Contact",
     "Grasp",
     "Handle",
+    # grasps as data
+    "GraspEntry",
+    "GraspFormatError",
+    "GraspRecord",
+    "GraspSet",
+    "ObjectReference",
+    "read_grasp",
     "HoldingAllocation",
     "SynthesisSettings",
     "holding_allocation",
