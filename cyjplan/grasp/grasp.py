@@ -301,7 +301,7 @@ def _allocation(document: Any, nq_channels: int) -> HoldingAllocation:
     tensions = array(field(document, "tensions", where), f"{where}.tensions",
                      (len(directions), nq_channels))
     return HoldingAllocation(
-        directions=tuple(tuple(float(v) for v in row) for row in directions),  # type: ignore[misc]
+        directions=tuple((float(x), float(y), float(z)) for x, y, z in directions),
         mass=number(field(document, "mass", where), f"{where}.mass"),
         feasible=tuple(feasible),
         tensions=tensions,
@@ -345,7 +345,7 @@ def grasp_from_document(document: Any) -> GraspRecord:
         feasible=_flag(document, "feasible"),
         max_object_mass=number(field(field(document, "capacity"), "max_object_mass", "capacity"),
                                "capacity.max_object_mass"),
-        **{name: number(field(document, name), name)  # type: ignore[arg-type]
+        **{name: number(field(document, name), name)
            for name in ("penetration", "self_distance", "support_clearance", "solve_time")},
         support=_text(document, "support"),
         seed=int(number(field(document, "seed"), "seed")),

@@ -174,11 +174,12 @@ class ObjectReference:
         if not isinstance(mesh, str):
             raise GraspFormatError(f"{where}.mesh", f"expected a string, got {mesh!r}")
         if not isinstance(in_catalog, bool):
-            raise GraspFormatError(f"{where}.catalog", f"expected true or false, got {in_catalog!r}")
+            raise GraspFormatError(f"{where}.catalog",
+                                   f"expected true or false, got {in_catalog!r}")
         offset = array(field(value, "frame_offset", where), f"{where}.frame_offset", (3,))
-        return cls(name, in_catalog, mesh,
-                   *(number(field(value, k, where), f"{where}.{k}")
-                     for k in ("scale", "mass", "friction")),
+        scale, mass, friction = (number(field(value, k, where), f"{where}.{k}")
+                                 for k in ("scale", "mass", "friction"))
+        return cls(name, in_catalog, mesh, scale, mass, friction,
                    (float(offset[0]), float(offset[1]), float(offset[2])))
 
 

@@ -137,11 +137,12 @@ class GraspSet:
                 states[f"{state}_q"] = [p[state][0] for p in picked]
                 states[f"{state}_wrist"] = [p[state][1] for p in picked]
         return cls(grasps[0].posture, reference, tuple(q_names),
-                   q=[g.q for g in grasps], wrist=[g.wrist for g in grasps],
-                   quality=[g.quality.epsilon_l1 for g in grasps],
-                   capacity=[g.max_object_mass for g in grasps],
-                   feasible=[g.feasible for g in grasps],
-                   force_closure=[g.force_closure for g in grasps], **states)
+                   q=np.array([g.q for g in grasps]), wrist=np.array([g.wrist for g in grasps]),
+                   quality=np.array([g.quality.epsilon_l1 for g in grasps]),
+                   capacity=np.array([g.max_object_mass for g in grasps]),
+                   feasible=np.array([g.feasible for g in grasps], dtype=bool),
+                   force_closure=np.array([g.force_closure for g in grasps], dtype=bool),
+                   **{k: np.array(v) for k, v in states.items()})
 
     # ---- a sequence of grasps ----------------------------------------------------------------
     def __len__(self) -> int:
@@ -154,8 +155,9 @@ class GraspSet:
             return GraspEntry(self.q[i], self.wrist[i], float(self.quality[i]),
                               float(self.capacity[i]), bool(self.feasible[i]),
                               bool(self.force_closure[i]))
-        arrays = {name: (None if getattr(self, name) is None else getattr(self, name)[index])
-                  for name in _ARRAYS + _STATE_ARRAYS}
+        arrays: dict[str, Any] = {
+            name: (None if getattr(self, name) is None else getattr(self, name)[index])
+            for name in _ARRAYS + _STATE_ARRAYS}
         return GraspSet(self.posture, self.object, self.q_names, **arrays)
 
     @property
@@ -224,11 +226,11 @@ class GraspSet:
         scale = f"{self.object.scale:.4f}".replace(".", "_")
         path = Path(folder) / f"{self.object.name}_{scale}.npy"
         path.parent.mkdir(parents=True, exist_ok=True)
-        np.save(path, {"trans": wrist[:, :3, 3].copy(), "rot": wrist[:, :3, :3].copy(),
+        np.save(path, _record({"trans": wrist[:, :3, 3].copy(), "rot": wrist[:, :3, :3].copy(),
                        "joint_angles": np.array(self.q), "scale": float(self.object.scale),
                        "joint_names": list(self.q_names), "quality": np.array(self.quality),
                        "capacity": np.array(self.capacity), "feasible": np.array(self.feasible),
-                       "object": self.object.name, "posture": self.posture})
+                       "object": self.object.name, "posture": self.posture}))
         return path
 
     def to_dexgraspbench(self, folder: str | Path) -> list[Path]:
@@ -254,11 +256,19 @@ class GraspSet:
         for i in range(len(self)):
             path = Path(folder) / self.object.name / f"{i}.npy"
             path.parent.mkdir(parents=True, exist_ok=True)
-            np.save(path, {"obj_path": self.object.mesh, "obj_scale": float(self.object.scale),
-                           "obj_pose": np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]),
-                           **{f"{name}_qpos": values[i] for name, values in qpos.items()}})
+            np.save(path, _record({"obj_path": self.object.mesh,
+                                   "obj_scale": float(self.object.scale),
+                                   "obj_pose": np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]),
+                                   **{f"{name}_qpos": v[i] for name, v in qpos.items()}}))
             out.append(path)
         return out
+
+
+def _record(values: dict[str, Any]) -> np.ndarray:
+    """A dict as the 0-d object array ``np.save`` writes it as (``.item()`` reads it back)."""
+    out = np.empty((), dtype=object)
+    out[()] = values
+    return out
 
 
 def _poses7(wrist: np.ndarray) -> np.ndarray:
