@@ -12,7 +12,7 @@ from __future__ import annotations
 import typer
 
 from ..exceptions import CyjplanError
-from . import bench, demo, grasp, hand, hardware, kinematics, schedule
+from . import bench, demo, grasp, hand, hardware, kinematics, schedule, view
 from .common import console
 
 __all__ = ["app", "main"]
@@ -37,6 +37,7 @@ firmware_app.command("build")(hardware.firmware_build)
 app.command()(schedule.gesture)
 app.command("export")(schedule.export_command)
 app.command("validate")(grasp.validate_command)
+app.command()(view.view)
 app.command()(bench.bench)
 
 

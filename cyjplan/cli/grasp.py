@@ -17,6 +17,8 @@ def plan(
     seed: int = typer.Option(0, help="Random seed of the starts."),
     mass: float = typer.Option(0.2, help="Mass [kg] of a mesh file's object."),
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
+    json_path: Path | None = typer.Option(None, "--json",
+                                          help="Write the grasp as JSON (cyjplan view reads it)."),
 ) -> None:
     """Plan a grasp of OBJECT in POSTURE and print its contacts and quality."""
     from ..grasp.planner import plan_grasp
@@ -31,6 +33,9 @@ def plan(
             from ..render import render_grasp
 
             path = render_grasp(hand, target, failure.best, render_to)
+            console.print(f"wrote {path} (the best attempt, which fails)")
+        if json_path is not None and failure.best is not None:
+            path = failure.best.save(json_path, hand, target)
             console.print(f"wrote {path} (the best attempt, which fails)")
         raise
     table = titled_table(f"{grasp.posture} on {grasp.object}: {len(grasp.contacts)} contacts",
@@ -48,6 +53,21 @@ def plan(
         from ..render import render_grasp
 
         console.print(f"wrote {render_grasp(hand, target, grasp, render_to)}")
+    if json_path is not None:
+        _save_grasp(hand, target, grasp, json_path)
+
+
+def _save_grasp(hand, target, grasp, path: Path) -> None:
+    """Write the grasp file, with its motion's states when a motion is found."""
+    from ..exceptions import NoSolutionFound
+    from ..motion import plan_motion
+
+    try:
+        motion = plan_motion(hand, target, grasp)
+    except NoSolutionFound as failure:
+        console.print(f"no motion ({failure}): the file holds the grasp only", markup=False)
+        motion = None
+    console.print(f"wrote {grasp.save(path, hand, target, motion)}")
 
 
 def validate_command(

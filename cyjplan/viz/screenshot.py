@@ -1,21 +1,41 @@
 """A picture of a web page from headless Chromium (Debian's ``chromium``), WebGL on the CPU.
 
 Chromium draws three.js's WebGL with SwiftShader (``--use-angle=swiftshader
---enable-unsafe-swiftshader``) on machines without a GPU; ``--virtual-time-budget`` lets the
-page load and draw before the picture is taken. Run as root it needs ``--no-sandbox``.
+--enable-unsafe-swiftshader``) on machines without a GPU; run as root it needs
+``--no-sandbox``. Chromium's own ``--screenshot`` with ``--virtual-time-budget`` sometimes never
+returns on a page that keeps a websocket open (viser's), so the picture is taken through the
+DevTools protocol instead: open the page, wait until its canvas has drawn for a while, then
+``Page.captureScreenshot``.
 """
 
 from __future__ import annotations
 
+import base64
+import json
 import shutil
 import subprocess
 import tempfile
+import time
+import urllib.request
 from pathlib import Path
+from typing import Any
 
-from ..exceptions import RenderError
+from ..exceptions import MissingExtra, RenderError
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 """Executable names tried, in order."""
+
+FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--hide-scrollbars", "--use-gl=angle", "--use-angle=swiftshader",
+         "--enable-unsafe-swiftshader", "--remote-debugging-port=0",
+         "--remote-allow-origins=*")
+"""Chromium's command-line flags (besides the profile folder, the window size and the page)."""
+
+_CANVAS_READY = "document.querySelectorAll('canvas').length > 0"
+# viser's "software WebGL" notice covers part of the picture: close it
+_CLOSE_NOTICES = ("document.querySelectorAll('.mantine-Notification-closeButton')"
+                  ".forEach(b => b.click()); true")
 
 
 def browser() -> str | None:
@@ -27,45 +47,94 @@ def browser() -> str | None:
     return None
 
 
+def _until(condition: Any, deadline: float, what: str) -> Any:
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(0.2)
+    raise RenderError(f"headless Chromium: timed out waiting for {what}")
+
+
+class _DevTools:
+    """A minimal DevTools-protocol client over one page's websocket."""
+
+    def __init__(self, profile: Path, deadline: float):
+        try:
+            from websockets.sync.client import connect
+        except ImportError as e:  # installed with viser
+            raise MissingExtra("viz", "screenshots of the viewer") from e
+        active = profile / "DevToolsActivePort"
+        _until(lambda: active.is_file() and active.read_text().strip(), deadline,
+               "its DevTools port")
+        port = int(active.read_text().split()[0])
+
+        def page() -> str | None:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=5) as r:
+                pages = [t for t in json.load(r) if t.get("type") == "page"]
+            return pages[0]["webSocketDebuggerUrl"] if pages else None
+
+        self.socket = connect(_until(page, deadline, "the page"), max_size=None,
+                              open_timeout=30)
+        self.count = 0
+
+    def call(self, method: str, **params: Any) -> dict[str, Any]:
+        self.count += 1
+        self.socket.send(json.dumps({"id": self.count, "method": method, "params": params}))
+        while True:
+            message = json.loads(self.socket.recv(timeout=120))
+            if message.get("id") == self.count:
+                if "error" in message:
+                    raise RenderError(f"headless Chromium: {method}: {message['error']}")
+                return message.get("result", {})
+
+    def evaluate(self, expression: str) -> Any:
+        return self.call("Runtime.evaluate", expression=expression,
+                         returnByValue=True).get("result", {}).get("value")
+
+
 def screenshot(address: str, path: str | Path, size: tuple[int, int] = (1280, 800),
-               budget: float = 10.0, timeout: float = 180.0) -> Path:
+               settle: float = 8.0, timeout: float = 180.0) -> Path:
     """Render ``address`` in headless Chromium and write the picture as PNG.
 
     Args:
         address: The page (e.g. the viewer's ``http://127.0.0.1:8080/``).
         path: The PNG to write.
         size: Window width and height [px].
-        budget: Virtual time the page gets to load and draw [s].
+        settle: Time given to the page after its canvas appears, to load and draw [s].
         timeout: Wall time after which the browser is stopped [s].
 
     Raises:
-        RenderError: No browser is installed, or it wrote no picture.
+        RenderError: No browser is installed, or it gave no picture in time.
     """
     executable = browser()
     if executable is None:
         raise RenderError("a screenshot needs Chromium: apt-get install -y chromium")
     path = Path(path).resolve()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.unlink(missing_ok=True)
-    with tempfile.TemporaryDirectory(prefix="cyjplan-chromium-") as profile, \
-            tempfile.TemporaryFile("w+") as log:
-        command = [
-            executable, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-            "--no-first-run", "--disable-background-networking", "--disable-component-update",
-            "--disable-sync", "--hide-scrollbars", f"--user-data-dir={profile}",
-            "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-            f"--screenshot={path}", f"--window-size={size[0]},{size[1]}",
-            f"--virtual-time-budget={int(budget * 1000)}", address,
-        ]
+    deadline = time.monotonic() + timeout
+    with tempfile.TemporaryDirectory(prefix="cyjplan-chromium-") as folder:
+        profile = Path(folder)
+        command = [executable, *FLAGS, f"--user-data-dir={profile}",
+                   f"--window-size={size[0]},{size[1]}", address]
+        process = subprocess.Popen(command, stdin=subprocess.DEVNULL,
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
-            # output to a file: the browser's helper processes may outlive it holding a pipe
-            result = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=log, stderr=log,
-                                    timeout=timeout, check=False)
-        except subprocess.TimeoutExpired as e:
-            raise RenderError(f"{executable} took longer than {timeout:.0f} s") from e
-        log.seek(0)
-        output = log.read()
-    if not path.is_file():
-        raise RenderError(f"{executable} wrote no picture (exit {result.returncode}): "
-                          f"{output[-1500:]}")
+            tools = _DevTools(profile, deadline)
+            tools.call("Emulation.setDeviceMetricsOverride", width=size[0], height=size[1],
+                       deviceScaleFactor=1, mobile=False)
+            _until(lambda: tools.evaluate(_CANVAS_READY), deadline, "the page's canvas")
+            time.sleep(settle)
+            tools.evaluate(_CLOSE_NOTICES)
+            time.sleep(0.5)
+            image = tools.call("Page.captureScreenshot", format="png")["data"]
+            tools.socket.close()
+        finally:
+            process.terminate()
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(base64.b64decode(image))
     return path

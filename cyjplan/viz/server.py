@@ -118,7 +118,7 @@ def _look(server: viser.ViserServer, scene: ViewScene) -> None:
     side = np.cross([0.0, 0.0, 1.0], view)
     direction = view + 0.9 * side + np.array([0.0, 0.0, 0.8])  # ... from its side and above
     server.initial_camera.look_at = tuple(target)
-    server.initial_camera.position = tuple(target + 0.38 * direction / np.linalg.norm(direction))
+    server.initial_camera.position = tuple(target + 0.32 * direction / np.linalg.norm(direction))
     server.initial_camera.up = (0.0, 0.0, 1.0)
 
 
