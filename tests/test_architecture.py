@@ -31,7 +31,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("ik", "grasp", "render"),
     ("kapandji", "gestures", "motion"),
     ("schedule",),
-    ("sim", "hardware"),
+    ("sim", "hardware", "viz"),
     ("bench",),
     ("cli", "__main__", ""),
 )

@@ -33,11 +33,27 @@ TABLE_HALF = 0.2
 
 
 class HandState(NamedTuple):
-    """One state of the hand: configuration [rad], palm in the object frame (4x4, [m]), label."""
+    """One state of the hand.
+
+    Attributes:
+        q: Configuration [rad].
+        wrist: The palm frame in the object frame, 4x4 [m].
+        phase: The motion phase (or saved state) it belongs to.
+        time: When it is reached [s] (NaN: unknown).
+        object_pose: Where the object is then (object frame at the start, 4x4 [m]): it moves
+            with the hand once lifted.
+    """
 
     q: np.ndarray
     wrist: np.ndarray
-    label: str
+    phase: str
+    time: float = float("nan")
+    object_pose: np.ndarray = np.eye(4)
+
+    @property
+    def label(self) -> str:
+        """The phase, and the time when known."""
+        return self.phase if np.isnan(self.time) else f"{self.phase} (t = {self.time:.2f} s)"
 
 
 @dataclass(frozen=True)
@@ -92,19 +108,32 @@ def holding_tensions(grasp: Grasp) -> np.ndarray | None:
     return np.nan_to_num(np.nanmax(tensions, axis=0), nan=0.0)
 
 
+def _carried(states: Sequence[HandState]) -> list[HandState]:
+    """The states with the object carried by the hand from the first ``lift`` state on."""
+    lifting = [i for i, state in enumerate(states) if state.phase == "lift"]
+    if not lifting:
+        return list(states)
+    grasped = np.linalg.inv(states[max(lifting[0] - 1, 0)].wrist)
+    return [state._replace(object_pose=state.wrist @ grasped) if i >= lifting[0] else state
+            for i, state in enumerate(states)]
+
+
 def _thinned(states: Sequence[HandState]) -> tuple[HandState, ...]:
     """At most :data:`MAX_STATES` states, keeping the last of every phase."""
+    states = _carried(states)
     if len(states) <= MAX_STATES:
         return tuple(states)
-    ends = {i for i in range(len(states) - 1) if states[i].label != states[i + 1].label}
-    keep = set(np.linspace(0, len(states) - 1, MAX_STATES - len(ends)).astype(int)) | ends
+    ends = {i for i in range(len(states) - 1) if states[i].phase != states[i + 1].phase}
+    spaced = np.linspace(0, len(states) - 1, max(MAX_STATES - len(ends), 2)).astype(int)
+    keep = set(spaced) | ends
     return tuple(states[i] for i in sorted(keep))
 
 
 def motion_states(motion: Any) -> tuple[HandState, ...]:
     """The states of a motion (:func:`cyjplan.plan_motion`'s samples or a trajectory)."""
-    return _thinned([HandState(np.asarray(q), np.asarray(w), str(p))
-                     for q, w, p in zip(motion.q, motion.wrist, motion.phases, strict=True)])
+    return _thinned([HandState(np.asarray(q), np.asarray(w), str(p), float(t))
+                     for q, w, p, t in zip(motion.q, motion.wrist, motion.phases, motion.times,
+                                           strict=True)])
 
 
 def grasp_scene(hand: Hand, grasp: Grasp, obj: GraspObject | None,
@@ -143,8 +172,7 @@ def schedule_scene(hand: Hand, schedule: Schedule, obj: GraspObject | None = Non
         wrist = np.repeat(pin.SE3.Identity().homogeneous[None], len(q), axis=0)
     times = list(plan.get("t", {}).get("wrist", [0.0] * len(q)))
     labels = list(plan.get("phases", ["plan"] * len(q)))
-    states = [HandState(q[i], wrist[i], f"{labels[i]} (t = {times[i]:.1f} s)")
-              for i in range(len(q))]
+    states = [HandState(q[i], wrist[i], str(labels[i]), float(times[i])) for i in range(len(q))]
     return ViewScene(
         hand=hand, title=f"schedule {schedule.meta.get('description', '')}, "
                          f"{schedule.duration:.1f} s".replace("schedule ,", "schedule,"),

@@ -86,9 +86,10 @@ def tension_chart(names: list[str], tensions: np.ndarray, limit: float | None = 
 
 
 def _draw_static(server: viser.ViserServer, scene: ViewScene) -> None:
+    """The support, and the object with its contacts (under ``/held``, which the hand moves)."""
     if scene.object_mesh is not None:
         mesh = scene.object_mesh
-        server.scene.add_mesh_simple("/object", np.asarray(mesh.vertices, np.float32),
+        server.scene.add_mesh_simple("/held/object", np.asarray(mesh.vertices, np.float32),
                                      np.asarray(mesh.faces, np.uint32), color=OBJECT_COLOR,
                                      opacity=0.85)
     for i, part in enumerate(scene.support):
@@ -96,22 +97,22 @@ def _draw_static(server: viser.ViserServer, scene: ViewScene) -> None:
                                      np.asarray(part.faces, np.uint32), color=SUPPORT_COLOR)
     points, normals = scene.contact_points, scene.contact_normals
     if len(points):
-        server.scene.add_point_cloud("/contacts/points", points.astype(np.float32),
+        server.scene.add_point_cloud("/held/contacts/points", points.astype(np.float32),
                                      colors=CONTACT_COLOR, point_size=0.004,
                                      point_shape="circle")
         segments = np.stack([points, points + NORMAL_LENGTH * normals], axis=1)
-        server.scene.add_line_segments("/contacts/normals", segments.astype(np.float32),
+        server.scene.add_line_segments("/held/contacts/normals", segments.astype(np.float32),
                                        colors=CONTACT_COLOR, thickness=2.0,
                                        thickness_units="screen")
         vertices, faces = cone_mesh(points, normals, scene.friction)
-        server.scene.add_mesh_simple("/contacts/cones", vertices.astype(np.float32), faces,
+        server.scene.add_mesh_simple("/held/contacts/cones", vertices.astype(np.float32), faces,
                                      color=CONE_COLOR, opacity=0.45, side="double")
 
 
 def _look(server: viser.ViserServer, scene: ViewScene) -> None:
     """Point the first camera at the object from the side the palm faces and above."""
     last = scene.states[-1].wrist
-    target = np.zeros(3) if scene.object_mesh is not None else last[:3, 3]
+    target = scene.states[-1].object_pose[:3, 3] if scene.object_mesh is not None else last[:3, 3]
     palm_normal = -last[:3, 2]  # the palm faces away from the dorsal z axis
     view = np.array([palm_normal[0], palm_normal[1], 0.0])
     view = -view / (np.linalg.norm(view) or 1.0)  # behind the hand looking at the object ...
@@ -128,14 +129,16 @@ def _draw_hand(server: viser.ViserServer, scene: ViewScene):
                                          color=color) for link in link_meshes(scene.hand)]
 
 
-def _controls(server: viser.ViserServer, scene: ViewScene, handles) -> None:
+def _controls(server: viser.ViserServer, scene: ViewScene, handles, held) -> None:
     poses = [link_poses(scene.hand, s.q, s.wrist) for s in scene.states]
 
     def show(index: int) -> None:
-        for handle, pose in zip(handles, poses[index], strict=True):
+        state = scene.states[index]
+        for handle, pose in zip([*handles, held], [*poses[index], state.object_pose],
+                                strict=True):
             handle.position = tuple(pose[:3, 3])
             handle.wxyz = tuple(wxyz(pose))
-        label.value = scene.states[index].label
+        label.value = state.label
 
     server.gui.add_markdown(f"**{scene.title}**")
     label = server.gui.add_text("phase", initial_value=scene.states[-1].label, disabled=True)
@@ -167,9 +170,10 @@ def serve(scene: ViewScene, host: str = "127.0.0.1", port: int = 8080) -> viser.
     """
     server = viser.ViserServer(host=host, port=port, verbose=False)
     server.scene.set_up_direction("+z")
+    held = server.scene.add_frame("/held", show_axes=False)
     _draw_static(server, scene)
     handles = _draw_hand(server, scene)
-    _controls(server, scene, handles)
+    _controls(server, scene, handles, held)
     _look(server, scene)
     return server
 
