@@ -38,14 +38,8 @@ def test_import_cyjplan_does_not_import_viser():
 
 
 def test_missing_viser_raises_missing_extra(hand, planned):
-    code = (
-        "import sys; sys.modules['viser'] = None\n"
-        "import cyjplan, cyjplan.viz\n"
-        "try:\n"
-        "    cyjplan.viz.serve(None)\n"
-        "except cyjplan.MissingExtra as e:\n"
-        "    print(e)\n"
-    )
+    code = ("import sys; sys.modules['viser'] = None; import cyjplan.viz as v, cyjplan as c\n"
+            "try: v.serve(None)\nexcept c.MissingExtra as e: print(e)")
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                          text=True).stdout
     assert 'pip install "cyjplan[viz]"' in out

@@ -29,6 +29,7 @@ from .grasp_format import (
     field,
     motion_states,
     number,
+    typed,
 )
 from .holding import HoldingAllocation
 from .quality import GraspQuality
@@ -240,24 +241,16 @@ def read_grasp(path: str | Path) -> GraspRecord:
 
 
 def _flag(document: Any, key: str, where: str = "") -> bool:
-    value = field(document, key, where)
-    if not isinstance(value, bool):
-        raise GraspFormatError(f"{where}.{key}" if where else key,
-                               f"expected true or false, got {value!r}")
-    return value
+    return bool(typed(document, key, where, bool, "true or false"))
 
 
 def _text(document: Any, key: str, where: str = "") -> str:
-    value = field(document, key, where)
-    if not isinstance(value, str):
-        raise GraspFormatError(f"{where}.{key}" if where else key,
-                               f"expected a string, got {value!r}")
-    return value
+    return str(typed(document, key, where, str, "a string"))
 
 
 def _names(document: Any, key: str, where: str = "") -> tuple[str, ...]:
-    value = field(document, key, where)
-    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+    value = typed(document, key, where, list, "a list of strings")
+    if not all(isinstance(v, str) for v in value):
         raise GraspFormatError(f"{where}.{key}" if where else key, "expected a list of strings")
     return tuple(value)
 

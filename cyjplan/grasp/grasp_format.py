@@ -58,6 +58,24 @@ def field(document: Any, key: str, where: str = "") -> Any:
     return document[key]
 
 
+def typed(document: Any, key: str, where: str, kind: type | tuple[type, ...], expected: str
+          ) -> Any:
+    """``document[key]`` if it is of ``kind``, else :class:`GraspFormatError` saying ``expected``.
+
+    Args:
+        document: The JSON object.
+        key: The field.
+        where: The path of ``document`` in the file (``""`` at the top).
+        kind: The Python type(s) the value must have.
+        expected: What the format expects there, in words (``"true or false"``).
+    """
+    value = field(document, key, where)
+    if not isinstance(value, kind):
+        raise GraspFormatError(f"{where}.{key}" if where else key,
+                               f"expected {expected}, got {value!r}")
+    return value
+
+
 def encode(value: float) -> float | str:
     """A float as JSON: itself when finite, ``"nan"``, ``"inf"`` or ``"-inf"`` otherwise."""
     value = float(value)
@@ -166,16 +184,9 @@ class ObjectReference:
     @classmethod
     def from_dict(cls, value: Any, where: str = "object") -> ObjectReference:
         """Read :meth:`to_dict`'s output back."""
-        name = field(value, "name", where)
-        mesh = field(value, "mesh", where)
-        in_catalog = field(value, "catalog", where)
-        if not isinstance(name, str) or not name:
-            raise GraspFormatError(f"{where}.name", f"expected a non-empty string, got {name!r}")
-        if not isinstance(mesh, str):
-            raise GraspFormatError(f"{where}.mesh", f"expected a string, got {mesh!r}")
-        if not isinstance(in_catalog, bool):
-            raise GraspFormatError(f"{where}.catalog",
-                                   f"expected true or false, got {in_catalog!r}")
+        name = typed(value, "name", where, str, "a string")
+        mesh = typed(value, "mesh", where, str, "a string")
+        in_catalog = typed(value, "catalog", where, bool, "true or false")
         offset = array(field(value, "frame_offset", where), f"{where}.frame_offset", (3,))
         scale, mass, friction = (number(field(value, k, where), f"{where}.{k}")
                                  for k in ("scale", "mass", "friction"))

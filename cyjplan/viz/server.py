@@ -138,7 +138,7 @@ def _controls(server: viser.ViserServer, scene: ViewScene, handles, held) -> Non
                                 strict=True):
             handle.position = tuple(pose[:3, 3])
             handle.wxyz = tuple(wxyz(pose))
-        label.value = state.label
+        label.value = state.label  # type: ignore[misc]
 
     server.gui.add_markdown(f"**{scene.title}**")
     label = server.gui.add_text("phase", initial_value=scene.states[-1].label, disabled=True)
@@ -150,7 +150,7 @@ def _controls(server: viser.ViserServer, scene: ViewScene, handles, held) -> Non
 
         def run() -> None:
             for index in range(last + 1):
-                slider.value = index
+                slider.value = index  # type: ignore[misc]
                 time.sleep(1.0 / PLAY_RATE)
 
         play.on_click(lambda _: threading.Thread(target=run, daemon=True).start())
