@@ -112,3 +112,21 @@ def test_the_page_in_a_real_browser(hand, planned, tmp_path):
     blue = (picture[..., 2] > picture[..., 0] + 40)
     assert skin.mean() > 0.005, "no hand on the picture"
     assert blue.mean() > 0.005, "no object on the picture"
+
+
+def test_plan_json_then_view_screenshot_from_the_command_line(tmp_path):
+    needs(importlib.util.find_spec("viser") is not None, "viser (pip install -e '.[viz]')")
+    needs(browser() is not None, "chromium (apt-get install -y chromium)")
+    from cyjplan.grasp import read_grasp
+
+    def cli(*args):
+        subprocess.run([sys.executable, "-m", "cyjplan.cli", *args], check=True,
+                       capture_output=True, text=True, timeout=900)
+
+    cli("plan", OBJECT, POSTURE, "--json", str(tmp_path / "g.json"))
+    record = read_grasp(tmp_path / "g.json")
+    assert record.grasp.posture == POSTURE and set(record.states) == {"pregrasp", "grasp",
+                                                                       "squeeze"}
+    cli("view", str(tmp_path / "g.json"), "--screenshot", str(tmp_path / "v.png"),
+        "--port", "8098")
+    assert (tmp_path / "v.png").stat().st_size > 20_000
