@@ -85,10 +85,17 @@ def test_schedule_scene(hand, planned):
 
     grasp, motion, obj = planned
     schedule = compile_schedule(hand, motion)
-    scene = schedule_scene(hand, schedule, obj, POSTURE)
-    assert 2 < len(scene.states) <= 240
-    np.testing.assert_array_equal(scene.states[-1].q, schedule.target)
-    assert {"approach", "squeeze", "lift"} <= {s.phase for s in scene.states}
+    planned = schedule_scene(hand, schedule, obj, POSTURE, executed=False)
+    assert 2 < len(planned.states) <= 240
+    np.testing.assert_array_equal(planned.states[-1].q, schedule.target)
+    executed = schedule_scene(hand, schedule, obj, POSTURE)
+    for scene in (planned, executed):
+        assert {"approach", "squeeze", "lift"} <= {s.phase for s in scene.states}
+        assert scene.states[-1].object_pose[2, 3] > 0.01
+    times = [s.time for s in executed.states]
+    assert times == sorted(times) and times[-1] == pytest.approx(schedule.duration, abs=0.06)
+    tensions = executed.states[-1].tensions
+    assert tensions is not None and tensions.shape == (32,) and tensions.max() > 5.0  # squeezing
 
 
 def test_the_page_in_a_real_browser(hand, planned, tmp_path):

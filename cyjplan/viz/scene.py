@@ -42,6 +42,7 @@ class HandState(NamedTuple):
         time: When it is reached [s] (NaN: unknown).
         object_pose: Where the object is then (object frame at the start, 4x4 [m]): it moves
             with the hand once lifted.
+        tensions: The tendon tensions then [N] (32, channel order), or None.
     """
 
     q: np.ndarray
@@ -49,6 +50,7 @@ class HandState(NamedTuple):
     phase: str
     time: float = float("nan")
     object_pose: np.ndarray = np.eye(4)
+    tensions: np.ndarray | None = None
 
     @property
     def label(self) -> str:
@@ -69,7 +71,8 @@ class ViewScene:
         contact_points: (n, 3) contact points [m].
         contact_normals: (n, 3) outward unit normals.
         friction: Coulomb friction coefficient of the contacts (the cones' half-angle's tan).
-        tensions: (32,) holding tensions [N] in ``hand.channels`` order, or None.
+        tensions: (32,) holding tensions [N] in ``hand.channels`` order, or None (states
+            may carry their own).
         failed: Whether the grasp fails its template.
     """
 
@@ -160,9 +163,8 @@ def record_scene(hand: Hand, record: GraspRecord) -> ViewScene:
     return grasp_scene(hand, record.grasp, record.object.load(), states)
 
 
-def schedule_scene(hand: Hand, schedule: Schedule, obj: GraspObject | None = None,
-                   posture: str | None = None) -> ViewScene:
-    """The scene of a schedule: the planned path it executes (``meta["plan"]``)."""
+def _planned_states(hand: Hand, schedule: Schedule) -> list[HandState]:
+    """The schedule's planned path points (``meta["plan"]``) with their reach times [s]."""
     plan = schedule.meta.get("plan") or {}
     q = np.array(plan.get("q", ()), dtype=float).reshape(-1, hand.nq)
     if len(q) == 0:
@@ -172,10 +174,46 @@ def schedule_scene(hand: Hand, schedule: Schedule, obj: GraspObject | None = Non
         wrist = np.repeat(pin.SE3.Identity().homogeneous[None], len(q), axis=0)
     times = list(plan.get("t", {}).get("wrist", [0.0] * len(q)))
     labels = list(plan.get("phases", ["plan"] * len(q)))
-    states = [HandState(q[i], wrist[i], str(labels[i]), float(times[i])) for i in range(len(q))]
+    return [HandState(q[i], wrist[i], str(labels[i]), float(times[i])) for i in range(len(q))]
+
+
+def _executed_states(hand: Hand, schedule: Schedule, planned: list[HandState]
+                     ) -> list[HandState]:
+    """The executed path (:func:`cyjplan.schedule.executed.reconstruct`), with its tensions.
+
+    The wrist and the phase at each executed sample are the plan's last point reached by then.
+    """
+    from ..schedule.executed import reconstruct
+
+    path = reconstruct(hand, schedule, collisions=False)
+    reached = np.array([state.time for state in planned])
+    out = []
+    for t, q, tensions in zip(path.times, path.q, path.tensions, strict=True):
+        k = int(np.clip(np.searchsorted(reached, t, side="right") - 1, 0, len(planned) - 1))
+        out.append(HandState(q, planned[k].wrist, planned[k].phase, float(t),
+                             tensions=np.asarray(tensions)))
+    return out
+
+
+def schedule_scene(hand: Hand, schedule: Schedule, obj: GraspObject | None = None,
+                   posture: str | None = None, executed: bool = True) -> ViewScene:
+    """The scene of a schedule: the path the hardware executes, or the planned one.
+
+    Args:
+        hand: The hand.
+        schedule: The schedule.
+        obj: The object it grasps (none drawn if None).
+        posture: Its posture (for the object's support).
+        executed: Show the executed path (reconstructed from the events, with the tendon
+            tensions at each sample); False: the planned path points (``meta["plan"]``).
+    """
+    states = _planned_states(hand, schedule)
+    if executed and schedule.meta.get("plan"):
+        states = _executed_states(hand, schedule, states)
+    kind = "executed" if executed else "planned"
+    description = schedule.meta.get("description", "")
     return ViewScene(
-        hand=hand, title=f"schedule {schedule.meta.get('description', '')}, "
-                         f"{schedule.duration:.1f} s".replace("schedule ,", "schedule,"),
+        hand=hand, title=f"schedule {description} ({kind} path, {schedule.duration:.1f} s)",
         states=_thinned(states),
         object_mesh=obj.mesh if obj is not None else None,
         support=support_meshes(obj, posture) if obj is not None else ())

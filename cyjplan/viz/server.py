@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 import threading
 import time
+from typing import Any
 
 import numpy as np
 
@@ -33,6 +34,8 @@ NORMAL_LENGTH = 0.02  # [m] drawn length of a contact normal
 CONE_HEIGHT = 0.012  # [m] drawn height of a friction cone
 CONE_SIDES = 16
 PLAY_RATE = 20.0  # [states/s] of the play button
+TENSIONS_HELD = "holding tensions"
+TENSIONS_NOW = "tendon tensions in this state"
 
 
 def cone_mesh(points: np.ndarray, normals: np.ndarray, friction: float
@@ -59,7 +62,7 @@ def cone_mesh(points: np.ndarray, normals: np.ndarray, friction: float
     return np.reshape(vertices, (-1, 3)), np.reshape(faces, (-1, 3)).astype(np.uint32)
 
 
-def tension_chart(names: list[str], tensions: np.ndarray, limit: float | None = None
+def tension_chart(names: list[str], tensions: np.ndarray, title: str = TENSIONS_HELD
                   ) -> np.ndarray:
     """A bar chart of the tensions [N] as an RGB image (matplotlib)."""
     import matplotlib
@@ -71,12 +74,10 @@ def tension_chart(names: list[str], tensions: np.ndarray, limit: float | None = 
     axes = figure.add_subplot()
     axes.bar(range(len(tensions)), tensions, color=["#c8643c" if "flex" in n else "#3c78c8"
                                                     for n in names])
-    if limit is not None:
-        axes.axhline(limit, color="k", linestyle="--", linewidth=0.8)
     axes.set_xticks(range(len(names)), [n.replace("_", " ") for n in names], rotation=90,
                     fontsize=4)
     axes.set_ylabel("tension [N]", fontsize=7)
-    axes.set_title("holding tensions (motor flexors orange, SMA blue)", fontsize=7)
+    axes.set_title(f"{title} (motor flexors orange, SMA blue)", fontsize=7)
     axes.tick_params(axis="y", labelsize=6)
     figure.tight_layout()
     buffer = io.BytesIO()
@@ -129,8 +130,36 @@ def _draw_hand(server: viser.ViserServer, scene: ViewScene):
                                          color=color) for link in link_meshes(scene.hand)]
 
 
+def _tension_panel(server: viser.ViserServer, scene: ViewScene) -> Any:
+    """The bar chart: the grasp's holding tensions, or a function redrawing a state's."""
+    names = [c.name for c in scene.hand.channels]
+    if scene.tensions is not None:
+        server.gui.add_image(tension_chart(names, scene.tensions), label="tensions [N]")
+        return None
+    if scene.states[-1].tensions is None:
+        return None
+    chart: Any = server.gui.add_image(
+        tension_chart(names, scene.states[-1].tensions, TENSIONS_NOW), label="tensions [N]")
+
+    def redraw(index: int) -> None:
+        tensions = scene.states[index].tensions
+        if tensions is not None:
+            chart.image = tension_chart(names, tensions, TENSIONS_NOW)
+
+    return redraw
+
+
 def _controls(server: viser.ViserServer, scene: ViewScene, handles, held) -> None:
+    """Title, phase, a slider and a play button over the states, the tension chart."""
     poses = [link_poses(scene.hand, s.q, s.wrist) for s in scene.states]
+    server.gui.add_markdown(f"**{scene.title}**")
+    # Any: viser's stubs call .value read-only, but setting it updates the page
+    label: Any = server.gui.add_text("phase", initial_value=scene.states[-1].label, disabled=True)
+    last = len(scene.states) - 1
+    slider: Any = server.gui.add_slider("state", min=0, max=max(last, 1), step=1,
+                                        initial_value=last, disabled=last == 0)
+    play = server.gui.add_button("play", disabled=last == 0)
+    redraw = _tension_panel(server, scene)
 
     def show(index: int) -> None:
         state = scene.states[index]
@@ -138,26 +167,18 @@ def _controls(server: viser.ViserServer, scene: ViewScene, handles, held) -> Non
                                 strict=True):
             handle.position = tuple(pose[:3, 3])
             handle.wxyz = tuple(wxyz(pose))
-        label.value = state.label  # type: ignore[misc]
+        label.value = state.label
+        if redraw is not None:
+            redraw(index)
 
-    server.gui.add_markdown(f"**{scene.title}**")
-    label = server.gui.add_text("phase", initial_value=scene.states[-1].label, disabled=True)
-    last = len(scene.states) - 1
-    if last > 0:
-        slider = server.gui.add_slider("state", min=0, max=last, step=1, initial_value=last)
-        slider.on_update(lambda _: show(int(slider.value)))
-        play = server.gui.add_button("play")
+    def run() -> None:
+        for index in range(last + 1):
+            slider.value = index
+            time.sleep(1.0 / PLAY_RATE)
 
-        def run() -> None:
-            for index in range(last + 1):
-                slider.value = index  # type: ignore[misc]
-                time.sleep(1.0 / PLAY_RATE)
-
-        play.on_click(lambda _: threading.Thread(target=run, daemon=True).start())
+    slider.on_update(lambda _: show(min(int(slider.value), last)))
+    play.on_click(lambda _: threading.Thread(target=run, daemon=True).start())
     show(last)
-    if scene.tensions is not None:
-        names = [c.name for c in scene.hand.channels]
-        server.gui.add_image(tension_chart(names, scene.tensions), label="tensions [N]")
 
 
 def serve(scene: ViewScene, host: str = "127.0.0.1", port: int = 8080) -> viser.ViserServer:
