@@ -174,3 +174,22 @@ def test_dexgraspbench_layout(grasp_set, tmp_path):
                         squeeze_wrist=None)
     with pytest.raises(ValueError, match="motions"):
         no_states.to_dexgraspbench(tmp_path)
+
+
+def test_a_mesh_file_in_mm_is_referenced_with_its_scale(tmp_path):
+    import trimesh
+
+    from cyjplan.objects import from_mesh
+
+    mesh = trimesh.creation.cylinder(radius=33.0, height=120.0, sections=48)
+    mesh.apply_translation((5.0, -2.0, 60.0))  # off-centre: the object frame is shifted
+    mesh.export(tmp_path / "can_mm.stl")
+    obj = from_mesh(tmp_path / "can_mm.stl", 0.3, scale=0.001)
+    reference = ObjectReference.of(obj)  # the scale found from the file
+    assert not reference.catalog and reference.scale == 0.001
+    again = ObjectReference.from_dict(json.loads(json.dumps(reference.to_dict())))
+    assert again == reference
+    reloaded = again.load()
+    np.testing.assert_array_equal(reloaded.mesh.vertices, obj.mesh.vertices)
+    np.testing.assert_allclose(reference.frame_offset, (-0.005, 0.002, -0.06), atol=1e-9)
+    assert ObjectReference.of(obj, scale=0.002).scale == 0.002  # what the caller says wins

@@ -122,7 +122,7 @@ class Grasp:
     # ---- files ----------------------------------------------------------------------------
     def save(self, path: str | Path, hand: Hand | None = None,
              obj: GraspObject | ObjectReference | str | None = None, motion: Any = None,
-             scale: float = 1.0) -> Path:
+             scale: float | None = None) -> Path:
         """Write the grasp as a JSON file (floats at full precision); returns the path.
 
         Args:
@@ -133,7 +133,8 @@ class Grasp:
                 :attr:`object` names if None.
             motion: The grasp's motion (:func:`cyjplan.plan_motion`): its pre-grasp, grasp and
                 squeeze states are saved too.
-            scale: The scale ``obj`` was read from its mesh file with [m per file unit].
+            scale: The scale ``obj`` was read from its mesh file with [m per file unit]
+                (None: found from the file, :meth:`ObjectReference.of`).
         """
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -173,7 +174,7 @@ class GraspRecord:
 
 def grasp_document(grasp: Grasp, hand: Hand | None = None,
                    obj: GraspObject | ObjectReference | str | None = None, motion: Any = None,
-                   scale: float = 1.0) -> dict[str, Any]:
+                   scale: float | None = None) -> dict[str, Any]:
     """The JSON document of :meth:`Grasp.save` (plain Python values)."""
     if hand is None:
         from ..hand import load_hand

@@ -155,16 +155,20 @@ class ObjectReference:
     frame_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @classmethod
-    def of(cls, obj: GraspObject | str, scale: float = 1.0) -> ObjectReference:
+    def of(cls, obj: GraspObject | str, scale: float | None = None) -> ObjectReference:
         """The reference of an object (or of a catalogue name).
 
         Args:
             obj: The object, or a catalogue name.
-            scale: The scale ``obj`` was read with (:func:`cyjplan.objects.from_mesh`).
+            scale: The scale ``obj`` was read with (:func:`cyjplan.objects.from_mesh`); if
+                None, the ratio of its size to its mesh file's (to 12 digits; 1 for catalogue
+                objects and unreadable files).
         """
         obj = load(obj) if isinstance(obj, str) else obj
         in_catalog = obj.name in catalog() and (
             Path(obj.source).resolve() == catalog_entry(obj.name).mesh_path.resolve())
+        if scale is None:
+            scale = 1.0 if in_catalog else _file_scale(obj)
         offset = tuple(float(v) for v in obj.frame_offset)
         return cls(obj.name, in_catalog, str(obj.source), float(scale), float(obj.mass),
                    float(obj.friction), (offset[0], offset[1], offset[2]))
@@ -192,6 +196,18 @@ class ObjectReference:
                                  for k in ("scale", "mass", "friction"))
         return cls(name, in_catalog, mesh, scale, mass, friction,
                    (float(offset[0]), float(offset[1]), float(offset[2])))
+
+
+def _file_scale(obj: GraspObject) -> float:
+    """The factor from ``obj``'s mesh file's units to its size [m] (1 if unreadable)."""
+    import trimesh
+
+    try:
+        raw = trimesh.load(obj.source, force="mesh", process=True)
+        ratio = float(np.max(obj.extents) / np.max(raw.extents))
+    except Exception:  # trimesh raises many kinds on a bad file; the caller gave no scale
+        return 1.0
+    return float(f"{ratio:.12g}") if math.isfinite(ratio) and ratio > 0 else 1.0
 
 
 # ---- states of a motion ----------------------------------------------------------------------

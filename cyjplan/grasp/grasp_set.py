@@ -110,7 +110,7 @@ class GraspSet:
     @classmethod
     def from_grasps(cls, grasps: Sequence[Grasp], q_names: Sequence[str],
                     obj: ObjectReference | Any = None, motions: Sequence[Any] | None = None,
-                    scale: float = 1.0) -> GraspSet:
+                    scale: float | None = None) -> GraspSet:
         """A set of grasps of one object in one posture.
 
         Args:
@@ -120,7 +120,8 @@ class GraspSet:
                 catalogue name); the catalogue object the grasps name if None.
             motions: One motion per grasp (:func:`cyjplan.plan_motion`), for the pre-grasp
                 and squeeze states.
-            scale: The scale ``obj`` was read from its mesh file with [m per file unit].
+            scale: The scale ``obj`` was read from its mesh file with [m per file unit]
+                (None: found from the file, :meth:`ObjectReference.of`).
         """
         if not grasps:
             raise InvalidInput("GraspSet.from_grasps needs at least one grasp")
