@@ -16,10 +16,10 @@ import typer
 from rich.markup import escape
 
 from ..exceptions import CyjplanError
-from . import bench, demo, grasp, hand, hardware, kinematics, schedule
-from .common import error_console
+from . import bench, demo, grasp, hand, hardware, kinematics, schedule, view
+from .common import console, error_console
 
-__all__ = ["app", "main", "run"]
+__all__ = ["app", "console", "main", "run"]
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="The ``cyjplan`` command line (typer).")
@@ -63,6 +63,7 @@ firmware_app.command("build")(hardware.firmware_build)
 app.command()(schedule.gesture)
 app.command("export")(schedule.export_command)
 app.command("validate")(grasp.validate_command)
+app.command()(view.view)
 app.command()(bench.bench)
 
 
