@@ -15,16 +15,16 @@ def plan(
     posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
     seed: int = typer.Option(0, help="Random seed of the starts."),
     mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
+    scale: float = typer.Option(1.0, help="A mesh file's unit in \\[m] (0.001 for mm)."),
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
     json_path: Path | None = typer.Option(None, "--json",
                                           help="Write the grasp as JSON (cyjplan view reads it)."),
 ) -> None:
     """Plan a grasp of OBJECT in POSTURE and print its contacts and quality."""
     from ..grasp.planner import plan_grasp
-    from ..objects import from_mesh, load
 
     hand = load_hand()
-    target = from_mesh(obj, mass) if Path(obj).suffix else load(obj)
+    target = _target(obj, mass, scale)
     try:
         grasp = plan_grasp(hand, target, posture, seed=seed)
     except GraspNotFound as failure:
@@ -34,7 +34,7 @@ def plan(
             path = render_grasp(hand, target, failure.best, render_to)
             console.print(f"wrote {path} (the best attempt, which fails)")
         if json_path is not None and failure.best is not None:
-            path = failure.best.save(json_path, hand, target)
+            path = failure.best.save(json_path, hand, target, scale=_file_scale(obj, scale))
             console.print(f"wrote {path} (the best attempt, which fails)")
         raise
     table = titled_table(f"{grasp.posture} on {grasp.object}: {len(grasp.contacts)} contacts",
@@ -53,10 +53,22 @@ def plan(
 
         console.print(f"wrote {render_grasp(hand, target, grasp, render_to)}")
     if json_path is not None:
-        _save_grasp(hand, target, grasp, json_path)
+        _save_grasp(hand, target, grasp, json_path, _file_scale(obj, scale))
 
 
-def _save_grasp(hand, target, grasp, path: Path) -> None:
+def _target(obj: str, mass: float, scale: float):
+    """The catalogue object ``obj``, or the mesh file ``obj`` at ``mass`` [kg] and ``scale``."""
+    from ..objects import from_mesh, load
+
+    return from_mesh(obj, mass, scale=scale) if Path(obj).suffix else load(obj)
+
+
+def _file_scale(obj: str, scale: float) -> float | None:
+    """The scale to record for a mesh file (None for a catalogue object)."""
+    return scale if Path(obj).suffix else None
+
+
+def _save_grasp(hand, target, grasp, path: Path, scale: float | None) -> None:
     """Write the grasp file, with its motion's states when a motion is found."""
     from ..exceptions import NoSolutionFound
     from ..motion import plan_motion
@@ -66,13 +78,15 @@ def _save_grasp(hand, target, grasp, path: Path) -> None:
     except NoSolutionFound as failure:
         console.print(f"no motion ({failure}): the file holds the grasp only", markup=False)
         motion = None
-    console.print(f"wrote {grasp.save(path, hand, target, motion)}")
+    console.print(f"wrote {grasp.save(path, hand, target, motion, scale=scale)}")
 
 
 def validate_command(
-    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog object name."),
+    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
     posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
     seed: int = typer.Option(0, help="Seed of the grasp's starts and the object's placement."),
+    mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
+    scale: float = typer.Option(1.0, help="A mesh file's unit in \\[m] (0.001 for mm)."),
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the lifted grasp."),
     video: Path | None = typer.Option(None, "--video", help="MP4 of the run (needs imageio)."),
     json_path: Path | None = typer.Option(None, "--json", help="Write the report as JSON."),
@@ -80,12 +94,11 @@ def validate_command(
     """Plan, compile and simulate a grasp in MuJoCo: lift, hold, six gravity directions."""
     from ..grasp.planner import plan_grasp
     from ..motion import plan_motion
-    from ..objects import load
     from ..schedule import compile_schedule
     from ..sim import validate
 
     hand = load_hand()
-    target = load(obj)
+    target = _target(obj, mass, scale)
     grasp = plan_grasp(hand, target, posture, seed=seed)
     schedule = compile_schedule(hand, plan_motion(hand, target, grasp))
     report = validate(hand, target, schedule, posture=posture, seed=seed, render=render_to,

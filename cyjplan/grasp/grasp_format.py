@@ -216,26 +216,16 @@ def _file_scale(obj: GraspObject) -> float:
 def motion_states(motion: Any) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """The pre-grasp, grasp and squeeze states ``(q [rad], wrist 4x4 [m])`` of a motion.
 
-    Pre-grasp: the last sample before the fingers close (the end of the approach); grasp: the
-    last sample before the squeeze (the planned grasp); squeeze: the last squeeze sample.
-
     Args:
-        motion: What :func:`cyjplan.plan_motion` returns (or a
-            :class:`~cyjplan.motion.Trajectory` with wrist poses): ``q``, ``wrist`` and
-            ``phases``, one per sample.
+        motion: What :func:`cyjplan.plan_motion` returns (a :class:`cyjplan.Plan` with wrist
+            poses); its :meth:`~cyjplan.Plan.grasp_states` picks them.
 
     Raises:
-        InvalidInput: The motion has no wrist poses or lacks closing or squeeze phases.
+        InvalidInput: Not a plan, or it has no wrist poses or lacks closing or squeeze phases.
     """
-    phases = list(motion.phases)
-    if motion.wrist is None:
-        raise InvalidInput("the motion has no wrist poses; give the one plan_motion returns")
-    closing = [i for i, p in enumerate(phases) if p.startswith("close") or p == "squeeze"]
-    squeezing = [i for i, p in enumerate(phases) if p == "squeeze"]
-    if not closing or not squeezing:
-        raise InvalidInput(f"the motion has no closing and squeeze phases (phases: "
-                           f"{sorted(set(phases))})")
-    picks = {"pregrasp": max(closing[0] - 1, 0), "grasp": max(squeezing[0] - 1, 0),
-             "squeeze": squeezing[-1]}
-    return {state: (np.array(motion.q[i], dtype=float), np.array(motion.wrist[i], dtype=float))
-            for state, i in picks.items()}
+    states = getattr(motion, "grasp_states", None)
+    if states is None:
+        raise InvalidInput(f"a grasp's motion must be a cyjplan.Plan (what plan_motion "
+                           f"returns), got {type(motion).__name__}")
+    return {name: (np.array(q, dtype=float), np.array(w, dtype=float))
+            for name, (q, w) in states().items()}

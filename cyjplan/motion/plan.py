@@ -272,6 +272,27 @@ class Plan:
         i, _ = locate(self.times, float(t))
         return self.phases[i + 1]
 
+    def grasp_states(self) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]]:
+        """The pre-grasp, grasp and squeeze states ``(q [rad], wrist 4x4 [m])`` of a grasp motion.
+
+        Pre-grasp: the last sample before the fingers close (the end of the approach); grasp:
+        the last sample before the squeeze (the planned grasp); squeeze: the last squeeze sample.
+
+        Raises:
+            InvalidInput: The plan has no wrist poses, or no closing or squeeze phase.
+        """
+        if self.wrist is None:
+            raise InvalidInput("the motion has no wrist poses; give the one plan_motion returns")
+        kinds = [label.phase for label in self.phases]
+        closing = [i for i, k in enumerate(kinds) if k in (Phase.CLOSE, Phase.SQUEEZE)]
+        squeezing = [i for i, k in enumerate(kinds) if k is Phase.SQUEEZE]
+        if not closing or not squeezing:
+            raise InvalidInput("the motion has no closing and squeeze phases (phases: "
+                               f"{sorted({str(label) for label in self.phases})})")
+        picks = {"pregrasp": max(closing[0] - 1, 0), "grasp": max(squeezing[0] - 1, 0),
+                 "squeeze": squeezing[-1]}
+        return {state: (self.q[i].copy(), self.wrist[i].copy()) for state, i in picks.items()}
+
     def phase_spans(self) -> tuple[PhaseSpan, ...]:
         """The maximal runs of equal phase labels, in order."""
         return phase_spans(self.phases)

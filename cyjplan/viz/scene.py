@@ -164,17 +164,14 @@ def record_scene(hand: Hand, record: GraspRecord) -> ViewScene:
 
 
 def _planned_states(hand: Hand, schedule: Schedule) -> list[HandState]:
-    """The schedule's planned path points (``meta["plan"]``) with their reach times [s]."""
-    plan = schedule.meta.get("plan") or {}
-    q = np.array(plan.get("q", ()), dtype=float).reshape(-1, hand.nq)
-    if len(q) == 0:
-        q = np.zeros((1, hand.nq))
-    wrist = np.array(plan.get("wrist", ()), dtype=float).reshape(-1, 4, 4)
-    if len(wrist) != len(q):
-        wrist = np.repeat(pin.SE3.Identity().homogeneous[None], len(q), axis=0)
-    times = list(plan.get("t", {}).get("wrist", [0.0] * len(q)))
-    labels = list(plan.get("phases", ["plan"] * len(q)))
-    return [HandState(q[i], wrist[i], str(labels[i]), float(times[i])) for i in range(len(q))]
+    """The schedule's planned path points (``Schedule.plan``) with their reach times [s]."""
+    plan = schedule.plan
+    if plan is None:
+        return [HandState(np.zeros(hand.nq), pin.SE3.Identity().homogeneous, "plan", 0.0)]
+    wrist = (plan.wrist if plan.wrist is not None
+             else np.repeat(pin.SE3.Identity().homogeneous[None], plan.n, axis=0))
+    return [HandState(plan.q[i], wrist[i], str(plan.phases[i]), float(plan.times[i]))
+            for i in range(plan.n)]
 
 
 def _executed_states(hand: Hand, schedule: Schedule, planned: list[HandState]
