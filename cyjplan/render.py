@@ -113,14 +113,23 @@ def render_configurations(
     return image
 
 
-def label_tiles(image: np.ndarray, labels: Sequence[str], width: int) -> np.ndarray:
-    """Write ``labels[i]`` at the top left of the i-th tile (``width`` pixels wide) of a row."""
+def label_tiles(image: np.ndarray, labels: Sequence[str], width: int,
+                warning: str = "") -> np.ndarray:
+    """Write ``labels[i]`` at the top left of the i-th tile (``width`` pixels wide) of a row.
+
+    A ``warning`` is written in red across the row, below the labels (wrapped to its width).
+    """
+    import textwrap
+
     from PIL import Image, ImageDraw
 
     picture = Image.fromarray(image)
     draw = ImageDraw.Draw(picture)
     for i, text in enumerate(labels):
         draw.text((i * width + 10, 10), text, fill=(20, 20, 20))
+    columns = max(20, image.shape[1] // 7)
+    for k, line in enumerate(textwrap.wrap(warning, columns)[:6]):
+        draw.text((10, 28 + 14 * k), line, fill=(200, 0, 0))
     return np.asarray(picture)
 
 
@@ -146,7 +155,8 @@ def render_poses(
 
 
 def render_grasp(
-    hand: Hand, obj, grasp, path: str | Path, views: Sequence[str] = ("palmar", "side", "thumb")
+    hand: Hand, obj, grasp, path: str | Path, views: Sequence[str] = ("palmar", "side", "thumb"),
+    failure: str = "",
 ) -> Path:
     """Render a grasp (the hand and the object in its pose) from several views into a PNG.
 
@@ -156,6 +166,7 @@ def render_grasp(
         grasp: The :class:`~cyjplan.grasp.Grasp`.
         path: PNG file to write.
         views: Camera views, side by side.
+        failure: Why the grasp fails, if it does: written on the picture as ``FAILED: ...``.
     """
     import mujoco
 
@@ -191,4 +202,5 @@ def render_grasp(
     finally:
         renderer.close()
     labels = [f"{grasp.posture} / {grasp.object}"] + [""] * (len(tiles) - 1)
-    return save_png(label_tiles(np.concatenate(tiles, axis=1), labels, 480), path)
+    warning = f"FAILED: {failure}" if failure else ""
+    return save_png(label_tiles(np.concatenate(tiles, axis=1), labels, 480, warning), path)

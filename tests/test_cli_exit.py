@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -145,3 +146,16 @@ def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     summary = (out / "summary.md").read_text()
     assert "gesture" in summary
     assert not (out / ".running").exists()
+
+
+def test_a_failed_grasp_is_drawn_as_failed(tmp_path):
+    from PIL import Image
+
+    picture = tmp_path / "fail.png"
+    result = cyjplan("plan", "marble_15mm", "schlesinger/cylindrical", "--render", str(picture))
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "Traceback" not in result.stdout + result.stderr
+    assert "the best attempt, which fails" in result.stdout
+    pixels = np.asarray(Image.open(picture).convert("RGB"))[25:120].astype(int)
+    red = (pixels[..., 0] > 150) & (pixels[..., 1] < 60) & (pixels[..., 2] < 60)
+    assert red.sum() > 200, "the picture does not say FAILED in red"

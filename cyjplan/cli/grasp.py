@@ -31,7 +31,7 @@ def plan(
         if render_to is not None and failure.best is not None:
             from ..render import render_grasp
 
-            path = render_grasp(hand, target, failure.best, render_to)
+            path = render_grasp(hand, target, failure.best, render_to, failure=str(failure))
             console.print(f"wrote {path} (the best attempt, which fails)")
         if json_path is not None and failure.best is not None:
             path = failure.best.save(json_path, hand, target, scale=_file_scale(obj, scale))
