@@ -202,10 +202,10 @@ def schedule_scene(hand: Hand, schedule: Schedule, obj: GraspObject | None = Non
         obj: The object it grasps (none drawn if None).
         posture: Its posture (for the object's support).
         executed: Show the executed path (reconstructed from the events, with the tendon
-            tensions at each sample); False: the planned path points (``meta["plan"]``).
+            tensions at each sample); False: the planned path points (``Schedule.plan``).
     """
     states = _planned_states(hand, schedule)
-    if executed and schedule.meta.get("plan"):
+    if executed and schedule.plan is not None:
         states = _executed_states(hand, schedule, states)
     kind = "executed" if executed else "planned"
     description = schedule.meta.get("description", "")
