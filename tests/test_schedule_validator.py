@@ -90,8 +90,20 @@ def test_bad_json_is_a_format_violation(hand, tmp_path):
 
 
 def test_every_rule_has_a_test():
-    covered = set(UNSAFE) | {"channel_mismatch", "hand_mismatch", "format"}
+    covered = set(UNSAFE) | {"channel_mismatch", "hand_mismatch", "format", "time_grid"}
     assert covered == set(RULES)
+
+
+def test_a_sub_millisecond_time_is_a_time_grid_violation(hand):
+    from cyjplan.schedule import Event
+
+    base = Schedule.from_dict(document([]))
+    schedule = Schedule(base.channels, (Event(0.0015, "index_flex_proximal", "fwd"),
+                                        Event(0.0025, "index_flex_proximal", "stop")))
+    assert {v.rule for v in validate_schedule(hand, schedule)} == {"time_grid"}
+    # a time 1e-12 s off its tick is that tick, exactly
+    assert Schedule(base.channels, (Event(0.007 + 1e-12, "thumb_abd", "off"),)).events[0].t \
+        == 0.007
 
 
 def test_check_raises_with_the_violations(hand):

@@ -260,6 +260,27 @@ def reconstruct(
                         tuple(pairs))
 
 
+def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArray[np.float64],
+                actuation: Actuation | None = None, with_object: bool = True
+                ) -> NDArray[np.float64]:
+    """Tendon tensions [N], (len(times), 32), at any ``times`` [s] between the path's samples.
+
+    Each time is solved on its own, warm-started from the path's last sample before it (the
+    validator's exact motor rules evaluate every event time this way).
+    """
+    act = actuation or hand.actuation
+    times = np.asarray(times, dtype=float)
+    actuators = _histories(schedule, act, times)
+    stops = object_stops(hand, schedule) if with_object else None
+    out = np.empty((len(times), len(act.names)))
+    before = np.clip(np.searchsorted(path.times, times, side="right") - 1, 0, len(path.times) - 1)
+    for i in range(len(times)):
+        one = _Histories(*(np.asarray(a)[i:i + 1] for a in actuators))
+        _, tension = _poses(hand, act, times[i:i + 1], one, path.q[before[i]], stops)
+        out[i] = tension[0]
+    return out
+
+
 def _initial_positions(schedule: Schedule, act: Actuation) -> NDArray[np.float64]:
     """Motor positions at time 0 from ``schedule.initial`` (default 0) [m]."""
     return np.array([schedule.initial.position(act.names[int(c)]) for c in act.motor_index])

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -44,7 +44,16 @@ import numpy as np
 from ..exceptions import ScheduleFormatError
 from ..motion.plan import Plan
 from ..tendons.actuation_spec import default_actuation_spec
-from .json_values import freeze, number, record, string, thaw
+from .canonical import (
+    MAX_BYTES,
+    MAX_CHANNELS,
+    MAX_DURATION,
+    MAX_EVENTS,
+    PWM_PERIOD_RANGE,
+    TICK,
+    canonical_time,
+)
+from .json_values import bounded, freeze, record, string, thaw
 from .legacy import translate_v1
 from .plan_record import plan_from_dict, plan_to_dict
 from .records import (
@@ -70,10 +79,8 @@ VERSIONS = (1, 2)
 HAND = "cyj_hand0"
 """The ``"hand"`` field of schedules for the CYJ Hand-0."""
 
-TIME_RESOLUTION = 1e-3
+TIME_RESOLUTION = TICK
 """Event times are multiples of 1 ms, the firmware's tick [s]."""
-
-
 
 def default_pwm_period() -> float:
     """The SMA relays' PWM period [s] for a schedule that does not give one.
@@ -127,10 +134,16 @@ class Schedule:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "channels", tuple(self.channels))
-        object.__setattr__(self, "events", tuple(self.events))
+        object.__setattr__(self, "events", tuple(
+            e if canonical_time(e.t) == e.t else replace(e, t=canonical_time(e.t))
+            for e in self.events))
         object.__setattr__(self, "meta", freeze(dict(self.meta), "meta"))
         last = max((e.t for e in self.events), default=0.0)
-        object.__setattr__(self, "duration", max(float(self.duration), last))
+        duration = max(float(self.duration), last)
+        if not duration <= MAX_DURATION:  # also NaN
+            raise ScheduleFormatError("duration", f"{duration!r} s (or the last event's time) "
+                                                  f"is beyond the allowed {MAX_DURATION:g} s")
+        object.__setattr__(self, "duration", duration)
 
     @property
     def version(self) -> int:
@@ -191,10 +204,7 @@ class Schedule:
             top = record(document, "", _REQUIRED, _SECTIONS)
             sections = _sections(top)
         hand = string(top["hand"], "hand")
-        if not isinstance(top["channels"], list):
-            raise ScheduleFormatError("channels", "expected a list of channel records")
-        if not isinstance(top["events"], list):
-            raise ScheduleFormatError("events", "expected a list of event records")
+        _check_lists(top)
         channels = tuple(ScheduleChannel.from_dict(c, f"channels[{i}]")
                          for i, c in enumerate(top["channels"]))
         events = tuple(Event.from_dict(e, f"events[{i}]") for i, e in enumerate(top["events"]))
@@ -207,6 +217,8 @@ class Schedule:
         Raises:
             ScheduleFormatError: Not JSON, or not the format.
         """
+        if len(text) > MAX_BYTES:
+            raise ScheduleFormatError("", f"longer than the allowed {MAX_BYTES} bytes")
         try:
             document = json.loads(text)
         except (ValueError, RecursionError, TypeError) as e:
@@ -228,7 +240,8 @@ class Schedule:
             ScheduleFormatError: Unreadable, not JSON, or not the format.
         """
         try:
-            text = Path(path).read_bytes()
+            with Path(path).open("rb") as file:
+                text = file.read(MAX_BYTES + 1)
         except OSError as e:
             raise ScheduleFormatError("", f"cannot read {path}: {e}") from e
         return cls.from_json(text)
@@ -287,12 +300,25 @@ def _version(document: Any) -> int:
     return version
 
 
+def _check_lists(top: Mapping[str, Any]) -> None:
+    """The channel and event lists are lists, of at most the allowed lengths."""
+    limits = (("channels", MAX_CHANNELS, "channel"), ("events", MAX_EVENTS, "event"))
+    for key, limit, what in limits:
+        if not isinstance(top[key], list):
+            raise ScheduleFormatError(key, f"expected a list of {what} records")
+        if len(top[key]) > limit:
+            raise ScheduleFormatError(key, f"{len(top[key])} {what}s, more than the allowed "
+                                           f"{limit}")
+
+
 def _sections(top: Mapping[str, Any]) -> dict[str, Any]:
     """The typed sections of a version-2 document."""
     out: dict[str, Any] = {}
-    for key in ("duration", "sma_pwm_period"):
-        if key in top:
-            out[key] = number(top[key], key)
+    if "duration" in top:
+        out["duration"] = bounded(top["duration"], "duration", 0.0, MAX_DURATION, "s")
+    if "sma_pwm_period" in top:
+        out["sma_pwm_period"] = bounded(top["sma_pwm_period"], "sma_pwm_period",
+                                        *PWM_PERIOD_RANGE, "s")
     if "initial" in top:
         out["initial"] = InitialState.from_dict(top["initial"])
     if "makespan" in top:

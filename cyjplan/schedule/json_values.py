@@ -52,7 +52,11 @@ def number(value: Any, where: str) -> float:
     """A finite JSON number."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ScheduleFormatError(where, f"expected a number, got {value!r}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise ScheduleFormatError(where, f"expected a finite number, got an integer of "
+                                         f"{len(str(value))} digits") from None
     if not math.isfinite(number):
         raise ScheduleFormatError(where, f"expected a finite number, got {value!r}")
     return number
@@ -82,6 +86,13 @@ def record(value: Any, where: str, required: Sequence[str], optional: Sequence[s
     return value
 
 
+def bounded(value: Any, where: str, low: float, high: float, unit: str) -> float:
+    """A finite JSON number in ``[low, high]`` (``unit`` names its unit in the message)."""
+    out = number(value, where)
+    if not low <= out <= high:
+        raise ScheduleFormatError(where, f"{out!r} {unit} is outside the allowed "
+                                         f"{low:g}..{high:g} {unit}")
+    return out
 
 
 def number_list(value: Any, where: str) -> list[float]:

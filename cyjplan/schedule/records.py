@@ -15,7 +15,8 @@ from typing import Any
 
 from ..exceptions import InvalidInput, ScheduleFormatError
 from ..motion.phase import Phase, PhaseLabel
-from .json_values import boolean, number, record, string, string_list
+from .canonical import POSITION_RANGE, grid_time
+from .json_values import boolean, bounded, number, record, string, string_list
 
 MOTOR_ACTIONS = ("fwd", "rev", "stop")
 SMA_ACTIONS = ("on", "off")
@@ -105,7 +106,7 @@ class Event:
     def from_dict(cls, value: Any, where: str = "event") -> Event:
         """Parse a JSON record (structure only)."""
         fields = record(value, where, ("t", "channel", "action"), ("duty",))
-        t = number(fields["t"], f"{where}.t")
+        t = grid_time(number(fields["t"], f"{where}.t"), f"{where}.t")
         channel = string(fields["channel"], f"{where}.channel")
         action = fields["action"]
         if action not in ACTIONS:
@@ -160,11 +161,12 @@ class InitialState:
         positions = fields.get("motor_position", {})
         if not isinstance(positions, Mapping):
             raise ScheduleFormatError(f"{where}.motor_position", "expected {channel: [m]}")
-        read = {string(k, f"{where}.motor_position"): number(v, f"{where}.motor_position.{k}")
+        read = {string(k, f"{where}.motor_position"):
+                bounded(v, f"{where}.motor_position.{k}", *POSITION_RANGE, "m")
                 for k, v in positions.items()}
         temperature = fields.get("sma_temperature")
         if temperature is not None:
-            temperature = number(temperature, f"{where}.sma_temperature")
+            temperature = bounded(temperature, f"{where}.sma_temperature", -50.0, 200.0, "degC")
         return cls(read, temperature)
 
 

@@ -13,7 +13,9 @@ Structure (checked first; a schedule that breaks any of these is not simulated):
 - ``bad_action``: an action the channel's kind does not have (``on`` for a motor, ``fwd``
   for an SMA).
 - ``event_order``: an event before time 0, before the one listed ahead of it, or a second
-  event of the same channel at the same time.
+  event of the same channel at the same time (millisecond).
+- ``time_grid``: an event time that is not a whole millisecond (a :class:`Schedule` built
+  in Python; :meth:`Schedule.load` refuses such a file).
 
 Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.schedule.executed`):
 
@@ -36,10 +38,12 @@ Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.sched
   elastic tendons holding the return springs, the antagonists and the joint stops at the
   executed pose. Loads from an object are not in a schedule and are not included (the grasp
   planner's holding analysis and the MuJoCo validation cover them).
-- ``self_collision``: the executed path passes through the hand itself, by more than
-  :data:`~cyjplan.schedule.verification.PLANNED_OVERLAP` beyond what the schedule's own plan
-  (``Schedule.plan``) does in that phase (a grasp's squeeze presses the fingers into the object,
-  which stops them; without the object they would meet). Without a plan, any overlap.
+- ``self_collision``: the path the events alone drive passes through the hand itself (any
+  overlap). Nothing in the file excuses it: where the plan says an object stops the digits,
+  the path is reconstructed without the object for this rule.
+
+The motor rules are exact between the samples (:mod:`~cyjplan.schedule.motor_rules`): a
+pulse shorter than the 50 ms sampling is judged by its real travel and tension.
 
 Times in [s].
 """
@@ -50,7 +54,7 @@ import json
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -58,12 +62,14 @@ from ..actuators.sma import heating_time, steady_state_temperature
 from ..exceptions import ScheduleFormatError, UnsafeSchedule
 from ..hand import Hand
 from ..tendons.actuation import Actuation
-from .commands import Commands, motor_positions, sma_states
-from .executed import ExecutedPath, reconstruct
+from .canonical import on_grid
+from .commands import Commands, sma_states
+from .executed import ExecutedPath, object_stops, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
+from .motor_rules import STROKE_TOLERANCE, motor_violations  # noqa: F401 (re-exported)
 from .pins import PIN_MAP
 from .sma_control import effective_stroke
-from .verification import planned_clearance
+from .violation import Violation, first_time
 
 RULES: Mapping[str, str] = {
     "format": "not the cyjplan.schedule JSON format",
@@ -72,6 +78,7 @@ RULES: Mapping[str, str] = {
     "channel_mismatch": "channel records differ from the hand's channels and pin map",
     "bad_action": "an action the channel's kind does not have",
     "event_order": "events not in time order, before 0, or twice at one time",
+    "time_grid": "an event time that is not a whole millisecond",
     "motor_stroke": "motor commanded past the ends of its stroke",
     "sma_stroke": "SMA contracting beyond its usable stroke",
     "sma_on_time": "SMA relay on too long at an unsafe duty",
@@ -85,33 +92,9 @@ RULES: Mapping[str, str] = {
 ANTAGONIST_TENSION = 1.0
 """Two antagonists both above this tension [N] are pulling against each other."""
 
-STROKE_TOLERANCE = 5e-6
-"""Slack allowed beyond a motor's stroke [m] (millisecond rounding of the commands)."""
-
 SMA_STROKE_TOLERANCE = 0.2e-3
 """Slack allowed beyond an SMA's usable stroke [m]: the tendon stretch of holding a joint at
 the end of its range against its return spring (2 N at 35 kN/m is 0.06 mm), with margin."""
-
-
-class Violation(NamedTuple):
-    """One broken rule.
-
-    Attributes:
-        rule: The rule's name (:data:`RULES`).
-        channel: The channel concerned, or None.
-        time: When [s], or None (structure).
-        message: What is wrong.
-    """
-
-    rule: str
-    channel: str | None
-    time: float | None
-    message: str
-
-    def __str__(self) -> str:
-        where = self.channel or "-"
-        when = f"{self.time:.3f} s" if self.time is not None else "-"
-        return f"[{self.rule}] {where} at {when}: {self.message}"
 
 
 def _as_schedule(value: Any) -> Schedule:
@@ -182,44 +165,15 @@ def structure_violations(hand: Hand, schedule: Schedule) -> list[Violation]:
             out.append(Violation("event_order", event.channel, event.t,
                                  f"event {i} at {event.t:.6g} s comes after one at "
                                  f"{previous:.6g} s"))
+        if not on_grid(event.t):
+            out.append(Violation("time_grid", event.channel, event.t,
+                                 f"event {i} at {event.t!r} s is not a whole millisecond (the "
+                                 "firmware's tick)"))
         if (event.channel, event.t) in seen:
             out.append(Violation("event_order", event.channel, event.t,
                                  f"event {i}: a second event of the channel at the same time"))
         seen.add((event.channel, event.t))
         previous = max(previous, event.t)
-    return out
-
-
-def _first(times: np.ndarray, mask: np.ndarray) -> float | None:
-    index = np.flatnonzero(mask)
-    return float(times[index[0]]) if len(index) else None
-
-
-def _motor_violations(act: Actuation, schedule: Schedule, path: ExecutedPath,
-                      commands: Commands) -> list[Violation]:
-    """``motor_stroke`` and ``motor_overload``."""
-    out: list[Violation] = []
-    motor = act.motor
-    stroke = motor.stroke
-    for j, c in enumerate(act.motor_index):
-        name = act.names[int(c)]
-        knots = np.unique(np.concatenate([commands.times[int(c)], [0.0, schedule.duration]]))
-        start = float(path.motor_travel[0, j])
-        travel = motor_positions(commands, int(c), start, motor.speed, stroke, knots, clip=False)
-        bad = (travel < -STROKE_TOLERANCE) | (travel > stroke + STROKE_TOLERANCE)
-        when = _first(knots, bad)
-        if when is not None:
-            value = travel[np.flatnonzero(bad)[0]]
-            out.append(Violation("motor_stroke", name, when,
-                                 f"nut at {value * 1e3:.3f} mm, outside its 0..{stroke * 1e3:.0f} "
-                                 "mm stroke"))
-        over = (path.tensions[:, c] > motor.overload_tension) & (path.motor_command[:, j] != 0)
-        when = _first(path.times, over)
-        if when is not None:
-            value = path.tensions[np.flatnonzero(over)[0], c]
-            out.append(Violation("motor_overload", name, when,
-                                 f"driven at {value:.1f} N, above the {motor.overload_tension:.2f}"
-                                 " N overload tension"))
     return out
 
 
@@ -268,13 +222,13 @@ def _sma_violations(act: Actuation, schedule: Schedule, path: ExecutedPath,
         states = sma_states(commands, int(c), sma, times)
         temperatures = np.array([state.temperature for state in states])
         strokes = np.array([effective_stroke(sma, state) for state in states])
-        when = _first(times, temperatures > safe + 1e-6)
+        when = first_time(times, temperatures > safe + 1e-6)
         if when is not None:
             out.append(Violation("sma_temperature", name, when,
                                  f"wire at {temperatures.max():.1f} degC, above its {safe:.0f} "
                                  "degC limit"))
         usable = act.channels[int(c)].usable_stroke
-        when = _first(times, strokes > usable + SMA_STROKE_TOLERANCE)
+        when = first_time(times, strokes > usable + SMA_STROKE_TOLERANCE)
         if when is not None:
             out.append(Violation("sma_stroke", name, when,
                                  f"contracts {strokes.max() * 1e3:.2f} mm, beyond its usable "
@@ -289,7 +243,7 @@ def _antagonist_violations(act: Actuation, path: ExecutedPath) -> list[Violation
     for a, b in act.antagonist_pairs:
         both = (path.tensions[:, a] > ANTAGONIST_TENSION) & (
             path.tensions[:, b] > ANTAGONIST_TENSION)
-        when = _first(path.times, both)
+        when = first_time(path.times, both)
         if when is not None:
             i = int(np.flatnonzero(both)[0])
             out.append(Violation("antagonists", act.names[a], when,
@@ -299,18 +253,22 @@ def _antagonist_violations(act: Actuation, path: ExecutedPath) -> list[Violation
     return out
 
 
-def _collision_violations(hand: Hand, schedule: Schedule, path: ExecutedPath
-                          ) -> list[Violation]:
-    """``self_collision``: the first overlap beyond what the plan itself does there."""
-    allowed = planned_clearance(hand, schedule) if np.any(path.distances < 0.0) else None
+def _collision_violations(hand: Hand, schedule: Schedule, path: ExecutedPath,
+                          act: Actuation) -> list[Violation]:
+    """``self_collision``: the first overlap of the path the events alone drive.
+
+    Where the plan claims an object stops the digits (:func:`object_stops`), the path is
+    reconstructed again without it: nothing in the file (the plan, ``meta``) can hold the
+    fingers apart.
+    """
+    if object_stops(hand, schedule) is not None:
+        path = reconstruct(hand, schedule, act, with_object=False)
     for overlap in np.flatnonzero(path.distances < 0.0):
         k = int(overlap)
-        i = int(path.checked[k])
-        if allowed is not None and path.distances[k] < allowed(float(path.times[i])):
-            pair = path.pairs[k]
-            return [Violation("self_collision", None, float(path.times[i]),
-                              f"{pair[0]} and {pair[1]} overlap by "
-                              f"{-path.distances[k] * 1e3:.2f} mm")]
+        pair = path.pairs[k]
+        return [Violation("self_collision", None, float(path.times[int(path.checked[k])]),
+                          f"{pair[0]} and {pair[1]} overlap by "
+                          f"{-path.distances[k] * 1e3:.2f} mm")]
     return []
 
 
@@ -320,10 +278,10 @@ def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | 
     act = actuation or hand.actuation
     path = executed if executed is not None else reconstruct(hand, schedule, act)
     commands = Commands.from_schedule(schedule, act.names)
-    return (_motor_violations(act, schedule, path, commands)
+    return (motor_violations(hand, act, schedule, path, commands)
             + _sma_violations(act, schedule, path, commands)
             + _antagonist_violations(act, path)
-            + _collision_violations(hand, schedule, path))
+            + _collision_violations(hand, schedule, path, act))
 
 
 def validate_schedule(
