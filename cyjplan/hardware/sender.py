@@ -10,11 +10,9 @@ STOP before the error propagates.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
@@ -107,20 +105,6 @@ class SendResult:
     telemetry: Telemetry | None = None
 
 
-def _document(schedule: Any) -> dict[str, Any]:
-    """The schedule's JSON document, from a Schedule, a mapping or a file path."""
-    if isinstance(schedule, str | Path):
-        return json.loads(Path(schedule).read_text())
-    if isinstance(schedule, Mapping):
-        return dict(schedule)
-    for method in ("to_dict", "as_dict", "to_json_dict"):
-        if hasattr(schedule, method):
-            return dict(getattr(schedule, method)())
-    if hasattr(schedule, "to_json"):
-        return json.loads(schedule.to_json())
-    raise InvalidInput(f"cannot read a schedule from {type(schedule).__name__}")
-
-
 def validate(schedule: Any, hand: Any = None) -> None:
     """Refuse an unsafe schedule: the schedule side's validator, ``check_schedule``.
 
@@ -129,24 +113,52 @@ def validate(schedule: Any, hand: Any = None) -> None:
         ScheduleFormatError: The document is not a schedule.
     """
     from ..hand import load_hand
-    from ..schedule import Schedule, check_schedule
+    from ..schedule import check_schedule
+    from .admission import read_schedule
 
-    if not isinstance(schedule, Schedule):
-        schedule = Schedule.from_dict(_document(schedule))
-    check_schedule(hand if hand is not None else load_hand(), schedule)
+    check_schedule(hand if hand is not None else load_hand(), read_schedule(schedule))
 
 
 def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedSchedule:
-    """Validate (unless ``check`` is False) and encode a schedule for the device.
+    """Parse ``schedule`` once, encode it, validate the encoded events (unless not ``check``).
+
+    What is validated is the schedule the stream's bytes hold (:mod:`.admission`).
+
+    Args:
+        schedule: A ``cyjplan.Schedule``, a path to its JSON file (read once), its JSON text
+            or its JSON document.
+        hand: The hand model for validation (default: ``cyjplan.load_hand()``).
+        check: Validate (False only for the HIL tests' synthetic stress schedules).
 
     Raises:
-        UnsafeSchedule: The schedule is unsafe.
+        ScheduleFormatError: Not a schedule (unreadable, not JSON, beyond the limits).
+        UnsafeSchedule: The schedule, as it would be sent, is unsafe.
         InvalidInput: Its channels or pins do not match the hand's pin map.
     """
+    from ..hand import load_hand
+    from .admission import admit, check_structure, read_schedule
+
+    parsed = read_schedule(schedule)
     if check:
-        validate(schedule, hand)
-    document = _document(schedule)
+        hand = hand if hand is not None else load_hand()
+        check_structure(hand, parsed)
+    document = parsed.to_dict()
     pins, _ = hand_pin_map()
+    _check_pins(document, pins)
+    stream = encode_events(events_from_document(document, pins))
+    pwm_ms = round(parsed.sma_pwm_period * 1000)
+    if not PWM_PERIOD_RANGE[0] <= pwm_ms <= PWM_PERIOD_RANGE[1]:
+        raise InvalidInput(f"sma_pwm_period {parsed.sma_pwm_period!r} s is outside the "
+                           f"firmware's {PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")
+    start_positions = tuple(round(parsed.initial.position(channel.name) * 1e6) / 1e6
+                            for channel in pins[:N_MOTORS])
+    if check:
+        admit(hand, parsed, stream, pins, pwm_ms / 1000.0, start_positions)
+    return PreparedSchedule(stream, pins, parsed.sma_pwm_period, start_positions, document)
+
+
+def _check_pins(document: Mapping[str, Any], pins: tuple[ChannelPins, ...]) -> None:
+    """Raise InvalidInput if a channel record's pins are not the hand's pin map's."""
     by_name = {channel.name: channel for channel in pins}
     for channel in document.get("channels", ()):
         name = channel.get("name")
@@ -161,16 +173,6 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
                 f"channel {name!r}: the schedule's pins {given} are not the hand's {wanted} "
                 "(cyjplan.schedule.PIN_MAP); recompile the schedule for this pin map"
             )
-    stream = encode_events(events_from_document(document, pins))
-    from ..schedule import Schedule
-
-    parsed = schedule if isinstance(schedule, Schedule) else Schedule.from_dict(document)
-    pwm_period = parsed.sma_pwm_period
-    if not PWM_PERIOD_RANGE[0] <= round(pwm_period * 1000) <= PWM_PERIOD_RANGE[1]:
-        raise InvalidInput(f"sma_pwm_period {pwm_period!r} s is outside the firmware's "
-                           f"{PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")
-    start_positions = tuple(parsed.initial.position(channel.name) for channel in pins[:N_MOTORS])
-    return PreparedSchedule(stream, pins, pwm_period, start_positions, document)
 
 
 def send(
