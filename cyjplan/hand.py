@@ -19,6 +19,9 @@ from .tendons.actuation_spec import ActuationSpec, default_actuation_spec
 from .tendons.channels import Channel
 from .tendons.model import TendonModel
 
+Q_MARGIN = 2.0 * np.pi
+"""How far beyond a joint's range a configuration may go [rad] (:meth:`Hand.check_q`)."""
+
 _REFERENCE_FRAMES = {
     "local": pin.LOCAL,
     "world": pin.WORLD,
@@ -133,12 +136,29 @@ class Hand:
         return self._q_index(name)
 
     def check_q(self, q: np.ndarray) -> np.ndarray:
-        """Return ``q`` as a float array of shape (nq,), or raise :class:`InvalidInput`."""
-        array = np.asarray(q, dtype=float)
+        """Return ``q`` as a float array of shape (nq,), or raise :class:`InvalidInput`.
+
+        ``q`` must be real numbers [rad], finite, within :data:`Q_MARGIN` of the joint limits.
+        """
+        try:
+            given = np.asarray(q)
+            array = np.asarray(given, dtype=float)
+        except (TypeError, ValueError, OverflowError) as e:
+            raise InvalidInput(f"q must be an array of ({self.nq},) numbers [rad], got "
+                               f"{type(q).__name__}: {e}") from e
+        if given.dtype.kind not in "biuf":
+            raise InvalidInput(f"q must hold real numbers [rad], got dtype {given.dtype}")
         if array.shape != (self.nq,):
             raise InvalidInput(f"q must have shape ({self.nq},), got {array.shape}")
         if not np.all(np.isfinite(array)):
             raise InvalidInput(f"q has non-finite values: {array}")
+        outside = (array < self.lower - Q_MARGIN) | (array > self.upper + Q_MARGIN)
+        if np.any(outside):
+            i = int(np.flatnonzero(outside)[0])
+            low, high = self.lower[i] - Q_MARGIN, self.upper[i] + Q_MARGIN
+            raise InvalidInput(f"q[{i}] ({self.q_names[i]}) = {array[i]!r} rad is outside the "
+                               f"allowed {low:.3f}..{high:.3f} rad (the joint's range widened "
+                               "by 2 pi)")
         return array
 
     def joint_angles(self, q: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import GraspFailure, GraspNotFound, NoSolutionFound
+from ..exceptions import GraspFailure, GraspNotFound, InvalidInput, NoSolutionFound
 from ..hand import Hand
 from ..objects import GraspObject, load
 from ..taxonomy import Posture
@@ -217,6 +217,19 @@ def _score(grasp: Grasp, posture: Posture) -> tuple:
     return (-len(_problems(grasp, posture)), _margin(grasp), grasp.quality.epsilon_l1)
 
 
+def _check_arguments(obj: object, posture: object, seed: object, seeds: object) -> None:
+    """Raise InvalidInput for arguments of :func:`plan_grasp` of the wrong type or range."""
+    if not isinstance(obj, (GraspObject, str)):
+        raise InvalidInput(f"obj must be a GraspObject or a catalog name, got "
+                           f"{type(obj).__name__} {obj!r}")
+    if not isinstance(posture, (Posture, str)):
+        raise InvalidInput(f"posture must be a Posture or its id, got {type(posture).__name__} "
+                           f"{posture!r}")
+    for name, value, low in (("seed", seed, 0), ("seeds", seeds, 1)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+            raise InvalidInput(f"{name} must be an integer >= {low}, got {value!r}")
+
+
 def plan_grasp(
     hand: Hand,
     obj: GraspObject | str,
@@ -249,6 +262,7 @@ def plan_grasp(
         The best :class:`Grasp` found.
     """
     started = time.perf_counter()
+    _check_arguments(obj, posture, seed, seeds)
     obj = load(obj) if isinstance(obj, str) else obj
     template = get_posture(posture)
     handle = handle or (HANDLES.get(obj.name) if template.approach == "hook" else None)

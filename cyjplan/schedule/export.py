@@ -72,7 +72,7 @@ def write_gantt(schedule: Schedule, path: str | Path, hand: Hand | None = None,
     fig, ax = plt.subplots(figsize=(12, 0.28 * len(names) + 1.6))
     for row, name in enumerate(names):
         events = sorted(schedule.events_for(name), key=lambda e: e.t)
-        for event, after in zip(events, events[1:] + [None], strict=True):
+        for event, after in zip(events, [*events[1:], None][:len(events)], strict=True):
             stop = after.t if after is not None else end
             width = stop - event.t
             if width <= 0:
