@@ -142,12 +142,12 @@ class Hand:
         """
         try:
             given = np.asarray(q)
+            if given.dtype.kind not in "biuf":
+                raise TypeError(f"dtype {given.dtype}")
             array = np.asarray(given, dtype=float)
         except (TypeError, ValueError, OverflowError) as e:
-            raise InvalidInput(f"q must be an array of ({self.nq},) numbers [rad], got "
+            raise InvalidInput(f"q must be an array of ({self.nq},) real numbers [rad], got "
                                f"{type(q).__name__}: {e}") from e
-        if given.dtype.kind not in "biuf":
-            raise InvalidInput(f"q must hold real numbers [rad], got dtype {given.dtype}")
         if array.shape != (self.nq,):
             raise InvalidInput(f"q must have shape ({self.nq},), got {array.shape}")
         if not np.all(np.isfinite(array)):
