@@ -10,7 +10,6 @@ import json
 import math
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -119,6 +118,29 @@ documents = st.one_of(
 )
 
 
+def _attempt(entry, call):
+    """Run ``call`` and count it under ``entry``: ``(accepted, its result)``."""
+    counts = COUNTS[entry]
+    counts["tried"] += 1
+    try:
+        result = call()
+    except CyjplanError:
+        counts["refused"] += 1
+        return False, None
+    except Exception:
+        counts["crashed"] += 1
+        raise
+    counts["accepted"] += 1
+    return True, result
+
+
+def _judge(entry, problem):
+    """Count an accepted input that is unsafe, and fail on it."""
+    if problem is not None:
+        COUNTS[entry]["accepted-unsafe"] += 1
+    assert problem is None, problem
+
+
 def _unsafe(hand, prepared) -> str | None:
     """An independent check of an accepted schedule: stroke and overload, densely."""
     from cyjplan.hardware.admission import read_schedule
@@ -148,21 +170,10 @@ def _unsafe(hand, prepared) -> str | None:
 @FUZZ
 @given(documents)
 def test_fuzz_schedule_documents(hand, document):
-    counts = COUNTS["prepare(document) + validate"]
-    counts["tried"] += 1
-    try:
-        prepared = prepare(document, hand)
-    except CyjplanError:
-        counts["refused"] += 1
-        return
-    except Exception:
-        counts["crashed"] += 1
-        raise
-    counts["accepted"] += 1
-    problem = _unsafe(hand, prepared)
-    if problem is not None:
-        counts["accepted-unsafe"] += 1
-    assert problem is None
+    entry = "prepare(document) + validate"
+    accepted, prepared = _attempt(entry, lambda: prepare(document, hand))
+    if accepted:
+        _judge(entry, _unsafe(hand, prepared))
 
 
 def _mutated_text(cut, insert):
@@ -179,18 +190,9 @@ def _mutated_text(cut, insert):
 def test_fuzz_schedule_bytes(tmp_path_factory, data):
     from cyjplan import Schedule
 
-    counts = COUNTS["Schedule.load(bytes)"]
-    counts["tried"] += 1
     path = tmp_path_factory.mktemp("fuzz") / "s.json"
     path.write_bytes(data)
-    try:
-        Schedule.load(path)
-        counts["accepted"] += 1
-    except CyjplanError:
-        counts["refused"] += 1
-    except Exception:
-        counts["crashed"] += 1
-        raise
+    _attempt("Schedule.load(bytes)", lambda: Schedule.load(path))
 
 
 q_values = st.one_of(
@@ -212,26 +214,15 @@ q_values = st.one_of(
 def test_fuzz_configurations(hand, q, entry):
     from cyjplan.tendons.statics import allocate_tensions
 
-    counts = COUNTS[f"hand.{entry}(q)"]
-    counts["tried"] += 1
     calls = {"fk": hand.fk, "tendon_lengths": hand.tendon_lengths,
              "moment_arms": hand.moment_arms,
              "frame_placement": lambda q: hand.frame_placement(q, "palm"),
              "allocate_tensions": lambda q: allocate_tensions(hand, q, np.zeros(hand.nv))}
-    try:
-        calls[entry](q)
-    except CyjplanError:
-        counts["refused"] += 1
-        return
-    except Exception:
-        counts["crashed"] += 1
-        raise
-    counts["accepted"] += 1
-    array = np.asarray(q, dtype=float)
-    sane = array.shape == (hand.nq,) and np.all(np.abs(array) < 10.0)
-    if not sane:
-        counts["accepted-unsafe"] += 1
-    assert sane
+    accepted, _ = _attempt(f"hand.{entry}(q)", lambda: calls[entry](q))
+    if accepted:
+        array = np.asarray(q, dtype=float)
+        sane = array.shape == (hand.nq,) and bool(np.all(np.abs(array) < 10.0))
+        _judge(f"hand.{entry}(q)", None if sane else f"accepted q = {array}")
 
 
 @settings(max_examples=200, deadline=5_000, derandomize=True,
@@ -244,17 +235,10 @@ def test_fuzz_grasp_arguments(hand, obj, posture, seed):
 
     assume(not (obj == "bottle_550ml" and posture == "schlesinger/cylindrical"
                 and seed in (0, 10**30) and seed is not True))
-    counts = COUNTS["plan_grasp(obj, posture, seed)"]
-    counts["tried"] += 1
-    try:
-        plan_grasp(hand, obj, posture, seed=seed)
-        counts["accepted-unsafe"] += 1  # every example has a bad argument
-        pytest.fail("accepted a bad argument")
-    except CyjplanError:
-        counts["refused"] += 1
-    except Exception:
-        counts["crashed"] += 1
-        raise
+    entry = "plan_grasp(obj, posture, seed)"
+    accepted, _ = _attempt(entry, lambda: plan_grasp(hand, obj, posture, seed=seed))
+    if accepted:  # every example has a bad argument
+        _judge(entry, f"accepted {obj!r}, {posture!r}, seed {seed!r}")
 
 
 def test_zz_print_the_counts():
