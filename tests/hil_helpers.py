@@ -67,7 +67,8 @@ def schedule_document(events: list[dict], meta: dict | None = None) -> dict:
 def timing_events() -> list[dict]:
     """Every channel busy for about 3 s: each motor forward, stop, reverse, stop (net
     forward: it stays in its stroke); each SMA at a different duty, changed once, then off.
-    Times are on the firmware's 1 ms grid plus odd fractions to exercise the rounding."""
+    Times are on the firmware's 1 ms grid (the format refuses fractions: issue 16), rounded
+    from odd offsets."""
     from cyjplan.schedule.pins import PIN_MAP
 
     names = list(PIN_MAP)
@@ -75,18 +76,18 @@ def timing_events() -> list[dict]:
     for k, name in enumerate(names[:N_MOTORS]):
         t = 0.013 * k
         events += [
-            {"t": round(t, 4), "channel": name, "action": "fwd"},
-            {"t": round(t + 0.9001 + 0.011 * k, 4), "channel": name, "action": "stop"},
-            {"t": round(t + 1.2004, 4), "channel": name, "action": "rev"},
-            {"t": round(t + 1.8, 4), "channel": name, "action": "stop"},
+            {"t": round(t, 3), "channel": name, "action": "fwd"},
+            {"t": round(t + 0.9001 + 0.011 * k, 3), "channel": name, "action": "stop"},
+            {"t": round(t + 1.2004, 3), "channel": name, "action": "rev"},
+            {"t": round(t + 1.8, 3), "channel": name, "action": "stop"},
         ]
     for k, name in enumerate(names[N_MOTORS:]):
         t = 0.05 + 0.021 * k
         events += [
-            {"t": round(t, 4), "channel": name, "action": "on", "duty": 0.1 + 0.05 * k},
-            {"t": round(t + 0.6003, 4), "channel": name, "action": "on", "duty": 1.0 if k % 3 == 0
+            {"t": round(t, 3), "channel": name, "action": "on", "duty": 0.1 + 0.05 * k},
+            {"t": round(t + 0.6003, 3), "channel": name, "action": "on", "duty": 1.0 if k % 3 == 0
              else 0.2},
-            {"t": round(t + 1.1, 4), "channel": name, "action": "off"},
+            {"t": round(t + 1.1, 3), "channel": name, "action": "off"},
         ]
     events.append({"t": 2.9, "channel": names[0], "action": "stop"})
     return events
