@@ -151,6 +151,11 @@ def test_wrong_initial_positions_are_refused_at_load(hand, value):
         send(document, NoPort(), hand=hand, dry_run=True)
 
 
+def test_a_start_position_of_no_motor_is_refused(hand):
+    document = base(initial={"motor_position": {"thumb_abd": 0.01}})
+    assert [v.rule for v in validate_schedule(hand, document)] == ["unknown_channel"]
+
+
 def test_meta_is_never_read(hand):
     events = [{"t": 0.0, "channel": MOTOR, "action": "fwd"},
               {"t": 17.0, "channel": MOTOR, "action": "stop"}]

@@ -5,8 +5,9 @@ Structure (checked first; a schedule that breaks any of these is not simulated):
 - ``format``: not the JSON format (only when the schedule is given as text, a file or a
   mapping; :meth:`Schedule.load` raises :class:`~cyjplan.exceptions.ScheduleFormatError`).
 - ``hand_mismatch``: written for another hand.
-- ``unknown_channel``: a channel record or an event names a channel the hand does not have
-  (or, for an event, one the schedule does not declare).
+- ``unknown_channel``: a channel record, an event or ``initial.motor_position`` names a
+  channel the hand does not have (for an event, also one the schedule does not declare; for
+  a start position, one that is not a motor).
 - ``channel_mismatch``: the channel records are not the hand's 32 channels in order, with
   their kind and the pins of :data:`~cyjplan.schedule.pins.PIN_MAP` (the firmware drives that
   map and no other).
@@ -143,6 +144,12 @@ def structure_violations(hand: Hand, schedule: Schedule) -> list[Violation]:
         detail = f"missing {', '.join(missing)}" if missing else "not in the hand's order"
         out.append(Violation("channel_mismatch", None, None,
                              f"the channels must be the hand's 32, in its order: {detail}"))
+    motors = [c.name for c in hand.channels if c.kind == "motor"]
+    for name in schedule.initial.motor_position:
+        if name not in motors:
+            out.append(Violation("unknown_channel", name, None,
+                                 f"initial.motor_position names {name!r}, not one of the "
+                                 f"hand's motors: {', '.join(motors)}"))
     previous = -math.inf
     seen: set[tuple[str, float]] = set()
     for i, event in enumerate(schedule.events):
