@@ -260,16 +260,8 @@ def _antagonist_violations(act: Actuation, path: ExecutedPath) -> list[Violation
     return out
 
 
-def _collision_violations(hand: Hand, schedule: Schedule, path: ExecutedPath,
-                          act: Actuation) -> list[Violation]:
-    """``self_collision``: the first overlap of the path the events alone drive.
-
-    Where the plan claims an object stops the digits (:func:`object_stops`), the path is
-    reconstructed again without it: nothing in the file (the plan, ``meta``) can hold the
-    fingers apart.
-    """
-    if object_stops(hand, schedule) is not None:
-        path = reconstruct(hand, schedule, act, with_object=False)
+def _collision_violations(path: ExecutedPath) -> list[Violation]:
+    """``self_collision``: the first overlap of the path."""
     for overlap in np.flatnonzero(path.distances < 0.0):
         k = int(overlap)
         pair = path.pairs[k]
@@ -281,14 +273,24 @@ def _collision_violations(hand: Hand, schedule: Schedule, path: ExecutedPath,
 
 def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
                        actuation: Actuation | None = None) -> list[Violation]:
-    """The physical rules (module docstring) a structurally valid schedule breaks."""
+    """The physical rules (module docstring) a structurally valid schedule breaks.
+
+    Where the plan claims an object stops the digits (:func:`object_stops`), the path is
+    reconstructed again without it, and ``self_collision`` and ``antagonists`` are judged on
+    that one too: nothing in the file (the plan, ``meta``) can hold the fingers apart.
+    """
     act = actuation or hand.actuation
     path = executed if executed is not None else reconstruct(hand, schedule, act)
+    free = path
+    if object_stops(hand, schedule) is not None:
+        free = reconstruct(hand, schedule, act, with_object=False)
     commands = Commands.from_schedule(schedule, act.names)
+    antagonists = _antagonist_violations(act, path)
+    named = {v.channel for v in antagonists}
+    antagonists += [v for v in _antagonist_violations(act, free) if v.channel not in named]
     return (motor_violations(hand, act, schedule, path, commands)
             + _sma_violations(act, schedule, path, commands)
-            + _antagonist_violations(act, path)
-            + _collision_violations(hand, schedule, path, act))
+            + antagonists + _collision_violations(free))
 
 
 def validate_schedule(
