@@ -151,6 +151,15 @@ def test_wrong_initial_positions_are_refused_at_load(hand, value):
         send(document, NoPort(), hand=hand, dry_run=True)
 
 
+def test_a_start_position_the_link_cannot_carry_is_refused_unchecked_too():
+    from cyjplan.schedule.records import InitialState
+
+    schedule = Schedule(Schedule.from_dict(base()).channels, (),
+                        initial=InitialState({MOTOR: 0.05}))
+    with pytest.raises(InvalidInput):
+        prepare(schedule, check=False)
+
+
 def test_a_start_position_of_no_motor_is_refused(hand):
     document = base(initial={"motor_position": {"thumb_abd": 0.01}})
     assert [v.rule for v in validate_schedule(hand, document)] == ["unknown_channel"]

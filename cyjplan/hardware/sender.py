@@ -136,6 +136,7 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
         InvalidInput: Its channels or pins do not match the hand's pin map.
     """
     from ..hand import load_hand
+    from ..schedule.canonical import POSITION_RANGE
     from .admission import admit, check_structure, read_schedule
 
     parsed = read_schedule(schedule)
@@ -152,6 +153,11 @@ def prepare(schedule: Any, hand: Any = None, *, check: bool = True) -> PreparedS
                            f"firmware's {PWM_PERIOD_RANGE[0]}..{PWM_PERIOD_RANGE[1]} ms")
     start_positions = tuple(round(parsed.initial.position(channel.name) * 1e6) / 1e6
                             for channel in pins[:N_MOTORS])
+    low, high = POSITION_RANGE
+    for channel, position in zip(pins, start_positions, strict=False):
+        if not low <= position <= high:
+            raise InvalidInput(f"initial.motor_position.{channel.name} = {position!r} m is "
+                               f"outside the link's {low:g}..{high:g} m")
     if check:
         admit(hand, parsed, stream, pins, pwm_ms / 1000.0, start_positions)
     return PreparedSchedule(stream, pins, parsed.sma_pwm_period, start_positions, document)
