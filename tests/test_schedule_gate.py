@@ -188,6 +188,10 @@ def test_a_plan_cannot_excuse_a_self_collision(hand):
         plan={"q_names": list(hand.q_names), "q": [q_open.tolist(), q_open.tolist(),
                                                    q_squeezed.tolist()],
               "phases": ["open", "close", "squeeze"], "times": [0.0, 0.1, 12.5]})
+    from cyjplan.schedule import reconstruct
+
+    stopped = reconstruct(hand, Schedule.from_dict(forged))
+    assert stopped.min_distance > 0.0  # the forged object holds the thumb off the index
     assert "self_collision" in {v.rule for v in validate_schedule(hand, forged)}
 
 
