@@ -105,30 +105,34 @@ def test_two_events_of_a_channel_in_one_millisecond_are_refused(hand):
 # ---- item 3: one read ----------------------------------------------------------------------
 
 def test_send_reads_the_file_once(hand, tmp_path, monkeypatch):
+    import io
+    from pathlib import Path
+
     safe = base(events=[{"t": 0.0, "channel": MOTOR, "action": "fwd"},
                         {"t": 1.0, "channel": MOTOR, "action": "stop"}])
     unsafe = base(events=[{"t": 0.0, "channel": MOTOR, "action": "fwd"},
                           {"t": 17.0, "channel": MOTOR, "action": "stop"}])
+    assert validate_schedule(hand, safe) == [] and validate_schedule(hand, unsafe)
     path = tmp_path / "s.json"
-    path.write_text(json.dumps(unsafe))
-    import io
-    from pathlib import Path
-
+    path.write_text(json.dumps(safe))
     reads = []
     original = Path.open
 
-    def swapping_open(self, *args, **kwargs):  # the first read sees the unsafe file, any
-        if self != path:  # later one the safe file that replaced it
+    def swapping_open(self, *args, **kwargs):  # the first read sees the safe file; then it
+        if self != path:  # is replaced by the unsafe one
             return original(self, *args, **kwargs)
         reads.append(1)
-        return io.BytesIO(json.dumps(unsafe if len(reads) == 1 else safe).encode())
+        return io.BytesIO(json.dumps(safe if len(reads) == 1 else unsafe).encode())
 
     monkeypatch.setattr(Path, "open", swapping_open)
-    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: json.dumps(safe))
-    monkeypatch.setattr(Path, "read_bytes", lambda self: json.dumps(safe).encode())
-    with pytest.raises(UnsafeSchedule):
-        send(path, NoPort(), hand=hand, dry_run=True)
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: json.dumps(unsafe))
+    monkeypatch.setattr(Path, "read_bytes", lambda self: json.dumps(unsafe).encode())
+    prepared = prepare(path, hand)
+    assert [e.time for e in prepared.stream.events] == [0, 1000]  # the safe one, validated
     assert len(reads) == 1
+    with pytest.raises(UnsafeSchedule):  # a second send reads the replaced file, once
+        send(path, NoPort(), hand=hand)
+    assert len(reads) == 2
 
 
 def test_the_validated_document_is_the_encoded_one(hand):
