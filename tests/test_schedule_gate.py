@@ -22,10 +22,11 @@ def base(**sections):
 
 
 def pulse_train(n=568):
-    """Forward 30 ms, stop 20 ms, ``n`` times: 19.9 mm of the 20 mm stroke, never sampled."""
+    """Forward 30 ms, stop 20 ms, ``n`` times: 19.9 mm of the 20 mm stroke; every 50 ms
+    sample of the reconstruction falls while the motor is stopped."""
     events = []
     for k in range(n):
-        events += [Event(k * 0.05, MOTOR, "fwd"), Event(k * 0.05 + 0.03, MOTOR, "stop")]
+        events += [Event(k * 0.05 + 0.01, MOTOR, "fwd"), Event(k * 0.05 + 0.04, MOTOR, "stop")]
     return Schedule(Schedule.from_dict(base()).channels, events, duration=n * 0.05)
 
 
@@ -62,8 +63,9 @@ def test_driven_is_judged_on_both_sides_of_each_event(hand):
 
     commands = Commands.from_schedule(pulse_train(2), hand.actuation.names)
     c = hand.actuation.names.index(MOTOR)
-    times = np.array([0.0, 0.01, 0.03, 0.04, 0.05, 0.08, 0.09])
-    assert _driven(commands, c, times).tolist() == [True, True, True, False, True, True, False]
+    times = np.array([0.0, 0.01, 0.03, 0.04, 0.05, 0.06, 0.09, 0.1])
+    assert _driven(commands, c, times).tolist() == [False, True, True, True, False, True, True,
+                                                    False]
 
 
 # ---- item 2: whole milliseconds ------------------------------------------------------------
