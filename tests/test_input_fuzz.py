@@ -100,11 +100,12 @@ valid_looking = st.lists(st.tuples(
     st.integers(1, 400), st.sampled_from(MOTORS + SMAS),
     st.sampled_from(["fwd", "rev", "stop", "on", "off"]), st.integers(1, 255)), max_size=30)
 
-pulse_trains = st.builds(
-    lambda on, off, n, channel: [e for k in range(n) for e in (
-        {"t": k * (on + off) / 1000.0, "channel": channel, "action": "fwd"},
-        {"t": (k * (on + off) + on) / 1000.0, "channel": channel, "action": "stop"})],
-    st.integers(1, 60), st.integers(1, 60), st.integers(1, 400), st.sampled_from(MOTORS))
+pulse_trains = st.builds(  # forward ``on`` ms, stop ``off`` ms, from ``phase`` ms on
+    lambda on, off, n, phase, channel: [e for k in range(n) for e in (
+        {"t": (phase + k * (on + off)) / 1000.0, "channel": channel, "action": "fwd"},
+        {"t": (phase + k * (on + off) + on) / 1000.0, "channel": channel, "action": "stop"})],
+    st.integers(1, 60), st.integers(1, 60), st.integers(1, 600), st.integers(0, 49),
+    st.sampled_from(MOTORS))
 
 documents = st.one_of(
     st.builds(_document, st.lists(event, max_size=10), sections),
