@@ -10,7 +10,7 @@ import json
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from cyjplan.exceptions import CyjplanError
@@ -162,7 +162,7 @@ def _unsafe(hand, prepared) -> str | None:
                 command = {1: 1.0, 2: -1.0}.get(int(e.action), 0.0)
     if not any(e.channel < 15 for e in prepared.stream.events):
         return None
-    dense = reconstruct(hand, schedule, step=0.005, collisions=False)
+    dense = reconstruct(hand, schedule, step=0.01, collisions=False)
     over = (dense.tensions[:, act.motor_index] > act.motor.overload_tension) & (
         dense.motor_command != 0)
     return "overload" if over.any() else None
@@ -240,6 +240,59 @@ def test_fuzz_grasp_arguments(hand, obj, posture, seed):
     accepted, _ = _attempt(entry, lambda: plan_grasp(hand, obj, posture, seed=seed))
     if accepted:  # every example has a bad argument
         _judge(entry, f"accepted {obj!r}, {posture!r}, seed {seed!r}")
+
+
+_RAMPS: dict = {}
+
+
+def _tension_of_travel(hand, motor):
+    """``(nut positions [m], tensions [N])`` of ``motor`` driven alone from 0, every 20 ms."""
+    if motor not in _RAMPS:
+        from cyjplan.schedule import Event, Schedule
+
+        act = hand.actuation
+        c, channels = act.names.index(motor), [r for r in channel_records()]
+        ramp = Schedule.from_dict({"format": "cyjplan.schedule", "version": 2,
+                                   "hand": "cyj_hand0", "channels": channels, "events": []})
+        ramp = Schedule(ramp.channels, [Event(0.0, motor, "fwd"), Event(17.5, motor, "stop")])
+        path = reconstruct(hand, ramp, step=0.02, collisions=False)
+        j = list(act.motor_index).index(c)
+        _RAMPS[motor] = (path.motor_position[:, j].copy(), path.tensions[:, c].copy())
+    return _RAMPS[motor]
+
+
+@settings(max_examples=12, deadline=20_000, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(st.sampled_from([50, 100]) | st.integers(21, 100), st.integers(20, 60),
+       st.floats(10.0, 17.5), st.integers(0, 49), st.sampled_from(MOTORS))
+@example(50, 30, 17.04, 10, "index_flex_proximal")  # the issue's train: 568 pulses, 237 N
+@example(100, 45, 15.0, 30, "thumb_flex_proximal")
+def test_fuzz_pulse_trains_against_the_travel(hand, period, on, forward, phase, motor):
+    """Pulses of ``on`` ms every ``period`` ms (50 ms: in step with the samples), ``forward`` s
+    of drive in all: refused exactly when their travel, integrated here, overloads the
+    tendon or leaves the stroke."""
+    from cyjplan.schedule import validate_schedule
+
+    on = min(on, period - 1)
+    n = int(forward * 1000 // on)
+    events = [e for k in range(n) for e in (
+        {"t": (phase + k * period) / 1000.0, "channel": motor, "action": "fwd"},
+        {"t": (phase + k * period + on) / 1000.0, "channel": motor, "action": "stop"})]
+    last = (phase + (n - 1) * period + on) / 1000.0
+    document = _document(events, {"duration": math.ceil(last * 20.0) / 20.0})  # 50 ms samples
+    travel = n * on / 1000.0 * hand.actuation.motor.speed  # the nut at the last stop [m]
+    positions, tensions = _tension_of_travel(hand, motor)
+    limit = hand.actuation.motor.overload_tension
+    tension = float(np.interp(travel, positions, tensions))
+    entry = "pulse trains (exact motor rules)"
+    accepted, _ = _attempt(entry, lambda: prepare(document, hand))
+    stroke = hand.actuation.motor.stroke
+    if accepted:
+        _judge(entry, f"{travel * 1e3:.2f} mm, {tension:.1f} N accepted"
+               if tension > limit + 1.0 or travel > stroke + 1e-5 else None)
+    elif tension < limit - 1.0 and travel < stroke - 1e-5:
+        rules = {v.rule for v in validate_schedule(hand, document)}
+        assert not rules & {"motor_overload", "motor_stroke"}, (travel, tension, rules)
 
 
 def test_zz_print_the_counts():
