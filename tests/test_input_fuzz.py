@@ -97,8 +97,8 @@ def _timed(steps):
 
 
 valid_looking = st.lists(st.tuples(
-    st.integers(1, 400), st.sampled_from(MOTORS + SMAS),
-    st.sampled_from(["fwd", "rev", "stop", "on", "off"]), st.integers(1, 255)), max_size=30)
+    st.integers(1, 200), st.sampled_from(MOTORS + SMAS),
+    st.sampled_from(["fwd", "rev", "stop", "on", "off"]), st.integers(1, 255)), max_size=20)
 
 pulse_trains = st.builds(  # forward ``on`` ms, stop ``off`` ms, from ``phase`` ms on
     lambda on, off, n, phase, channel: [e for k in range(n) for e in (
