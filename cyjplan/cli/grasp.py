@@ -9,13 +9,19 @@ import typer
 from ..exceptions import GraspNotFound
 from .common import console, load_hand, titled_table, write_json
 
+OBJECT = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file.")
+POSTURE = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical.")
+MASS = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object.")
+SCALE = typer.Option(1.0, help="A mesh file's unit in \\[m] (0.001 for mm).")
+"""The arguments and options ``plan`` and ``validate`` share."""
+
 
 def plan(
-    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
-    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    obj: str = OBJECT,
+    posture: str = POSTURE,
     seed: int = typer.Option(0, help="Random seed of the starts."),
-    mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
-    scale: float = typer.Option(1.0, help="A mesh file's unit in \\[m] (0.001 for mm)."),
+    mass: float = MASS,
+    scale: float = SCALE,
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
     json_path: Path | None = typer.Option(None, "--json",
                                           help="Write the grasp as JSON (cyjplan view reads it)."),
@@ -82,11 +88,11 @@ def _save_grasp(hand, target, grasp, path: Path, scale: float | None) -> None:
 
 
 def validate_command(
-    obj: str = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file."),
-    posture: str = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical."),
+    obj: str = OBJECT,
+    posture: str = POSTURE,
     seed: int = typer.Option(0, help="Seed of the grasp's starts and the object's placement."),
-    mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
-    scale: float = typer.Option(1.0, help="A mesh file's unit in \\[m] (0.001 for mm)."),
+    mass: float = MASS,
+    scale: float = SCALE,
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the lifted grasp."),
     video: Path | None = typer.Option(None, "--video", help="MP4 of the run (needs imageio)."),
     json_path: Path | None = typer.Option(None, "--json", help="Write the report as JSON."),
