@@ -39,9 +39,13 @@ Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.sched
   elastic tendons holding the return springs, the antagonists and the joint stops at the
   executed pose. Loads from an object are not in a schedule and are not included (the grasp
   planner's holding analysis and the MuJoCo validation cover them).
-- ``self_collision``: the path the events alone drive passes through the hand itself (any
-  overlap). Nothing in the file excuses it: where the plan says an object stops the digits,
-  the path is reconstructed without the object for this rule.
+- ``self_collision``: the executed path passes through the hand itself (any overlap; nothing
+  in the plan excuses an overlap). Where the plan says an object stops the digits from the
+  squeeze on, the path is reconstructed without the object too: if there the events drive a
+  coordinate further past the claimed stop than a squeeze does (:data:`SQUEEZE_ALLOWANCE`),
+  the claimed object is not a squeeze's, and the rule (with ``antagonists``) is judged on the
+  path without it. A real grasp's schedule run without its object may let the digits meet
+  under the squeeze's pull (at most 40 N a flexor, below the overload); that is allowed.
 
 The motor rules are exact between the samples (:mod:`~cyjplan.schedule.motor_rules`): a
 pulse shorter than the 50 ms sampling is judged by its real travel and tension.
@@ -65,7 +69,7 @@ from ..hand import Hand
 from ..tendons.actuation import Actuation
 from .canonical import on_grid
 from .commands import Commands, sma_states
-from .executed import ExecutedPath, object_stops, reconstruct
+from .executed import ExecutedPath, ObjectStops, object_stops, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
 from .motor_rules import STROKE_TOLERANCE, motor_violations  # noqa: F401 (re-exported)
 from .pins import PIN_MAP
@@ -97,6 +101,11 @@ SMA_STROKE_TOLERANCE = 0.2e-3
 """Slack allowed beyond an SMA's usable stroke [m]: the tendon stretch of holding a joint at
 the end of its range against its return spring (2 N at 35 kN/m is 0.06 mm), with margin."""
 
+
+SQUEEZE_ALLOWANCE = float(np.radians(25.0))
+"""How far past a claimed object's stop [rad] the events may drive a coordinate for the object
+to count as a squeeze's: the motion squeezes at most 20 deg past the contact
+(:data:`cyjplan.motion.grasp_motion.MAX_SQUEEZE`), plus 5 deg of tendon stretch."""
 
 def _as_schedule(value: Any) -> Schedule:
     if isinstance(value, Schedule):
@@ -271,19 +280,32 @@ def _collision_violations(path: ExecutedPath) -> list[Violation]:
     return []
 
 
+def _past_stops(path: ExecutedPath, stops: ObjectStops) -> float:
+    """How far [rad] the path goes past the claimed object's stops, at the most."""
+    after = path.times >= stops.start
+    if not np.any(after):
+        return 0.0
+    q = path.q[after]
+    return float(max(np.max(q - stops.upper), np.max(stops.lower - q), 0.0))
+
+
 def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,
                        actuation: Actuation | None = None) -> list[Violation]:
     """The physical rules (module docstring) a structurally valid schedule breaks.
 
     Where the plan claims an object stops the digits (:func:`object_stops`), the path is
-    reconstructed again without it, and ``self_collision`` and ``antagonists`` are judged on
-    that one too: nothing in the file (the plan, ``meta``) can hold the fingers apart.
+    reconstructed again without it; if the events drive the digits further past the claimed
+    stops than a squeeze does, ``self_collision`` and ``antagonists`` are judged on that path
+    too: a plan cannot hold the fingers apart beyond a squeeze.
     """
     act = actuation or hand.actuation
     path = executed if executed is not None else reconstruct(hand, schedule, act)
     free = path
-    if object_stops(hand, schedule) is not None:
-        free = reconstruct(hand, schedule, act, with_object=False)
+    stops = object_stops(hand, schedule)
+    if stops is not None:
+        without = reconstruct(hand, schedule, act, with_object=False)
+        if _past_stops(without, stops) > SQUEEZE_ALLOWANCE:
+            free = without
     commands = Commands.from_schedule(schedule, act.names)
     antagonists = _antagonist_violations(act, path)
     named = {v.channel for v in antagonists}
