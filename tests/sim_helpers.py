@@ -105,8 +105,8 @@ def rule_schedule(hand, motion, drop_flexors: bool = False):
         "hand": "cyj_hand0",
         "channels": [{"name": c.name, "kind": c.kind, "pins": {}} for c in hand.channels],
         "events": [
-            {"t": t, "channel": c, "action": a, **({"duty": d} if a == "on" else {})}
-            for t, c, a, d in events
+            {"t": round(t, 3), "channel": c, "action": a, **({"duty": d} if a == "on" else {})}
+            for t, c, a, d in events  # on the firmware's 1 ms tick, as the format requires
         ],
         "meta": {},
     }
