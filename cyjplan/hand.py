@@ -75,6 +75,7 @@ class Hand:
         self.upper = self.model.upperPositionLimit.copy()
         self.lower.flags.writeable = False
         self.upper.flags.writeable = False
+        self._q_low, self._q_high = self.lower - Q_MARGIN, self.upper + Q_MARGIN
         self.frame_names: tuple[str, ...] = tuple(
             [link.name for link in spec.links] + list(spec.site_names)
         )
@@ -152,10 +153,10 @@ class Hand:
             raise InvalidInput(f"q must have shape ({self.nq},), got {array.shape}")
         if not np.all(np.isfinite(array)):
             raise InvalidInput(f"q has non-finite values: {array}")
-        outside = (array < self.lower - Q_MARGIN) | (array > self.upper + Q_MARGIN)
+        outside = (array < self._q_low) | (array > self._q_high)
         if np.any(outside):
             i = int(np.flatnonzero(outside)[0])
-            low, high = self.lower[i] - Q_MARGIN, self.upper[i] + Q_MARGIN
+            low, high = self._q_low[i], self._q_high[i]
             raise InvalidInput(f"q[{i}] ({self.q_names[i]}) = {array[i]!r} rad is outside the "
                                f"allowed {low:.3f}..{high:.3f} rad (the joint's range widened "
                                "by 2 pi)")

@@ -37,8 +37,8 @@ def send_command(
     from ..hardware.link import BAUDRATE
     from ..hardware.messages import Telemetry
     from ..hardware.sender import Progress as SendProgress
+    from ..hardware.sender import _send_prepared as run_prepared
     from ..hardware.sender import dry_run_summary, prepare
-    from ..hardware.sender import send as send_schedule
 
     hand = load_hand()
     prepared = prepare(schedule, hand)  # validates: UnsafeSchedule before anything is sent
@@ -59,9 +59,10 @@ def send_command(
         live.update(Group(progress, _telemetry_table(t, names)))
 
     with live:
-        result = send_schedule(prepared.document, port, hand=hand, baudrate=baud or BAUDRATE,
-                               on_progress=on_progress, on_telemetry=on_telemetry,
-                               check_positions=check_positions)
+        # ``prepare`` validated the schedule as it is sent: run that, not a second validation
+        result = run_prepared(prepared, port, baudrate=baud or BAUDRATE,
+                              on_progress=on_progress, on_telemetry=on_telemetry,
+                              check_positions=check_positions)
     console.print(
         f"{result.outcome.name}: {result.executed}/{result.n_events} events in "
         f"{result.wall_time:.1f} s ({result.stats.retransmits} retransmissions, device flags "
