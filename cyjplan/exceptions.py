@@ -301,3 +301,20 @@ class MissingExtra(CyjplanError, ImportError):
         self.needed_by = needed_by
         super().__init__(f"{needed_by} needs the {extra!r} extra: pip install \"cyjplan[{extra}]\""
                          f" (or, from a clone, pip install -e \".[{extra}]\")")
+
+
+class PlanningTimeout(CyjplanError, TimeoutError):
+    """A planning call ran past its ``timeout``.
+
+    Attributes:
+        stage: The stage that was running ("grasp", "motion", "schedule", "mujoco", ...).
+        seconds: The time allowed [s].
+        elapsed: The time spent when it stopped [s].
+    """
+
+    def __init__(self, stage: str, seconds: float, elapsed: float):
+        self.stage = stage
+        self.seconds = seconds
+        self.elapsed = elapsed
+        super().__init__(f"{stage} ran past its {seconds:.3g} s timeout (stopped after "
+                         f"{elapsed:.3g} s)")

@@ -24,7 +24,7 @@ MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 80
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("exceptions", "paths", "units", "generated"),
+    ("exceptions", "paths", "units", "generated", "deadline"),
     ("model", "actuators", "objects", "taxonomy"),
     ("tendons",),
     ("hand",),
