@@ -53,6 +53,12 @@ def rotation_angle(R: np.ndarray) -> float:
     return float(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
 
 
+def pose_change(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:
+    """Translation [m] and rotation angle [rad] from pose ``before`` to ``after`` (4x4)."""
+    return (float(np.linalg.norm(after[:3, 3] - before[:3, 3])),
+            rotation_angle(before[:3, :3].T @ after[:3, :3]))
+
+
 def gravity_test(scene: Scene, data: Any, player: Player, recorder: Recorder,
                  frames: VideoFrames | None, start: float,
                  required: tuple[bool, ...]) -> tuple[DirectionResult, ...]:
@@ -104,9 +110,7 @@ def _one_direction(scene: Scene, data: Any, player: Player, recorder: Recorder,
 
     reached = run_until(scene, data, player, None, start, start + settings.test_time, recorder,
                         frames, watch)
-    moved = scene.object_in_palm(data)
-    displacement = float(np.linalg.norm(moved[:3, 3] - reference[:3, 3]))
-    rotation = rotation_angle(reference[:3, :3].T @ moved[:3, :3])
+    displacement, rotation = pose_change(reference, scene.object_in_palm(data))
     passed = displacement < settings.max_displacement and rotation < settings.max_rotation
     return DirectionResult(direction, displacement, rotation, peak[0], reached - start, passed,
                            needed)

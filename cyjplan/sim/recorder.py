@@ -73,6 +73,8 @@ class Recorder:
         self.samples = np.full((len(sample_times), len(scene.hand.joint_names)), np.nan)
         self.next_sample = 0
         self.peak_height = -math.inf  # the object's highest position [m] (world z)
+        self.dropped = False  # the object lay on the floor after the hold
+        self.settled = (0.0, 0.0)  # its move in the settle [m], [rad]
 
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""

@@ -68,6 +68,10 @@ class SimReport:
         real_time_factor: ``simulated_time / wall_time``.
         seed: The seed of the object's placement noise.
         failure: Why it failed, in words (``""`` on success).
+        dropped: The object lay on the floor (under every support) after the hold: the hand
+            dropped it or knocked it off its support.
+        settle_shift: How far the object moved while it settled on its support before the
+            schedule started, from where the plan put it: (translation [m], rotation [rad]).
     """
 
     object: str
@@ -92,6 +96,8 @@ class SimReport:
     real_time_factor: float
     seed: int
     failure: str = ""
+    dropped: bool = False
+    settle_shift: tuple[float, float] = (0.0, 0.0)
     extra: Mapping[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -164,7 +170,8 @@ def direction_name(direction: Sequence[float]) -> str:
 
 
 def failure_reason(lifted: bool, lift_height: float, risen: float, min_lift: float,
-                   support: str, slipped: Sequence[DirectionResult]) -> str:
+                   support: str, slipped: Sequence[DirectionResult],
+                   dropped: bool = False, unsettled: tuple[float, float] | None = None) -> str:
     """Why a run failed, in words (``""`` when it did not).
 
     Args:
@@ -174,10 +181,29 @@ def failure_reason(lifted: bool, lift_height: float, risen: float, min_lift: flo
         min_lift: The rise that counts as lifted [m].
         support: What it stood on (``Support.kind``).
         slipped: The required directions that failed.
+        dropped: The object lay on the floor after the hold.
+        unsettled: How far (translation [m], rotation [rad]) the object moved while it
+            settled, when more than allowed: the plan was for a pose it does not rest in
+            (said first).
     """
+    cause = _failure(lifted, lift_height, risen, min_lift, support, slipped, dropped)
+    if cause and unsettled is not None:
+        shift, turn = unsettled
+        return (f"not at rest where planned (it moved {shift * 1e3:.0f} mm, "
+                f"{math.degrees(turn):.0f} deg on the {support} before the grasp: its mesh pose "
+                f"is not a stable one; stand it on a face, z up), then {cause}")
+    return cause
+
+
+def _failure(lifted: bool, lift_height: float, risen: float, min_lift: float,
+             support: str, slipped: Sequence[DirectionResult], dropped: bool) -> str:
+    """:func:`failure_reason` without the settle."""
     if not lifted and risen >= 0.01:
-        return (f"lost during the lift (rose to {risen * 1e3:.0f} mm, ended at "
-                f"{max(lift_height, -1.0) * 1e3:.0f} mm of {min_lift * 1e3:.0f})")
+        end = "dropped to the floor" if dropped else \
+            f"ended at {max(lift_height, -1.0) * 1e3:.0f} mm of {min_lift * 1e3:.0f}"
+        return f"lost during the lift (rose to {risen * 1e3:.0f} mm, {end})"
+    if not lifted and dropped:
+        return f"not lifted (knocked off the {support}: dropped to the floor)"
     if not lifted and lift_height < -0.05:
         return f"not lifted (knocked off the {support})"
     if not lifted:

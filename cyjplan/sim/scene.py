@@ -14,7 +14,9 @@ through ``mujoco.MjSpec``:
 - **the actuators**, one per channel on its tendon (:mod:`cyjplan.sim.tendon_actuators`);
 - **the object**, a free body (:mod:`cyjplan.sim.object_body`);
 - **its support**, the planner's (:mod:`cyjplan.sim.support_geoms`), or for an object put
-  on the palm the equality ``object_hold`` until the hand is under it (:func:`release`).
+  on the palm the equality ``object_hold`` until the hand is under it (:func:`release`);
+- **the floor**, a plane a post's height below the support's top, under every support: an
+  object dropped or knocked off lands there and is reported as dropped.
 
 **Joint friction** [design]: the flexion joints and the thumb's CMC ab/ad (held by two SMA
 modules that are both slack when cold) have a dry friction of
@@ -45,7 +47,7 @@ from ..objects import GraspObject
 from .object_body import add_object, add_object_hold, noisy_pose, object_friction
 from .pose import body_pose, pose_to_pos_quat
 from .settings import STANDARD_GRAVITY, SimSettings
-from .support_geoms import add_support
+from .support_geoms import add_floor, add_support
 from .tendon_actuators import add_tendon_actuators
 
 __all__ = ["Scene", "SimSettings", "body_pose", "build_scene", "pose_to_pos_quat", "release",
@@ -78,6 +80,7 @@ class Scene:
         hand_geoms: Geom ids of the hand.
         object_geoms: Geom ids of the object.
         table_geom: Geom id of the table top, or -1.
+        floor_geom: Geom id of the floor (under every support).
     """
 
     model: Any
@@ -100,6 +103,7 @@ class Scene:
     hand_geoms: np.ndarray = field(repr=False)
     object_geoms: np.ndarray = field(repr=False)
     table_geom: int = -1
+    floor_geom: int = -1
 
     def new_data(self, q: np.ndarray, wrist: np.ndarray,
                  motor_positions: np.ndarray | None = None) -> Any:
@@ -201,6 +205,7 @@ def build_scene(
     if support.kind == "hand":
         # placed onto the palm: held where it starts until the hand is under it
         add_object_hold(spec)
+    add_floor(spec, support, object_friction(obj))
     _set_joint_friction(spec, hand, settings)
     zero = add_tendon_actuators(spec, hand, settings)
     try:
@@ -281,4 +286,5 @@ def _indexed(model: Any, hand: Hand, obj: GraspObject, settings: SimSettings,
         actuators=actuators, tendons=tendons, motor=motor, zero_lengths=zero, limits=limits,
         hand_geoms=hand_geoms, object_geoms=object_geoms,
         table_geom=model.geom("table").id if has_table else -1,
+        floor_geom=model.geom("floor").id,
     )

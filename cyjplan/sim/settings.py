@@ -43,6 +43,11 @@ class SimSettings:
         max_displacement: Largest object displacement relative to the hand that passes, [m].
         max_rotation: Largest object rotation relative to the hand that passes, in [rad].
         min_lift: Smallest rise of the object with the hand's lift that counts as lifted, [m].
+        max_settle_shift: Largest move of the object while it settles on its support, from
+            where the plan put it (translation [m], rotation [rad]), that is not reported as
+            "not at rest where planned" (a mesh whose pose in its file is not a stable one
+            on the table topples in the settle, and the plan is then for an object that is
+            not there).
         placement_noise: Standard deviations of the object's starting pose (translation [m],
             rotation [rad]): a real setup never places the object exactly; drawn from
             ``seed``.
@@ -66,6 +71,7 @@ class SimSettings:
     max_displacement: float = 0.02
     max_rotation: float = math.radians(15.0)
     min_lift: float = 0.08
+    max_settle_shift: tuple[float, float] = (0.003, math.radians(3.0))
     placement_noise: tuple[float, float] = (0.001, math.radians(1.0))
     burn_motors: bool = True
 
@@ -82,6 +88,9 @@ class SimSettings:
             raise InvalidInput("SimSettings.control_period must be >= timestep")
         if self.solver_iterations < 1:
             raise InvalidInput("SimSettings.solver_iterations must be >= 1")
+        if len(self.max_settle_shift) != 2 or not min(self.max_settle_shift) > 0.0:
+            raise InvalidInput("SimSettings.max_settle_shift is (translation [m], rotation "
+                               "[rad]) with both > 0")
         if len(self.placement_noise) != 2 or min(self.placement_noise) < 0.0:
             raise InvalidInput("SimSettings.placement_noise is (translation [m], rotation [rad])"
                                " with both >= 0")

@@ -3,7 +3,10 @@
 The planner's support (:func:`cyjplan.grasp.support.support_of`): a table (a box whose top is
 the object's lowest point), a post (with three studs for a ball), a pen cup (smooth walls,
 friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an object put on the
-palm (:func:`cyjplan.sim.object_body.add_object_hold`).
+palm (:func:`cyjplan.sim.object_body.add_object_hold`). Under every one of them, and under
+nothing, lies the **floor** (:func:`add_floor`, the world geom ``floor``,
+:data:`FLOOR_DEPTH` below the support's top), so an object the hand drops or knocks off lands
+somewhere and is reported as dropped (:func:`on_floor`) rather than falling for ever.
 
 Units: [m].
 """
@@ -22,6 +25,39 @@ TABLE_SIZE = (0.6, 0.6, 0.02)
 HOLDER_STAVES = 16  # boxes around a holder's tube
 HOLDER_FRICTION = 0.3  # a smooth plastic pen cup: its walls' friction overrides the object's
 COLOR = [0.55, 0.45, 0.35, 1.0]  # RGBA of the supports
+FLOOR_DEPTH = STAND_HEIGHT
+"""Depth [m] of the floor below the support's top (the object's lowest point): a post's
+foot."""
+FLOOR_COLOR = [0.35, 0.35, 0.38, 1.0]
+
+
+def add_floor(spec: Any, support: Support, friction: list[float]) -> None:
+    """The floor: a plane (world geom ``floor``) :data:`FLOOR_DEPTH` below ``support.top``.
+
+    Args:
+        spec: The ``mujoco.MjSpec`` of the scene.
+        support: The object's support (any kind, ``"hand"`` too).
+        friction: MuJoCo's friction triple (the object's).
+    """
+    import mujoco
+
+    spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2.0, 2.0, 0.05],
+        pos=[0.0, 0.0, support.top - FLOOR_DEPTH], friction=friction, condim=3,
+        rgba=FLOOR_COLOR)
+
+
+def on_floor(model: Any, data: Any, body: int) -> bool:
+    """Whether ``body`` (the object) touches the world geom ``floor``: it was dropped."""
+    floor = model.geom("floor").id
+    ncon = data.ncon
+    if not ncon:
+        return False
+    geoms = np.asarray(data.contact.geom[:ncon])
+    bodies = np.asarray(model.geom_bodyid)[geoms]
+    touching = ((geoms[:, 0] == floor) & (bodies[:, 1] == body)) | \
+        ((geoms[:, 1] == floor) & (bodies[:, 0] == body))
+    return bool(np.any(touching))
 
 
 def add_support(spec: Any, support: Support, friction: list[float]) -> None:

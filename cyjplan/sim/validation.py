@@ -3,7 +3,10 @@ r"""``validate``: play a schedule open loop in MuJoCo, lift, hold, and test the 
 The run (all on one simulated clock, the schedule's):
 
 1. **settle**: the object rests on the table for :attr:`SimSettings.settle_time`, the hand
-   open at the start of the wrist path;
+   open at the start of the wrist path (``SimReport.settle_shift``: how far it moved there
+   from where the plan put it; beyond :attr:`SimSettings.max_settle_shift` a failure says
+   first that the object was not at rest where planned: a mesh whose file pose is not a
+   stable one topples);
 2. **play**: the schedule's events drive the actuators (:mod:`cyjplan.sim.actuation`) while
    the mount follows the trajectory's wrist path (the trajectory must be on the schedule's
    clock: the compiler's re-timed trajectory), including its lift;
@@ -25,7 +28,8 @@ world :math:`-z`. The six results are reported either way (:class:`SimReport`). 
 prehensile grasp's rise is that of its object's origin; a non-prehensile one's, that of the
 object's mesh vertex nearest the palm centre where the plan starts to lift
 (:mod:`cyjplan.sim.lift`). Every direction is measured from where the object is after the
-hold.
+hold. An object on the floor after the hold (under every support) was **dropped**
+(``SimReport.dropped``).
 
 Units: [m], [rad], [s], [N].
 """
@@ -49,12 +53,13 @@ from ..objects import GraspObject, load
 from ..schedule.format import Schedule
 from ..taxonomy import posture as get_posture
 from .actuation import Player, schedule_document, schedule_events
-from .gravity_test import gravity_test, required_directions
+from .gravity_test import gravity_test, pose_change, required_directions
 from .lift import lift_height, lift_point
 from .recorder import FREE_PHASES, Recorder
 from .report import DirectionResult, SimReport, failure_reason
 from .scene import Scene, SimSettings, body_pose, build_scene, release
 from .stepping import run_until
+from .support_geoms import on_floor
 from .wrist_path import WristPath
 
 if TYPE_CHECKING:  # the camera imports the renderer: only when a picture is made
@@ -197,11 +202,13 @@ def validate(
     # 1. settle (before the schedule's clock starts): every actuator holds at its zero
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None, frames)
     rest = body_pose(data, scene.object_body)
+    settled = pose_change(scene.object_pose, rest)
     # 2. play, 3. hold
     recorder = Recorder(scene, plan, trace)
     t = _play_and_hold(scene, data, player, plan, recorder, frames, support)
     height = lift_height(rest, body_pose(data, scene.object_body),
                          lift_point(hand, obj, posture, plan.wrist, plan.phases, rest))
+    recorder.dropped = on_floor(scene.model, data, scene.object_body)
     if render is not None:
         from .camera import render_scene
 
@@ -213,6 +220,7 @@ def validate(
                                   required_directions(posture))
     if frames is not None:
         frames.save()
+    recorder.settled = settled
     return _report(scene, player, recorder, plan, posture, directions, height, rest, support,
                    seed, t, started)
 
@@ -264,6 +272,9 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
     names = [c.name for c in hand.channels]
     peaks = {names[i]: float(player.state.peak_temperature[i]) for i in player.sma_index}
     failed = [r for r in directions if r.required and not r.passed]
+    settled = recorder.settled
+    unsettled = settled if (settled[0] > settings.max_settle_shift[0]
+                            or settled[1] > settings.max_settle_shift[1]) else None
     wall = time.perf_counter() - started
     return SimReport(
         object=scene.obj.name,
@@ -288,7 +299,10 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
         wall_time=wall,
         real_time_factor=simulated / wall if wall > 0 else math.inf,
         seed=seed,
-        failure=failure_reason(lifted, height, risen, settings.min_lift, support.kind, failed),
+        failure=failure_reason(lifted, height, risen, settings.min_lift, support.kind, failed,
+                               recorder.dropped, unsettled),
+        dropped=recorder.dropped,
+        settle_shift=settled,
         extra={"trace": {k: np.array(v) for k, v in recorder.trace.items()}}
         if recorder.trace is not None else {},
     )
