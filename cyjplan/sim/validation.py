@@ -202,9 +202,9 @@ def validate(
     # 1. settle (before the schedule's clock starts): every actuator holds at its zero
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None, frames)
     rest = body_pose(data, scene.object_body)
-    settled = pose_change(scene.object_pose, rest)
     # 2. play, 3. hold
     recorder = Recorder(scene, plan, trace)
+    recorder.settled = pose_change(scene.object_pose, rest)
     t = _play_and_hold(scene, data, player, plan, recorder, frames, support)
     height = lift_height(rest, body_pose(data, scene.object_body),
                          lift_point(hand, obj, posture, plan.wrist, plan.phases, rest))
@@ -220,7 +220,6 @@ def validate(
                                   required_directions(posture))
     if frames is not None:
         frames.save()
-    recorder.settled = settled
     return _report(scene, player, recorder, plan, posture, directions, height, rest, support,
                    seed, t, started)
 
