@@ -13,7 +13,14 @@ Two stages, each over a process pool of ``--jobs`` workers (2 cores on the proje
    over that run's wall time, scene building included).
 
 Prints one row per grasp (outcome and cause, simulated time, wall time, real-time factor),
-then the median and p95 real-time factor and both stages' wall times.
+then the median and p95 of the per-run validation time and real-time factor (p95: the slowest
+5 %), the overall real-time factor (all simulated time over all validation wall time) and both
+stages' wall times.
+
+``--baseline DIR`` also validates every schedule with the cyjplan source tree in ``DIR``
+(another revision: ``git archive REV | tar -x -C DIR``), alternating the two trees run by
+run (one worker each, so that both see the same load), and prints both rows, the same
+statistics for each and the ratios: the before/after figure on a shared machine.
 
 ``--rule`` plays, instead of the compiler's schedule, the simple-rule schedule of
 ``tests/sim_helpers.py`` (motors at full speed to each sample, a fixed 1.2 mm squeeze
@@ -23,7 +30,8 @@ refuses a motion, and shows what a firmer squeeze does. Its rows are not the pip
 ``--quick`` plans and validates one grasp (three-finger pinch of the 40 mm sphere) in a
 fresh temporary cache, removed after.
 
-Run: ``nice python benchmarks/bench_sim.py [--jobs 2] [--cache DIR] [--quick]``
+Run: ``nice python benchmarks/bench_sim.py [--jobs 2] [--cache DIR] [--quick]
+[--baseline DIR] [--repeat N]``
 """
 
 from __future__ import annotations
@@ -120,6 +128,23 @@ def _validate(args: tuple[str, str, int, bool]) -> dict:
     }
 
 
+def _use_tree(tree: str) -> None:
+    """Worker initializer: import cyjplan from the source tree ``tree`` (baseline runs)."""
+    import sys
+
+    sys.path.insert(0, tree)
+
+
+def stats(rows: list[dict]) -> str:
+    """Median and p95 of the validation time, the real-time factors, in one line."""
+    wall = np.array([r["wall"] for r in rows])
+    rtf = np.array([r["rtf"] for r in rows])
+    overall = sum(r["simulated"] for r in rows) / wall.sum()
+    return (f"validation time median {np.median(wall):.2f} s, p95 {np.percentile(wall, 95):.2f}"
+            f" s; real-time factor median {np.median(rtf):.1f}, p95 (slowest 5 %) "
+            f"{np.percentile(rtf, 5):.1f}, overall {overall:.1f}")
+
+
 QUICK_POSTURE = "schlesinger/three-finger-pinch"
 
 
@@ -143,6 +168,10 @@ def main() -> None:
     parser.add_argument("--json", help="Write the rows as JSON.")
     parser.add_argument("--rule", action="store_true",
                         help="Play the simple-rule schedule instead of the compiler's.")
+    parser.add_argument("--baseline", help="Also validate with the cyjplan source tree in "
+                        "this folder, alternating run by run, and print the ratios.")
+    parser.add_argument("--repeat", type=int, default=1, help="Validate each schedule this "
+                        "many times (more samples for the timing statistics).")
     parser.add_argument("--quick", action="store_true",
                         help=f"Only {QUICK_POSTURE}, one process, a fresh temporary cache.")
     args = parser.parse_args()
@@ -179,11 +208,56 @@ def run(args: argparse.Namespace) -> None:
                     failed[posture_id] = error
     plan_wall = time.perf_counter() - started
     ready = [(i, args.cache, args.seed, args.rule) for i in ids if i not in failed]
+    if args.baseline:
+        _compare(args, ready)
+        return
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        rows = list(pool.map(_validate, ready))
+        rows = list(pool.map(_validate, ready * args.repeat))
     wall = time.perf_counter() - started
+    _print_rows(ids, failed, rows[:len(ready)], args)
+    print(stats(rows))
+    print(f"wall time, {args.jobs} processes: validation of {len(rows)} grasps {wall:.1f} s; "
+          f"planning {plan_wall:.1f} s ({len(todo)} planned, the rest cached)")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"rows": rows, "failed": failed,
+                                               "wall": wall, "plan_wall": plan_wall}, indent=2))
 
+
+def _compare(args: argparse.Namespace, ready: list) -> None:
+    """Each schedule validated by this tree and the baseline's, alternating; both rows."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+    current: list[dict] = []
+    baseline: list[dict] = []
+    with ProcessPoolExecutor(1, mp_context=context) as mine, \
+            ProcessPoolExecutor(1, mp_context=context, initializer=_use_tree,
+                                initargs=(str(Path(args.baseline).resolve()),)) as theirs:
+        for k, task in enumerate(ready * args.repeat):
+            order = [(mine, current), (theirs, baseline)]
+            for pool, rows in (order if k % 2 == 0 else order[::-1]):
+                rows.append(pool.submit(_validate, task).result())
+    print(f"{'posture':34s} {'':9s} {'result':8s} {'sim [s]':>7s} {'wall [s]':>8s} "
+          f"{'RTF':>5s}  cause")
+    for a, b in zip(current, baseline, strict=True):
+        for label, r in (("this", a), ("baseline", b)):
+            print(f"{r['posture']:34s} {label:9s} {'ok' if r['success'] else 'FAIL':8s} "
+                  f"{r['simulated']:7.1f} {r['wall']:8.2f} {r['rtf']:5.1f}  {r['failure']}")
+    print(f"this tree: {stats(current)}")
+    print(f"baseline:  {stats(baseline)}")
+    ratio = sum(r["wall"] for r in baseline) / sum(r["wall"] for r in current)
+    same = sum(a["success"] == b["success"] and a["failure"] == b["failure"]
+               for a, b in zip(current, baseline, strict=True))
+    print(f"validation time, baseline over this tree: {ratio:.2f}x; same verdict and cause "
+          f"in {same}/{len(current)} runs")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"this": current, "baseline": baseline},
+                                              indent=2))
+
+
+def _print_rows(ids: list[str], failed: dict[str, str], rows: list[dict],
+                args: argparse.Namespace) -> None:
     print(f"{'posture':34s} {'object':14s} {'result':8s} {'sim [s]':>7s} {'wall [s]':>8s} "
           f"{'RTF':>5s}  cause")
     by_id = {r["posture"]: r for r in rows}
@@ -195,18 +269,9 @@ def run(args: argparse.Namespace) -> None:
         r = by_id[posture_id]
         print(f"{posture_id:34s} {r['object']:14s} {'ok' if r['success'] else 'FAIL':8s} "
               f"{r['simulated']:7.1f} {r['wall']:8.2f} {r['rtf']:5.1f}  {r['failure']}")
-    rtf = np.array([r["rtf"] for r in rows])
     success = sum(r["success"] for r in rows)
     kind = "simple-rule schedules (not the pipeline)" if args.rule else "compiled schedules"
     print(f"\nsuccess {success}/{len(ids)} ({kind})")
-    if len(rtf):
-        print(f"real-time factor: median {np.median(rtf):.1f}, p95 (slowest 5 %) "
-              f"{np.percentile(rtf, 5):.1f}, min {rtf.min():.1f}")
-    print(f"wall time, {args.jobs} processes: validation of {len(rows)} grasps {wall:.1f} s; "
-          f"planning {plan_wall:.1f} s ({len(todo)} planned, the rest cached)")
-    if args.json:
-        Path(args.json).write_text(json.dumps({"rows": rows, "failed": failed,
-                                               "wall": wall, "plan_wall": plan_wall}, indent=2))
 
 
 if __name__ == "__main__":

@@ -190,6 +190,8 @@ class Player:
         self.strokes = np.array([c.stroke for c in scene.hand.channels])
         self.sma_index: list[int] = [int(i) for i in np.flatnonzero(~scene.motor)]
         self.motor_index = np.flatnonzero(scene.motor)
+        self._actadr = np.array(scene.model.actuator_actadr[scene.actuators])
+        self._sma_forces: dict[int, tuple[SmaState, float, float]] = {}  # per module state
         cold = initial_state(self.sma_params)
         self.state = _State(
             time=0.0,
@@ -267,26 +269,41 @@ class Player:
         k = scene.settings.tendon_stiffness
         lengths = data.ten_length[scene.tendons[self.sma_index]]
         for j, i in enumerate(self.sma_index):
-            module = state.sma[i]
+            force, contraction = self._sma_force(i)
             zero = scene.zero_lengths[i]
-            force = min(max_tension(self.sma_params, module), scene.limits[i])
             actuator = scene.actuators[i]
             if lengths[j] > zero + force / k:  # the wire gave way: the end stop holds
                 model.actuator_forcerange[actuator, 0] = -scene.limits[i]
             else:
-                target[i] = zero - max(stroke(self.sma_params, module), 0.0)
+                target[i] = zero - contraction
                 model.actuator_forcerange[actuator, 0] = -force
-        current = data.act[model.actuator_actadr[scene.actuators]]
+        current = data.act[self._actadr]
         data.ctrl[scene.actuators] = (target - current) / self.period
+
+    def _sma_force(self, i: int) -> tuple[float, float]:
+        """SMA channel ``i``'s tension limit [N] and contraction [m] (>= 0) in its state.
+
+        Computed once per module state (an unpowered cold module keeps its state object).
+        """
+        module = self.state.sma[i]
+        cached = self._sma_forces.get(i)
+        if cached is not None and cached[0] is module:
+            return cached[1], cached[2]
+        force = min(max_tension(self.sma_params, module), self.scene.limits[i])
+        contraction = max(stroke(self.sma_params, module), 0.0)
+        self._sma_forces[i] = (module, force, contraction)
+        return force, contraction
 
     def check_overload(self, data: Any) -> None:
         """Burn every motor that is driven while its tendon is at the overload limit."""
         if not self.scene.settings.burn_motors:
             return
         state = self.state
+        driven = self.scene.motor & (state.command != 0) & ~state.burned
+        if not driven.any():
+            return
         tensions = -np.asarray(data.actuator_force[self.scene.actuators])
-        at_limit = tensions >= SATURATION * self.scene.limits
-        burning = self.scene.motor & at_limit & (state.command != 0) & ~state.burned
+        burning = driven & (tensions >= SATURATION * self.scene.limits)
         if np.any(burning):
             state.burned |= burning
             state.stopped_at_limit |= burning

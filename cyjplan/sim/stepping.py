@@ -44,8 +44,9 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
         if player is not None:
             player.control(data)
         if wrist is not None and wrist.moving(t, t + period):
+            positions, quaternions = wrist.at_many(t + settings.timestep * np.arange(1, steps + 1))
             for k in range(steps):
-                _put_mount(scene, data, *wrist.at(t + (k + 1) * settings.timestep))
+                _put_mount(scene, data, positions[k], quaternions[k])
                 mujoco.mj_step(model, data)
         elif wrist is not None:
             _put_mount(scene, data, *wrist.at(t + period))

@@ -57,7 +57,8 @@ from .gravity_test import gravity_test, pose_change, required_directions
 from .lift import lift_height, lift_point
 from .recorder import FREE_PHASES, Recorder
 from .report import DirectionResult, SimReport, failure_reason
-from .scene import Scene, SimSettings, body_pose, build_scene, release
+from .scene import Scene, SimSettings, body_pose, release
+from .scene_cache import scene_for
 from .stepping import run_until
 from .support_geoms import on_floor
 from .wrist_path import WristPath
@@ -194,12 +195,13 @@ def validate(
     events = schedule_events(hand, schedule)
     plan = _plan(hand, schedule, trajectory)
     support = support_of(obj, posture)
-    scene = build_scene(hand, obj, settings, seed=seed, object_mass=object_mass,
-                        support=support)
+    scene = scene_for(hand, obj, settings, seed, object_mass, support)
     player = Player(scene, events, initial=_initial_positions(hand, schedule))
     data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
     frames = _video(scene, video) if video is not None else None
-    # 1. settle (before the schedule's clock starts): every actuator holds at its zero
+    # 1. settle (before the schedule's clock starts): every actuator holds at its zero;
+    # nothing holds the object, so no noslip pass until the hand touches it
+    scene.model.opt.noslip_iterations = 0
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None, frames)
     rest = body_pose(data, scene.object_body)
     # 2. play, 3. hold
@@ -236,15 +238,23 @@ def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorde
     """Play the schedule with the wrist on its path, then hold; returns the time reached [s].
 
     An object placed onto the hand is let go once the hand is under it (the end of the free
-    phases).
+    phases). MuJoCo's noslip pass is off until the hand first touches the object (a tick of
+    the free phases with a hand-object contact: it holds nothing before).
     """
     path = WristPath(plan.times, plan.wrist)
     end = max(float(plan.times[-1]), player.end)
-    t = 0.0
+    arrived = float(max((plan.times[i] for i, p in enumerate(plan.phases)
+                         if p.phase in FREE_PHASES), default=0.0))
+    model, noslip = scene.model, scene.settings.noslip_iterations
+    # MuJoCo's noslip pass (a quarter of a step) only matters where the hand holds the object
+    model.opt.noslip_iterations = 0
+    try:
+        t = run_until(scene, data, player, path, 0.0, arrived, recorder, frames,
+                      lambda _t: recorder.touching)
+    finally:
+        model.opt.noslip_iterations = noslip
     if support.kind == "hand":
-        arrived = [plan.times[i] for i, p in enumerate(plan.phases) if p.phase in FREE_PHASES]
-        t = run_until(scene, data, player, path, 0.0, float(max(arrived, default=0.0)),
-                      recorder, frames)
+        t = run_until(scene, data, player, path, t, arrived, recorder, frames)
         release(scene, data)
     return run_until(scene, data, player, path, t, end + scene.settings.hold_time, recorder,
                      frames)

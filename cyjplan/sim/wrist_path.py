@@ -61,3 +61,23 @@ class WristPath:
             quaternion = (math.sin((1 - s) * angle) * q0 + math.sin(s * angle) * q1) / math.sin(
                 angle)
         return position, quaternion / np.linalg.norm(quaternion)
+
+    def at_many(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`at` for many times [s] at once: positions (k, 3) [m], quaternions (k, 4)."""
+        t = np.clip(np.asarray(times, dtype=float), self.times[0], self.times[-1])
+        last = len(self.times) - 1
+        i = np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, max(last - 1, 0))
+        j = np.minimum(i + 1, last)
+        span = self.times[j] - self.times[i]
+        s = np.where(span > 0.0, (t - self.times[i]) / np.where(span > 0.0, span, 1.0), 1.0)
+        s = s[:, None]
+        positions = (1.0 - s) * self.positions[i] + s * self.positions[j]
+        q0, q1 = self.quaternions[i], self.quaternions[j]
+        dot = np.clip(np.sum(q0 * q1, axis=1), -1.0, 1.0)[:, None]
+        angle = np.arccos(dot)
+        sine = np.sin(angle)
+        near = dot > 0.9995
+        w0 = np.where(near, 1.0 - s, np.sin((1.0 - s) * angle) / np.where(near, 1.0, sine))
+        w1 = np.where(near, s, np.sin(s * angle) / np.where(near, 1.0, sine))
+        quaternions = w0 * q0 + w1 * q1
+        return positions, quaternions / np.linalg.norm(quaternions, axis=1, keepdims=True)
