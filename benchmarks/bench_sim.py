@@ -14,8 +14,9 @@ Two stages, each over a process pool of ``--jobs`` workers (2 cores on the proje
 
 Prints one row per grasp (outcome and cause, simulated time, wall time, real-time factor),
 then the median and p95 of the per-run validation time and real-time factor (p95: the slowest
-5 %), the overall real-time factor (all simulated time over all validation wall time) and both
-stages' wall times.
+5 %), the overall real-time factor (all simulated time over all validation wall time), the
+same over the process's CPU time (the figure that holds on a loaded machine) and both stages'
+wall times.
 
 ``--baseline DIR`` also validates every schedule with the cyjplan source tree in ``DIR``
 (another revision: ``git archive REV | tar -x -C DIR``), alternating the two trees run by
@@ -117,12 +118,15 @@ def _validate(args: tuple[str, str, int, bool]) -> dict:
                                         for k, v in saved.items()})
     else:
         schedule = Schedule.load(_path(cache, posture_id))
-    report = validate(_hand(), template.object, schedule, trajectory, posture=template,
+    hand = _hand()
+    cpu = time.process_time()
+    report = validate(hand, template.object, schedule, trajectory, posture=template,
                       seed=seed)
+    cpu = time.process_time() - cpu
     return {
         "posture": posture_id, "object": template.object, "success": report.success,
         "failure": report.failure, "simulated": report.simulated_time,
-        "wall": report.wall_time, "rtf": report.real_time_factor,
+        "wall": report.wall_time, "rtf": report.real_time_factor, "cpu": cpu,
         "penetration": report.max_penetration, "burned": report.burned_motors,
         "directions": [d.passed for d in report.directions],
     }
@@ -139,10 +143,12 @@ def stats(rows: list[dict]) -> str:
     """Median and p95 of the validation time, the real-time factors, in one line."""
     wall = np.array([r["wall"] for r in rows])
     rtf = np.array([r["rtf"] for r in rows])
-    overall = sum(r["simulated"] for r in rows) / wall.sum()
+    cpu = np.array([r["cpu"] for r in rows])
+    simulated = sum(r["simulated"] for r in rows)
     return (f"validation time median {np.median(wall):.2f} s, p95 {np.percentile(wall, 95):.2f}"
             f" s; real-time factor median {np.median(rtf):.1f}, p95 (slowest 5 %) "
-            f"{np.percentile(rtf, 5):.1f}, overall {overall:.1f}")
+            f"{np.percentile(rtf, 5):.1f}, overall {simulated / wall.sum():.1f}; CPU time "
+            f"median {np.median(cpu):.2f} s, simulated over CPU time {simulated / cpu.sum():.1f}")
 
 
 QUICK_POSTURE = "schlesinger/three-finger-pinch"
@@ -247,10 +253,11 @@ def _compare(args: argparse.Namespace, ready: list) -> None:
     print(f"this tree: {stats(current)}")
     print(f"baseline:  {stats(baseline)}")
     ratio = sum(r["wall"] for r in baseline) / sum(r["wall"] for r in current)
+    cpu_ratio = sum(r["cpu"] for r in baseline) / sum(r["cpu"] for r in current)
     same = sum(a["success"] == b["success"] and a["failure"] == b["failure"]
                for a, b in zip(current, baseline, strict=True))
-    print(f"validation time, baseline over this tree: {ratio:.2f}x; same verdict and cause "
-          f"in {same}/{len(current)} runs")
+    print(f"validation time, baseline over this tree: wall {ratio:.2f}x, CPU {cpu_ratio:.2f}x; "
+          f"same verdict and cause in {same}/{len(current)} runs")
     if args.json:
         Path(args.json).write_text(json.dumps({"this": current, "baseline": baseline},
                                               indent=2))

@@ -191,7 +191,11 @@ class Player:
         self.sma_index: list[int] = [int(i) for i in np.flatnonzero(~scene.motor)]
         self.motor_index = np.flatnonzero(scene.motor)
         self._actadr = np.array(scene.model.actuator_actadr[scene.actuators])
-        self._sma_forces: dict[int, tuple[SmaState, float, float]] = {}  # per module state
+        self._sma = np.array(self.sma_index, dtype=int)
+        count = len(self.sma_index)
+        # the module states the limits were computed for, the limits [N], contractions [m]
+        self._sma_known: tuple[list[SmaState | None], np.ndarray, np.ndarray] = (
+            [None] * count, np.zeros(count), np.zeros(count))
         cold = initial_state(self.sma_params)
         self.state = _State(
             time=0.0,
@@ -267,38 +271,39 @@ class Player:
         target = np.array(scene.zero_lengths)
         target[self.motor_index] -= state.position[self.motor_index]
         k = scene.settings.tendon_stiffness
-        lengths = data.ten_length[scene.tendons[self.sma_index]]
-        for j, i in enumerate(self.sma_index):
-            force, contraction = self._sma_force(i)
-            zero = scene.zero_lengths[i]
-            actuator = scene.actuators[i]
-            if lengths[j] > zero + force / k:  # the wire gave way: the end stop holds
-                model.actuator_forcerange[actuator, 0] = -scene.limits[i]
-            else:
-                target[i] = zero - contraction
-                model.actuator_forcerange[actuator, 0] = -force
+        forces, contractions = self._sma_forces()
+        sma = self._sma
+        zero = scene.zero_lengths[sma]
+        gave = data.ten_length[scene.tendons[sma]] > zero + forces / k
+        # the wire gave way: its end stop holds; else it pulls to its contraction
+        model.actuator_forcerange[scene.actuators[sma], 0] = np.where(
+            gave, -scene.limits[sma], -forces)
+        target[sma] = np.where(gave, target[sma], zero - contractions)
         current = data.act[self._actadr]
         data.ctrl[scene.actuators] = (target - current) / self.period
 
-    def _sma_force(self, i: int) -> tuple[float, float]:
-        """SMA channel ``i``'s tension limit [N] and contraction [m] (>= 0) in its state.
+    def _sma_forces(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per SMA channel (``sma_index`` order), its tension limit [N] and contraction [m].
 
-        Computed once per module state (an unpowered cold module keeps its state object).
+        Computed again only for the modules whose state changed (an unpowered cold module
+        keeps its state object).
         """
-        module = self.state.sma[i]
-        cached = self._sma_forces.get(i)
-        if cached is not None and cached[0] is module:
-            return cached[1], cached[2]
-        force = min(max_tension(self.sma_params, module), self.scene.limits[i])
-        contraction = max(stroke(self.sma_params, module), 0.0)
-        self._sma_forces[i] = (module, force, contraction)
-        return force, contraction
+        known, forces, contractions = self._sma_known
+        for j, i in enumerate(self.sma_index):
+            module = self.state.sma[i]
+            if known[j] is not module:
+                forces[j] = min(max_tension(self.sma_params, module), self.scene.limits[i])
+                contractions[j] = max(stroke(self.sma_params, module), 0.0)
+                known[j] = module
+        return forces, contractions
 
     def check_overload(self, data: Any) -> None:
         """Burn every motor that is driven while its tendon is at the overload limit."""
         if not self.scene.settings.burn_motors:
             return
         state = self.state
+        if not state.command.any():
+            return
         driven = self.scene.motor & (state.command != 0) & ~state.burned
         if not driven.any():
             return
