@@ -103,6 +103,14 @@ class MeshError(InvalidInput):
         super().__init__(f"mesh {self.source}: {problem}")
 
 
+class CyjplanWarning(UserWarning):
+    """Root of every warning cyjplan issues."""
+
+
+class MeshWarning(CyjplanWarning):
+    """A mesh was repaired on import, or its size or density is unusual (what and why is said)."""
+
+
 class GraspFailure(StrEnum):
     """Why no grasp of a posture was found: :attr:`GraspNotFound.reason`.
 

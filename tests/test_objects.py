@@ -267,13 +267,11 @@ def test_unsupported_format(tmp_path):
         objects.from_mesh(path, mass=0.1)
 
 
-def test_open_mesh_is_refused(tmp_path):
+def test_open_mesh_is_refused_by_the_object_but_repaired_by_from_mesh():
     mesh = trimesh.creation.box(extents=(0.03, 0.02, 0.01))
     mesh.update_faces(np.arange(len(mesh.faces)) != 0)  # drop one triangle
-    path = tmp_path / "open.stl"
-    mesh.export(path)
-    with pytest.raises(MeshError, match="not watertight"):
-        objects.from_mesh(path, mass=0.1)
+    with pytest.raises(MeshError, match="not watertight.*from_mesh"):
+        objects.GraspObject("open", mesh, mass=0.01)
 
 
 def test_millimetres_without_scale_are_refused(tmp_path):

@@ -9,7 +9,8 @@
 """
 
 from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
-from .grasp_object import GraspObject, from_mesh
+from .grasp_object import GraspObject
+from .mesh_import import from_mesh, up_rotation
 from .proximity import SurfacePoints
 
 __all__ = [
@@ -21,4 +22,5 @@ __all__ = [
     "from_mesh",
     "load",
     "objects_dir",
+    "up_rotation",
 ]

@@ -2,7 +2,7 @@
 
 The TOML file is in mm and g (its edge); :func:`catalog_entry` converts every number to m and
 kg once. :func:`load` reads the generated mesh ``objects/<name>.obj`` through
-:func:`~cyjplan.objects.grasp_object.from_mesh`, so catalog objects are validated like any
+:func:`~cyjplan.objects.mesh_import.from_mesh`, so catalog objects are validated like any
 user's mesh.
 """
 
@@ -18,7 +18,8 @@ from typing import Any
 
 from ..exceptions import MeshError, ModelError, UnknownName
 from ..paths import data_dir
-from .grasp_object import GraspObject, from_mesh
+from .grasp_object import GraspObject
+from .mesh_import import from_mesh
 
 _REQUIRED = ("description", "size_mm", "mass_g", "friction", "source", "shape")
 

@@ -2,29 +2,22 @@
 
 :class:`GraspObject` validates its mesh once (closed, finite, of a hand-sized scale), moves it to
 the object frame (origin at the centre of mass, axes kept) and answers closest-point queries
-against that mesh. :func:`from_mesh` reads any OBJ / STL / PLY file a user brings.
+against that mesh. :func:`~cyjplan.objects.from_mesh` reads (and repairs) any OBJ / STL / PLY
+file a user brings.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import trimesh
 
 from ..exceptions import InvalidInput, MeshError
+from .mesh_checks import MIN_SIZE, check_density, check_size
 from .proximity import SurfacePoints, TriangleSurface
-
-#: Largest and smallest bounding-box size [m] a graspable object may have.
-MAX_SIZE = 0.5
-MIN_SIZE = 0.002
-#: Densities [kg/m^3] outside this range mean a unit mistake (denser than osmium, or than air).
-MAX_DENSITY = 25_000.0
-MIN_DENSITY = 1.0
-MESH_FORMATS = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,6 +34,10 @@ class GraspObject:
         mass: Mass [kg].
         friction: Coulomb friction coefficient between a finger pad and the surface.
         source: Where the mesh came from (catalog name or file path).
+        repairs: What was done to the file's triangles to make this closed mesh, in words
+            (:func:`~cyjplan.objects.from_mesh` fills it; empty if nothing was needed).
+        hulls: Vertices (object frame, [m]) of the convex hulls the mesh is the union of, when
+            it was made from a hull set (VHACD): its convex parts; else ``()``.
         inertia: Inertia tensor about the centre of mass, object frame [kg m^2] (uniform
             density, from the mesh), read-only (3, 3).
         characteristic_length: Largest distance from the centre of mass to the surface [m]
@@ -57,6 +54,8 @@ class GraspObject:
     mass: float
     friction: float = 0.5
     source: str = ""
+    repairs: tuple[str, ...] = ()
+    hulls: tuple[np.ndarray, ...] = field(default=(), repr=False)
     inertia: np.ndarray = field(init=False, repr=False)
     characteristic_length: float = field(init=False)
     extents: np.ndarray = field(init=False, repr=False)
@@ -74,18 +73,11 @@ class GraspObject:
         mesh = _closed_mesh(self.mesh, source)
         volume = float(mesh.volume)
         density = mass / volume
-        if density > MAX_DENSITY:
-            raise InvalidInput(
-                f"{self.name}: {mass:g} kg in {volume * 1e6:.4g} cm^3 is {density:.4g} kg/m^3,"
-                " denser than any solid: did you give grams instead of kg?"
-            )
-        if density < MIN_DENSITY:
-            raise InvalidInput(
-                f"{self.name}: {mass:g} kg in {volume * 1e6:.4g} cm^3 is {density:.4g} kg/m^3,"
-                " lighter than air: did you give kg where grams were meant, or is the mesh"
-                " too large (mm instead of m)?"
-            )
+        check_density(self.name, mass, volume, float(mesh.extents.max()), warn=False)
         offset = -np.asarray(mesh.center_mass, dtype=float)
+        hulls = tuple(np.asarray(h, dtype=float) + offset for h in self.hulls)
+        for hull in hulls:
+            hull.flags.writeable = False
         mesh.apply_translation(offset)
         vertices = np.asarray(mesh.vertices, dtype=float)
         inertia = np.asarray(mesh.moment_inertia, dtype=float) * density  # trimesh: density 1
@@ -98,6 +90,8 @@ class GraspObject:
             "mass": mass,
             "friction": friction,
             "source": source,
+            "repairs": tuple(str(r) for r in self.repairs),
+            "hulls": hulls,
             "inertia": inertia,
             "characteristic_length": float(np.linalg.norm(vertices, axis=1).max()),
             "extents": extents,
@@ -225,19 +219,7 @@ def _closed_mesh(mesh: object, source: str) -> trimesh.Trimesh:
     vertices = np.asarray(mesh.vertices, dtype=float)
     if not np.isfinite(vertices).all():
         raise MeshError(source, "has NaN or infinite vertex coordinates")
-    size = float((vertices.max(axis=0) - vertices.min(axis=0)).max())
-    if size > MAX_SIZE:
-        raise MeshError(
-            source,
-            f"is {size:.4g} m across, larger than the {MAX_SIZE} m a hand can hold:"
-            " did you give mm instead of m? (from_mesh(..., scale=0.001) converts mm)",
-        )
-    if size < MIN_SIZE:
-        raise MeshError(
-            source,
-            f"is {size * 1e3:.4g} mm across, smaller than {MIN_SIZE * 1e3:.0f} mm: did you give m"
-            " instead of mm, or scale a mesh already in metres by 0.001?",
-        )
+    check_size(source, float((vertices.max(axis=0) - vertices.min(axis=0)).max()), 0.0)
     copy = trimesh.Trimesh(
         vertices=vertices.copy(), faces=np.asarray(mesh.faces).copy(), process=False
     )
@@ -247,8 +229,8 @@ def _closed_mesh(mesh: object, source: str) -> trimesh.Trimesh:
         raise MeshError(
             source,
             f"is not watertight ({open_edges} open edges): a volume, mass properties and"
-            " inside/outside need a closed surface; close its holes (trimesh.repair.fill_holes"
-            " or a mesh editor)",
+            " inside/outside need a closed surface; read the file with"
+            " cyjplan.objects.from_mesh, which repairs it, or close its holes in a mesh editor",
         )
     if not copy.is_winding_consistent:
         trimesh.repair.fix_winding(copy)
@@ -259,46 +241,3 @@ def _closed_mesh(mesh: object, source: str) -> trimesh.Trimesh:
     if not copy.volume > (MIN_SIZE**3) * 1e-3:
         raise MeshError(source, f"encloses no volume ({copy.volume:.3g} m^3)")
     return copy
-
-
-def from_mesh(
-    path: str | Path,
-    mass: float,
-    friction: float = 0.5,
-    name: str | None = None,
-    scale: float = 1.0,
-) -> GraspObject:
-    """Read an object from a mesh file (OBJ, STL, PLY, OFF, glTF).
-
-    Args:
-        path: The mesh file. Its coordinates times ``scale`` must be in [m].
-        mass: Mass of the object [kg].
-        friction: Coulomb friction coefficient between a finger pad and the surface.
-        name: Object name; the file's stem if None.
-        scale: Factor from the file's units to [m] (0.001 for a file in mm).
-
-    Returns:
-        The object, moved so that its origin is the centre of mass (axes kept).
-
-    Raises:
-        MeshError: The file is missing or unreadable, or the mesh is empty, not closed,
-            non-finite, or implausibly large or small (a unit mistake).
-        InvalidInput: Mass, friction or scale are not positive finite numbers.
-    """
-    path = Path(path)
-    factor = _positive("scale", scale)
-    if not path.is_file():
-        raise MeshError(path, "file not found")
-    if path.suffix.lower() not in MESH_FORMATS:
-        raise MeshError(
-            path, f"unsupported mesh format {path.suffix!r}; use one of {', '.join(MESH_FORMATS)}"
-        )
-    try:
-        loaded = trimesh.load(path, force="mesh", process=True)
-    except Exception as error:  # trimesh raises many kinds on a bad file
-        raise MeshError(path, f"cannot be read as a mesh ({error})") from error
-    if not isinstance(loaded, trimesh.Trimesh):
-        raise MeshError(path, "holds no triangle mesh")
-    if factor != 1.0:
-        loaded.apply_scale(factor)
-    return GraspObject(name or path.stem, loaded, mass, friction, source=str(path))
