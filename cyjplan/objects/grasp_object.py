@@ -223,7 +223,8 @@ def _closed_mesh(mesh: object, source: str) -> trimesh.Trimesh:
     copy = trimesh.Trimesh(
         vertices=vertices.copy(), faces=np.asarray(mesh.faces).copy(), process=False
     )
-    copy.merge_vertices()  # a triangle soup (e.g. from STL) shares its corners
+    if not copy.is_watertight:
+        copy.merge_vertices()  # a triangle soup (e.g. from STL) shares its corners
     if not copy.is_watertight:
         open_edges = len(trimesh.grouping.group_rows(copy.edges_sorted, require_count=1))
         raise MeshError(

@@ -21,6 +21,7 @@ they do where a large hole lets the inside and outside meet).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -174,7 +175,15 @@ def _level_set(field: np.ndarray, axes: list[np.ndarray], cell: float) -> trimes
                         + fy * (gz * r11[c] + fz * r11[c + 1])))
 
     bounds = [float(a[0]) for a in axes] + [float(a[-1]) for a in axes]
-    solid = manifold3d.Manifold.level_set(sdf, bounds, cell, 0.0).simplify(0.05 * cell)
-    result = solid.to_mesh64()
+    return to_trimesh(manifold3d.Manifold.level_set(sdf, bounds, cell, 0.0), 0.2 * cell)
+
+
+def to_trimesh(solid: Any, tolerance: float) -> trimesh.Trimesh:
+    """A manifold3d solid as a trimesh, simplified where that moves the surface < ``tolerance``.
+
+    The result is closed as it is; do not weld it (booleans leave edges of 1e-10 m that
+    welding at trimesh's precision would pinch into non-manifold edges).
+    """
+    result = (solid.simplify(tolerance) if tolerance > 0.0 else solid).to_mesh64()
     return trimesh.Trimesh(np.asarray(result.vert_properties)[:, :3],
                            np.asarray(result.tri_verts, dtype=np.int64), process=False)

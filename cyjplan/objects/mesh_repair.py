@@ -25,7 +25,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..exceptions import MeshError
-from .mesh_rebuild import rebuild
+from .mesh_rebuild import rebuild, to_trimesh
 
 #: Hull volume over volume under which a shell counts as convex.
 CONVEX_TOLERANCE = 1.01
@@ -189,9 +189,7 @@ def _joined(bodies: list[trimesh.Trimesh], source: str, repairs: tuple[str, ...]
                                               manifold3d.OpType.Add)
     for cavity in cavities:
         union = union - _manifold(_inverted(cavity), source)
-    result = union.to_mesh64()
-    mesh = trimesh.Trimesh(np.asarray(result.vert_properties)[:, :3],
-                           np.asarray(result.tri_verts, dtype=np.int64), process=False)
+    mesh = to_trimesh(union, 0.0)
     if not mesh.is_watertight or mesh.volume <= 0.0:
         raise MeshError(source, "its shells do not join into a closed solid")
     summed = sum(float(b.volume) for b in solids)
