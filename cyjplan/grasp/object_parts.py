@@ -1,9 +1,11 @@
 """Convex parts of an object, for the optimiser's signed distances (coal GJK/EPA).
 
-A convex mesh is its own hull. Any other mesh is cut into slabs across its longest axis; each
-connected piece of a slab is replaced by its hull. The parts cover the object (conservative:
-never smaller), keep holes and handle loops open, and are exact for convex slabs. The final
-check of a grasp does not use them: :mod:`cyjplan.grasp.verify` tests the real mesh.
+A convex mesh is its own hull; a hull set (a VHACD file, :attr:`GraspObject.hulls`) is its
+hulls. Any other mesh is cut into slabs across its longest axis; each connected piece of a slab
+is replaced by its hull (or, on request, cut by CoACD: :mod:`cyjplan.objects.decomposition`).
+The slab parts cover the object (conservative: never smaller), keep holes and handle loops
+open, and are exact for convex slabs. The final check of a grasp does not use them:
+:mod:`cyjplan.grasp.verify` tests the real mesh.
 """
 
 from __future__ import annotations
@@ -13,14 +15,17 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
+from ..exceptions import InvalidInput
 from ..objects import GraspObject
+from ..objects.decomposition import coacd_hulls
 from .contact_geometry import ObjectPart
 from .placement import HANDLES
 
 CONVEX_TOLERANCE = 1.005  # hull volume / mesh volume under which a mesh counts as convex
 SLABS = 16
+METHODS = ("auto", "slabs", "coacd")
 
-_CACHE: dict[tuple[int, int | None], tuple[GraspObject, tuple[ObjectPart, ...]]] = {}
+_CACHE: dict[tuple[int, int | None, str], tuple[GraspObject, tuple[ObjectPart, ...]]] = {}
 
 
 def _convex(points: np.ndarray) -> coal.ConvexBase:
@@ -52,30 +57,58 @@ def _slab_hulls(mesh: trimesh.Trimesh, slabs: int, axis: int) -> list[np.ndarray
     return pieces
 
 
+def part_points(
+    obj: GraspObject, slabs: int = SLABS, axis: int | None = None, method: str = "auto"
+) -> tuple[np.ndarray, ...]:
+    """Vertices (object frame, [m]) of the object's convex parts, one (k, 3) array per part.
+
+    Args:
+        obj: The object.
+        slabs: Number of slabs for a non-convex mesh (``method="slabs"``).
+        axis: Object axis (0, 1, 2) the slabs are cut across; None: across the bar of the
+            object's catalog handle (:data:`~cyjplan.grasp.placement.HANDLES`), so that the
+            bar's parts are exact and the loop stays open, else the longest.
+        method: How a concave mesh is cut: ``"slabs"``, ``"coacd"``
+            (:func:`cyjplan.objects.decomposition.coacd_hulls`, cached on disk) or ``"auto"``
+            (the slabs). A convex mesh is its own hull, and a hull set's
+            (:attr:`GraspObject.hulls`) hulls are its parts, whatever the method.
+
+    Raises:
+        InvalidInput: An unknown method.
+        MissingExtra: ``method="coacd"`` without CoACD installed.
+    """
+    if method not in METHODS:
+        raise InvalidInput(f"unknown convex decomposition method {method!r}; valid: "
+                           + ", ".join(METHODS))
+    if obj.hulls:
+        return tuple(obj.hulls)
+    mesh = obj.mesh
+    hull = mesh.convex_hull
+    if hull.volume <= CONVEX_TOLERANCE * mesh.volume:
+        return (np.asarray(hull.vertices),)
+    if method == "coacd":
+        return coacd_hulls(mesh)
+    handle = HANDLES.get(obj.name)
+    across = axis if axis is not None else int(np.argmax(
+        np.abs(handle.axis) if handle is not None else mesh.extents))
+    return tuple(_slab_hulls(mesh, slabs, across))
+
+
 def convex_parts(
-    obj: GraspObject, slabs: int = SLABS, axis: int | None = None
+    obj: GraspObject, slabs: int = SLABS, axis: int | None = None, method: str = "auto"
 ) -> tuple[ObjectPart, ...]:
-    """The object's convex parts in the object frame (computed once per object and axis).
+    """The object's convex parts in the object frame (computed once per object, axis, method).
 
     Args:
         obj: The object.
         slabs: Number of slabs for a non-convex mesh.
-        axis: Object axis (0, 1, 2) the slabs are cut across; None: across the bar of the
-            object's catalog handle (:data:`~cyjplan.grasp.placement.HANDLES`), so that the
-            bar's parts are exact and the loop stays open, else the longest.
+        axis: Object axis (0, 1, 2) the slabs are cut across (:func:`part_points`).
+        method: ``"slabs"``, ``"coacd"`` or ``"auto"`` (:func:`part_points`).
     """
-    cached = _CACHE.get((id(obj), axis))
+    cached = _CACHE.get((id(obj), axis, method))
     if cached is not None and cached[0] is obj:
         return cached[1]
-    mesh = obj.mesh
-    hull = mesh.convex_hull
-    if hull.volume <= CONVEX_TOLERANCE * mesh.volume:
-        point_sets = [np.asarray(hull.vertices)]
-    else:
-        handle = HANDLES.get(obj.name)
-        across = axis if axis is not None else int(np.argmax(
-            np.abs(handle.axis) if handle is not None else mesh.extents))
-        point_sets = _slab_hulls(mesh, slabs, across)
-    parts = tuple(ObjectPart(_convex(points), pin.SE3.Identity()) for points in point_sets)
-    _CACHE[(id(obj), axis)] = (obj, parts)
+    points = part_points(obj, slabs, axis, method)
+    parts = tuple(ObjectPart(_convex(p), pin.SE3.Identity()) for p in points)
+    _CACHE[(id(obj), axis, method)] = (obj, parts)
     return parts

@@ -8,35 +8,18 @@ approach direction until nothing touches (the object arrives from there).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import InvalidInput
 from ..hand import Hand
-from ..objects import GraspObject
+from ..objects import GraspObject, Handle
 from ..taxonomy import Posture
 
 PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 
 ELONGATED = 1.6
 """An object whose longest extent is at least this many times the others is elongated."""
-
-
-@dataclass(frozen=True)
-class Handle:
-    """A bar to hook, in the object frame.
-
-    Attributes:
-        center: The bar's centre [m].
-        axis: The bar's direction (unit).
-        opening: Unit vector from the bar towards the free space the fingers pass through.
-    """
-
-    center: tuple[float, float, float]
-    axis: tuple[float, float, float]
-    opening: tuple[float, float, float]
 
 
 #: Handles of catalog objects (object frame). A user mesh passes its own to plan_grasp.

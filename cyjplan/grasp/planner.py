@@ -11,7 +11,7 @@ import pinocchio as pin
 
 from ..exceptions import GraspFailure, GraspNotFound, InvalidInput, NoSolutionFound
 from ..hand import Hand
-from ..objects import GraspObject, load
+from ..objects import GraspObject, find_handle, load
 from ..taxonomy import Posture
 from ..taxonomy import posture as get_posture
 from .contact_geometry import HandObjectDistances
@@ -265,7 +265,8 @@ def plan_grasp(
     _check_arguments(obj, posture, seed, seeds)
     obj = load(obj) if isinstance(obj, str) else obj
     template = get_posture(posture)
-    handle = handle or (HANDLES.get(obj.name) if template.approach == "hook" else None)
+    if template.approach == "hook":
+        handle = handle or HANDLES.get(obj.name) or find_handle(obj)
     axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
     parts = convex_parts(obj, axis=axis)
     support = support_of(obj, template)

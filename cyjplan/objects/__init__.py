@@ -10,15 +10,18 @@
 
 from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
 from .grasp_object import GraspObject
+from .handle import Handle, find_handle
 from .mesh_import import from_mesh, up_rotation
 from .proximity import SurfacePoints
 
 __all__ = [
     "CatalogEntry",
     "GraspObject",
+    "Handle",
     "SurfacePoints",
     "catalog",
     "catalog_entry",
+    "find_handle",
     "from_mesh",
     "load",
     "objects_dir",

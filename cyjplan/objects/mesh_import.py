@@ -47,7 +47,7 @@ def up_rotation(up: str) -> np.ndarray:
     elif up in ("+y", "-y"):
         R[1:, 1:] = _QUARTER if up == "+y" else -_QUARTER  # about x: +y -> +z (or -y -> +z)
     elif up in ("+x", "-x"):
-        R[np.ix_([2, 0], [2, 0])] = _QUARTER if up == "+x" else -_QUARTER  # about y
+        R[np.ix_([2, 0], [2, 0])] = -_QUARTER if up == "+x" else _QUARTER  # about y: +x -> +z
     return R
 
 

@@ -112,13 +112,15 @@ def rebuild(mesh: trimesh.Trimesh, source: str,
     nodes = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     distance = _clamped_distance(mesh, nodes, 1.5 * cell)
     inside = _inside(nodes, distance, 0.6 * cell, shape, triangles)
+    refusal = MeshError(source, "encloses no volume a watertight surface can be rebuilt around"
+                        " (an open sheet, not a solid?): close it in a mesh editor, or export"
+                        " the solid body")
     if not inside.any():
-        raise MeshError(source, "encloses no volume (an open sheet, not a solid): close it in a"
-                        " mesh editor, or export the solid body")
+        raise refusal
     field = np.where(inside, distance, -distance).reshape(shape)
     rebuilt = _level_set(field, axes, cell)
-    if not (rebuilt.is_watertight and rebuilt.volume > 0.0):
-        raise MeshError(source, "cannot be rebuilt as a closed surface; close it in a mesh editor")
+    if not (len(rebuilt.faces) and rebuilt.is_watertight and rebuilt.volume > 8 * cell**3):
+        raise refusal
     said = (f"{resolution} cells across ({cell * 1e3:.3g} mm each), {rebuilt.volume * 1e6:.4g} cm^3"
             f" (the given triangles' signed volume: {mesh.volume * 1e6:.4g} cm^3)")
     return rebuilt, said

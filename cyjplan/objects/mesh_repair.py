@@ -89,7 +89,7 @@ def close_mesh(mesh: trimesh.Trimesh, source: str) -> ClosedMesh:
             said = (f"closed {holes} hole(s) with flat fans (the mesh had"
                     f" {_open_edges(welded)} open edges and {_non_manifold_edges(welded)} edges"
                     " shared by more than two triangles)")
-            return _joined(oriented, source, (said,))
+            return _joined(oriented, source, (said,) if holes else ())
         except MeshError:
             pass  # the filled pieces are no manifold: rebuild below
     rebuilt, why = rebuild(welded, source)
