@@ -22,7 +22,7 @@ from ..exceptions import MissingExtra
 
 #: CoACD's concavity threshold (relative to the mesh size): lower gives more, tighter parts.
 THRESHOLD = 0.05
-_VERSION = 1  # bump when the stored format or the call changes
+_VERSION = 2  # bump when the stored format or the call changes
 
 
 def cache_dir() -> Path:
@@ -57,7 +57,7 @@ def coacd_hulls(mesh: trimesh.Trimesh, threshold: float = THRESHOLD,
     path = cache_dir() / f"{mesh_key(mesh, threshold)}.npz"
     if cache and path.is_file():
         with np.load(path) as stored:
-            return tuple(stored[f"hull_{i}"] for i in range(len(stored.files)))
+            return tuple(stored[f"arr_{i}"] for i in range(len(stored.files)))
     try:
         import coacd
     except ImportError as error:
@@ -70,6 +70,6 @@ def coacd_hulls(mesh: trimesh.Trimesh, threshold: float = THRESHOLD,
     if cache:
         path.parent.mkdir(parents=True, exist_ok=True)
         temporary = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        np.savez_compressed(temporary, **{f"hull_{i}": h for i, h in enumerate(hulls)})
+        np.savez_compressed(temporary, *hulls)
         temporary.replace(path)  # atomic: a concurrent reader sees all or nothing
     return hulls
