@@ -227,9 +227,11 @@ def _closed_mesh(mesh: object, source: str) -> trimesh.Trimesh:
         copy.merge_vertices()  # a triangle soup (e.g. from STL) shares its corners
     if not copy.is_watertight:
         open_edges = len(trimesh.grouping.group_rows(copy.edges_sorted, require_count=1))
+        shared = int((np.unique(copy.edges_sorted, axis=0, return_counts=True)[1] > 2).sum())
         raise MeshError(
             source,
-            f"is not watertight ({open_edges} open edges): a volume, mass properties and"
+            f"is not watertight ({open_edges} open edges, {shared} edges shared by more than two"
+            " triangles): a volume, mass properties and"
             " inside/outside need a closed surface; read the file with"
             " cyjplan.objects.from_mesh, which repairs it, or close its holes in a mesh editor",
         )
