@@ -276,7 +276,7 @@ def test_open_mesh_is_refused_by_the_object_but_repaired_by_from_mesh():
 
 def test_millimetres_without_scale_are_refused(tmp_path):
     path = _box_file(tmp_path, ".stl")  # 30 mm box written in mm
-    with pytest.raises(MeshError, match="mm instead of m"):
+    with pytest.raises(MeshError, match=r"looks in mm: pass scale=0\.001"):
         objects.from_mesh(path, mass=0.05)
 
 

@@ -40,7 +40,8 @@ def suggest_scale(size: float, volume: float,
 
     Returns:
         ``("in dm", 0.1)``: multiplying the current scale by ``factor`` makes the object
-        hand-sized (and, with a mass, of plausible density); None if no factor does.
+        hand-sized and, with a mass, of possible density (plausible if any factor gives one;
+        the likeliest is the nearest to water's); None if no factor does.
     """
     choices = [(f"in {unit}", factor) for unit, factor in UNIT_FACTORS.items()]
     choices += [(f"scaled by 1/{unit} too many", 1.0 / factor)
@@ -53,9 +54,11 @@ def suggest_scale(size: float, volume: float,
             badness = abs(math.log(size * factor / 0.08))  # the middle of what a hand holds
         else:
             density = mass / (volume * factor**3)
-            if not PLAUSIBLE_DENSITY[0] <= density <= PLAUSIBLE_DENSITY[1]:
+            if not DENSITY_LIMITS[0] <= density <= DENSITY_LIMITS[1]:
                 continue
             badness = abs(math.log(density / 1000.0))  # water, the commonest household density
+            if not PLAUSIBLE_DENSITY[0] <= density <= PLAUSIBLE_DENSITY[1]:
+                badness += 10.0  # possible, but any plausible reading is likelier
         if best is None or badness < best[0]:
             best = (badness, explanation, factor)
     return None if best is None else (best[1], best[2])
@@ -64,7 +67,7 @@ def suggest_scale(size: float, volume: float,
 def _hint(size: float, volume: float, mass: float | None, scale: float | None) -> str:
     found = suggest_scale(size, volume, mass)
     if found is None:
-        return "check the file's units and the mass"
+        return "check the file's units (mm, cm, m?), the scale and the mass"
     explanation, factor = found
     if scale is None:
         return (f"the mesh looks {explanation}: scale its vertices by {factor:g} (or read it "
@@ -89,12 +92,11 @@ def check_size(source: str, size: float, volume: float, scale: float | None = No
     """
     if size > MAX_SIZE:
         raise MeshError(source, f"is {size:.4g} m across, larger than the {MAX_SIZE} m a hand can"
-                        " hold (did you give mm instead of m?): "
-                        + _hint(size, volume, mass, scale))
+                        f" hold: {_hint(size, volume, mass, scale)}")
     if size < MIN_SIZE:
         raise MeshError(source, f"is {size * 1e3:.4g} mm across, smaller than {MIN_SIZE * 1e3:.0f}"
-                        " mm (did you give m instead of mm, or scale a mesh already in metres by"
-                        f" 0.001?): {_hint(size, volume, mass, scale)}")
+                        " mm (a mesh already in metres scaled by 0.001?): "
+                        + _hint(size, volume, mass, scale))
 
 
 def check_density(source: str, mass: float, volume: float, size: float,
