@@ -269,6 +269,21 @@ def test_coacd_parts_cover_a_concave_mesh_and_are_cached(monkeypatch, tmp_path):
     assert all(np.array_equal(a, b) for a, b in zip(hulls, again, strict=True))
 
 
+def test_a_decomposition_asked_for_at_import_gives_the_parts(monkeypatch, tmp_path):
+    pytest.importorskip("coacd")
+    monkeypatch.setenv("CYJPLAN_CACHE", str(tmp_path))
+    path = _write(tmp_path, [_l_shape()], "l_shape.obj")
+    obj, _ = _load(path, mass=0.02, decomposition="coacd")
+    parts = object_parts.part_points(obj)
+    assert len(obj.hulls) >= 2 and all(a is b for a, b in zip(parts, obj.hulls, strict=True))
+    volume = sum(trimesh.convex.convex_hull(h).volume for h in obj.hulls)
+    assert volume == pytest.approx(obj.volume, rel=0.1)  # the L, not its hull (1.5 times)
+    plain, _ = _load(path, mass=0.02)
+    assert plain.hulls == ()
+    with pytest.raises(InvalidInput, match="decomposition must be"):
+        objects.from_mesh(path, mass=0.02, decomposition="vhacd")
+
+
 def test_an_unknown_decomposition_method_is_refused():
     with pytest.raises(InvalidInput, match="valid: auto, slabs, coacd"):
         object_parts.part_points(objects.load("mug"), method="vhacd")

@@ -70,8 +70,9 @@ def part_points(
             bar's parts are exact and the loop stays open, else the longest.
         method: How a concave mesh is cut: ``"slabs"``, ``"coacd"``
             (:func:`cyjplan.objects.decomposition.coacd_hulls`, cached on disk) or ``"auto"``
-            (the slabs). A convex mesh is its own hull, and a hull set's
-            (:attr:`GraspObject.hulls`) hulls are its parts, whatever the method.
+            (the slabs). Whatever the method, an object's own parts
+            (:attr:`GraspObject.hulls`: a hull set's hulls, or a decomposition asked for at
+            import) are its parts, and a convex mesh is its own hull.
 
     Raises:
         InvalidInput: An unknown method.

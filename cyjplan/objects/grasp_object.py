@@ -36,8 +36,9 @@ class GraspObject:
         source: Where the mesh came from (catalog name or file path).
         repairs: What was done to the file's triangles to make this closed mesh, in words
             (:func:`~cyjplan.objects.from_mesh` fills it; empty if nothing was needed).
-        hulls: Vertices (object frame, [m]) of the convex hulls the mesh is the union of, when
-            it was made from a hull set (VHACD): its convex parts; else ``()``.
+        hulls: Vertices (object frame, [m]) of the object's convex parts for the grasp
+            optimiser: the hulls of a hull set (VHACD) the mesh is the union of, or a convex
+            decomposition asked for (``from_mesh(..., decomposition="coacd")``); else ``()``.
         inertia: Inertia tensor about the centre of mass, object frame [kg m^2] (uniform
             density, from the mesh), read-only (3, 3).
         characteristic_length: Largest distance from the centre of mass to the surface [m]

@@ -20,6 +20,7 @@ import numpy as np
 import trimesh
 
 from ..exceptions import InvalidInput, MeshError, MeshWarning
+from .decomposition import coacd_hulls
 from .grasp_object import GraspObject, _positive
 from .mesh_checks import check_density, check_size
 from .mesh_repair import close_mesh
@@ -79,6 +80,7 @@ def from_mesh(
     name: str | None = None,
     scale: float = 1.0,
     up: str = "+z",
+    decomposition: str | None = None,
 ) -> GraspObject:
     """Read an object from a mesh file (OBJ, STL, PLY, OFF, glTF), repairing it if needed.
 
@@ -90,6 +92,10 @@ def from_mesh(
         scale: Factor from the file's units to [m] (0.001 for a file in mm).
         up: The file's axis that points up (``"+z"``, ``"+y"``, ``"-y"``, ``"+x"``, ...): the
             mesh is turned so that it becomes +z (a quarter or half turn, :func:`up_rotation`).
+        decomposition: ``"coacd"``: cut a concave mesh into convex parts with CoACD
+            (:func:`~cyjplan.objects.decomposition.coacd_hulls`, cached on disk) and keep them
+            as :attr:`GraspObject.hulls`, the parts the grasp optimiser uses; None: a hull
+            set's own hulls, else the optimiser's default (slabs).
 
     Returns:
         The object, moved so that its origin is the centre of mass (axes kept after the
@@ -97,6 +103,7 @@ def from_mesh(
         warned), :attr:`GraspObject.hulls` holds the hulls of a VHACD hull set.
 
     Raises:
+        MissingExtra: ``decomposition="coacd"`` without CoACD installed.
         MeshError: The file is missing or unreadable, or the mesh is empty, non-finite, encloses
             no volume, or is implausibly large or small (the message names the ``scale=``).
         InvalidInput: Mass, friction, scale or up are invalid, or the density is impossible
@@ -109,6 +116,8 @@ def from_mesh(
     factor = _positive("scale", scale)
     mass = _positive("mass [kg]", mass)
     R = up_rotation(up)
+    if decomposition not in (None, "coacd"):
+        raise InvalidInput(f"decomposition must be None or 'coacd', got {decomposition!r}")
     mesh = _read(path)
     mesh.apply_transform(np.block([[factor * R, np.zeros((3, 1))], [np.zeros((1, 3)), 1.0]]))
     size = float(mesh.extents.max())
@@ -118,6 +127,8 @@ def from_mesh(
         warnings.warn(f"mesh {path}: {repair}", MeshWarning, stacklevel=2)
     volume = float(closed.mesh.volume)
     check_density(str(path), mass, volume, size, scale=factor)
+    hulls = tuple(np.asarray(h.vertices, dtype=float) for h in closed.hulls)
+    if decomposition == "coacd" and not hulls:
+        hulls = coacd_hulls(closed.mesh)
     return GraspObject(name or path.stem, closed.mesh, mass, friction, source=str(path),
-                       repairs=closed.repairs,
-                       hulls=tuple(np.asarray(h.vertices, dtype=float) for h in closed.hulls))
+                       repairs=closed.repairs, hulls=hulls)
