@@ -31,10 +31,12 @@ from contextlib import contextmanager
 from functools import cache
 from typing import Any, NamedTuple
 
+from ..deadline import Deadline
 from ..exceptions import CyjplanError, GraspNotFound, InvalidInput
 from ..hand import Hand, load_hand
 from .records import Record
 from .suite import Task
+from .timeout import alarm, bounded
 
 MAX_WARNINGS = 20
 """Most warnings kept per record."""
@@ -47,17 +49,28 @@ def _hand() -> Hand:
 
 
 class _Run:
-    """The state of one task's run: the stage it is in, its timings, the fields found."""
+    """The state of one task's run: the stage it is in, its timings, the fields found.
 
-    def __init__(self) -> None:
+    Args:
+        deadline: The task's time bound.
+        on_stage: Called with each stage's name as it starts (a worker reports its progress).
+    """
+
+    def __init__(self, deadline: Deadline | None = None,
+                 on_stage: Callable[[str], None] | None = None) -> None:
         self.stage = "setup"
         self.timings: dict[str, float] = {}
         self.fields: dict[str, Any] = {}
+        self.deadline = deadline or Deadline()
+        self.on_stage = on_stage
 
     @contextmanager
     def step(self, stage: str) -> Iterator[None]:
         """Time ``stage``; an error raised inside it is the task's, at this stage."""
         self.stage = stage
+        if self.on_stage is not None:
+            self.on_stage(stage)
+        self.deadline.check(stage)
         started = time.perf_counter()
         try:
             yield
@@ -115,23 +128,24 @@ def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
     """Grasp -> motion -> schedule -> MuJoCo; returns the failure ("" on success)."""
     from ..grasp import plan_grasp
     from ..motion import Trajectory, plan_motion
-    from ..objects import load
     from ..taxonomy import posture as get_posture
 
     if task.object is None or task.seed is None:
         raise InvalidInput(f"grasp task {task.id} without an object or a seed")
-    obj = load(task.object)
+    obj = load_object(task)
     posture = get_posture(task.name)
     with run.step("grasp"):
         try:
-            grasp = plan_grasp(hand, obj, posture, seed=task.seed)
+            grasp = plan_grasp(hand, obj, posture, seed=task.seed,
+                               **bounded(plan_grasp, run.deadline))
         except GraspNotFound as error:
+            run.fields["grasp_failure"] = str(error.reason)
             if error.best is not None:
                 run.fields.update(_grasp_fields(error.best))
             raise
     run.fields.update(_grasp_fields(grasp))
     with run.step("motion"):
-        motion = plan_motion(hand, obj, grasp)
+        motion = plan_motion(hand, obj, grasp, **bounded(plan_motion, run.deadline))
     compiled = _schedule(hand, Trajectory.from_samples(motion), run)
     if compiled.unsafe:
         return compiled.failure
@@ -139,13 +153,27 @@ def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
     from ..sim import validate
 
     with run.step("sim"):
-        report = validate(hand, obj, schedule, posture=posture, seed=task.seed)
+        report = validate(hand, obj, schedule, posture=posture, seed=task.seed,
+                          **bounded(validate, run.deadline))
     sim = report.as_dict()
     del sim["wall_time"]
     run.timings["sim_real_time_factor"] = sim.pop("real_time_factor")
     sim["hardware_safe"] = report.hardware_safe
     run.fields["sim"] = sim
     return "" if report.success else f"MuJoCo: {report.failure}"
+
+
+def load_object(task: Task) -> Any:
+    """The :class:`~cyjplan.objects.GraspObject` of a grasp task, from its object set."""
+    if task.object is None:
+        raise InvalidInput(f"task {task.id} has no object")
+    if task.object_set == "real":
+        from ..objects.real_set import load_real
+
+        return load_real(task.object)
+    from ..objects import load
+
+    return load(task.object)
 
 
 def run_gesture(hand: Hand, task: Task, run: _Run) -> str:
@@ -193,24 +221,30 @@ def _messages(caught: list[warnings.WarningMessage]) -> tuple[str, ...]:
     return tuple(unique)[:MAX_WARNINGS]
 
 
-def run_task(task: Task, hand: Hand | None = None) -> Record:
+def run_task(task: Task, hand: Hand | None = None, timeout: float | None = None,
+             on_stage: Callable[[str], None] | None = None) -> Record:
     """Run one task and record what it found; never raises but for ``KeyboardInterrupt``.
 
     Args:
         task: The task.
         hand: The hand (default: loaded once per process).
+        timeout: Wall-time bound of the task [s] (None: unbounded); past it the task fails
+            with a :class:`~cyjplan.exceptions.PlanningTimeout` naming its stage
+            (:mod:`cyjplan.bench.timeout`).
+        on_stage: Called with each stage's name as it starts.
 
     Returns:
         Its :class:`Record`; a crash (an error that is not a ``CyjplanError``) is a failed
         record with ``crashed`` set and the traceback.
     """
-    run = _Run()
     started = time.perf_counter()
+    run = _Run(Deadline.of(timeout), on_stage)
     crash = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            failure = PIPELINES[task.kind](hand or _hand(), task, run)
+            with alarm(run.deadline, lambda: run.stage):
+                failure = PIPELINES[task.kind](hand or _hand(), task, run)
         except CyjplanError as error:
             failure = f"{type(error).__name__}: {error}"
         except Exception as error:
@@ -219,6 +253,7 @@ def run_task(task: Task, hand: Hand | None = None) -> Record:
     timings = {**run.timings, "total": time.perf_counter() - started}
     record = Record(
         id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
+        object_set=task.object_set, timeout=timeout,
         success=not failure, stage=run.stage if failure else "done", failure=failure,
         crashed=crash is not None, traceback=crash, warnings=_messages(caught),
         timings={k: v for k, v in timings.items() if math.isfinite(v)}, **run.fields,
@@ -230,6 +265,19 @@ def crash_record(task: Task, message: str, details: str | None = None) -> Record
     """The record of a task whose worker died (no traceback from inside it)."""
     return Record(
         id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
-        success=False, stage="worker", failure=f"crashed: {message}", crashed=True,
-        traceback=details or message,
+        object_set=task.object_set, success=False, stage="worker",
+        failure=f"crashed: {message}", crashed=True, traceback=details or message,
+    )
+
+
+def timeout_record(task: Task, stage: str, timeout: float, elapsed: float) -> Record:
+    """The record of a task whose worker was killed past its bound, in ``stage``."""
+    from ..exceptions import PlanningTimeout
+
+    error = PlanningTimeout(stage, timeout, elapsed)
+    return Record(
+        id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
+        object_set=task.object_set, timeout=timeout, success=False, stage=stage,
+        failure=f"{type(error).__name__}: {error} (its worker was killed)",
+        timings={"total": elapsed},
     )

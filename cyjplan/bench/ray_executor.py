@@ -30,8 +30,8 @@ LOCAL_ONLY = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0"}
 its default on macOS and Windows."""
 
 
-def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None
-               ) -> Iterator[Record]:
+def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None,
+               timeout: float | None = None) -> Iterator[Record]:
     """Run the tasks as Ray tasks, one CPU each; yield their records as they end.
 
     Args:
@@ -39,6 +39,7 @@ def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None
         jobs: CPUs of a local Ray (a cluster's own CPUs decide otherwise).
         address: The Ray cluster (``"auto"``, ``"ray://host:10001"``, ...); None: a local
             Ray on 127.0.0.1, started here and stopped at the end.
+        timeout: Wall-time bound of each task [s] (in-process alarm only), or None.
 
     Raises:
         MissingExtra: Ray is not installed.
@@ -55,7 +56,7 @@ def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None
             _start(ray, jobs, address)
     remote: Any = ray.remote(num_cpus=1, max_retries=0, max_calls=1)(execute)
     try:
-        refs = {remote.remote(task): task for task in tasks}
+        refs = {remote.remote(task, None, timeout): task for task in tasks}
         waiting = list(refs)
         while waiting:
             done, waiting = ray.wait(waiting, num_returns=1)

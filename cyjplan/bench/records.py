@@ -56,6 +56,8 @@ class Record:
         name: Posture id, gesture bit string or Kapandji position.
         object: The catalog object (grasps), else None.
         seed: The seed (grasps), else None.
+        object_set: ``"canonical"`` (the catalogue) or ``"real"`` (the real set).
+        timeout: The task's wall-time bound [s], or None.
         success: Every stage passed.
         stage: ``"done"``, or the stage where it stopped: ``grasp``, ``motion``,
             ``schedule``, ``sim`` (grasps), ``motion``, ``schedule`` (gestures), ``ik``
@@ -64,6 +66,8 @@ class Record:
         crashed: It raised an error that is not a :class:`cyjplan.CyjplanError` (a bug), or
             its worker process died.
         traceback: The traceback of a crash, else None.
+        grasp_failure: Why no grasp was found (:class:`cyjplan.exceptions.GraspFailure`
+            value), when the grasp stage failed so.
         quality: The grasp's Ferrari-Canny epsilon (L1, soft-finger contacts) [-]: of the
             grasp, or of the best attempt when no grasp passed its checks.
         force_closure: Whether the grasp's contacts reach force closure.
@@ -95,6 +99,9 @@ class Record:
     failure: str = ""
     crashed: bool = False
     traceback: str | None = None
+    object_set: str = "canonical"
+    timeout: float | None = None
+    grasp_failure: str | None = None
     quality: float | None = None
     force_closure: bool | None = None
     penetration: float | None = None

@@ -34,10 +34,11 @@ from typing import Any
 
 from ..exceptions import InvalidInput
 from .lock import folder_lock
-from .pipeline import crash_record, run_task
+from .pipeline import crash_record, run_task, timeout_record
 from .records import Record, Results
 from .suite import Task
-from .worker import THREAD_VARIABLES, environment, execute, marker_name
+from .timeout import GRACE
+from .worker import THREAD_VARIABLES, Marker, environment, execute, marker_name
 
 EXECUTORS = ("process", "ray", "serial")
 """The executors :func:`run_suite` knows."""
@@ -45,14 +46,18 @@ EXECUTORS = ("process", "ray", "serial")
 RESULTS = "results.json"
 """The results file's name in the output folder."""
 
+_POLL = 2.0
+"""How often [s] the process executor looks for overdue workers."""
 
-def _serial(tasks: Sequence[Task], jobs: int, out: Path, **_: Any) -> Iterator[Record]:
+
+def _serial(tasks: Sequence[Task], jobs: int, out: Path, timeout: float | None = None,
+            **_: Any) -> Iterator[Record]:
     for task in tasks:
-        yield run_task(task)
+        yield run_task(task, timeout=timeout)
 
 
 def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spawn",
-             **_: Any) -> Iterator[Record]:
+             timeout: float | None = None, **_: Any) -> Iterator[Record]:
     import multiprocessing
 
     running = out / ".running"
@@ -68,8 +73,9 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                 alone = bool(suspects)
                 batch = [suspects.pop(0)] if alone else pending
                 finished: set[str] = set()
+                killed: set[str] = set()
                 broken = yield from _batch(batch, 1 if alone else jobs, context, running,
-                                           finished)
+                                           finished, timeout, killed)
                 left = [t for t in batch if t.id not in finished]
                 # A worker died: the tasks that left a marker were running (the pool then
                 # stops the other workers too); the rest go again.
@@ -80,7 +86,9 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                     pending = [t for t in left if t not in were_running]
                 if not broken:
                     continue
-                if not were_running:  # it broke outside any task (starting up): do not loop
+                if killed:  # we ended an overdue worker: the others it took down go again
+                    pending = [*were_running, *pending] if not alone else pending
+                elif not were_running:  # it broke outside any task (starting up): no loop
                     for task in left:
                         yield crash_record(task, "the process pool broke before the task ran")
                     pending = []
@@ -96,11 +104,13 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
 
 
 def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
-           finished: set[str]) -> Generator[Record, None, bool]:
+           finished: set[str], timeout: float | None = None,
+           killed: set[str] | None = None) -> Generator[Record, None, bool]:
     """Run ``batch`` in a new pool of ``workers``.
 
-    Yields the records (their ids go into ``finished``); returns whether the pool broke (a
-    worker died).
+    Yields the records (their ids go into ``finished``), and a timeout record for each task
+    whose worker it killed, :data:`~cyjplan.bench.timeout.GRACE` past ``timeout`` [s] (their
+    ids go into ``finished`` and ``killed``); returns whether the pool broke (a worker died).
     """
     fork = context.get_start_method() == "fork"
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
@@ -108,9 +118,9 @@ def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
                                initializer=_ignore_interrupts)
     broken = stopped = False
     try:
-        waiting = {pool.submit(execute, task, str(running)) for task in batch}
+        waiting = {pool.submit(execute, task, str(running), timeout) for task in batch}
         while waiting:
-            done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
+            done, waiting = wait(waiting, timeout=_POLL, return_when=FIRST_COMPLETED)
             for future in done:
                 try:
                     record = future.result()
@@ -118,6 +128,11 @@ def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
                     broken = True
                     continue
                 finished.add(record.id)
+                yield record
+            for record in _kill_overdue(batch, running, timeout, finished):
+                finished.add(record.id)
+                if killed is not None:
+                    killed.add(record.id)
                 yield record
     except BaseException:  # Ctrl-C (the workers ignore it) or the caller stopped: end them
         stopped = True
@@ -130,6 +145,29 @@ def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
         # (it may be starting a worker, max_tasks_per_child=1).
         pool.shutdown(wait=stopped or not broken, cancel_futures=True)
     return broken
+
+
+def _kill_overdue(batch: Sequence[Task], running: Path, timeout: float | None,
+                  finished: set[str]) -> list[Record]:
+    """Kill the workers of tasks running :data:`GRACE` past ``timeout``; their records."""
+    import signal
+    import time
+
+    if timeout is None:
+        return []
+    records = []
+    for task in batch:
+        path = running / marker_name(task)
+        marker = Marker.read(path)
+        if task.id in finished or marker is None:
+            continue
+        elapsed = time.time() - marker.started
+        if elapsed > timeout + GRACE:
+            with suppress(OSError):
+                os.kill(marker.pid, signal.SIGKILL)
+            path.unlink(missing_ok=True)
+            records.append(timeout_record(task, marker.stage, timeout, elapsed))
+    return records
 
 
 def _ignore_interrupts() -> None:
@@ -148,10 +186,10 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
-         **_: Any) -> Iterator[Record]:
+         timeout: float | None = None, **_: Any) -> Iterator[Record]:
     from .ray_executor import run_on_ray
 
-    return run_on_ray(tasks, jobs, address)
+    return run_on_ray(tasks, jobs, address, timeout=timeout)
 
 
 _RUNNERS: dict[str, Callable[..., Iterator[Record]]] = {
@@ -172,6 +210,7 @@ def run_suite(
     on_start: Callable[[int, int], None] | None = None,
     on_record: Callable[[Record], None] | None = None,
     mp_context: str = "spawn",
+    timeout: float | None = None,
 ) -> list[Record]:
     """Run the tasks that have no record in ``out/results.json`` yet, and return all of them.
 
@@ -192,6 +231,8 @@ def run_suite(
         on_record: Called with each new record, as it arrives.
         mp_context: Start method of the process executor's workers (``"spawn"``; ``"fork"``
             shares this process's state, as tests may need, and reuses the workers).
+        timeout: Wall-time bound of each task [s] (None: unbounded): a task past it fails
+            as a timeout in the stage it was in (:mod:`cyjplan.bench.timeout`).
 
     Returns:
         The records of ``tasks``, in their order.
@@ -209,6 +250,8 @@ def run_suite(
     jobs = jobs if jobs is not None else (os.cpu_count() or 1)
     if jobs < 1:
         raise InvalidInput(f"jobs must be >= 1, got {jobs}")
+    if timeout is not None and not timeout > 0:
+        raise InvalidInput(f"the task timeout must be > 0 s, got {timeout}")
     if address is not None and executor != "ray":
         raise InvalidInput("--address is the Ray cluster's: use it with --executor ray")
     out = Path(out)
@@ -221,7 +264,7 @@ def run_suite(
             on_start(len(todo), len(tasks) - len(todo))
         if todo:
             records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
-                                         mp_context=mp_context)
+                                         mp_context=mp_context, timeout=timeout)
             for record in records:
                 results.add(record)
                 if on_record is not None:

@@ -7,6 +7,9 @@ A task is one run of the pipeline on one item:
   motion -> schedule -> executed path;
 - ``kapandji``: one of the 10 positions of the Kapandji opposition test (IK).
 
+The **real set** (``object_set="real"``, :func:`real_tasks`) is one grasp per (object,
+natural posture) of :mod:`cyjplan.objects.real_set`; its quick suite is :data:`QUICK_REAL`.
+
 The **full suite** is every posture of :func:`cyjplan.taxonomy.postures` on its canonical
 object for each seed, the 32 combinations and the 10 Kapandji positions. The **quick suite**
 (:data:`QUICK_GRASPS`, :data:`QUICK_GESTURES`, all 10 Kapandji positions) runs in about 15 s
@@ -23,11 +26,22 @@ from ..exceptions import InvalidInput, UnknownName
 KINDS = ("grasp", "gesture", "kapandji")
 """The task kinds, in the order a suite lists them."""
 
+OBJECT_SETS = ("canonical", "real")
+"""The object sets: the catalogue's objects (each posture on its own) and the real set
+(:mod:`cyjplan.objects.real_set`: household meshes, each with its natural postures)."""
+
 QUICK_GRASPS: tuple[tuple[str, str, int], ...] = (
     ("sphere_40mm", "schlesinger/three-finger-pinch", 0),
 )
 """The quick suite's grasps: (object, posture, seed): one that goes through MuJoCo in 5-15 s
 (the 550 ml bottle's cylindrical grasp, the demo's, spends 25-80 s planning its motion)."""
+
+QUICK_REAL: tuple[tuple[str, str], ...] = (
+    ("lemon", "cutkosky/14-tripod"),
+    ("foam_die", "cutkosky/13-precision-sphere"),
+    ("can", "schlesinger/cylindrical"),
+)
+"""The quick real set: (object, posture) pairs of :mod:`cyjplan.objects.real_set`."""
 
 QUICK_GESTURES = ("01000", "01100", "11111")
 """The quick suite's gestures: index flexed, index and middle flexed, the fist."""
@@ -47,16 +61,23 @@ class Task:
         object: The catalog object (grasp), else None.
         seed: The seed of the grasp's starts and the object's placement in MuJoCo (grasp),
             else None: gestures and the Kapandji test draw nothing at random.
+        object_set: Where ``object`` comes from: ``"canonical"`` (the catalogue,
+            :func:`cyjplan.objects.load`) or ``"real"`` (:func:`cyjplan.objects.real_set.load_real`).
     """
 
     kind: str
     name: str
     object: str | None = None
     seed: int | None = None
+    object_set: str = "canonical"
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise UnknownName("task kind", self.kind, KINDS)
+        if self.object_set not in OBJECT_SETS:
+            raise UnknownName("object set", self.object_set, OBJECT_SETS)
+        if self.object_set != "canonical" and self.kind != "grasp":
+            raise InvalidInput(f"a {self.kind} task has no object set, got {self.object_set!r}")
         if (self.kind == "grasp") != (self.object is not None and self.seed is not None):
             raise InvalidInput(
                 f"a {self.kind} task {'needs' if self.kind == 'grasp' else 'takes no'} object "
@@ -67,9 +88,11 @@ class Task:
 
     @property
     def id(self) -> str:
-        """Its record's key: ``grasp/OBJECT/POSTURE/seedN``, ``gesture/NAME``, ``kapandji/N``."""
+        """Its record's key: ``grasp/OBJECT/POSTURE/seedN`` (``real/OBJECT/...`` for the real
+        set), ``gesture/NAME``, ``kapandji/N``."""
         if self.kind == "grasp":
-            return f"grasp/{self.object}/{self.name}/seed{self.seed}"
+            prefix = "grasp" if self.object_set == "canonical" else self.object_set
+            return f"{prefix}/{self.object}/{self.name}/seed{self.seed}"
         return f"{self.kind}/{self.name}"
 
 
@@ -113,10 +136,15 @@ def build_suite(
     postures: Sequence[str] | None = None,
     seeds: Sequence[int] | None = None,
     kinds: Sequence[str] | None = None,
+    object_set: str = "canonical",
 ) -> list[Task]:
     """The tasks of a benchmark run, grasps first (the longest), each once.
 
     Args:
+        object_set: ``"canonical"`` (the catalogue, gestures and Kapandji) or ``"real"``:
+            one grasp per (object, natural posture) of the real set (:func:`real_tasks`;
+            ``objects``, ``postures``, ``seeds`` and ``quick`` apply to it, ``kinds`` must
+            be absent or ``grasp``).
         quick: The quick suite (module docstring) instead of the full one; it takes no
             ``objects`` or ``postures``.
         objects: Only grasps of these catalog objects: with ``postures``, every posture on
@@ -138,6 +166,12 @@ def build_suite(
     from ..taxonomy import posture as get_posture
     from ..taxonomy import postures as all_postures
 
+    if object_set != "canonical":
+        if object_set not in OBJECT_SETS:
+            raise UnknownName("object set", object_set, OBJECT_SETS)
+        if kinds is not None and tuple(kinds) != ("grasp",):
+            raise InvalidInput(f"the {object_set} set has only grasp tasks: drop --kinds")
+        return real_tasks(quick=quick, objects=objects, postures=postures, seeds=seeds)
     if quick and (objects or postures):
         raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
     for kind in kinds or ():
@@ -175,4 +209,50 @@ def build_suite(
         tasks += [Task("kapandji", str(p)) for p in KAPANDJI_POSITIONS]
     if not tasks:
         raise InvalidInput("the suite is empty: check --kinds, --objects, --postures, --seeds")
+    return list({t.id: t for t in tasks}.values())
+
+
+def real_tasks(
+    *,
+    quick: bool = False,
+    objects: Sequence[str] | None = None,
+    postures: Sequence[str] | None = None,
+    seeds: Sequence[int] | None = None,
+) -> list[Task]:
+    """The real set's grasp tasks: each object with each of its natural postures.
+
+    Args:
+        quick: Only :data:`QUICK_REAL` (it takes no ``objects`` or ``postures``).
+        objects: Only these objects of the set.
+        postures: Only these postures: of each object's natural ones, or, with ``objects``,
+            these postures on each of them (a failure is then information).
+        seeds: Seeds of every grasp (default ``(0,)``).
+
+    Raises:
+        UnknownName: An object not in the real set, or an unknown posture.
+        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, or an
+            empty suite.
+    """
+    from ..objects.real_set import real_object, real_objects
+    from ..taxonomy import posture as get_posture
+
+    if quick and (objects or postures):
+        raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
+    if seeds is not None and any(s < 0 for s in seeds):
+        raise InvalidInput(f"seeds are >= 0, got {list(seeds)}")
+    chosen = [get_posture(p).id for p in postures or ()]  # raises UnknownName
+    if quick:
+        pairs = list(QUICK_REAL)
+    else:
+        entries = [real_object(n) for n in objects] if objects else list(real_objects())
+        if objects and chosen:
+            pairs = [(e.name, p) for e in entries for p in chosen]
+        else:
+            pairs = [(e.name, p) for e in entries for p in e.postures
+                     if not chosen or p in chosen]
+    tasks = [Task("grasp", posture, name, seed, object_set="real")
+             for name, posture in pairs for seed in (seeds if seeds is not None else (0,))]
+    if not tasks:
+        raise InvalidInput("the suite is empty: no object of the real set has these postures "
+                           "(name the objects too, --objects, to try them anyway)")
     return list({t.id: t for t in tasks}.values())

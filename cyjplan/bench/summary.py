@@ -9,6 +9,7 @@ stage.
 
 from __future__ import annotations
 
+import json
 import math
 import platform
 from collections import Counter, defaultdict
@@ -20,7 +21,8 @@ from typing import Any
 import numpy as np
 
 from ..hand import Hand
-from .records import Record, cyjplan_version
+from .causes import SUMMARY_JSON, outcome_json, outcome_section
+from .records import Record, cyjplan_version, json_ready
 
 SUMMARY = "summary.md"
 POSTURE_PLOT = "success_per_posture.png"
@@ -57,7 +59,8 @@ def _family(records: Sequence[Record], family: str) -> tuple[str, str]:
     from ..taxonomy import postures
 
     canonical = {p.id: p.object for p in postures(family)}
-    mine = [r for r in records if r.kind == "grasp" and canonical.get(r.name) == r.object]
+    mine = [r for r in records if r.kind == "grasp" and r.object_set == "canonical"
+            and canonical.get(r.name) == r.object]
     by_posture: dict[str, list[Record]] = defaultdict(list)
     for record in mine:
         by_posture[record.name].append(record)
@@ -181,8 +184,8 @@ def markdown(records: Sequence[Record], hand: Hand | None = None, wall_time: flo
     lines += _table(("", "paper (the real hand)", "cyjplan (here)", "how cyjplan's figure is "
                      "measured"),
                     [(c.what, c.paper, c.ours, c.how) for c in comparison(records, hand)])
-    for section in (_grasp_section, _gesture_section, _kapandji_section, _timing_section,
-                    _crash_section):
+    for section in (outcome_section, _grasp_section, _gesture_section, _kapandji_section,
+                    _timing_section, _crash_section):
         lines += section(records)
     if plots:
         lines += ["", "## Plots", ""]
@@ -363,7 +366,8 @@ def plot_timings(records: Sequence[Record], path: str | Path) -> Path | None:
 
 def write_summary(records: Sequence[Record], out: str | Path, hand: Hand | None = None,
                   wall_time: float | None = None) -> list[Path]:
-    """Write ``summary.md`` and its plots into ``out``; returns the files written.
+    """Write ``summary.md``, ``summary.json`` (:func:`cyjplan.bench.causes.outcome_json`) and
+    the plots into ``out``; returns the files written.
 
     Args:
         records: The run's records.
@@ -377,4 +381,6 @@ def write_summary(records: Sequence[Record], out: str | Path, hand: Hand | None 
                          plot_timings(records, out / TIME_PLOT)) if p is not None]
     summary = out / SUMMARY
     summary.write_text(markdown(records, hand, wall_time, [p.name for p in plots]))
-    return [summary, *plots]
+    table = out / SUMMARY_JSON
+    table.write_text(json.dumps(json_ready(outcome_json(records)), indent=1) + "\n")
+    return [summary, table, *plots]

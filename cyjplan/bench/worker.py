@@ -7,9 +7,11 @@
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
+from typing import NamedTuple
 
 from .pipeline import run_task
 from .records import Record
@@ -23,18 +25,49 @@ THREAD_VARIABLES = {
 """Environment of every worker: one BLAS/OpenMP thread."""
 
 
-def execute(task: Task, running: str | None = None) -> Record:
+class Marker(NamedTuple):
+    """What a running task's marker says: its worker, when it started, its stage.
+
+    Attributes:
+        pid: The worker's process id.
+        started: When the task started (``time.time()``, [s]).
+        stage: The stage it last reported.
+    """
+
+    pid: int
+    started: float
+    stage: str
+
+    @classmethod
+    def read(cls, path: Path) -> Marker | None:
+        """The marker in ``path``, or None (gone, or being written)."""
+        try:
+            pid, started, stage = path.read_text().split(" ", 2)
+            return cls(int(pid), float(started), stage)
+        except (OSError, ValueError):
+            return None
+
+
+def execute(task: Task, running: str | None = None, timeout: float | None = None) -> Record:
     """Run one task in a worker (:func:`run_task`), leaving a marker while it runs.
 
     Args:
         task: The task.
         running: Folder of the markers of running tasks (the process executor finds there
-            which task a dead worker was running), or None.
+            which task a dead worker was running, since when and in which stage), or None.
+        timeout: The task's wall-time bound [s], or None.
     """
     marker = Path(running) / marker_name(task) if running else None
-    if marker is not None:
-        marker.write_text(str(os.getpid()))
-    record = run_task(task)
+    started = time.time()
+
+    def report(stage: str) -> None:
+        if marker is not None:
+            temporary = marker.with_name(marker.name + ".tmp")
+            temporary.write_text(f"{os.getpid()} {started!r} {stage}")
+            os.replace(temporary, marker)
+
+    report("setup")
+    record = run_task(task, timeout=timeout, on_stage=report)
     if marker is not None:
         marker.unlink(missing_ok=True)
     return record

@@ -14,6 +14,10 @@ from .common import console, titled_table
 if TYPE_CHECKING:
     from ..bench.records import Record
 
+DEFAULT_TIMEOUT = 300.0
+"""Default ``--task-timeout`` [s]: :data:`cyjplan.bench.timeout.DEFAULT_TIMEOUT` (not imported
+here, so that ``cyjplan --help`` stays fast)."""
+
 
 def bench(
     out: Path = typer.Option(Path("bench"), "--out",
@@ -35,12 +39,20 @@ def bench(
         None, "--address", help="Ray cluster to use (default: a local Ray)."),
     retry_crashed: bool = typer.Option(False, "--retry-crashed",
                                        help="Run again the tasks recorded as crashed."),
+    object_set: str = typer.Option(
+        "canonical", "--set", help="canonical (the catalogue, gestures, Kapandji) or real "
+                                   "(household meshes, objects/real: one grasp per object "
+                                   "and natural posture)."),
+    task_timeout: float = typer.Option(
+        DEFAULT_TIMEOUT, "--task-timeout", help="Wall-time bound of one task [s]; past it the "
+                                                "task fails as a timeout in its stage."),
 ) -> None:
     """Run a benchmark suite: grasps (plan -> motion -> schedule -> MuJoCo), gestures, Kapandji.
 
     Writes OUT/results.json (one record per task; a rerun does only the missing ones),
-    OUT/summary.md (with the paper's table next to ours) and plots (docs/bench.md). One run
-    per OUT at a time. Ctrl-C stops it: the summary of the tasks done is written, exit 130.
+    OUT/summary.md (the per-object table, the failure causes, the paper's table next to
+    ours), OUT/summary.json and plots (docs/bench.md). One run per OUT at a time. Ctrl-C
+    stops it: the summary of the tasks done is written, exit 130.
     """
     import time
 
@@ -55,13 +67,13 @@ def bench(
     suite = build_suite(quick=quick, objects=split_names(objects),
                         postures=split_names(postures),
                         seeds=parse_seeds(seeds) if seeds is not None else None,
-                        kinds=split_names(kinds))
+                        kinds=split_names(kinds), object_set=object_set)
     with folder_lock(out):
         try:
             with BenchProgress(console) as progress:
                 records = run_suite(suite, out, executor=executor, jobs=jobs, address=address,
                                     retry_crashed=retry_crashed, on_start=progress.on_start,
-                                    on_record=progress.on_record)
+                                    on_record=progress.on_record, timeout=task_timeout)
         except KeyboardInterrupt:
             done = Results(out / RESULTS)
             records = [done[t.id] for t in suite if t.id in done]
@@ -78,10 +90,34 @@ def _report(records: Sequence[Record], out: Path, wall_time: float) -> None:
     from ..hand import load_hand
 
     hand = load_hand()
-    table = titled_table(f"{len(records)} tasks: {sum(r.success for r in records)} succeeded, "
-                         f"{sum(r.crashed for r in records)} crashed", ("", "paper", "cyjplan"))
-    for row in comparison(records, hand):
-        table.add_row(row.what, row.paper, row.ours)
-    console.print(table)
+    title = (f"{len(records)} tasks: {sum(r.success for r in records)} succeeded, "
+             f"{sum(r.crashed for r in records)} crashed")
+    if any(r.object_set == "canonical" for r in records):
+        table = titled_table(title, ("", "paper", "cyjplan"))
+        for row in comparison(records, hand):
+            table.add_row(row.what, row.paper, row.ours)
+        console.print(table)
+    _print_outcomes(records, title)
     written = write_summary(records, out, hand, wall_time)
     console.print(f"wrote {out / 'results.json'}, " + ", ".join(str(p) for p in written))
+
+
+def _print_outcomes(records: Sequence[Record], title: str) -> None:
+    """The per-object table and the failure-cause histogram of the grasp tasks."""
+    from ..bench.causes import histogram, pair_rows
+
+    rows = pair_rows(records)
+    if not rows:
+        return
+    table = titled_table(f"grasps per object ({title})",
+                         ("object", "posture", "seed", "result", "cause", "time [s]"))
+    for row in rows:
+        table.add_row(row.object, row.posture, str(row.seed), row.result, row.cause,
+                      f"{row.time:.1f}")
+    console.print(table)
+    causes = histogram(records)
+    if causes:
+        table = titled_table("failure causes", ("cause", "tasks"))
+        for name, count in causes:
+            table.add_row(name, str(count))
+        console.print(table)
