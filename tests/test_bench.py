@@ -120,9 +120,9 @@ def counted(monkeypatch):
     ran = []
     real = runner.run_task
 
-    def run(task):
+    def run(task, **options):
         ran.append(task.id)
-        return real(task)
+        return real(task, **options)
 
     monkeypatch.setattr(runner, "run_task", run)
     return ran
@@ -274,7 +274,9 @@ def test_the_summary_puts_the_paper_table_next_to_ours(hand, tmp_path):
     assert "| single-finger load | 1.2 kgf | 1.50 kgf |" in text
     assert "wall time 12.5 s" in text
     assert f"`{records[0].id}` (motion): failed at motion" in text
-    for png in written[1:]:
+    assert written[1] == tmp_path / "summary.json"
+    assert json.loads(written[1].read_text())["tasks"] == sum(r.kind == "grasp" for r in records)
+    for png in written[2:]:
         assert png.suffix == ".png" and f"]({png.name})" in text
         assert Image.open(png).size[0] > 500
 

@@ -205,3 +205,9 @@ def test_the_executable_runs_the_quick_real_set(tmp_path):
     assert document["tasks"] == len(QUICK_REAL) and document["object_sets"] == ["real"]
     assert sum(document["causes"].values()) == document["tasks"] - document["succeeded"]
     assert "## Per object (real set)" in summary
+
+
+def test_the_time_bound_is_not_part_of_the_outcome():
+    bounded = _record("done", timeout=300.0)
+    assert bounded.outcome() == _record("done").outcome()
+    assert Record.from_dict(bounded.as_dict()).timeout == 300.0

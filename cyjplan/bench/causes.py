@@ -121,7 +121,8 @@ def outcome_section(records: Sequence[Record]) -> list[str]:
              f"{succeeded} of {len(rows)} (object, posture) tasks succeeded in MuJoCo "
              f"({100.0 * succeeded / len(rows):.0f} %); time per task: median "
              f"{times[len(times) // 2]:.1f} s, max {times[-1]:.1f} s.", ""]
-    lines += ["| object | posture | seed | result | cause | time [s] |", "|---|---|---|---|---|---|"]
+    lines += ["| object | posture | seed | result | cause | time [s] |",
+              "|---|---|---|---|---|---|"]
     lines += [f"| {r.object} | {r.posture} | {r.seed} | {r.result} | {r.cause} | {r.time:.1f} |"
               for r in rows]
     causes = histogram(records)

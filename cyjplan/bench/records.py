@@ -138,9 +138,13 @@ class Record:
         return cls(**values)
 
     def outcome(self) -> dict[str, Any]:
-        """Everything but the timings: equal for two runs of the same task and seed."""
+        """Everything but the timings and the time bound: equal for two runs of a task.
+
+        Two runs of the same task and seed give equal outcomes when both end within their
+        bounds, whichever executor ran them.
+        """
         out = self.as_dict()
-        del out["timings"]
+        del out["timings"], out["timeout"]
         return out
 
 

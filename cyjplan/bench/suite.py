@@ -62,7 +62,8 @@ class Task:
         seed: The seed of the grasp's starts and the object's placement in MuJoCo (grasp),
             else None: gestures and the Kapandji test draw nothing at random.
         object_set: Where ``object`` comes from: ``"canonical"`` (the catalogue,
-            :func:`cyjplan.objects.load`) or ``"real"`` (:func:`cyjplan.objects.real_set.load_real`).
+            :func:`cyjplan.objects.load`) or ``"real"``
+            (:func:`cyjplan.objects.real_set.load_real`).
     """
 
     kind: str
@@ -88,8 +89,10 @@ class Task:
 
     @property
     def id(self) -> str:
-        """Its record's key: ``grasp/OBJECT/POSTURE/seedN`` (``real/OBJECT/...`` for the real
-        set), ``gesture/NAME``, ``kapandji/N``."""
+        """Its record's key: ``grasp/OBJECT/POSTURE/seedN``, ``gesture/NAME``, ``kapandji/N``.
+
+        A real-set grasp's key starts with ``real/`` instead of ``grasp/``.
+        """
         if self.kind == "grasp":
             prefix = "grasp" if self.object_set == "canonical" else self.object_set
             return f"{prefix}/{self.object}/{self.name}/seed{self.seed}"
@@ -167,10 +170,7 @@ def build_suite(
     from ..taxonomy import postures as all_postures
 
     if object_set != "canonical":
-        if object_set not in OBJECT_SETS:
-            raise UnknownName("object set", object_set, OBJECT_SETS)
-        if kinds is not None and tuple(kinds) != ("grasp",):
-            raise InvalidInput(f"the {object_set} set has only grasp tasks: drop --kinds")
+        _check_grasp_set(object_set, kinds)
         return real_tasks(quick=quick, objects=objects, postures=postures, seeds=seeds)
     if quick and (objects or postures):
         raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
@@ -210,6 +210,14 @@ def build_suite(
     if not tasks:
         raise InvalidInput("the suite is empty: check --kinds, --objects, --postures, --seeds")
     return list({t.id: t for t in tasks}.values())
+
+
+def _check_grasp_set(object_set: str, kinds: Sequence[str] | None) -> None:
+    """Refuse an unknown object set, or kinds other than grasps for a grasp-only set."""
+    if object_set not in OBJECT_SETS:
+        raise UnknownName("object set", object_set, OBJECT_SETS)
+    if kinds is not None and tuple(kinds) != ("grasp",):
+        raise InvalidInput(f"the {object_set} set has only grasp tasks: drop --kinds")
 
 
 def real_tasks(

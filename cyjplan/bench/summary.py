@@ -366,8 +366,9 @@ def plot_timings(records: Sequence[Record], path: str | Path) -> Path | None:
 
 def write_summary(records: Sequence[Record], out: str | Path, hand: Hand | None = None,
                   wall_time: float | None = None) -> list[Path]:
-    """Write ``summary.md``, ``summary.json`` (:func:`cyjplan.bench.causes.outcome_json`) and
-    the plots into ``out``; returns the files written.
+    """Write ``summary.md``, ``summary.json`` and the plots into ``out``; returns the files.
+
+    ``summary.json`` is :func:`cyjplan.bench.causes.outcome_json`.
 
     Args:
         records: The run's records.

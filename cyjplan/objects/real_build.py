@@ -72,18 +72,26 @@ def _union(raw: trimesh.Trimesh, source: Path) -> trimesh.Trimesh:
     return trimesh.boolean.union(grown, engine="manifold")
 
 
+def _load(path: Path, process: bool) -> trimesh.Trimesh:
+    """The file's triangles as one mesh."""
+    mesh = trimesh.load(path, force="mesh", process=process)
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise MeshError(path, "holds no triangle mesh")
+    return mesh
+
+
 def repaired(entry: RealObject, src: Path) -> trimesh.Trimesh:
     """The source mesh of ``entry`` made closed, in the source file's frame and units."""
     path = src / entry.mesh
     if not path.is_file():
         raise MeshError(path, f"source mesh of {entry.name} not found: is {src} the folder "
                               "of the unpacked robosuite and pybullet wheels?")
-    raw = trimesh.load(path, force="mesh", process=False)
+    raw = _load(path, process=False)
     if entry.repair == "hull":
         mesh = _hull(np.asarray(raw.vertices))
     elif entry.repair == "union":
         # Shells are the file's own objects: split before welding merges touching ones.
-        mesh = _union(trimesh.load(path, force="mesh", process=True), path)
+        mesh = _union(_load(path, process=True), path)
     else:
         mesh = _weld(raw)
     if not mesh.is_watertight or len(mesh.split(only_watertight=False)) != 1:
