@@ -211,3 +211,19 @@ def test_the_time_bound_is_not_part_of_the_outcome():
     bounded = _record("done", timeout=300.0)
     assert bounded.outcome() == _record("done").outcome()
     assert Record.from_dict(bounded.as_dict()).timeout == 300.0
+
+
+def _wrapped(hand, task, run):
+    with run.step("ik"):
+        try:
+            raise PlanningTimeout("ik", 1.0, 1.5)
+        except PlanningTimeout as error:
+            raise RuntimeError("a library wrapped it") from error
+
+
+def test_a_timeout_wrapped_by_another_error_is_still_a_timeout(monkeypatch):
+    monkeypatch.setitem(pipeline.PIPELINES, "kapandji", _wrapped)
+    record = pipeline.run_task(Task("kapandji", "1"), hand=object())
+    assert not record.crashed and record.stage == "ik"
+    assert record.failure == "PlanningTimeout: ik ran past its 1 s timeout (stopped after 1.5 s)"
+    assert cause(record) == "timeout in ik"

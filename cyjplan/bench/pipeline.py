@@ -32,7 +32,7 @@ from functools import cache
 from typing import Any, NamedTuple
 
 from ..deadline import Deadline
-from ..exceptions import CyjplanError, GraspNotFound, InvalidInput
+from ..exceptions import CyjplanError, GraspNotFound, InvalidInput, PlanningTimeout
 from ..hand import Hand, load_hand
 from .records import Record
 from .suite import Task
@@ -221,6 +221,18 @@ def _messages(caught: list[warnings.WarningMessage]) -> tuple[str, ...]:
     return tuple(unique)[:MAX_WARNINGS]
 
 
+def _timeout_in(error: BaseException) -> PlanningTimeout | None:
+    """The :class:`PlanningTimeout` that caused ``error`` (itself, or up its chain), or None."""
+    seen: set[int] = set()
+    current: BaseException | None = error
+    while current is not None and id(current) not in seen:
+        if isinstance(current, PlanningTimeout):
+            return current
+        seen.add(id(current))
+        current = current.__cause__ or current.__context__
+    return None
+
+
 def run_task(task: Task, hand: Hand | None = None, timeout: float | None = None,
              on_stage: Callable[[str], None] | None = None) -> Record:
     """Run one task and record what it found; never raises but for ``KeyboardInterrupt``.
@@ -246,10 +258,15 @@ def run_task(task: Task, hand: Hand | None = None, timeout: float | None = None,
             with alarm(run.deadline, lambda: run.stage):
                 failure = PIPELINES[task.kind](hand or _hand(), task, run)
         except CyjplanError as error:
+            error = _timeout_in(error) or error
             failure = f"{type(error).__name__}: {error}"
         except Exception as error:
-            failure = f"crashed: {type(error).__name__}: {error}"
-            crash = traceback.format_exc()
+            timeout_error = _timeout_in(error)
+            if timeout_error is not None:  # the alarm rang in code that wrapped it
+                failure = f"{type(timeout_error).__name__}: {timeout_error}"
+            else:
+                failure = f"crashed: {type(error).__name__}: {error}"
+                crash = traceback.format_exc()
     timings = {**run.timings, "total": time.perf_counter() - started}
     record = Record(
         id=task.id, kind=task.kind, name=task.name, object=task.object, seed=task.seed,
