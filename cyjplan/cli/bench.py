@@ -44,8 +44,9 @@ def bench(
                                    "(household meshes, objects/real: one grasp per object "
                                    "and natural posture)."),
     task_timeout: float = typer.Option(
-        DEFAULT_TIMEOUT, "--task-timeout", help="Wall-time bound of one task [s]; past it the "
-                                                "task fails as a timeout in its stage."),
+        DEFAULT_TIMEOUT, "--task-timeout",
+        help="Wall-time bound of one task, in seconds; past it the task fails as a timeout "
+             "in its stage."),
 ) -> None:
     """Run a benchmark suite: grasps (plan -> motion -> schedule -> MuJoCo), gestures, Kapandji.
 
