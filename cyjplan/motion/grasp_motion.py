@@ -162,9 +162,6 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
 
 def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
-    # a pinch, or an object on a stand or in a holder, is closed on from all sides at once:
-    # one digit arriving first would push it off
-    loose = support_of(obj, template).kind in ("stand", "holder")
     failure = "no opening tried"
     failures: list[str] = []
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
@@ -197,11 +194,7 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         if failure:
             failures.append(failure)
             continue
-        orders: list[tuple] = [template.close_order, template.close_order[::-1],
-                               (template.close_order,)]
-        if template.kind == "precision" or loose:
-            orders = orders[2:] + orders[:2]
-        for order in orders:
+        for order in closing_orders(template.close_order):
             closing, q = [], q_open.copy()
             for digits in order:
                 group = (digits,) if isinstance(digits, str) else tuple(digits)
@@ -255,6 +248,25 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     for (q0, w0), (q1, w1) in zip(path[:-1], path[1:], strict=True):
         closing += _segment(q0, q1, w0, w1, label)
     return approach, closing  # plan_motion checks every sample
+
+
+def closing_orders(close_order: tuple[str, ...]) -> list[tuple]:
+    """The digit orders the closing tries, first that all digits close at once.
+
+    Each order is a sequence of groups (a digit name, or a tuple of digits closing together):
+    every digit at once; the fingers together, then the thumb over them; the template's
+    order one by one; the same reversed. All at once arrives at the object from every side
+    together (a light object is not pushed off by the first digit) and takes as long as the
+    slowest channel; the others are for geometry that needs an order (the thumb closing over
+    a finger).
+    """
+    order = tuple(close_order)
+    fingers = tuple(d for d in order if d != "thumb")
+    out: list[tuple] = [(order,)]
+    if "thumb" in order and len(fingers) > 0:
+        out.append((fingers, "thumb"))
+    out += [order, order[::-1]]
+    return out
 
 
 def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
