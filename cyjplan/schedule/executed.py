@@ -12,6 +12,10 @@ the energy it minimizes and how, in its docstring), warm-started from the previo
 Each tendon's tension is :math:`k \sigma` (the wire's capped): the statics estimate the
 validator uses.
 
+**Friction.** Each joint has its dry friction (:mod:`~cyjplan.schedule.friction`): a
+joint moves only as far as the tendons and springs overcome it, and stays where it was when
+they do not.
+
 **The object.** A grasp's object is not in the schedule, but its plan (``Schedule.plan``) says
 where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
 bounded at its value at the end of the closing (:func:`object_stops`), so a pressing flexor
@@ -42,6 +46,7 @@ from ..tendons.actuation import Actuation
 from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION: documented here)
 from .commands import Commands, motor_positions, sma_states
 from .format import Schedule
+from .friction import coordinate_friction, frictional_pose
 from .sma_control import effective_stroke
 
 SAMPLE_STEP = 0.05
@@ -174,9 +179,13 @@ def _histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) -
 
 
 def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: _Histories,
-           guess: NDArray[np.float64], stops: ObjectStops | None
+           guess: NDArray[np.float64], stops: ObjectStops | None,
+           friction: NDArray[np.float64] | None = None
            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The equilibrium configuration [rad] and tensions [N] at every sample."""
+    """The equilibrium configuration [rad] and tensions [N] at every sample.
+
+    ``friction``: each coordinate's dry friction [N m] (:func:`frictional_pose`), or None.
+    """
     solver = act.equilibrium
     positions, strokes, forces = (actuators.motor_position, actuators.sma_stroke,
                                   actuators.sma_force)
@@ -195,8 +204,10 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: _H
         ) and np.array_equal(forces[i], forces[i - 1]):
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
-        q[i], tensions[i] = solver.solve(previous, previous, positions[i], strokes[i], forces[i],
-                                         bounds=bounds)
+        state = (positions[i], strokes[i], forces[i])
+        q[i], tensions[i] = solver.solve(previous, previous, *state, bounds=bounds)
+        if friction is not None:
+            q[i], tensions[i] = frictional_pose(solver, previous, q[i], friction, state, bounds)
         previous = q[i]
     return q, tensions
 
@@ -225,6 +236,7 @@ def reconstruct(
     step: float = SAMPLE_STEP,
     collisions: bool = True,
     with_object: bool = True,
+    friction: bool = True,
 ) -> ExecutedPath:
     """Reconstruct what the hardware does with ``schedule`` (module docstring).
 
@@ -236,6 +248,9 @@ def reconstruct(
         collisions: Whether to check self-collision.
         with_object: Whether the grasped object stops the digits the plan squeezes past it
             (:func:`object_stops`); without it they close on into free space.
+        friction: Whether the joints have their dry friction
+            (:mod:`~cyjplan.schedule.friction`); without it they sit where the tendons and
+            springs balance.
 
     Returns:
         The executed path.
@@ -250,7 +265,8 @@ def reconstruct(
     plan = schedule.plan
     guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
     stops = object_stops(hand, schedule) if with_object else None
-    q, tensions = _poses(hand, act, times, actuators, guess, stops)
+    q, tensions = _poses(hand, act, times, actuators, guess, stops,
+                         coordinate_friction(hand) if friction else None)
     checked, distances, pairs = _self_distances(hand, q) if collisions else ([], [], [])
     arrays = (times, q, actuators.motor_position, actuators.motor_command,
               actuators.motor_travel, actuators.sma_stroke, actuators.sma_temperature, tensions)
@@ -261,8 +277,8 @@ def reconstruct(
 
 
 def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArray[np.float64],
-                actuation: Actuation | None = None, with_object: bool = True
-                ) -> NDArray[np.float64]:
+                actuation: Actuation | None = None, with_object: bool = True,
+                friction: bool = True) -> NDArray[np.float64]:
     """Tendon tensions [N], (len(times), 32), at any ``times`` [s] between the path's samples.
 
     Each time is solved on its own, warm-started from the path's last sample before it (the
@@ -272,11 +288,13 @@ def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArr
     times = np.asarray(times, dtype=float)
     actuators = _histories(schedule, act, times)
     stops = object_stops(hand, schedule) if with_object else None
+    frictions = coordinate_friction(hand) if friction else None
     out = np.empty((len(times), len(act.names)))
     before = np.clip(np.searchsorted(path.times, times, side="right") - 1, 0, len(path.times) - 1)
     for i in range(len(times)):
         one = _Histories(*(np.asarray(a)[i:i + 1] for a in actuators))
-        _, tension = _poses(hand, act, times[i:i + 1], one, path.q[before[i]], stops)
+        _, tension = _poses(hand, act, times[i:i + 1], one, path.q[before[i]], stops,
+                            frictions)
         out[i] = tension[0]
     return out
 

@@ -2,7 +2,8 @@ r"""Actuator targets along the path: the motors' nut positions, the SMAs' contra
 
 At every path point the motors' nut positions are :math:`x = l^0 - l(q) + t/k`, with the
 tendon stretch :math:`t/k` that holding the springs needs added (tensions from
-:meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`). A *spring*-role SMA holds its
+:meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`), and a flexing joint's
+flexors the stretch its dry friction takes (:mod:`~cyjplan.schedule.friction`). A *spring*-role SMA holds its
 coordinate whenever it is off its rest; a *pair*-role SMA from the start of a pull to the
 start of the next release; an *extensor* takes up its tendon while its joint extends by at
 least :data:`ASSIST_MIN_RISE` (short of taut by :data:`EXTENSOR_MARGIN` plus
@@ -22,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..tendons.actuation import Actuation
+from .friction import friction_tensions
 
 EXTENSOR_MARGIN = 0.05e-3
 """An assisting extensor stops this short of taut [m]."""
@@ -140,7 +142,7 @@ def _sma_targets(act: Actuation, slack: NDArray[np.float64], stretch: NDArray[np
 
 
 def actuator_targets(act: Actuation, q: NDArray[np.float64], tolerance: float,
-                     extensor_assist: bool) -> Targets:
+                     extensor_assist: bool, friction: bool = True) -> Targets:
     """The actuator targets at the path points ``q`` [rad] (module docstring).
 
     Args:
@@ -148,10 +150,14 @@ def actuator_targets(act: Actuation, q: NDArray[np.float64], tolerance: float,
         q: The path points [rad], (n, nq).
         tolerance: The motors' tracking tolerance [m] (may be ``inf``).
         extensor_assist: Whether extensor SMAs take up their tendons while joints extend.
+        friction: Whether the flexors also take up the stretch that overcoming the joints'
+            friction takes (:func:`~cyjplan.schedule.friction.friction_tensions`).
     """
     slack = np.array([act.slack(point) for point in q])  # (n, 32)
     engaged = engagement(act, slack)
     tensions = holding_tensions(act, q, engaged)
+    if friction:
+        tensions = tensions + friction_tensions(act, q)
     stretch = tensions / act.tendon_stiffness
     X = slack[:, act.motor_index] + stretch[:, act.motor_index]
     desired, ceiling, hold = _sma_targets(act, slack, stretch, engaged, tolerance,
