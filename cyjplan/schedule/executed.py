@@ -12,9 +12,9 @@ the energy it minimizes and how, in its docstring), warm-started from the previo
 Each tendon's tension is :math:`k \sigma` (the wire's capped): the statics estimate the
 validator uses.
 
-**Friction.** Each joint has its dry friction (:mod:`~cyjplan.schedule.friction`): a
-joint moves only as far as the tendons and springs overcome it, and stays where it was when
-they do not.
+**Friction** (``friction=True``). Each joint has its dry friction
+(:mod:`~cyjplan.schedule.friction`): a joint moves only as far as the tendons and springs
+overcome it, and stays where it was when they do not. The validator's gate runs without it.
 
 **The object.** A grasp's object is not in the schedule, but its plan (``Schedule.plan``) says
 where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
@@ -236,7 +236,7 @@ def reconstruct(
     step: float = SAMPLE_STEP,
     collisions: bool = True,
     with_object: bool = True,
-    friction: bool = True,
+    friction: bool = False,
 ) -> ExecutedPath:
     """Reconstruct what the hardware does with ``schedule`` (module docstring).
 
@@ -249,8 +249,9 @@ def reconstruct(
         with_object: Whether the grasped object stops the digits the plan squeezes past it
             (:func:`object_stops`); without it they close on into free space.
         friction: Whether the joints have their dry friction
-            (:mod:`~cyjplan.schedule.friction`); without it they sit where the tendons and
-            springs balance.
+            (:mod:`~cyjplan.schedule.friction`), as MuJoCo's and the hand's do: the
+            prediction of where each joint ends; without it (the gate's model) they sit
+            where the tendons and springs balance.
 
     Returns:
         The executed path.
@@ -278,7 +279,7 @@ def reconstruct(
 
 def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArray[np.float64],
                 actuation: Actuation | None = None, with_object: bool = True,
-                friction: bool = True) -> NDArray[np.float64]:
+                friction: bool = False) -> NDArray[np.float64]:
     """Tendon tensions [N], (len(times), 32), at any ``times`` [s] between the path's samples.
 
     Each time is solved on its own, warm-started from the path's last sample before it (the

@@ -26,6 +26,8 @@ Units: [rad], [N], [N m], [m].
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import nnls
@@ -43,7 +45,7 @@ MOVING = 1e-7
 """A coordinate moves when it changes by more than this [rad]."""
 
 
-def coordinate_friction(hand: Hand) -> NDArray[np.float64]:
+def coordinate_friction(hand: Hand | Any) -> NDArray[np.float64]:
     """Dry friction on each coordinate [N m], (nq,) (module docstring)."""
     per_joint = np.array([
         LATERAL_FRICTION if name.endswith("_mcp_abd") or name == "thumb_cmc_rot"
@@ -64,9 +66,9 @@ def directions(q: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def friction_tensions(act: Actuation, q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The motors' extra tensions against the friction of flexing coordinates [N], (n, 32).
+    r"""The motors' extra tensions against the friction of flexing coordinates [N], (n, 32).
 
-    At each point, over each digit's motors: :math:`f \\ge 0` with :math:`-R^T f = \\tau` on
+    At each point, over each digit's motors: :math:`f \ge 0` with :math:`-R^T f = \tau` on
     the digit's coordinates that flex (or last flexed) and that a motor pulls.
     """
     hand = act.hand

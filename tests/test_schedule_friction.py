@@ -1,0 +1,88 @@
+"""The joints' dry friction in the compiler: feed-forward tensions and the stick-slip pose."""
+
+import numpy as np
+import pytest
+
+from cyjplan.motion import Plan
+from cyjplan.schedule import compile_schedule, reconstruct
+from cyjplan.schedule.friction import (
+    JOINT_FRICTION,
+    LATERAL_FRICTION,
+    coordinate_friction,
+    directions,
+    friction_tensions,
+)
+
+
+def test_coordinate_friction_sums_the_coupled_joints(hand):
+    friction = coordinate_friction(hand)
+    names = list(hand.q_names)
+    E = np.asarray(hand.coupling_matrix)
+    pip = names.index("index_pip")
+    # the PIP coordinate drives the PIP and the DIP (DIP = k PIP)
+    assert friction[pip] == pytest.approx(JOINT_FRICTION * np.abs(E[:, pip]).sum())
+    assert friction[pip] > JOINT_FRICTION
+    assert friction[names.index("index_mcp")] == pytest.approx(JOINT_FRICTION)
+    assert friction[names.index("index_mcp_abd")] == pytest.approx(LATERAL_FRICTION)
+    assert friction[names.index("thumb_cmc_rot")] == pytest.approx(LATERAL_FRICTION)
+    assert friction[names.index("thumb_cmc_abd")] == pytest.approx(JOINT_FRICTION)
+
+
+def test_directions_keep_the_last_motion_at_rest():
+    q = np.array([[0.0], [0.1], [0.1], [0.05], [0.05]])
+    assert directions(q)[:, 0].tolist() == [0.0, 1.0, 1.0, -1.0, -1.0]
+
+
+def test_friction_tensions_balance_the_friction_of_flexing_joints(hand):
+    act = hand.actuation
+    names = list(hand.q_names)
+    mcp = names.index("index_mcp")
+    q0 = hand.neutral()
+    q1 = q0.copy()
+    q1[mcp] += np.radians(20.0)
+    f = friction_tensions(act, np.array([q0, q1]))
+    assert np.all(f[0] == 0.0)  # nothing moves into the first point
+    assert np.all(f >= 0.0)
+    index = [int(c) for c in act.motor_index if act.channels[int(c)].digit == "index"]
+    others = [c for c in range(len(act.names)) if c not in index]
+    assert np.all(f[1, others] == 0.0)
+    torque = -np.asarray(hand.moment_arms(q1)).T @ f[1]
+    assert torque[mcp] == pytest.approx(coordinate_friction(hand)[mcp], rel=1e-6)
+
+
+@pytest.fixture(scope="module")
+def flexion(hand):
+    """The index flexing at its MCP and PIP, then holding."""
+    names = list(hand.q_names)
+    q0 = hand.neutral()
+    q1 = q0.copy()
+    q1[names.index("index_mcp")] += np.radians(40.0)
+    q1[names.index("index_pip")] += np.radians(40.0)
+    return Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 2.0])
+
+
+def _final_error(hand, schedule, friction):
+    path = reconstruct(hand, schedule, collisions=False, friction=friction)
+    return np.degrees(np.abs(path.final - schedule.plan.q[-1])).max()
+
+
+def test_friction_stops_a_joint_short_and_the_feed_forward_makes_up_for_it(hand, flexion,
+                                                                          monkeypatch):
+    import cyjplan.schedule.compiler as compiler
+
+    compensated = compile_schedule(hand, flexion)
+    plain_targets = compiler.actuator_targets
+    monkeypatch.setattr(compiler, "actuator_targets",
+                        lambda *a, **k: plain_targets(*a, friction=False))
+    plain = compile_schedule(hand, flexion)
+    # without friction in the model the plain schedule reaches the plan; with it, short
+    assert _final_error(hand, plain, friction=False) < 0.2
+    short = _final_error(hand, plain, friction=True)
+    assert short > 0.3
+    # the feed-forward takes up the friction's stretch: the frictional pose is on the plan
+    assert _final_error(hand, compensated, friction=True) < 0.5 * short
+    # the frictionless pose of the compensated schedule flexes a little past the plan
+    mcp = list(hand.q_names).index("index_mcp")
+    free = reconstruct(hand, compensated, collisions=False).final
+    beyond = np.degrees(free[mcp] - compensated.plan.q[-1][mcp])
+    assert 0.0 < beyond < 3.0
