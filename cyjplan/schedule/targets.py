@@ -5,11 +5,11 @@ tendon stretch :math:`t/k` that holding the springs needs added (tensions from
 :meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`), and a flexing joint's
 flexors the stretch its dry friction takes (:mod:`~cyjplan.schedule.friction`). A
 *spring*-role SMA holds its coordinate whenever it is off its rest; a *pair*-role SMA from
-the start of a pull to the start of the next release; an *extensor* takes up its tendon while its joint extends by at
-least :data:`ASSIST_MIN_RISE` (short of taut by :data:`EXTENSOR_MARGIN` plus
-:data:`EXTENSOR_LEAD` tracking tolerances, so it never pulls against its flexor, which leads
-its plan) and is switched off after. Every SMA's contraction is capped (its *ceiling*) where
-it would start pulling against the planned pose.
+the start of a pull to the start of the next release; an *extensor* takes up its tendon
+while its joint extends by at least :data:`ASSIST_MIN_RISE` (short of taut by
+:data:`EXTENSOR_MARGIN` plus :data:`EXTENSOR_LEAD` tracking tolerances, so it never pulls
+against its flexor, which leads its plan) and is switched off after. Every SMA's contraction
+is capped (its *ceiling*) where it would start pulling against the planned pose.
 
 Units: [m], [N].
 """
