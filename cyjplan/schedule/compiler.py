@@ -62,6 +62,7 @@ from .blocks import Block, merge_clocks, phase_blocks, phase_of
 from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
 from .format import HAND, Event, Schedule, ScheduleChannel
+from .friction import feed_forward_weights
 from .makespan import lower_bounds, makespan
 from .motor_control import track
 from .path import MAX_JOINT_STEP, PathPoints, path_points
@@ -211,7 +212,9 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     """The steps of :func:`compile_schedule` (module docstring)."""
     path = path_points(tr)
     clocks = digit_clocks(act)
-    targets = actuator_targets(act, path.q, tolerance, extensor_assist)
+    labels = path.labels(tr)  # of the points after the first (the ready copy)
+    targets = actuator_targets(act, path.q, tolerance, extensor_assist,
+                               feed_forward_weights((labels[0], *labels)))
     check_reachable(hand, act, path.q, targets.needed)
     blocks = phase_blocks(tr, path, targets.X)
     ends = sorted({b.last for b in blocks if not b.static} | {path.n - 1})

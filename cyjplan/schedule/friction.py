@@ -13,7 +13,10 @@ Two uses:
   against the friction as well as the springs, so the motors take up the extra stretch
   :math:`f/k` of the tensions :math:`f \ge 0` with :math:`-R^T f = \tau` on the flexing
   coordinates (non-negative least squares over the digit's motors); a coordinate keeps its
-  last direction while it rests (the friction that stopped it still loads the tendon).
+  last direction while it rests (the friction that stopped it still loads the tendon). A
+  grasp's squeeze presses the object with the tension its plan asks for (the object, not the
+  friction, stops the digits there): the feed-forward fades out over the squeeze
+  (:func:`feed_forward_weights`).
 - **Prediction** (:func:`frictional_pose`): the quasi-static pose under dry friction, the
   minimizer of :math:`V(q) + \sum_i \tau_i |q_i - q_{i,\text{prev}}|`. Each coordinate first
   finds the way the frictionless equilibrium moves it; on that side of where it was, the
@@ -26,6 +29,7 @@ Units: [rad], [N], [N m], [m].
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -33,6 +37,7 @@ from numpy.typing import NDArray
 from scipy.optimize import nnls
 
 from ..hand import Hand
+from ..motion.phase import Phase, PhaseLabel
 from ..tendons.actuation import Actuation
 
 JOINT_FRICTION = 0.03
@@ -62,6 +67,21 @@ def directions(q: NDArray[np.float64]) -> NDArray[np.float64]:
     for j in range(1, len(q)):
         step = q[j] - q[j - 1]
         out[j] = np.where(step > MOVING, 1.0, np.where(step < -MOVING, -1.0, out[j - 1]))
+    return out
+
+
+def feed_forward_weights(labels: Sequence[PhaseLabel]) -> NDArray[np.float64]:
+    """How much of the friction feed-forward each path point gets [-], (n,).
+
+    1 up to a squeeze, falling linearly to 0 over it, 0 after (the lift); 1 everywhere in a
+    motion without a squeeze.
+    """
+    out = np.ones(len(labels))
+    squeeze = [i for i, label in enumerate(labels) if label.phase is Phase.SQUEEZE]
+    if squeeze:
+        first, last = squeeze[0] - 1, squeeze[-1]
+        out[first:last + 1] = np.linspace(1.0, 0.0, last - first + 1)
+        out[last + 1:] = 0.0
     return out
 
 

@@ -142,7 +142,8 @@ def _sma_targets(act: Actuation, slack: NDArray[np.float64], stretch: NDArray[np
 
 
 def actuator_targets(act: Actuation, q: NDArray[np.float64], tolerance: float,
-                     extensor_assist: bool, friction: bool = True) -> Targets:
+                     extensor_assist: bool, friction: bool | NDArray[np.float64] = True
+                     ) -> Targets:
     """The actuator targets at the path points ``q`` [rad] (module docstring).
 
     Args:
@@ -151,13 +152,15 @@ def actuator_targets(act: Actuation, q: NDArray[np.float64], tolerance: float,
         tolerance: The motors' tracking tolerance [m] (may be ``inf``).
         extensor_assist: Whether extensor SMAs take up their tendons while joints extend.
         friction: Whether the flexors also take up the stretch that overcoming the joints'
-            friction takes (:func:`~cyjplan.schedule.friction.friction_tensions`).
+            friction takes (:func:`~cyjplan.schedule.friction.friction_tensions`), or how
+            much of it at each point (n,) [-].
     """
     slack = np.array([act.slack(point) for point in q])  # (n, 32)
     engaged = engagement(act, slack)
     tensions = holding_tensions(act, q, engaged)
-    if friction:
-        tensions = tensions + friction_tensions(act, q)
+    weights = np.broadcast_to(np.asarray(friction, dtype=float), (len(q),))
+    if np.any(weights > 0.0):
+        tensions = tensions + weights[:, None] * friction_tensions(act, q)
     stretch = tensions / act.tendon_stiffness
     X = slack[:, act.motor_index] + stretch[:, act.motor_index]
     desired, ceiling, hold = _sma_targets(act, slack, stretch, engaged, tolerance,
