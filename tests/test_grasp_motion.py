@@ -9,6 +9,7 @@ from cyjplan.grasp.contact_geometry import HandObjectDistances
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.grasp.planner import plan_grasp
 from cyjplan.motion import plan_grasp_motion, plan_motion
+from cyjplan.motion.grasp_motion import closing_orders
 from cyjplan.objects import load
 
 PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
@@ -33,6 +34,10 @@ def test_motion_of_a_grasp(hand, posture):
     # Starts open, reaches the grasp before the squeeze, lifts 10 cm.
     assert np.allclose(motion.q[0], hand.neutral())
     last_close = max(i for i, k in enumerate(kinds) if k == "close")
+    # A wrap closes every digit at once (one closing phase; the thumb does not touch a finger)
+    closings = {label for label in motion.phases if label.phase.value == "close"}
+    if template.kind == "power":
+        assert [set(label.digits) for label in closings] == [set(template.close_order)]
     assert np.allclose(motion.q[last_close], grasp.q)
     lift = motion.wrist[-1][:3, 3] - motion.wrist[last_close][:3, 3]
     assert lift == pytest.approx([0.0, 0.0, 0.10], abs=1e-9)
@@ -119,3 +124,12 @@ def test_wires_take_their_grasp_angles_before_the_approach(hand):
     start = kinds.index("approach")
     end = max(i for i, k in enumerate(kinds) if k == "close")
     assert np.allclose(motion.q[start : end + 1][:, sma], np.array(grasp.q)[sma], atol=1e-9)
+
+
+def test_closing_orders_try_every_digit_at_once_first():
+    order = ("index", "middle", "ring", "little", "thumb")
+    assert closing_orders(order) == [
+        (order,), (("index", "middle", "ring", "little"), "thumb"), order, order[::-1]]
+    # no thumb: nothing to put last
+    assert closing_orders(("index", "middle")) == [(("index", "middle"),), ("index", "middle"),
+                                                   ("middle", "index")]

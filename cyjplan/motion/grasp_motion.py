@@ -2,7 +2,8 @@
 
 Phases (labels on every sample): ``open`` (the open hand at a stand-off), ``preshape`` (the
 template's pre-shape, still at the stand-off), ``approach`` (the wrist moves in along the
-approach direction), ``close:<digit>`` (the digits close one by one in the template's order),
+approach direction), ``close:<digits>`` (every digit at once, each stopping where it
+touches; the fingers and then the thumb, or one by one, only where that collides),
 ``squeeze`` (the flexors take up a little more tendon so the contacts press), ``lift`` (the
 wrist and the object rise 10 cm). The wrist is given in the object's initial frame (fixed to
 the world; the object frame's z is up for objects standing on their base).
@@ -112,11 +113,11 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
     the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), its
     SMA-only coordinates first at their grasp values and kept there, then opened by gradient
     steps until every link clears the object, and the others, by 3 mm along the whole
-    approach; the digits then close by QP-IK with hard collision limits, in the template's
-    order, the reverse order, or all together (precision grasps: all together first),
-    whichever is collision-free first. A hook, whose fingers end behind the bar, comes in by
-    the way out found from the grasp (:mod:`~cyjplan.motion.hook_entry`) and curls while the
-    wrist follows it.
+    approach; the digits then close by QP-IK with hard collision limits, all together, or
+    the fingers together and then the thumb, or one by one in the template's order or its
+    reverse (:func:`closing_orders`), whichever is collision-free first. A hook, whose
+    fingers end behind the bar, comes in by the way out found from the grasp
+    (:mod:`~cyjplan.motion.hook_entry`) and curls while the wrist follows it.
 
     Args:
         hand: The hand.
