@@ -2,7 +2,8 @@
 
 Phases (labels on every sample): ``open`` (the open hand at a stand-off), ``preshape`` (the
 template's pre-shape, still at the stand-off), ``approach`` (the wrist moves in along the
-approach direction), ``close:<digit>`` (the digits close one by one in the template's order),
+approach direction), ``close:<digits>`` (every digit at once, each stopping where it
+touches; the fingers and then the thumb, or one by one, only where that collides),
 ``squeeze`` (the flexors take up a little more tendon so the contacts press), ``lift`` (the
 wrist and the object rise 10 cm). The wrist is given in the object's initial frame (fixed to
 the world; the object frame's z is up for objects standing on their base).
@@ -112,11 +113,11 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
     the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), its
     SMA-only coordinates first at their grasp values and kept there, then opened by gradient
     steps until every link clears the object, and the others, by 3 mm along the whole
-    approach; the digits then close by QP-IK with hard collision limits, in the template's
-    order, the reverse order, or all together (precision grasps: all together first),
-    whichever is collision-free first. A hook, whose fingers end behind the bar, comes in by
-    the way out found from the grasp (:mod:`~cyjplan.motion.hook_entry`) and curls while the
-    wrist follows it.
+    approach; the digits then close by QP-IK with hard collision limits, all together, or
+    the fingers together and then the thumb, or one by one in the template's order or its
+    reverse (:func:`closing_orders`), whichever is collision-free first. A hook, whose
+    fingers end behind the bar, comes in by the way out found from the grasp
+    (:mod:`~cyjplan.motion.hook_entry`) and curls while the wrist follows it.
 
     Args:
         hand: The hand.
@@ -162,9 +163,6 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
 
 def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
-    # a pinch, or an object on a stand or in a holder, is closed on from all sides at once:
-    # one digit arriving first would push it off
-    loose = support_of(obj, template).kind in ("stand", "holder")
     failure = "no opening tried"
     failures: list[str] = []
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
@@ -197,11 +195,7 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         if failure:
             failures.append(failure)
             continue
-        orders: list[tuple] = [template.close_order, template.close_order[::-1],
-                               (template.close_order,)]
-        if template.kind == "precision" or loose:
-            orders = orders[2:] + orders[:2]
-        for order in orders:
+        for order in closing_orders(template.close_order):
             closing, q = [], q_open.copy()
             for digits in order:
                 group = (digits,) if isinstance(digits, str) else tuple(digits)
@@ -255,6 +249,25 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     for (q0, w0), (q1, w1) in zip(path[:-1], path[1:], strict=True):
         closing += _segment(q0, q1, w0, w1, label)
     return approach, closing  # plan_motion checks every sample
+
+
+def closing_orders(close_order: tuple[str, ...]) -> list[tuple]:
+    """The digit orders the closing tries, first that all digits close at once.
+
+    Each order is a sequence of groups (a digit name, or a tuple of digits closing together):
+    every digit at once; the fingers together, then the thumb over them; the template's
+    order one by one; the same reversed. All at once arrives at the object from every side
+    together (a light object is not pushed off by the first digit) and takes as long as the
+    slowest channel; the others are for geometry that needs an order (the thumb closing over
+    a finger).
+    """
+    order = tuple(close_order)
+    fingers = tuple(d for d in order if d != "thumb")
+    out: list[tuple] = [(order,)]
+    if "thumb" in order and len(fingers) > 0:
+        out.append((fingers, "thumb"))
+    out += [order, order[::-1]]
+    return out
 
 
 def _held_lateral(hand: Hand, q: np.ndarray, q_grasp: np.ndarray) -> np.ndarray:
