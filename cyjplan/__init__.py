@@ -63,6 +63,7 @@ if TYPE_CHECKING:
 _LAZY = {
     "Grasp": ".grasp",
     "plan_grasp": ".grasp",
+    "plan_grasps": ".grasp",
     "Hand": ".hand",
     "load_hand": ".hand",
     "CollisionLimit": ".ik",

@@ -1,4 +1,4 @@
-"""Grasps: synthesis (:func:`plan_grasp`), contact quality, holding the object with tendons.
+"""Grasps: synthesis (:func:`plan_grasp`, :func:`plan_grasps`), quality, holding with tendons.
 
 Each concept is one module; this package re-exports their public names.
 """
@@ -9,7 +9,7 @@ from .grasp_format import GraspFormatError, ObjectReference
 from .grasp_set import GraspEntry, GraspSet
 from .holding import HoldingAllocation, holding_allocation, max_object_mass
 from .placement import HANDLES, Handle
-from .planner import plan_grasp, problems
+from .planner import plan_grasp, plan_grasps, problems
 from .quality import (
     Epsilon,
     GraspQuality,
@@ -48,6 +48,7 @@ __all__ = [
     "holding_allocation",
     "max_object_mass",
     "plan_grasp",
+    "plan_grasps",
     "problems",
     # quality
     "CLOSURE_TOLERANCE",

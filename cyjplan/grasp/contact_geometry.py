@@ -79,6 +79,11 @@ def shape_distance(
 class HandObjectDistances:
     """Distances between the hand's collision model (and pad points) and an object.
 
+    The hand's shapes, the pads (tiny spheres on their frames) and the object's parts are one
+    Pinocchio geometry model, with a pair for every hand shape (and pad) and every part: one
+    ``pinocchio.computeDistances`` call (C++) measures them all, and a shape's distance to
+    the object is the smallest over its pairs.
+
     Args:
         hand: The hand.
         parts: The object's convex parts.
@@ -91,39 +96,85 @@ class HandObjectDistances:
         self.hand = hand
         self.parts = parts
         self.pads = pads
-        self.geometry_data = hand.collision_model.createData()
-        self._pad_shape = coal.Sphere(self.PAD_RADIUS)
         self._pad_frames = [hand.frame_id(p) for p in pads]
+        self._pad_joints = [int(hand.model.frames[f].parentJoint) for f in self._pad_frames]
+        model = hand.collision_model.copy()
+        model.removeAllCollisionPairs()
+        self._n_shapes = len(model.geometryObjects)
+        self._names = [g.name.removesuffix("_collision") for g in model.geometryObjects]
+        self._joints = [int(g.parentJoint) for g in model.geometryObjects]
+        pad_shape = coal.Sphere(self.PAD_RADIUS)
+        self._pad_ids = [
+            model.addGeometryObject(pin.GeometryObject(
+                f"pad:{name}", joint, fid, hand.model.frames[fid].placement, pad_shape))
+            for name, fid, joint in zip(pads, self._pad_frames, self._pad_joints, strict=True)
+        ]
+        self._part_ids = [
+            model.addGeometryObject(pin.GeometryObject(f"part:{k}", 0, 0, part.placement,
+                                                       part.shape))
+            for k, part in enumerate(parts)
+        ]
+        for first in [*range(self._n_shapes), *self._pad_ids]:
+            for second in self._part_ids:
+                model.addCollisionPair(pin.CollisionPair(first, second))
+        self.model = model
+        #: Placements (``oMg``) of the hand's shapes after :meth:`links`, hand model's order.
+        self.geometry_data = model.createData()
+        #: Geometry data of the hand's own collision pairs (:func:`self_distance_rows`).
+        self.self_data = hand.collision_model.createData()
+
+    def _measure(self, object_pose: pin.SE3) -> np.ndarray:
+        """Distances of every pair (placements set), shape (shapes + pads, parts) [m]."""
+        data = self.geometry_data
+        for k, part in zip(self._part_ids, self.parts, strict=True):
+            data.oMg[k] = object_pose * part.placement
+        pin.computeDistances(self.model, data)
+        values = [result.min_distance for result in data.distanceResults]
+        return np.array(values).reshape(-1, len(self.parts))
+
+    def _closest(self, table: np.ndarray, row: int) -> tuple[float, np.ndarray, np.ndarray,
+                                                               np.ndarray]:
+        """Distance, witness points and normal (object -> hand) of one shape's nearest pair."""
+        column = int(np.argmin(table[row]))
+        result = self.geometry_data.distanceResults[row * len(self.parts) + column]
+        normal = -np.array(result.normal)  # coal: from the hand shape to the part
+        norm = np.linalg.norm(normal)
+        normal = normal / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
+        return (float(table[row, column]), np.array(result.getNearestPoint1()),
+                np.array(result.getNearestPoint2()), normal)
+
+    def query(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[list[Proximity],
+                                                                 list[Proximity]]:
+        """:meth:`links` and :meth:`pad_proximities` at ``q`` in one distance call."""
+        hand = self.hand
+        pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
+        table = self._measure(object_pose)
+        links = [Proximity(self._names[i], *self._closest(table, i), self._joints[i])
+                 for i in range(self._n_shapes)]
+        pads = []
+        for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
+            d, _, p_obj, n = self._closest(table, self._n_shapes + j)
+            point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
+            pads.append(Proximity(name, d + self.PAD_RADIUS, point, p_obj, n, joint))
+        return links, pads
 
     def links(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""
-        hand = self.hand
-        pin.updateGeometryPlacements(
-            hand.model, hand.data, hand.collision_model, self.geometry_data, q
-        )
-        out = []
-        for i, geometry in enumerate(hand.collision_model.geometryObjects):
-            d, p_hand, p_obj, n = shape_distance(
-                geometry.geometry, self.geometry_data.oMg[i], self.parts, object_pose
-            )
-            out.append(
-                Proximity(geometry.name.removesuffix("_collision"), d, p_hand, p_obj, n,
-                          int(geometry.parentJoint))
-            )
-        return out
+        return self.query(q, object_pose)[0]
 
     def pad_proximities(self, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every pad point to the object; needs frame placements up to date."""
-        hand = self.hand
+        if not self.pads:
+            return []
+        data = self.geometry_data
+        for k, fid in zip(self._pad_ids, self._pad_frames, strict=True):
+            data.oMg[k] = self.hand.data.oMf[fid]
+        table = self._measure(object_pose)
         out = []
-        for name, fid in zip(self.pads, self._pad_frames, strict=True):
-            placement = hand.data.oMf[fid]
-            d, _, p_obj, n = shape_distance(self._pad_shape, placement, self.parts, object_pose)
-            point = placement.translation.copy()
-            out.append(
-                Proximity(name, d + self.PAD_RADIUS, point, p_obj, n,
-                          int(hand.model.frames[fid].parentJoint))
-            )
+        for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
+            d, _, p_obj, n = self._closest(table, self._n_shapes + j)
+            point = data.oMg[self._pad_ids[j]].translation.copy()
+            out.append(Proximity(name, d + self.PAD_RADIUS, point, p_obj, n, joint))
         return out
 
 
@@ -145,6 +196,44 @@ def object_point_jacobian(point: np.ndarray) -> np.ndarray:
     return np.hstack([np.eye(3), -pin.skew(point)])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (k, 3) arrays (np.cross's overhead dominates small arrays)."""
+    return np.column_stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]])
+
+
+def _hand_rates(hand: Hand, u: np.ndarray, points: np.ndarray, joints) -> np.ndarray:
+    """Rows ``u_k . J(p_k)`` (k, nv): rates along ``u`` of hand points ``p_k`` on ``joints``."""
+    jacobians = {j: pin.getJointJacobian(hand.model, hand.data, j, pin.WORLD)
+                 for j in set(joints)}
+    J = np.array([jacobians[j] for j in joints])  # (k, 6, nv), twists at the palm origin
+    # u . (v + w x p) = u . v + (p x u) . w
+    return np.einsum("kd,kdn->kn", np.hstack([u, _cross(points, u)]), J)
+
+
+def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
+    """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
+
+    ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`). With a
+    joint's world-frame Jacobian (the twist ``(v, w)`` at the palm origin, read once per
+    joint), a hand point ``p`` on it moves with ``v + w x p``. Needs
+    ``pinocchio.computeJointJacobians`` for the current ``q``.
+    """
+    nv = hand.nv
+    if not proximities:
+        return np.zeros((0, nv + 6))
+    u = np.array([p.normal for p in proximities])
+    p_hand = np.array([p.point_hand for p in proximities])
+    p_object = np.array([p.point_object for p in proximities])
+    rows = np.empty((len(proximities), nv + 6))
+    rows[:, :nv] = _hand_rates(hand, u, p_hand, [p.joint for p in proximities])
+    # the object point moves with v + w x p; the distance rate has the opposite sign
+    rows[:, nv : nv + 3] = -u
+    rows[:, nv + 3 :] = -_cross(p_object, u)
+    return rows
+
+
 def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: float):
     """Rows ``r`` with d(distance)/dt = r . dq for the hand's own pairs closer than ``within``.
 
@@ -153,15 +242,19 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     """
     hand = distances.hand
     geometry = hand.collision_model
-    data = distances.geometry_data
+    data = distances.self_data
     pin.computeDistances(hand.model, hand.data, geometry, data, q)
-    for pair, result in zip(geometry.collisionPairs, data.distanceResults, strict=True):
-        if result.min_distance > within:
-            continue
-        p_a = np.array(result.getNearestPoint1())
-        p_b = np.array(result.getNearestPoint2())
-        u = -np.array(result.normal)  # from b towards a
-        joint_a = geometry.geometryObjects[pair.first].parentJoint
-        joint_b = geometry.geometryObjects[pair.second].parentJoint
-        row = u @ (point_jacobian(hand, joint_a, p_a) - point_jacobian(hand, joint_b, p_b))
+    near = [(pair, result) for pair, result in
+            zip(geometry.collisionPairs, data.distanceResults, strict=True)
+            if result.min_distance <= within]
+    if not near:
+        return
+    u = -np.array([result.normal for _, result in near])  # from b towards a
+    p_a = np.array([result.getNearestPoint1() for _, result in near])
+    p_b = np.array([result.getNearestPoint2() for _, result in near])
+    objects = geometry.geometryObjects
+    rows = (_hand_rates(hand, u, p_a, [int(objects[pair.first].parentJoint) for pair, _ in near])
+            - _hand_rates(hand, u, p_b, [int(objects[pair.second].parentJoint)
+                                         for pair, _ in near]))
+    for row, (_, result) in zip(rows, near, strict=True):
         yield row, float(result.min_distance)

@@ -73,8 +73,8 @@ class HoldingAllocation:
         return all(self.feasible)
 
 
-class _Statics:
-    """The linear maps shared by the LP and the QP for one grasp."""
+class Statics:
+    """The linear maps shared by the LP and the QP for one grasp (build once, pass to both)."""
 
     def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale):
         self.scale = scale
@@ -127,11 +127,15 @@ def max_object_mass(
     mu: float,
     torque_scale: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
+    statics: Statics | None = None,
 ) -> float:
-    """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction)."""
+    """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction).
+
+    ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    """
     if len(contacts.links) == 0:
         return 0.0
-    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     best = np.inf
     for direction in directions:
@@ -172,13 +176,15 @@ def holding_allocation(
     mass: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     solver: str = "daqp",
+    statics: Statics | None = None,
 ) -> HoldingAllocation:
     """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP).
 
     Where the QP solver fails, the least total tension of an LP is used instead; a direction
-    is feasible only with tensions that satisfy the statics and the limits.
+    is feasible only with tensions that satisfy the statics and the limits. ``statics``: the
+    grasp's :class:`Statics` if already built (same arguments).
     """
-    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     feasible, rows = [], []
     P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))

@@ -30,6 +30,7 @@ import numpy as np
 import pinocchio as pin
 import qpsolvers
 
+from ..deadline import Deadline
 from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
 from ..ik.terms import Bounds, Constraint, Objective
@@ -40,8 +41,7 @@ from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
     Proximity,
-    object_point_jacobian,
-    point_jacobian,
+    rate_rows,
     self_distance_rows,
 )
 from .placement import ELONGATED
@@ -205,8 +205,13 @@ class GraspSynthesis:
         self._axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
 
-    def run(self, q0: np.ndarray, object_pose: pin.SE3) -> SynthesisResult:
-        """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
+    def run(self, q0: np.ndarray, object_pose: pin.SE3,
+            deadline: Deadline | None = None) -> SynthesisResult:
+        """Iterate from ``q0`` [rad] and an object placement in the palm frame.
+
+        Raises:
+            PlanningTimeout: ``deadline`` passed (checked every iteration).
+        """
         s = self.settings
         hand = self.hand
         q = np.clip(q0, self.lower, self.upper)
@@ -216,10 +221,11 @@ class GraspSynthesis:
         best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
+            if deadline is not None:
+                deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
             pin.updateFramePlacements(hand.model, hand.data)
-            links = self.distances.links(q, pose)
-            pads = self.distances.pad_proximities(pose)
+            links, pads = self.distances.query(q, pose)
             below = self.support.links(q, pose) if self.support is not None else []
             residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
             deepest = min(p.distance for p in links)
@@ -245,19 +251,11 @@ class GraspSynthesis:
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
         pin.updateFramePlacements(hand.model, hand.data)
-        links = self.distances.links(q, pose)
-        pads = self.distances.pad_proximities(pose)
+        links, pads = self.distances.query(q, pose)
         return SynthesisResult(
             q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
             steps, converged,
         )
-
-    def _rate_row(self, proximity: Proximity) -> np.ndarray:
-        """Row r with d(distance)/dt = r . (dq, xi)."""
-        u = proximity.normal
-        J_hand = point_jacobian(self.hand, proximity.joint, proximity.point_hand)
-        J_obj = object_point_jacobian(proximity.point_object)
-        return np.concatenate([u @ J_hand, -(u @ J_obj)])
 
     def _step(
         self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
@@ -294,8 +292,9 @@ class GraspSynthesis:
         """Per pad: its distance to the object [m], then its normal against the object's."""
         s = self.settings
         rows, targets, weights = [], [], []
-        for pad, local_normal in zip(pads, self._pad_normals, strict=True):
-            rows.append(self._rate_row(pad))
+        rates = rate_rows(self.hand, pads)
+        for pad, local_normal, rate in zip(pads, self._pad_normals, rates, strict=True):
+            rows.append(rate)
             targets.append(-s.contact_gain * (pad.distance - s.target_distance))
             weights.append(1.0)
             fid = self.hand.frame_id(pad.name)
@@ -328,7 +327,8 @@ class GraspSynthesis:
             return [], []
         s = self.settings
         palm = next(p for p in links if p.name == "palm")
-        return [self._rate_row(palm)], [-s.contact_gain * (palm.distance - s.target_distance)]
+        target = -s.contact_gain * (palm.distance - s.target_distance)
+        return [rate_rows(self.hand, [palm])[0]], [target]
 
     def _objective(self, q, rows, targets, weights) -> Objective:
         """``H, c`` of the rows, the step damping and the holds on idle and spread joints."""
@@ -356,18 +356,16 @@ class GraspSynthesis:
         """Velocity dampers: hand-object, hand-support and hand-hand distances [m]."""
         s = self.settings
         G_rows, h_rows = [], []
-        for link in links:
-            if link.distance > s.influence:
-                continue
+        near = [link for link in links if link.distance <= s.influence]
+        G_rows.extend(-rate_rows(self.hand, near))
+        for link in near:
             clearance = -s.penetration_slack
             if link.name == "palm" and self.posture.kind == "precision":
                 clearance = s.palm_clearance
-            G_rows.append(-self._rate_row(link))
             h_rows.append(0.5 * (link.distance - clearance))
-        for link in below:
-            if link.distance <= s.influence:
-                G_rows.append(-self._rate_row(link))
-                h_rows.append(0.5 * (link.distance - TABLE_CLEARANCE))
+        under = [link for link in below if link.distance <= s.influence]
+        G_rows.extend(-rate_rows(self.hand, under))
+        h_rows.extend(0.5 * (link.distance - TABLE_CLEARANCE) for link in under)
         for row, slack in self._self_rows(q):
             G_rows.append(-np.concatenate([row, np.zeros(6)]))
             h_rows.append(slack)

@@ -1,0 +1,152 @@
+"""The seed search behind :func:`plan_grasp` and :func:`plan_grasps`: one engine for both.
+
+A search runs starts ``0, 1, 2, ...`` of one seeded random stream (start 0 is the nominal
+placement, :func:`~cyjplan.grasp.placement.perturbed`): each is backed off along the approach,
+pulled onto the object by the QP loop (:class:`~cyjplan.grasp.synthesis.GraspSynthesis`), then
+checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first). What is built per
+(hand, object, posture) - convex parts, distance models, the syntheses, the support, the
+nominal placement - is built once and kept (:func:`context`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import OrderedDict
+from collections.abc import Iterator
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..deadline import Deadline
+from ..exceptions import NoSolutionFound
+from ..hand import Hand
+from ..objects import GraspObject
+from ..taxonomy import Posture
+from .contact_geometry import HandObjectDistances
+from .evaluation import Scene, grasp_problems, scene
+from .grasp import Grasp
+from .object_parts import convex_parts
+from .placement import HANDLES, Handle, nominal_placement, perturbed
+from .support import support_of
+from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
+
+BACKOFF_STEP = 0.004  # [m]
+BACKOFF_LIMIT = 0.15  # [m]
+HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends plan_grasp's search
+_CONTEXTS: OrderedDict[tuple, Context] = OrderedDict()
+_KEEP = 16  # contexts kept
+
+
+class Context(NamedTuple):
+    """Everything a search of one (hand, object, posture, settings, handle) reuses."""
+
+    scene: Scene
+    syntheses: tuple[GraspSynthesis, ...]
+    q0: np.ndarray
+    nominal: pin.SE3
+    direction: np.ndarray | None
+    spin: bool
+    keys: tuple  # the objects the cache key names (kept alive, so ids stay theirs)
+
+
+def context(hand: Hand, obj: GraspObject, posture: Posture,
+            settings: SynthesisSettings | None, handle: Handle | None) -> Context:
+    """The (cached) :class:`Context` of a search."""
+    key = (id(hand), id(obj), posture.id, settings, handle)
+    cached = _CONTEXTS.get(key)
+    if cached is not None and cached.keys[0] is hand and cached.keys[1] is obj:
+        _CONTEXTS.move_to_end(key)
+        return cached
+    handle = handle or (HANDLES.get(obj.name) if posture.approach == "hook" else None)
+    axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
+    parts = convex_parts(obj, axis=axis)
+    support = support_of(obj, posture)
+    variants = (settings,) if settings is not None else default_settings(posture)
+    syntheses = tuple(GraspSynthesis(hand, parts, posture, v, support.parts())
+                      for v in variants)
+    q0 = hand.q_from_joints({k: v for k, v in posture.preshape.items() if k in hand.q_names})
+    nominal, direction = nominal_placement(hand, obj, posture, q0, handle)
+    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominal,
+                   direction, posture.approach != "hook", (hand, obj))
+    _CONTEXTS[key] = made
+    while len(_CONTEXTS) > _KEEP:
+        _CONTEXTS.popitem(last=False)
+    return made
+
+
+def back_off(distances: HandObjectDistances, q, pose: pin.SE3, direction) -> pin.SE3:
+    """Move the object along ``direction`` until no hand shape is within 2 mm of it."""
+    if direction is None:
+        return pose
+    travelled = 0.0
+    while travelled <= BACKOFF_LIMIT:
+        if min(p.distance for p in distances.links(q, pose)) > 0.002:
+            return pose
+        pose = pin.SE3(pose.rotation, pose.translation + BACKOFF_STEP * np.asarray(direction))
+        travelled += BACKOFF_STEP
+    return pose
+
+
+def margin(grasp: Grasp) -> float:
+    """How many times the object's mass the actuators hold, up to :data:`HOLD_MARGIN`."""
+    mass = grasp.allocation.mass
+    return min(grasp.max_object_mass / mass, HOLD_MARGIN) if mass > 0 else HOLD_MARGIN
+
+
+def score(grasp: Grasp, posture: Posture) -> tuple:
+    """Fewest problems, then the mass margin, then epsilon (larger is better)."""
+    return (-len(grasp_problems(grasp, posture)), margin(grasp), grasp.quality.epsilon_l1)
+
+
+class Outcome(NamedTuple):
+    """What a search found: each start's grasp that passes every check, and the best attempt."""
+
+    verified: list[Grasp]
+    best: Grasp | None
+
+
+def _attempts(ctx: Context, seed: int, count: int,
+              deadline: Deadline) -> Iterator[tuple[int, object]]:
+    """Per start that does not dead-end: its index and the synthesis result."""
+    rng = np.random.default_rng(seed)
+    first = ctx.syntheses[0]
+    for index in range(count):
+        deadline.check("grasp synthesis")
+        start = perturbed(ctx.nominal, ctx.scene.obj, rng, index, spin=ctx.spin)
+        start = back_off(first.distances, ctx.q0, start, ctx.direction)
+        try:
+            result = ctx.syntheses[index % len(ctx.syntheses)].run(ctx.q0, start, deadline)
+        except NoSolutionFound:
+            continue  # this start leads into a dead end; the others may not
+        yield index, result
+
+
+def search(ctx: Context, seed: int, count: int, deadline: Deadline,
+           stop_early: bool) -> Outcome:
+    """Run ``count`` starts of ``seed``'s stream and check each (:mod:`.evaluation`).
+
+    A start is checked in full only while it can still beat the best so far (fewer problems
+    or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
+    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`).
+    """
+    from .evaluation import evaluate
+
+    posture = ctx.scene.posture
+    started = time.perf_counter()
+    best: Grasp | None = None
+    bar: int | None = None
+    verified: list[Grasp] = []
+    for index, result in _attempts(ctx, seed, count, deadline):
+        deadline.check("grasp checks")
+        grasp = evaluate(ctx.scene, result, index, started, bar)
+        if grasp is None:
+            continue
+        if not grasp_problems(grasp, posture):
+            verified.append(grasp)
+        if best is None or score(grasp, posture) > score(best, posture):
+            best = grasp
+            bar = len(grasp_problems(best, posture))
+        if stop_early and bar == 0 and margin(best) >= HOLD_MARGIN:
+            break
+    return Outcome(verified, best)
