@@ -25,7 +25,7 @@ from ..taxonomy import Posture
 from .contact_geometry import HandObjectDistances, ObjectPart
 from .contact_model import primitive_sets
 from .grasp import Contact, Grasp
-from .holding import DIRECTIONS, ContactSet, Statics, holding_allocation, max_object_mass
+from .holding import DIRECTIONS, ContactSet, Statics, direction_masses, holding_allocation
 from .quality import GraspQuality, grasp_quality, gravity_wrench, resists_wrench
 from .support import Support
 from .verify import penetrations
@@ -35,6 +35,7 @@ CONTACT_DISTANCE = 1e-3  # [m] a link within this of the object touches it
 MAX_PENETRATION = 1e-3  # [m]
 PATCH_SAMPLES = 5  # points along a touching capsule's axis
 PATCH_SPACING = 0.004  # [m] smallest distance between two contacts of one link
+HOPELESS = 0.999  # a direction whose LP mass is under this fraction of the mass is infeasible
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -214,7 +215,8 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     if over(found):
         return None
     depth = float(max(penetrations(hand, q, obj, pose).values()))
-    if over(found + (depth > MAX_PENETRATION)):
+    found += depth > MAX_PENETRATION
+    if over(found):
         return None
     if contacts:
         quality = _quality(positions, normals, mu, scale, closure)
@@ -222,10 +224,15 @@ def evaluate(sc: Scene, result, seed: int, started: float,
         quality = _quality(np.zeros((1, 3)), np.array([[0.0, 0, 1]]), mu, scale, False)
     contact_set = ContactSet(positions, normals, tuple(c.link for c in contacts))
     statics = Statics(hand, q, pose, contact_set, mu, scale)
-    holding_mass = max_object_mass(hand, q, pose, contact_set, mu, scale, directions,
-                                   statics=statics) if contacts else 0.0
+    masses = direction_masses(hand, q, pose, contact_set, mu, scale, directions, statics)
+    # the LP's bounds are looser than the QP's: below the mass (with a margin for the LP's
+    # tolerance) no tensions exist; at or above it the QP decides, as it always did
+    hopeless = [m < HOPELESS * obj.mass for m in masses]
+    if over(found + any(hopeless)):
+        return None
+    holding_mass = float(min(masses)) if contacts else 0.0
     allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
-                                    directions, statics=statics)
+                                    directions, statics=statics, hopeless=hopeless)
     return Grasp(
         posture=posture.id, object=obj.name, q=_frozen(q),
         wrist=_frozen(pose.inverse().homogeneous),

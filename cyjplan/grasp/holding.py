@@ -119,6 +119,43 @@ class Statics:
         return np.concatenate([force, np.zeros(3)])
 
 
+def direction_masses(
+    hand: Hand,
+    q: np.ndarray,
+    object_pose: pin.SE3,
+    contacts: ContactSet,
+    mu: float,
+    torque_scale: float,
+    directions: Sequence[Sequence[float]] = DIRECTIONS,
+    statics: Statics | None = None,
+) -> list[float]:
+    """Largest mass [kg] the grasp holds in each gravity direction (an LP each, <= 50 kg).
+
+    ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    """
+    if len(contacts.links) == 0:
+        return [0.0] * len(directions)
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    out = []
+    for direction in directions:
+        # x = (lambda, t, stop reactions, m); maximise m
+        cost = np.zeros(k + n_t + n_s + 1)
+        cost[-1] = -1.0
+        A_eq = np.block([
+            [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
+            [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
+        ])
+        b_eq = np.concatenate([np.zeros(6), s.spring])
+        bounds = (
+            [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
+            + [(0.0, None)] * n_s + [(0.0, 50.0)]
+        )
+        result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+        out.append(float(result.x[-1]) if result.status == 0 else 0.0)
+    return out
+
+
 def max_object_mass(
     hand: Hand,
     q: np.ndarray,
@@ -135,26 +172,8 @@ def max_object_mass(
     """
     if len(contacts.links) == 0:
         return 0.0
-    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
-    best = np.inf
-    for direction in directions:
-        # x = (lambda, t, stop reactions, m); maximise m
-        cost = np.zeros(k + n_t + n_s + 1)
-        cost[-1] = -1.0
-        A_eq = np.block([
-            [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
-            [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
-        ])
-        b_eq = np.concatenate([np.zeros(6), s.spring])
-        bounds = (
-            [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
-            + [(0.0, None)] * n_s + [(0.0, 50.0)]
-        )
-        result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
-        mass = float(result.x[-1]) if result.status == 0 else 0.0
-        best = min(best, mass)
-    return float(best)
+    return float(min(direction_masses(hand, q, object_pose, contacts, mu, torque_scale,
+                                      directions, statics)))
 
 
 def _checked(x, A, b, lb, ub) -> np.ndarray | None:
@@ -177,18 +196,25 @@ def holding_allocation(
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     solver: str = "daqp",
     statics: Statics | None = None,
+    hopeless: Sequence[bool] | None = None,
 ) -> HoldingAllocation:
     """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP).
 
     Where the QP solver fails, the least total tension of an LP is used instead; a direction
     is feasible only with tensions that satisfy the statics and the limits. ``statics``: the
-    grasp's :class:`Statics` if already built (same arguments).
+    grasp's :class:`Statics` if already built (same arguments). ``hopeless``: per direction,
+    whether it is known infeasible (:func:`direction_masses` below the mass: that LP has
+    looser bounds, so no tensions exist); those directions are not solved.
     """
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     feasible, rows = [], []
     P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
-    for direction in directions:
+    for i, direction in enumerate(directions):
+        if hopeless is not None and hopeless[i]:
+            feasible.append(False)
+            rows.append(np.full(n_t, np.nan))
+            continue
         A = np.block([[s.W, np.zeros((6, n_t + n_s))], [s.hand_load, s.R.T, -s.stops]])
         b = np.concatenate([-mass * s.gravity(direction), s.spring])
         lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])
