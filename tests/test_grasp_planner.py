@@ -144,3 +144,110 @@ def test_a_wrap_closes_round_the_middle_of_a_rod(hand):
     assert along.min() < -0.02 and along.max() > 0.02
     assert np.abs(along).max() < half - 0.01
     assert np.abs(normals[:, 2]).max() < 0.3
+
+
+def test_batched_distances_equal_the_per_pair_loop(hand):
+    """One pinocchio.computeDistances call gives coal's per-pair distances."""
+    import coal
+    import pinocchio as pin
+
+    from cyjplan.grasp.contact_geometry import HandObjectDistances, shape_distance
+    from cyjplan.grasp.object_parts import convex_parts
+
+    rng = np.random.default_rng(4)
+    pads = ("thumb_distal_pad", "index_distal_pad")
+    for name in ("mug", "bottle_550ml"):
+        parts = convex_parts(load(name))
+        distances = HandObjectDistances(hand, parts, pads)
+        data = hand.collision_model.createData()
+        for _ in range(5):
+            q = rng.uniform(hand.lower, hand.upper)
+            pose = pin.SE3(pin.exp3(rng.normal(size=3)),
+                           np.array([0.07, 0.0, -0.04]) + rng.normal(size=3) * 0.01)
+            links, pad_proximities = distances.query(q, pose)
+            pin.updateGeometryPlacements(hand.model, hand.data, hand.collision_model, data, q)
+            for i, geometry in enumerate(hand.collision_model.geometryObjects):
+                d, _, _, _ = shape_distance(geometry.geometry, data.oMg[i], parts, pose)
+                assert links[i].distance == pytest.approx(d, abs=1e-6)
+            pin.updateFramePlacements(hand.model, hand.data)
+            for pad, proximity in zip(pads, pad_proximities, strict=True):
+                d, _, _, _ = shape_distance(coal.Sphere(distances.PAD_RADIUS),
+                                            hand.data.oMf[hand.frame_id(pad)], parts, pose)
+                assert proximity.distance == pytest.approx(d + distances.PAD_RADIUS, abs=1e-6)
+
+
+def test_rate_rows_are_distance_derivatives(hand):
+    """A row predicts the change of a link's distance under a small joint and object step."""
+    import pinocchio as pin
+
+    from cyjplan.grasp.contact_geometry import HandObjectDistances, rate_rows
+    from cyjplan.grasp.object_parts import convex_parts
+
+    distances = HandObjectDistances(hand, convex_parts(load("sphere_65mm")))
+    rng = np.random.default_rng(5)
+    q = 0.5 * (hand.lower + hand.upper)
+    pose = pin.SE3(np.eye(3), np.array([0.08, 0.0, -0.05]))
+    pin.computeJointJacobians(hand.model, hand.data, q)
+    links = distances.links(q, pose)
+    rows = rate_rows(hand, links)
+    step = np.concatenate([rng.normal(size=hand.nv) * 1e-4, rng.normal(size=6) * 1e-4])
+    moved = distances.links(q + step[: hand.nv],
+                            pin.exp6(pin.Motion(step[hand.nv: hand.nv + 3],
+                                                step[hand.nv + 3:])) * pose)
+    changes = np.array([b.distance - a.distance for a, b in zip(links, moved, strict=True)])
+    assert np.abs(rows @ step).max() > 1e-4  # the step moves the shapes measurably
+    # to GJK's tolerance (1e-6 m) and the step's second order
+    assert changes == pytest.approx(rows @ step, abs=3e-6)
+
+
+def test_plan_grasps_gives_many_distinct_verified_bottle_grasps(hand, tmp_path):
+    """64 starts on the bottle: >= 32 distinct grasps, each verified, saved and read back."""
+    from cyjplan.grasp import GraspSet, plan_grasps
+
+    grasps = plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical", n=64, seed=0)
+    assert len(grasps) >= 32
+    assert grasps.force_closure.all() and grasps.feasible.all()
+    bottle = load("bottle_550ml")
+    assert (grasps.capacity >= bottle.mass).all() and (grasps.quality > 0.0).all()
+    for i in range(len(grasps)):
+        for j in range(i):
+            shift = np.linalg.norm(grasps.wrist[i, :3, 3] - grasps.wrist[j, :3, 3])
+            turn = np.arccos(np.clip(0.5 * (np.trace(
+                grasps.wrist[i, :3, :3].T @ grasps.wrist[j, :3, :3]) - 1.0), -1.0, 1.0))
+            assert shift > 5e-3 or turn > np.radians(10.0)
+    for i in (0, len(grasps) - 1):  # the independent mesh check, from the arrays alone
+        pose = pin_pose(grasps.wrist[i]).inverse()
+        assert max(penetrations(hand, grasps.q[i], bottle, pose).values()) <= 1e-3
+    back = GraspSet.load(grasps.save(tmp_path / "bottle.npz"))
+    assert len(back) == len(grasps) and back.posture == grasps.posture
+    for name in ("q", "wrist", "quality", "capacity", "feasible", "force_closure"):
+        assert np.array_equal(getattr(back, name), getattr(grasps, name)), name
+
+
+def pin_pose(matrix):
+    import pinocchio as pin
+
+    return pin.SE3(np.asarray(matrix))
+
+
+def test_plan_grasp_is_the_batch_search_stopped_early(hand):
+    """plan_grasp's grasp is one of plan_grasps' over the starts it tried (same seed)."""
+    from cyjplan.grasp import plan_grasps
+
+    grasp = plan_grasp(hand, "cylinder_medium", "cutkosky/3-medium-wrap", seed=3)
+    grasps = plan_grasps(hand, "cylinder_medium", "cutkosky/3-medium-wrap", n=grasp.seed + 1,
+                         seed=3)
+    shifts = np.linalg.norm(grasps.wrist[:, :3, 3] - grasp.wrist[:3, 3], axis=1)
+    assert any(np.array_equal(q, grasp.q) for q in grasps.q) or shifts.min() <= 5e-3
+
+
+def test_timeouts_raise_planning_timeout(hand):
+    from cyjplan.exceptions import PlanningTimeout
+    from cyjplan.grasp import plan_grasps
+
+    with pytest.raises(PlanningTimeout, match="grasp"):
+        plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical", n=8, timeout=1e-3)
+    with pytest.raises(PlanningTimeout):
+        plan_grasp(hand, "bottle_550ml", "schlesinger/cylindrical", timeout=1e-3)
+    with pytest.raises(InvalidInput, match="n must be"):
+        plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical", n=0)

@@ -208,10 +208,16 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     closure = bool(contacts) and positive_span_margin(
         primitive_sets(positions, normals, mu, torque_scale=scale).wrenches.reshape(-1, 6)) > 0
     directions = lift_directions(posture, pose)
-    resists = bool(contacts) and all(
-        resists_wrench(positions, normals, mu, gravity_wrench(obj.mass, np.array(d)),
-                       torque_scale=scale).resisted for d in directions)
-    found += len(_holding_problems(contacts, closure, resists, posture))
+
+    def holds() -> bool:
+        return bool(contacts) and all(
+            resists_wrench(positions, normals, mu, gravity_wrench(obj.mass, np.array(d)),
+                           torque_scale=scale).resisted for d in directions)
+
+    # force closure balances every wrench, the weight too; a prehensile template asks only
+    # for closure, so its load test waits until the grasp is kept
+    resists = True if closure else holds() if not posture.prehensile else None
+    found += len(_holding_problems(contacts, closure, bool(resists), posture))
     if over(found):
         return None
     depth = float(max(penetrations(hand, q, obj, pose).values()))
@@ -231,6 +237,7 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     if over(found + any(hopeless)):
         return None
     holding_mass = float(min(masses)) if contacts else 0.0
+    resists = holds() if resists is None else resists
     allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
                                     directions, statics=statics, hopeless=hopeless)
     return Grasp(

@@ -8,7 +8,6 @@ start that satisfies the template with a mass margin and returns the best :class
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import replace
 
@@ -24,17 +23,11 @@ from .evaluation import CONTACT_DISTANCE, MAX_PENETRATION, grasp_problems
 from .grasp import Grasp
 from .grasp_set import GraspSet
 from .placement import Handle
-from .search import HOLD_MARGIN, Outcome, context, search
+from .search import DISTINCT_SHIFT, DISTINCT_TURN, HOLD_MARGIN, Outcome, context, search
 from .synthesis import SynthesisSettings
 
-__all__ = ["CONTACT_DISTANCE", "HOLD_MARGIN", "MAX_PENETRATION", "plan_grasp", "plan_grasps",
-           "problems"]
-
-#: Two grasps of a :class:`GraspSet` differ by more than this wrist shift [m] ...
-DISTINCT_SHIFT = 5e-3
-#: ... or this wrist rotation [rad].
-DISTINCT_TURN = math.radians(10.0)
-
+__all__ = ["CONTACT_DISTANCE", "DISTINCT_SHIFT", "DISTINCT_TURN", "HOLD_MARGIN",
+           "MAX_PENETRATION", "plan_grasp", "plan_grasps", "problems"]
 
 def problems(grasp: Grasp, posture: Posture) -> list[str]:
     """Why a grasp does not satisfy its template (empty when it does).
@@ -124,22 +117,6 @@ def _best(run, raise_on_failure: bool) -> Grasp:
     return outcome.best
 
 
-def _distinct(grasps: list[Grasp]) -> list[Grasp]:
-    """The grasps (in order) whose wrist differs from every earlier kept one's (module note)."""
-    kept: list[Grasp] = []
-    for grasp in grasps:
-        W = np.asarray(grasp.wrist)
-        if all(np.linalg.norm(W[:3, 3] - np.asarray(k.wrist)[:3, 3]) > DISTINCT_SHIFT
-               or _angle(W[:3, :3], np.asarray(k.wrist)[:3, :3]) > DISTINCT_TURN for k in kept):
-            kept.append(grasp)
-    return kept
-
-
-def _angle(a: np.ndarray, b: np.ndarray) -> float:
-    """Angle [rad] of the rotation between two rotation matrices."""
-    return float(np.arccos(np.clip(0.5 * (np.trace(a.T @ b) - 1.0), -1.0, 1.0)))
-
-
 def plan_grasps(
     hand: Hand,
     obj: GraspObject | str,
@@ -181,4 +158,4 @@ def plan_grasps(
                                      False)
     if not outcome.verified:
         _best((template, target, outcome), True)
-    return GraspSet.from_grasps(_distinct(outcome.verified), hand.q_names, target)
+    return GraspSet.from_grasps(outcome.verified, hand.q_names, target)

@@ -10,6 +10,7 @@ nominal placement - is built once and kept (:func:`context`).
 
 from __future__ import annotations
 
+import math
 import time
 from collections import OrderedDict
 from collections.abc import Iterator
@@ -34,6 +35,10 @@ from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
 HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends plan_grasp's search
+#: Two grasps of a set differ by more than this wrist shift [m] ...
+DISTINCT_SHIFT = 5e-3
+#: ... or this wrist rotation [rad].
+DISTINCT_TURN = math.radians(10.0)
 _CONTEXTS: OrderedDict[tuple, Context] = OrderedDict()
 _KEEP = 16  # contexts kept
 
@@ -99,8 +104,24 @@ def score(grasp: Grasp, posture: Posture) -> tuple:
     return (-len(grasp_problems(grasp, posture)), margin(grasp), grasp.quality.epsilon_l1)
 
 
+def _near(pose: pin.SE3, kept: list[Grasp]) -> bool:
+    """Whether a wrist (object pose in the palm frame) is within both bounds of a kept one's."""
+    wrist = pose.inverse()
+    for grasp in kept:
+        other = np.asarray(grasp.wrist)
+        turn = np.clip(0.5 * (np.trace(other[:3, :3].T @ wrist.rotation) - 1.0), -1.0, 1.0)
+        if (np.linalg.norm(wrist.translation - other[:3, 3]) <= DISTINCT_SHIFT
+                and float(np.arccos(turn)) <= DISTINCT_TURN):
+            return True
+    return False
+
+
 class Outcome(NamedTuple):
-    """What a search found: each start's grasp that passes every check, and the best attempt."""
+    """What a search found: the grasps that pass every check, and the best attempt.
+
+    ``verified`` holds, for a search without early stop, only grasps whose wrist differs
+    from every earlier one's by more than :data:`DISTINCT_SHIFT` or :data:`DISTINCT_TURN`.
+    """
 
     verified: list[Grasp]
     best: Grasp | None
@@ -128,7 +149,9 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
 
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
-    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`).
+    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`);
+    otherwise a start that lands next to a verified grasp (:func:`_near`) is not checked, as
+    the set would not keep it.
     """
     from .evaluation import evaluate
 
@@ -139,6 +162,8 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     verified: list[Grasp] = []
     for index, result in _attempts(ctx, seed, count, deadline):
         deadline.check("grasp checks")
+        if not stop_early and _near(result.object_pose, verified):
+            continue
         grasp = evaluate(ctx.scene, result, index, started, bar)
         if grasp is None:
             continue

@@ -75,8 +75,13 @@ def l1_epsilon(sets: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def _hull(points: np.ndarray) -> ConvexHull | None:
-    """Qhull's hull of full-dimensional points; joggled ("QJ") if the exact run fails."""
-    for options in (None, "QJ"):
+    """Qhull's hull of full-dimensional points.
+
+    First without merging facets ("Q0": about twice as fast in 6-D; where it succeeds its
+    facets and so epsilon are the merged run's to rounding), then Qhull's default (exact
+    pre-merges), then joggled ("QJ").
+    """
+    for options in ("Q0", None, "QJ"):
         try:
             return ConvexHull(points, qhull_options=options)
         except (QhullError, ValueError):
