@@ -224,19 +224,19 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     found += depth > MAX_PENETRATION
     if over(found):
         return None
-    if contacts:
-        quality = _quality(positions, normals, mu, scale, closure)
-    else:
-        quality = _quality(np.zeros((1, 3)), np.array([[0.0, 0, 1]]), mu, scale, False)
     contact_set = ContactSet(positions, normals, tuple(c.link for c in contacts))
     statics = Statics(hand, q, pose, contact_set, mu, scale)
     masses = direction_masses(hand, q, pose, contact_set, mu, scale, directions, statics)
     # the LP's bounds are looser than the QP's: below the mass (with a margin for the LP's
-    # tolerance) no tensions exist; at or above it the QP decides, as it always did
+    # tolerance) no tensions exist; at or above it, or unsolved (NaN), the QP decides
     hopeless = [m < HOPELESS * obj.mass for m in masses]
     if over(found + any(hopeless)):
         return None
-    holding_mass = float(min(masses)) if contacts else 0.0
+    holding_mass = float(np.nan_to_num(min(masses))) if contacts else 0.0
+    if contacts:
+        quality = _quality(positions, normals, mu, scale, closure)
+    else:
+        quality = _quality(np.zeros((1, 3)), np.array([[0.0, 0, 1]]), mu, scale, False)
     resists = holds() if resists is None else resists
     allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
                                     directions, statics=statics, hopeless=hopeless)

@@ -21,6 +21,7 @@ direction); :func:`holding_allocation` finds least-squares tensions for a given 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -131,6 +132,7 @@ def direction_masses(
 ) -> list[float]:
     """Largest mass [kg] the grasp holds in each gravity direction (an LP each, <= 50 kg).
 
+    0 where no mass can be held (the LP is infeasible), NaN where the LP did not finish.
     ``statics``: the grasp's :class:`Statics` if already built (same arguments).
     """
     if len(contacts.links) == 0:
@@ -152,7 +154,10 @@ def direction_masses(
             + [(0.0, None)] * n_s + [(0.0, 50.0)]
         )
         result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
-        out.append(float(result.x[-1]) if result.status == 0 else 0.0)
+        if result.status == 0:
+            out.append(float(result.x[-1]))
+        else:  # 2: proven infeasible; anything else is not proven
+            out.append(0.0 if result.status == 2 else math.nan)
     return out
 
 
@@ -172,8 +177,9 @@ def max_object_mass(
     """
     if len(contacts.links) == 0:
         return 0.0
-    return float(min(direction_masses(hand, q, object_pose, contacts, mu, torque_scale,
-                                      directions, statics)))
+    masses = direction_masses(hand, q, object_pose, contacts, mu, torque_scale, directions,
+                              statics)
+    return float(min(np.nan_to_num(masses, nan=0.0)))
 
 
 def _checked(x, A, b, lb, ub) -> np.ndarray | None:
