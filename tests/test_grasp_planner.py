@@ -147,7 +147,7 @@ def test_a_wrap_closes_round_the_middle_of_a_rod(hand):
 
 
 def test_batched_distances_equal_the_per_pair_loop(hand):
-    """One pinocchio.computeDistances call gives coal's per-pair distances."""
+    """One pinocchio.computeDistances call gives coal's per-pair distances, bit for bit."""
     import coal
     import pinocchio as pin
 
@@ -168,12 +168,12 @@ def test_batched_distances_equal_the_per_pair_loop(hand):
             pin.updateGeometryPlacements(hand.model, hand.data, hand.collision_model, data, q)
             for i, geometry in enumerate(hand.collision_model.geometryObjects):
                 d, _, _, _ = shape_distance(geometry.geometry, data.oMg[i], parts, pose)
-                assert links[i].distance == pytest.approx(d, abs=1e-6)
+                assert links[i].distance == d
             pin.updateFramePlacements(hand.model, hand.data)
             for pad, proximity in zip(pads, pad_proximities, strict=True):
                 d, _, _, _ = shape_distance(coal.Sphere(distances.PAD_RADIUS),
                                             hand.data.oMf[hand.frame_id(pad)], parts, pose)
-                assert proximity.distance == pytest.approx(d + distances.PAD_RADIUS, abs=1e-6)
+                assert proximity.distance == d + distances.PAD_RADIUS
 
 
 def test_rate_rows_are_distance_derivatives(hand):

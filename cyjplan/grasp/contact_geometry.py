@@ -8,6 +8,7 @@ come with each, so that the distance rate is ``u . (v_hand(p_hand) - v_object(p_
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import coal
@@ -119,44 +120,86 @@ class HandObjectDistances:
                 model.addCollisionPair(pin.CollisionPair(first, second))
         self.model = model
         #: Placements (``oMg``) of the hand's shapes after :meth:`links`, hand model's order.
-        self.geometry_data = model.createData()
+        self.geometry_data = _fresh_data(model)
         #: Geometry data of the hand's own collision pairs (:func:`self_distance_rows`).
         self.self_data = hand.collision_model.createData()
+        self._hull: tuple | None = None  # the screening model, built on first use
+        self._disabled = [False] * self._n_shapes
 
-    def _measure(self, object_pose: pin.SE3) -> np.ndarray:
-        """Distances of every pair (placements set), shape (shapes + pads, parts) [m]."""
+    def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
+        """Each hand shape against the object's hull (one convex shape), hand model's order."""
+        if self._hull is None:
+            model = self.model.copy()
+            model.removeAllCollisionPairs()
+            points = np.vstack([np.asarray(part.shape.points()) @ part.placement.rotation.T
+                                + part.placement.translation for part in self.parts])
+            vertices = coal.StdVec_Vec3s()
+            for point in points:
+                vertices.append(point)
+            hull = model.addGeometryObject(pin.GeometryObject(
+                "object_hull", 0, 0, pin.SE3.Identity(),
+                coal.Convex.convexHull(vertices, False, None)))
+            for first in range(self._n_shapes):
+                model.addCollisionPair(pin.CollisionPair(first, hull))
+            self._hull = (model, _fresh_data(model), hull)
+        model, data, hull = self._hull
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, model, data, q)
+        data.oMg[hull] = object_pose
+        pin.computeDistances(model, data)
+        results = data.distanceResults
+        return [Proximity(self._names[i], *_witnesses(results[i]), self._joints[i])
+                for i in range(self._n_shapes)]
+
+    def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
+        """Each listed row's (shape or pad) nearest pair over the parts (placements set).
+
+        Values: distance [m], witness points (hand, object), normal (object -> hand).
+        """
         data = self.geometry_data
         for k, part in zip(self._part_ids, self.parts, strict=True):
             data.oMg[k] = object_pose * part.placement
         pin.computeDistances(self.model, data)
-        values = [result.min_distance for result in data.distanceResults]
-        return np.array(values).reshape(-1, len(self.parts))
+        results, count, out = data.distanceResults, len(self.parts), {}
+        for row in rows:
+            values = [results[row * count + k].min_distance for k in range(count)]
+            out[row] = _witnesses(results[row * count + int(np.argmin(values))])
+        return out
 
-    def _closest(self, table: np.ndarray, row: int) -> tuple[float, np.ndarray, np.ndarray,
-                                                               np.ndarray]:
-        """Distance, witness points and normal (object -> hand) of one shape's nearest pair."""
-        column = int(np.argmin(table[row]))
-        result = self.geometry_data.distanceResults[row * len(self.parts) + column]
-        normal = -np.array(result.normal)  # coal: from the hand shape to the part
-        norm = np.linalg.norm(normal)
-        normal = normal / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
-        return (float(table[row, column]), np.array(result.getNearestPoint1()),
-                np.array(result.getNearestPoint2()), normal)
+    def query(self, q: np.ndarray, object_pose: pin.SE3,
+              within: float | None = None) -> tuple[list[Proximity], list[Proximity]]:
+        """:meth:`links` and :meth:`pad_proximities` at ``q`` in one distance call.
 
-    def query(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[list[Proximity],
-                                                                 list[Proximity]]:
-        """:meth:`links` and :meth:`pad_proximities` at ``q`` in one distance call."""
+        Args:
+            q: Configuration [rad].
+            object_pose: The object's placement in the palm frame.
+            within: With several parts, a hand shape (but the palm) farther than this [m]
+                from the object's convex hull gets its distance to the hull (a lower bound of
+                the true one, which is farther still) and the hull's witnesses; None: every
+                shape exact.
+        """
         hand = self.hand
+        shapes = range(self._n_shapes)
+        screened = (self._screen(q, object_pose)
+                    if within is not None and len(self.parts) > 1 else None)
+        exact = [i for i in shapes if screened is None or screened[i].distance <= within
+                 or self._names[i] == "palm"]
+        wanted = set(exact)
+        for i in shapes:
+            disable = i not in wanted
+            if self._disabled[i] != disable:
+                self.model.geometryObjects[i].disableCollision = disable
+                self._disabled[i] = disable
         pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
-        table = self._measure(object_pose)
-        links = [Proximity(self._names[i], *self._closest(table, i), self._joints[i])
-                 for i in range(self._n_shapes)]
-        pads = []
+        pads = range(self._n_shapes, self._n_shapes + len(self.pads))
+        measured = self._measure(object_pose, [*exact, *pads])
+        links = [Proximity(self._names[i], *measured[i], self._joints[i]) if i in wanted
+                 else screened[i] for i in shapes]  # type: ignore[index]
+        out = []
         for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
-            d, _, p_obj, n = self._closest(table, self._n_shapes + j)
+            d, _, p_object, normal = measured[self._n_shapes + j]
             point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
-            pads.append(Proximity(name, d + self.PAD_RADIUS, point, p_obj, n, joint))
-        return links, pads
+            out.append(Proximity(name, d + self.PAD_RADIUS, point, p_object, normal, joint))
+        return links, out
 
     def links(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""
@@ -164,18 +207,38 @@ class HandObjectDistances:
 
     def pad_proximities(self, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every pad point to the object; needs frame placements up to date."""
-        if not self.pads:
-            return []
         data = self.geometry_data
         for k, fid in zip(self._pad_ids, self._pad_frames, strict=True):
             data.oMg[k] = self.hand.data.oMf[fid]
-        table = self._measure(object_pose)
-        out = []
-        for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
-            d, _, p_obj, n = self._closest(table, self._n_shapes + j)
-            point = data.oMg[self._pad_ids[j]].translation.copy()
-            out.append(Proximity(name, d + self.PAD_RADIUS, point, p_obj, n, joint))
-        return out
+        rows = range(self._n_shapes, self._n_shapes + len(self.pads))
+        measured = self._measure(object_pose, rows)
+        return [Proximity(name, measured[row][0] + self.PAD_RADIUS,
+                          data.oMg[k].translation.copy(), measured[row][2], measured[row][3],
+                          joint)
+                for name, joint, k, row in zip(self.pads, self._pad_joints, self._pad_ids, rows,
+                                               strict=True)]
+
+
+def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
+    """Geometry data whose distance queries start from GJK's default guess every time.
+
+    Pinocchio caches each pair's last GJK guess; then a distance depends (to GJK's tolerance)
+    on the call before. Without the cache every call gives coal's stand-alone answer, bit for
+    bit, whatever came before.
+    """
+    data = model.createData()
+    for request in data.distanceRequests:
+        request.enable_cached_gjk_guess = False
+    return data
+
+
+def _witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """Distance [m], witness points (hand, object) and the unit normal object -> hand."""
+    normal = -np.array(result.normal)  # coal: from the hand shape to the part
+    norm = math.sqrt(normal @ normal)
+    normal = normal / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
+    return (float(result.min_distance), np.array(result.getNearestPoint1()),
+            np.array(result.getNearestPoint2()), normal)
 
 
 def point_jacobian(hand: Hand, joint: int, point: np.ndarray) -> np.ndarray:

@@ -225,7 +225,9 @@ class GraspSynthesis:
                 deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
             pin.updateFramePlacements(hand.model, hand.data)
-            links, pads = self.distances.query(q, pose)
+            # shapes beyond the influence distance are neither constrained nor the deepest:
+            # their distance to the object's hull (a lower bound) decides the same
+            links, pads = self.distances.query(q, pose, within=s.influence)
             below = self.support.links(q, pose) if self.support is not None else []
             residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
             deepest = min(p.distance for p in links)
