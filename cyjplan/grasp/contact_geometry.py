@@ -179,9 +179,9 @@ class HandObjectDistances:
         """
         hand = self.hand
         shapes = range(self._n_shapes)
-        screened = (self._screen(q, object_pose)
-                    if within is not None and len(self.parts) > 1 else None)
-        exact = [i for i in shapes if screened is None or screened[i].distance <= within
+        limit = math.inf if within is None else within
+        screened = self._screen(q, object_pose) if limit < math.inf and len(self.parts) > 1 else []
+        exact = [i for i in shapes if not screened or screened[i].distance <= limit
                  or self._names[i] == "palm"]
         wanted = set(exact)
         for i in shapes:
@@ -192,14 +192,18 @@ class HandObjectDistances:
         pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
         pads = range(self._n_shapes, self._n_shapes + len(self.pads))
         measured = self._measure(object_pose, [*exact, *pads])
-        links = [Proximity(self._names[i], *measured[i], self._joints[i]) if i in wanted
-                 else screened[i] for i in shapes]  # type: ignore[index]
+        links = [self._proximity(i, measured[i]) if i in wanted else screened[i]
+                 for i in shapes]
         out = []
         for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
             d, _, p_object, normal = measured[self._n_shapes + j]
             point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
             out.append(Proximity(name, d + self.PAD_RADIUS, point, p_object, normal, joint))
         return links, out
+
+    def _proximity(self, i: int, measured: tuple) -> Proximity:
+        d, p_hand, p_object, normal = measured
+        return Proximity(self._names[i], d, p_hand, p_object, normal, self._joints[i])
 
     def links(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""

@@ -30,7 +30,7 @@ from .grasp import Grasp
 from .object_parts import convex_parts
 from .placement import HANDLES, Handle, nominal_placement, perturbed
 from .support import support_of
-from .synthesis import GraspSynthesis, SynthesisSettings, default_settings
+from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
 
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
@@ -128,7 +128,7 @@ class Outcome(NamedTuple):
 
 
 def _attempts(ctx: Context, seed: int, count: int,
-              deadline: Deadline) -> Iterator[tuple[int, object]]:
+              deadline: Deadline) -> Iterator[tuple[int, SynthesisResult]]:
     """Per start that does not dead-end: its index and the synthesis result."""
     rng = np.random.default_rng(seed)
     first = ctx.syntheses[0]

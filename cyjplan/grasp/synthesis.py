@@ -357,7 +357,8 @@ class GraspSynthesis:
     ) -> Constraint | None:
         """Velocity dampers: hand-object, hand-support and hand-hand distances [m]."""
         s = self.settings
-        G_rows, h_rows = [], []
+        G_rows: list[np.ndarray] = []
+        h_rows: list[float] = []
         near = [link for link in links if link.distance <= s.influence]
         G_rows.extend(-rate_rows(self.hand, near))
         for link in near:
