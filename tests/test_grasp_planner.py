@@ -251,3 +251,29 @@ def test_timeouts_raise_planning_timeout(hand):
         plan_grasp(hand, "bottle_550ml", "schlesinger/cylindrical", timeout=1e-3)
     with pytest.raises(InvalidInput, match="n must be"):
         plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical", n=0)
+
+
+def test_self_distance_rows_cover_every_close_pair(hand):
+    """The bounding-sphere screen drops no pair within reach; rows are distance rates."""
+    import pinocchio as pin
+
+    from cyjplan.grasp.contact_geometry import HandObjectDistances, self_distance_rows
+
+    distances = HandObjectDistances(hand, ())
+    rng = np.random.default_rng(6)
+    geometry, data = hand.collision_model, hand.collision_model.createData()
+    checked = 0
+    for _ in range(40):
+        q = rng.uniform(hand.lower, hand.upper)
+        pin.computeJointJacobians(hand.model, hand.data, q)
+        rows = list(self_distance_rows(distances, q, 0.01))
+        pin.computeDistances(hand.model, hand.data, geometry, data, q)
+        close = sorted(r.min_distance for r in data.distanceResults if r.min_distance <= 0.01)
+        assert sorted(d for _, d in rows) == close
+        step = rng.normal(size=hand.nv) * 1e-5
+        pin.computeDistances(hand.model, hand.data, geometry, data, q + step)
+        moved = sorted(r.min_distance for r in data.distanceResults)
+        for row, d in rows:  # the pair's new distance is among the moved ones
+            assert min(abs(m - (d + row @ step)) for m in moved) < 1e-7
+            checked += 1
+    assert checked > 20

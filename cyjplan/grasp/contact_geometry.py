@@ -301,6 +301,29 @@ def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     return rows
 
 
+_SELF_PAIRS: dict[int, tuple] = {}
+
+
+def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs' geometry indices and each shape's bounding radius [m] (inf if unknown)."""
+    cached = _SELF_PAIRS.get(id(geometry))
+    if cached is None or cached[0] is not geometry:
+        radii = []
+        for g in geometry.geometryObjects:
+            shape = g.geometry
+            if isinstance(shape, coal.Capsule):
+                radii.append(shape.halfLength + shape.radius)
+            elif isinstance(shape, coal.Box):
+                radii.append(float(np.linalg.norm(shape.halfSide)))
+            else:
+                radii.append(math.inf)
+        first = np.array([p.first for p in geometry.collisionPairs], dtype=int)
+        second = np.array([p.second for p in geometry.collisionPairs], dtype=int)
+        cached = (geometry, first, second, np.array(radii))
+        _SELF_PAIRS[id(geometry)] = cached
+    return cached[1], cached[2], cached[3]
+
+
 def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: float):
     """Rows ``r`` with d(distance)/dt = r . dq for the hand's own pairs closer than ``within``.
 
@@ -311,9 +334,13 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     geometry = hand.collision_model
     data = distances.self_data
     pin.computeDistances(hand.model, hand.data, geometry, data, q)
-    near = [(pair, result) for pair, result in
-            zip(geometry.collisionPairs, data.distanceResults, strict=True)
-            if result.min_distance <= within]
+    first, second, radii = _self_pairs(geometry)
+    centers = np.array([data.oMg[i].translation for i in range(len(radii))])
+    # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
+    gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
+    results, pairs = data.distanceResults, geometry.collisionPairs
+    near = [(pairs[k], results[k]) for k in map(int, np.flatnonzero(gaps <= within))
+            if results[k].min_distance <= within]
     if not near:
         return
     u = -np.array([result.normal for _, result in near])  # from b towards a
