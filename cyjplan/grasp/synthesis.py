@@ -198,6 +198,7 @@ class GraspSynthesis:
             else:
                 self.upper[j] = min(self.upper[j], held[j])
         self._lateral = np.array([name in spread for name in hand.q_names])
+        self._jacobians: dict[int, np.ndarray] = {}  # frame Jacobians of the current q
         self._nv = nv
         points = np.vstack([np.asarray(part.shape.points()) for part in parts])
         extents = np.ptp(points, axis=0)
@@ -224,6 +225,7 @@ class GraspSynthesis:
             if deadline is not None:
                 deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
+            self._jacobians.clear()
             pin.updateFramePlacements(hand.model, hand.data)
             # shapes beyond the influence distance are neither constrained nor the deepest:
             # their distance to the object's hull (a lower bound) decides the same
@@ -252,12 +254,22 @@ class GraspSynthesis:
             q = np.clip(q + dq, self.lower, self.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
+        self._jacobians.clear()
         pin.updateFramePlacements(hand.model, hand.data)
         links, pads = self.distances.query(q, pose)
         return SynthesisResult(
             q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
             steps, converged,
         )
+
+    def _frame_jacobian(self, fid: int) -> np.ndarray:
+        """A pad frame's Jacobian (6 x nv, LOCAL_WORLD_ALIGNED) at this iteration's ``q``."""
+        J = self._jacobians.get(fid)
+        if J is None:
+            J = pin.getFrameJacobian(self.hand.model, self.hand.data, fid,
+                                     pin.LOCAL_WORLD_ALIGNED)
+            self._jacobians[fid] = J
+        return J
 
     def _step(
         self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
@@ -301,9 +313,7 @@ class GraspSynthesis:
             weights.append(1.0)
             fid = self.hand.frame_id(pad.name)
             normal = self.hand.data.oMf[fid].rotation @ local_normal
-            J_ang = pin.getFrameJacobian(
-                self.hand.model, self.hand.data, fid, pin.LOCAL_WORLD_ALIGNED
-            )[3:]
+            J_ang = self._frame_jacobian(fid)[3:]
             # d(n_pad + u)/dt = w_link x n_pad + w_object x u
             block = np.hstack([-pin.skew(normal) @ J_ang, np.zeros((3, 3)), -pin.skew(pad.normal)])
             rows.extend(block)
@@ -415,7 +425,7 @@ class GraspSynthesis:
         for pad, local in zip(self.pads, self._pad_normals, strict=True):
             fid = hand.frame_id(pad)
             normal = hand.data.oMf[fid].rotation @ local
-            J_ang = pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
+            J_ang = self._frame_jacobian(fid)[3:]
             normals.append(normal)
             blocks.append(-pin.skew(normal) @ J_ang)
         thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
@@ -445,7 +455,7 @@ class GraspSynthesis:
             fid = hand.frame_id(self.pads[i])
             positions.append(hand.data.oMf[fid].translation)
             jacobians.append(
-                pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+                self._frame_jacobian(fid)[:3]
             )
             normals.append(hand.data.oMf[fid].rotation @ self._pad_normals[i])
         normal = np.mean(normals[1:], axis=0)
