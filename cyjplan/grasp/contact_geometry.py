@@ -8,6 +8,7 @@ come with each, so that the distance rate is ``u . (v_hand(p_hand) - v_object(p_
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import coal
@@ -79,6 +80,11 @@ def shape_distance(
 class HandObjectDistances:
     """Distances between the hand's collision model (and pad points) and an object.
 
+    The hand's shapes, the pads (tiny spheres on their frames) and the object's parts are one
+    Pinocchio geometry model, with a pair for every hand shape (and pad) and every part: one
+    ``pinocchio.computeDistances`` call (C++) measures them all, and a shape's distance to
+    the object is the smallest over its pairs.
+
     Args:
         hand: The hand.
         parts: The object's convex parts.
@@ -91,40 +97,152 @@ class HandObjectDistances:
         self.hand = hand
         self.parts = parts
         self.pads = pads
-        self.geometry_data = hand.collision_model.createData()
-        self._pad_shape = coal.Sphere(self.PAD_RADIUS)
         self._pad_frames = [hand.frame_id(p) for p in pads]
+        self._pad_joints = [int(hand.model.frames[f].parentJoint) for f in self._pad_frames]
+        model = hand.collision_model.copy()
+        model.removeAllCollisionPairs()
+        self._n_shapes = len(model.geometryObjects)
+        self._names = [g.name.removesuffix("_collision") for g in model.geometryObjects]
+        self._joints = [int(g.parentJoint) for g in model.geometryObjects]
+        pad_shape = coal.Sphere(self.PAD_RADIUS)
+        self._pad_ids = [
+            model.addGeometryObject(pin.GeometryObject(
+                f"pad:{name}", joint, fid, hand.model.frames[fid].placement, pad_shape))
+            for name, fid, joint in zip(pads, self._pad_frames, self._pad_joints, strict=True)
+        ]
+        self._part_ids = [
+            model.addGeometryObject(pin.GeometryObject(f"part:{k}", 0, 0, part.placement,
+                                                       part.shape))
+            for k, part in enumerate(parts)
+        ]
+        for first in [*range(self._n_shapes), *self._pad_ids]:
+            for second in self._part_ids:
+                model.addCollisionPair(pin.CollisionPair(first, second))
+        self.model = model
+        #: Placements (``oMg``) of the hand's shapes after :meth:`links`, hand model's order.
+        self.geometry_data = _fresh_data(model)
+        #: Geometry data of the hand's own collision pairs (:func:`self_distance_rows`).
+        self.self_data = hand.collision_model.createData()
+        self._hull: tuple | None = None  # the screening model, built on first use
+        self._disabled = [False] * self._n_shapes
+
+    def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
+        """Each hand shape against the object's hull (one convex shape), hand model's order."""
+        if self._hull is None:
+            model = self.model.copy()
+            model.removeAllCollisionPairs()
+            points = np.vstack([np.asarray(part.shape.points()) @ part.placement.rotation.T
+                                + part.placement.translation for part in self.parts])
+            vertices = coal.StdVec_Vec3s()
+            for point in points:
+                vertices.append(point)
+            hull = model.addGeometryObject(pin.GeometryObject(
+                "object_hull", 0, 0, pin.SE3.Identity(),
+                coal.Convex.convexHull(vertices, False, None)))
+            for first in range(self._n_shapes):
+                model.addCollisionPair(pin.CollisionPair(first, hull))
+            self._hull = (model, _fresh_data(model), hull)
+        model, data, hull = self._hull
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, model, data, q)
+        data.oMg[hull] = object_pose
+        pin.computeDistances(model, data)
+        results = data.distanceResults
+        return [Proximity(self._names[i], *_witnesses(results[i]), self._joints[i])
+                for i in range(self._n_shapes)]
+
+    def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
+        """Each listed row's (shape or pad) nearest pair over the parts (placements set).
+
+        Values: distance [m], witness points (hand, object), normal (object -> hand).
+        """
+        data = self.geometry_data
+        for k, part in zip(self._part_ids, self.parts, strict=True):
+            data.oMg[k] = object_pose * part.placement
+        pin.computeDistances(self.model, data)
+        results, count, out = data.distanceResults, len(self.parts), {}
+        for row in rows:
+            values = [results[row * count + k].min_distance for k in range(count)]
+            out[row] = _witnesses(results[row * count + int(np.argmin(values))])
+        return out
+
+    def query(self, q: np.ndarray, object_pose: pin.SE3,
+              within: float | None = None) -> tuple[list[Proximity], list[Proximity]]:
+        """:meth:`links` and :meth:`pad_proximities` at ``q`` in one distance call.
+
+        Args:
+            q: Configuration [rad].
+            object_pose: The object's placement in the palm frame.
+            within: With several parts, a hand shape (but the palm) farther than this [m]
+                from the object's convex hull gets its distance to the hull (a lower bound of
+                the true one, which is farther still) and the hull's witnesses; None: every
+                shape exact.
+        """
+        hand = self.hand
+        shapes = range(self._n_shapes)
+        limit = math.inf if within is None else within
+        screened = self._screen(q, object_pose) if limit < math.inf and len(self.parts) > 1 else []
+        exact = [i for i in shapes if not screened or screened[i].distance <= limit
+                 or self._names[i] == "palm"]
+        wanted = set(exact)
+        for i in shapes:
+            disable = i not in wanted
+            if self._disabled[i] != disable:
+                self.model.geometryObjects[i].disableCollision = disable
+                self._disabled[i] = disable
+        pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
+        pads = range(self._n_shapes, self._n_shapes + len(self.pads))
+        measured = self._measure(object_pose, [*exact, *pads])
+        links = [self._proximity(i, measured[i]) if i in wanted else screened[i]
+                 for i in shapes]
+        out = []
+        for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
+            d, _, p_object, normal = measured[self._n_shapes + j]
+            point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
+            out.append(Proximity(name, d + self.PAD_RADIUS, point, p_object, normal, joint))
+        return links, out
+
+    def _proximity(self, i: int, measured: tuple) -> Proximity:
+        d, p_hand, p_object, normal = measured
+        return Proximity(self._names[i], d, p_hand, p_object, normal, self._joints[i])
 
     def links(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""
-        hand = self.hand
-        pin.updateGeometryPlacements(
-            hand.model, hand.data, hand.collision_model, self.geometry_data, q
-        )
-        out = []
-        for i, geometry in enumerate(hand.collision_model.geometryObjects):
-            d, p_hand, p_obj, n = shape_distance(
-                geometry.geometry, self.geometry_data.oMg[i], self.parts, object_pose
-            )
-            out.append(
-                Proximity(geometry.name.removesuffix("_collision"), d, p_hand, p_obj, n,
-                          int(geometry.parentJoint))
-            )
-        return out
+        return self.query(q, object_pose)[0]
 
     def pad_proximities(self, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every pad point to the object; needs frame placements up to date."""
-        hand = self.hand
-        out = []
-        for name, fid in zip(self.pads, self._pad_frames, strict=True):
-            placement = hand.data.oMf[fid]
-            d, _, p_obj, n = shape_distance(self._pad_shape, placement, self.parts, object_pose)
-            point = placement.translation.copy()
-            out.append(
-                Proximity(name, d + self.PAD_RADIUS, point, p_obj, n,
-                          int(hand.model.frames[fid].parentJoint))
-            )
-        return out
+        data = self.geometry_data
+        for k, fid in zip(self._pad_ids, self._pad_frames, strict=True):
+            data.oMg[k] = self.hand.data.oMf[fid]
+        rows = range(self._n_shapes, self._n_shapes + len(self.pads))
+        measured = self._measure(object_pose, rows)
+        return [Proximity(name, measured[row][0] + self.PAD_RADIUS,
+                          data.oMg[k].translation.copy(), measured[row][2], measured[row][3],
+                          joint)
+                for name, joint, k, row in zip(self.pads, self._pad_joints, self._pad_ids, rows,
+                                               strict=True)]
+
+
+def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
+    """Geometry data whose distance queries start from GJK's default guess every time.
+
+    Pinocchio caches each pair's last GJK guess; then a distance depends (to GJK's tolerance)
+    on the call before. Without the cache every call gives coal's stand-alone answer, bit for
+    bit, whatever came before.
+    """
+    data = model.createData()
+    for request in data.distanceRequests:
+        request.enable_cached_gjk_guess = False
+    return data
+
+
+def _witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """Distance [m], witness points (hand, object) and the unit normal object -> hand."""
+    normal = -np.array(result.normal)  # coal: from the hand shape to the part
+    norm = math.sqrt(normal @ normal)
+    normal = normal / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
+    return (float(result.min_distance), np.array(result.getNearestPoint1()),
+            np.array(result.getNearestPoint2()), normal)
 
 
 def point_jacobian(hand: Hand, joint: int, point: np.ndarray) -> np.ndarray:
@@ -145,6 +263,67 @@ def object_point_jacobian(point: np.ndarray) -> np.ndarray:
     return np.hstack([np.eye(3), -pin.skew(point)])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (k, 3) arrays (np.cross's overhead dominates small arrays)."""
+    return np.column_stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]])
+
+
+def _hand_rates(hand: Hand, u: np.ndarray, points: np.ndarray, joints) -> np.ndarray:
+    """Rows ``u_k . J(p_k)`` (k, nv): rates along ``u`` of hand points ``p_k`` on ``joints``."""
+    jacobians = {j: pin.getJointJacobian(hand.model, hand.data, j, pin.WORLD)
+                 for j in set(joints)}
+    J = np.array([jacobians[j] for j in joints])  # (k, 6, nv), twists at the palm origin
+    # u . (v + w x p) = u . v + (p x u) . w
+    return np.einsum("kd,kdn->kn", np.hstack([u, _cross(points, u)]), J)
+
+
+def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
+    """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
+
+    ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`). With a
+    joint's world-frame Jacobian (the twist ``(v, w)`` at the palm origin, read once per
+    joint), a hand point ``p`` on it moves with ``v + w x p``. Needs
+    ``pinocchio.computeJointJacobians`` for the current ``q``.
+    """
+    nv = hand.nv
+    if not proximities:
+        return np.zeros((0, nv + 6))
+    u = np.array([p.normal for p in proximities])
+    p_hand = np.array([p.point_hand for p in proximities])
+    p_object = np.array([p.point_object for p in proximities])
+    rows = np.empty((len(proximities), nv + 6))
+    rows[:, :nv] = _hand_rates(hand, u, p_hand, [p.joint for p in proximities])
+    # the object point moves with v + w x p; the distance rate has the opposite sign
+    rows[:, nv : nv + 3] = -u
+    rows[:, nv + 3 :] = -_cross(p_object, u)
+    return rows
+
+
+_SELF_PAIRS: dict[int, tuple] = {}
+
+
+def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs' geometry indices and each shape's bounding radius [m] (inf if unknown)."""
+    cached = _SELF_PAIRS.get(id(geometry))
+    if cached is None or cached[0] is not geometry:
+        radii = []
+        for g in geometry.geometryObjects:
+            shape = g.geometry
+            if isinstance(shape, coal.Capsule):
+                radii.append(shape.halfLength + shape.radius)
+            elif isinstance(shape, coal.Box):
+                radii.append(float(np.linalg.norm(shape.halfSide)))
+            else:
+                radii.append(math.inf)
+        first = np.array([p.first for p in geometry.collisionPairs], dtype=int)
+        second = np.array([p.second for p in geometry.collisionPairs], dtype=int)
+        cached = (geometry, first, second, np.array(radii))
+        _SELF_PAIRS[id(geometry)] = cached
+    return cached[1], cached[2], cached[3]
+
+
 def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: float):
     """Rows ``r`` with d(distance)/dt = r . dq for the hand's own pairs closer than ``within``.
 
@@ -153,15 +332,23 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     """
     hand = distances.hand
     geometry = hand.collision_model
-    data = distances.geometry_data
+    data = distances.self_data
     pin.computeDistances(hand.model, hand.data, geometry, data, q)
-    for pair, result in zip(geometry.collisionPairs, data.distanceResults, strict=True):
-        if result.min_distance > within:
-            continue
-        p_a = np.array(result.getNearestPoint1())
-        p_b = np.array(result.getNearestPoint2())
-        u = -np.array(result.normal)  # from b towards a
-        joint_a = geometry.geometryObjects[pair.first].parentJoint
-        joint_b = geometry.geometryObjects[pair.second].parentJoint
-        row = u @ (point_jacobian(hand, joint_a, p_a) - point_jacobian(hand, joint_b, p_b))
+    first, second, radii = _self_pairs(geometry)
+    centers = np.array([data.oMg[i].translation for i in range(len(radii))])
+    # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
+    gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
+    results, pairs = data.distanceResults, geometry.collisionPairs
+    near = [(pairs[k], results[k]) for k in map(int, np.flatnonzero(gaps <= within))
+            if results[k].min_distance <= within]
+    if not near:
+        return
+    u = -np.array([result.normal for _, result in near])  # from b towards a
+    p_a = np.array([result.getNearestPoint1() for _, result in near])
+    p_b = np.array([result.getNearestPoint2() for _, result in near])
+    objects = geometry.geometryObjects
+    rows = (_hand_rates(hand, u, p_a, [int(objects[pair.first].parentJoint) for pair, _ in near])
+            - _hand_rates(hand, u, p_b, [int(objects[pair.second].parentJoint)
+                                         for pair, _ in near]))
+    for row, (_, result) in zip(rows, near, strict=True):
         yield row, float(result.min_distance)

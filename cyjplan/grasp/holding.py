@@ -21,6 +21,7 @@ direction); :func:`holding_allocation` finds least-squares tensions for a given 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -73,8 +74,8 @@ class HoldingAllocation:
         return all(self.feasible)
 
 
-class _Statics:
-    """The linear maps shared by the LP and the QP for one grasp."""
+class Statics:
+    """The linear maps shared by the LP and the QP for one grasp (build once, pass to both)."""
 
     def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale):
         self.scale = scale
@@ -119,7 +120,7 @@ class _Statics:
         return np.concatenate([force, np.zeros(3)])
 
 
-def max_object_mass(
+def direction_masses(
     hand: Hand,
     q: np.ndarray,
     object_pose: pin.SE3,
@@ -127,13 +128,18 @@ def max_object_mass(
     mu: float,
     torque_scale: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
-) -> float:
-    """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction)."""
+    statics: Statics | None = None,
+) -> list[float]:
+    """Largest mass [kg] the grasp holds in each gravity direction (an LP each, <= 50 kg).
+
+    0 where no mass can be held (the LP is infeasible), NaN where the LP did not finish.
+    ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    """
     if len(contacts.links) == 0:
-        return 0.0
-    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+        return [0.0] * len(directions)
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
-    best = np.inf
+    out = []
     for direction in directions:
         # x = (lambda, t, stop reactions, m); maximise m
         cost = np.zeros(k + n_t + n_s + 1)
@@ -148,9 +154,32 @@ def max_object_mass(
             + [(0.0, None)] * n_s + [(0.0, 50.0)]
         )
         result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
-        mass = float(result.x[-1]) if result.status == 0 else 0.0
-        best = min(best, mass)
-    return float(best)
+        if result.status == 0:
+            out.append(float(result.x[-1]))
+        else:  # 2: proven infeasible; anything else is not proven
+            out.append(0.0 if result.status == 2 else math.nan)
+    return out
+
+
+def max_object_mass(
+    hand: Hand,
+    q: np.ndarray,
+    object_pose: pin.SE3,
+    contacts: ContactSet,
+    mu: float,
+    torque_scale: float,
+    directions: Sequence[Sequence[float]] = DIRECTIONS,
+    statics: Statics | None = None,
+) -> float:
+    """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction).
+
+    ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    """
+    if len(contacts.links) == 0:
+        return 0.0
+    masses = direction_masses(hand, q, object_pose, contacts, mu, torque_scale, directions,
+                              statics)
+    return float(min(np.nan_to_num(masses, nan=0.0)))
 
 
 def _checked(x, A, b, lb, ub) -> np.ndarray | None:
@@ -172,17 +201,26 @@ def holding_allocation(
     mass: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     solver: str = "daqp",
+    statics: Statics | None = None,
+    hopeless: Sequence[bool] | None = None,
 ) -> HoldingAllocation:
     """Least-squares tensions [N] holding ``mass`` [kg] in each gravity direction (a QP).
 
     Where the QP solver fails, the least total tension of an LP is used instead; a direction
-    is feasible only with tensions that satisfy the statics and the limits.
+    is feasible only with tensions that satisfy the statics and the limits. ``statics``: the
+    grasp's :class:`Statics` if already built (same arguments). ``hopeless``: per direction,
+    whether it is known infeasible (:func:`direction_masses` below the mass: that LP has
+    looser bounds, so no tensions exist); those directions are not solved.
     """
-    s = _Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     feasible, rows = [], []
     P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
-    for direction in directions:
+    for i, direction in enumerate(directions):
+        if hopeless is not None and hopeless[i]:
+            feasible.append(False)
+            rows.append(np.full(n_t, np.nan))
+            continue
         A = np.block([[s.W, np.zeros((6, n_t + n_s))], [s.hand_load, s.R.T, -s.stops]])
         b = np.concatenate([-mass * s.gravity(direction), s.spring])
         lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])

@@ -30,6 +30,7 @@ import numpy as np
 import pinocchio as pin
 import qpsolvers
 
+from ..deadline import Deadline
 from ..exceptions import NoSolutionFound, UnknownName
 from ..hand import Hand
 from ..ik.terms import Bounds, Constraint, Objective
@@ -40,8 +41,7 @@ from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
     Proximity,
-    object_point_jacobian,
-    point_jacobian,
+    rate_rows,
     self_distance_rows,
 )
 from .placement import ELONGATED
@@ -198,6 +198,7 @@ class GraspSynthesis:
             else:
                 self.upper[j] = min(self.upper[j], held[j])
         self._lateral = np.array([name in spread for name in hand.q_names])
+        self._jacobians: dict[int, np.ndarray] = {}  # frame Jacobians of the current q
         self._nv = nv
         points = np.vstack([np.asarray(part.shape.points()) for part in parts])
         extents = np.ptp(points, axis=0)
@@ -205,8 +206,13 @@ class GraspSynthesis:
         self._axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
 
-    def run(self, q0: np.ndarray, object_pose: pin.SE3) -> SynthesisResult:
-        """Iterate from ``q0`` [rad] and an object placement in the palm frame."""
+    def run(self, q0: np.ndarray, object_pose: pin.SE3,
+            deadline: Deadline | None = None) -> SynthesisResult:
+        """Iterate from ``q0`` [rad] and an object placement in the palm frame.
+
+        Raises:
+            PlanningTimeout: ``deadline`` passed (checked every iteration).
+        """
         s = self.settings
         hand = self.hand
         q = np.clip(q0, self.lower, self.upper)
@@ -216,10 +222,14 @@ class GraspSynthesis:
         best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
+            if deadline is not None:
+                deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
+            self._jacobians.clear()
             pin.updateFramePlacements(hand.model, hand.data)
-            links = self.distances.links(q, pose)
-            pads = self.distances.pad_proximities(pose)
+            # shapes beyond the influence distance are neither constrained nor the deepest:
+            # their distance to the object's hull (a lower bound) decides the same
+            links, pads = self.distances.query(q, pose, within=s.influence)
             below = self.support.links(q, pose) if self.support is not None else []
             residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
             deepest = min(p.distance for p in links)
@@ -244,20 +254,22 @@ class GraspSynthesis:
             q = np.clip(q + dq, self.lower, self.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
+        self._jacobians.clear()
         pin.updateFramePlacements(hand.model, hand.data)
-        links = self.distances.links(q, pose)
-        pads = self.distances.pad_proximities(pose)
+        links, pads = self.distances.query(q, pose)
         return SynthesisResult(
             q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
             steps, converged,
         )
 
-    def _rate_row(self, proximity: Proximity) -> np.ndarray:
-        """Row r with d(distance)/dt = r . (dq, xi)."""
-        u = proximity.normal
-        J_hand = point_jacobian(self.hand, proximity.joint, proximity.point_hand)
-        J_obj = object_point_jacobian(proximity.point_object)
-        return np.concatenate([u @ J_hand, -(u @ J_obj)])
+    def _frame_jacobian(self, fid: int) -> np.ndarray:
+        """A pad frame's Jacobian (6 x nv, LOCAL_WORLD_ALIGNED) at this iteration's ``q``."""
+        J = self._jacobians.get(fid)
+        if J is None:
+            J = pin.getFrameJacobian(self.hand.model, self.hand.data, fid,
+                                     pin.LOCAL_WORLD_ALIGNED)
+            self._jacobians[fid] = J
+        return J
 
     def _step(
         self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
@@ -294,15 +306,14 @@ class GraspSynthesis:
         """Per pad: its distance to the object [m], then its normal against the object's."""
         s = self.settings
         rows, targets, weights = [], [], []
-        for pad, local_normal in zip(pads, self._pad_normals, strict=True):
-            rows.append(self._rate_row(pad))
+        rates = rate_rows(self.hand, pads)
+        for pad, local_normal, rate in zip(pads, self._pad_normals, rates, strict=True):
+            rows.append(rate)
             targets.append(-s.contact_gain * (pad.distance - s.target_distance))
             weights.append(1.0)
             fid = self.hand.frame_id(pad.name)
             normal = self.hand.data.oMf[fid].rotation @ local_normal
-            J_ang = pin.getFrameJacobian(
-                self.hand.model, self.hand.data, fid, pin.LOCAL_WORLD_ALIGNED
-            )[3:]
+            J_ang = self._frame_jacobian(fid)[3:]
             # d(n_pad + u)/dt = w_link x n_pad + w_object x u
             block = np.hstack([-pin.skew(normal) @ J_ang, np.zeros((3, 3)), -pin.skew(pad.normal)])
             rows.extend(block)
@@ -328,7 +339,8 @@ class GraspSynthesis:
             return [], []
         s = self.settings
         palm = next(p for p in links if p.name == "palm")
-        return [self._rate_row(palm)], [-s.contact_gain * (palm.distance - s.target_distance)]
+        target = -s.contact_gain * (palm.distance - s.target_distance)
+        return [rate_rows(self.hand, [palm])[0]], [target]
 
     def _objective(self, q, rows, targets, weights) -> Objective:
         """``H, c`` of the rows, the step damping and the holds on idle and spread joints."""
@@ -355,19 +367,18 @@ class GraspSynthesis:
     ) -> Constraint | None:
         """Velocity dampers: hand-object, hand-support and hand-hand distances [m]."""
         s = self.settings
-        G_rows, h_rows = [], []
-        for link in links:
-            if link.distance > s.influence:
-                continue
+        G_rows: list[np.ndarray] = []
+        h_rows: list[float] = []
+        near = [link for link in links if link.distance <= s.influence]
+        G_rows.extend(-rate_rows(self.hand, near))
+        for link in near:
             clearance = -s.penetration_slack
             if link.name == "palm" and self.posture.kind == "precision":
                 clearance = s.palm_clearance
-            G_rows.append(-self._rate_row(link))
             h_rows.append(0.5 * (link.distance - clearance))
-        for link in below:
-            if link.distance <= s.influence:
-                G_rows.append(-self._rate_row(link))
-                h_rows.append(0.5 * (link.distance - TABLE_CLEARANCE))
+        under = [link for link in below if link.distance <= s.influence]
+        G_rows.extend(-rate_rows(self.hand, under))
+        h_rows.extend(0.5 * (link.distance - TABLE_CLEARANCE) for link in under)
         for row, slack in self._self_rows(q):
             G_rows.append(-np.concatenate([row, np.zeros(6)]))
             h_rows.append(slack)
@@ -414,7 +425,7 @@ class GraspSynthesis:
         for pad, local in zip(self.pads, self._pad_normals, strict=True):
             fid = hand.frame_id(pad)
             normal = hand.data.oMf[fid].rotation @ local
-            J_ang = pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
+            J_ang = self._frame_jacobian(fid)[3:]
             normals.append(normal)
             blocks.append(-pin.skew(normal) @ J_ang)
         thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
@@ -444,7 +455,7 @@ class GraspSynthesis:
             fid = hand.frame_id(self.pads[i])
             positions.append(hand.data.oMf[fid].translation)
             jacobians.append(
-                pin.getFrameJacobian(hand.model, hand.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+                self._frame_jacobian(fid)[:3]
             )
             normals.append(hand.data.oMf[fid].rotation @ self._pad_normals[i])
         normal = np.mean(normals[1:], axis=0)
