@@ -44,11 +44,12 @@ if TYPE_CHECKING:
         solve_ik,
     )
     from .motion.gesture_motion import gesture_trajectory
-    from .motion.grasp_motion import plan_grasp_motion, plan_motion
+    from .motion.grasp_motion import plan_motion
     from .motion.phase import Phase, PhaseLabel
     from .motion.plan import Plan
     from .motion.trajectory import Trajectory
     from .schedule import Schedule, Violation, compile_schedule, validate_schedule
+    from .sim.grasp_search import plan_grasp_motion
     from .taxonomy import Posture, postures
     from .tendons import (
         Allocation,
@@ -78,7 +79,7 @@ _LAZY = {
     "finger_ik": ".ik",
     "solve_ik": ".ik",
     "gesture_trajectory": ".motion.gesture_motion",
-    "plan_grasp_motion": ".motion.grasp_motion",
+    "plan_grasp_motion": ".sim.grasp_search",
     "plan_motion": ".motion.grasp_motion",
     "Phase": ".motion.phase",
     "PhaseLabel": ".motion.phase",

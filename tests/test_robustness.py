@@ -1,0 +1,142 @@
+"""Grasp robustness: pinch antipodality, the perturbation set, holding under pose errors."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cyjplan.exceptions import InvalidInput
+from cyjplan.grasp import plan_grasp
+from cyjplan.grasp.holding import ContactSet, max_object_mass
+from cyjplan.grasp.robustness import (
+    FRICTIONS,
+    MASS_FACTOR,
+    POSE_SHIFT,
+    POSE_TILT,
+    Robustness,
+    antipodal_margin,
+    holding_margins,
+    perturbed_contacts,
+    pose_perturbations,
+    robustness,
+)
+from cyjplan.objects import load
+
+R = 0.02  # [m] radius of the 40 mm sphere
+
+
+def _tilted(angle: float) -> np.ndarray:
+    """The outward normal of the +x pad tilted by ``angle`` [rad] about z."""
+    return np.array([math.cos(angle), math.sin(angle), 0.0])
+
+
+def test_ideal_antipodal_pinch_has_the_cone_half_angle_as_margin():
+    points = np.array([[-R, 0, 0], [R, 0, 0]])
+    normals = np.array([[-1.0, 0, 0], [1.0, 0, 0]])
+    for mu in (0.3, 0.4, 0.7):
+        assert antipodal_margin(points, normals, mu) == pytest.approx(math.atan(mu), abs=1e-12)
+
+
+def test_pinch_20_deg_off_the_line_keeps_1_8_deg_inside_a_mu_04_cone():
+    points = np.array([[-R, 0, 0], [R, 0, 0]])
+    normals = np.array([[-1.0, 0, 0], _tilted(math.radians(20.0))])
+    margin = math.degrees(antipodal_margin(points, normals, 0.4))
+    assert margin == pytest.approx(math.degrees(math.atan(0.4)) - 20.0, abs=1e-9)
+    assert margin == pytest.approx(1.80, abs=0.01)
+
+
+def test_the_worse_pad_decides_and_outside_the_cone_is_negative():
+    points = np.array([[-R, 0, 0], [R, 0, 0]])
+    normals = np.array([-_tilted(math.radians(30.0)), _tilted(math.radians(5.0))])
+    margin = antipodal_margin(points, normals, 0.4)
+    assert margin == pytest.approx(math.atan(0.4) - math.radians(30.0), abs=1e-9)
+    assert margin < 0.0
+
+
+@pytest.mark.parametrize(("points", "normals", "mu"), [
+    (np.zeros((3, 3)), np.zeros((3, 3)), 0.5),
+    (np.array([[0.0, 0, 0], [0, 0, 0]]), np.array([[-1.0, 0, 0], [1, 0, 0]]), 0.5),
+    (np.array([[-R, 0, 0], [R, 0, 0]]), np.array([[-1.0, 0, 0], [1, 0, 0]]), 0.0),
+])
+def test_a_bad_pinch_raises(points, normals, mu):
+    with pytest.raises(InvalidInput):
+        antipodal_margin(points, normals, mu)
+
+
+def test_the_perturbation_set_is_deterministic_and_has_the_stated_sizes():
+    first, second = pose_perturbations(), pose_perturbations()
+    assert len(first) == 13
+    for a, b in zip(first, second, strict=True):
+        assert np.array_equal(a.homogeneous, b.homogeneous)
+    assert first[0].isIdentity()
+    shifts = sorted(float(np.linalg.norm(e.translation)) for e in first[1:])
+    angles = sorted(float(np.linalg.norm(pin.log3(e.rotation))) for e in first[1:])
+    assert shifts[-6:] == pytest.approx([POSE_SHIFT] * 6)
+    assert angles[-6:] == pytest.approx([POSE_TILT] * 6)
+    assert shifts[:6] == pytest.approx([0.0] * 6) and angles[:6] == pytest.approx([0.0] * 6)
+
+
+def test_a_shifted_sphere_slides_its_contacts_on_the_surface():
+    sphere = load("sphere_40mm")
+    radius = float(np.linalg.norm(sphere.mesh.vertices, axis=1).max())
+    contacts = ContactSet(np.array([[radius, 0, 0], [0, radius, 0]]),
+                          np.array([[1.0, 0, 0], [0, 1.0, 0]]), ("thumb_distal", "index_distal"))
+    same = perturbed_contacts(sphere, contacts, pin.SE3.Identity())
+    assert np.allclose(same.positions, contacts.positions, atol=2e-4)
+    moved = perturbed_contacts(sphere, contacts, pin.SE3(np.eye(3), np.array([POSE_SHIFT, 0.0, 0.0])))
+    # the pad on the shift's axis stays; the pad beside it tilts by atan(shift / radius)
+    assert np.allclose(moved.positions[0], [radius, 0, 0], atol=3e-4)
+    tilt = math.acos(float(moved.normals[1] @ [0, 1.0, 0]))
+    assert tilt == pytest.approx(math.atan(POSE_SHIFT / radius), abs=math.radians(1.5))
+    assert moved.normals[1][0] < 0  # towards -x: the hand's point is at -shift in the object
+    assert moved.links == contacts.links
+
+
+@pytest.fixture(scope="module")
+def ball_grasp(hand):
+    ball = load("sphere_40mm")
+    return ball, plan_grasp(hand, ball, "schlesinger/three-finger-pinch", seed=0)
+
+
+def test_holding_under_perturbations_matches_the_lp(hand, ball_grasp):
+    ball, grasp = ball_grasp
+    result = robustness(hand, ball, grasp)
+    assert isinstance(result, Robustness)
+    assert -1.0 <= result.score <= 1.0 and 0.0 <= result.holds_fraction <= 1.0
+    contacts = ContactSet(np.array([c.position for c in grasp.contacts]),
+                          np.array([c.normal for c in grasp.contacts]),
+                          tuple(c.link for c in grasp.contacts))
+    pose = pin.SE3(grasp.wrist).inverse()
+    margins = holding_margins(hand, ball, grasp)
+    assert margins.shape == (13, len(FRICTIONS))
+    for j, mu in enumerate(FRICTIONS):
+        nominal = max_object_mass(hand, grasp.q, pose, contacts, mu, ball.characteristic_length)
+        # the identity row projects the contacts (within 1 mm of it) onto the surface
+        assert margins[0, j] == pytest.approx(nominal / (MASS_FACTOR * ball.mass), rel=1e-2)
+    # more friction only widens the cones
+    assert np.all(np.diff(margins, axis=1) >= -1e-6)
+    assert result.worst_margin == pytest.approx(margins.min())
+    assert result.holds_fraction == pytest.approx(np.mean(margins >= 1.0))
+    assert result.antipodal_margin_deg is None  # three digits: not a pinch
+    assert result.palm_contact is False
+    assert (result.holds_fraction < 1.0) == any("perturbed" in r for r in result.reasons)
+
+
+def test_turning_a_sphere_about_its_centre_changes_nothing(hand, ball_grasp):
+    ball, grasp = ball_grasp
+    margins = holding_margins(hand, ball, grasp)
+    assert len(margins) == len(pose_perturbations())
+    # rows 7-12 turn the object about its centre: the same surface under the same pads
+    assert margins[0].max() > 0.5  # it holds something, so the comparison means something
+    for row in margins[7:]:
+        assert row == pytest.approx(margins[0], rel=0.1, abs=0.02)
+
+
+def test_a_power_grasp_without_the_palm_says_so(hand):
+    bottle = load("bottle_550ml")
+    grasp = plan_grasp(hand, bottle, "schlesinger/cylindrical", seed=0)
+    result = robustness(hand, bottle, grasp)
+    palm = any(c.link == "palm" for c in grasp.contacts)
+    assert result.palm_contact == palm
+    assert ("power grasp without a palm contact" in result.reasons) == (not palm)
