@@ -89,49 +89,78 @@ def _pads(digits, phalanges=("distal",)) -> tuple[str, ...]:
 _WRAP = _pads(FINGERS, ("proximal", "middle", "distal"))
 _OPPOSED_THUMB = dict(thumb_cmc_abd=45.0, thumb_cmc_flex=20.0, thumb_cmc_rot=20.0)
 _ADDUCTED_THUMB = dict(thumb_cmc_abd=10.0, thumb_cmc_flex=5.0)
-_OPEN_FINGERS = {f"{f}_{j}": v for f in FINGERS for j, v in (("mcp", 10.0), ("pip", 10.0))}
 _SPREAD = dict(index_mcp_abd=8.0, ring_mcp_abd=-6.0, little_mcp_abd=-15.0)
+_WIDE_SPREAD = dict(index_mcp_abd=12.0, middle_mcp_abd=2.0, ring_mcp_abd=-9.0,
+                    little_mcp_abd=-15.0)
 _FINGERS_FIRST = ("index", "middle", "ring", "little", "thumb")
 _THUMB_FIRST = ("thumb", "index", "middle", "ring", "little")
 
 
-def _wrap(id, title, obj, thumb: Thumb = "opposed", notes=""):
+def _fingers(mcp: float, pip: float, digits=FINGERS) -> dict[str, float]:
+    """The fingers' flexion [deg] in a pre-shape."""
+    return {f"{f}_{j}": v for f in digits for j, v in (("mcp", mcp), ("pip", pip))}
+
+
+_OPEN_FINGERS = _fingers(10.0, 10.0)
+
+
+def _wrap(id, title, obj, thumb: Mapping[str, float] = _OPPOSED_THUMB, aperture=(10.0, 10.0),
+          spread: Mapping[str, float] | None = None, notes=""):
+    """A wrap: every finger's three pads and the thumb's two round the object, the palm on it.
+
+    ``thumb``: the thumb's CMC pre-shape [deg] (its abduction says opposed or adducted);
+    ``aperture``: the fingers' MCP and PIP flexion [deg] (closed further for a thinner
+    object); ``spread``: the fingers' ab/adduction [deg] (none: side by side).
+    """
     thumb_pads = ("thumb_distal_pad", "thumb_proximal_pad")
-    preshape = {**_OPEN_FINGERS, **(_OPPOSED_THUMB if thumb == "opposed" else _ADDUCTED_THUMB)}
+    kind: Thumb = "opposed" if thumb["thumb_cmc_abd"] > 25.0 else "adducted"
+    preshape = {**_fingers(*aperture), **thumb, **(spread or {})}
     return Posture(
-        id, title, "power", thumb, ("thumb", *FINGERS), _WRAP + thumb_pads, True,
+        id, title, "power", kind, ("thumb", *FINGERS), _WRAP + thumb_pads, True,
         _deg(**preshape), "wrap", _FINGERS_FIRST, obj, notes=notes,
     )
 
 
-def _precision(id, title, digits, obj, approach: Approach = "tips", spread=False, notes=""):
-    preshape = {**_OPEN_FINGERS, **_OPPOSED_THUMB, **(_SPREAD if spread else {})}
+def _precision(id, title, digits, obj, approach: Approach = "tips", spread=None,
+               flexion=(25.0, 20.0), curled=False, notes=""):
+    """Pads of the digits' tips on the object, the thumb opposed, the palm clear of it.
+
+    ``flexion``: the closing fingers' MCP and PIP pre-shape [deg]; ``spread``: their
+    ab/adduction [deg]; ``curled``: the other fingers fold into the palm, out of the way.
+    """
+    preshape = {**_OPEN_FINGERS, **_OPPOSED_THUMB, **(spread or {})}
     for finger in FINGERS:
         if finger in digits:
-            preshape[f"{finger}_mcp"] = 25.0
-            preshape[f"{finger}_pip"] = 20.0
+            preshape.update(_fingers(*flexion, (finger,)))
+        elif curled:
+            preshape.update(_fingers(70.0, 80.0, (finger,)))
     return Posture(
         id, title, "precision", "opposed", digits, _pads(digits, ("tip",)), False,
         _deg(**preshape), approach, _THUMB_FIRST, obj, notes=notes,
     )
 
 
-def _power_round(id, title, obj):
+def _power_round(id, title, obj, spread: Mapping[str, float] = _SPREAD,
+                 thumb: Mapping[str, float] = _OPPOSED_THUMB, aperture=(10.0, 10.0)):
     """A power grasp of a round object: every digit's middle and distal pads, spread fingers."""
     return Posture(
         id, title, "power", "opposed", ("thumb", *FINGERS),
         _pads(("thumb", *FINGERS), ("middle", "distal")), True,
-        _deg(**_OPEN_FINGERS, **_OPPOSED_THUMB, **_SPREAD), "wrap", _FINGERS_FIRST, obj,
+        _deg(**_fingers(*aperture), **thumb, **spread), "wrap", _FINGERS_FIRST, obj,
     )
 
 
-def _lateral(id, title, obj):
-    """The thumb's pad pressed on the index's radial side, the other fingers curled."""
+def _lateral(id, title, obj, index=(45.0, 60.0)):
+    """The thumb's pad pressed on the index's radial side, the other fingers curled.
+
+    ``index``: the index's MCP and PIP pre-shape [deg] (the flatter the object, the less
+    it flexes).
+    """
     return Posture(
         id, title, "precision", "adducted", ("thumb", "index"),
         ("thumb_distal_pad", "index_middle_radial"), False,
-        _deg(index_mcp=45, index_pip=60, middle_mcp=60, middle_pip=80, ring_mcp=70, ring_pip=90,
-             little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
+        _deg(index_mcp=index[0], index_pip=index[1], middle_mcp=60, middle_pip=80, ring_mcp=70,
+             ring_pip=90, little_mcp=75, little_pip=95, thumb_cmc_abd=5.0),
         "lateral", _FINGERS_FIRST, obj,
     )
 
@@ -143,7 +172,7 @@ _POSTURES = (
         "schlesinger/three-finger-pinch", "Three-finger pinch", ("thumb", "index", "middle"),
         "sphere_40mm",
     ),
-    _lateral("schlesinger/side-pinch", "Side pinch", "credit_card"),
+    _lateral("schlesinger/side-pinch", "Side pinch", "credit_card", index=(40.0, 50.0)),
     _precision(
         "schlesinger/two-finger-pinch", "Two-finger pinch", ("thumb", "index"), "pen",
     ),
@@ -156,11 +185,23 @@ _POSTURES = (
         notes="two fingers through the handle, ring and little curled; the weight pulls "
         "towards the wrist",
     ),
-    _wrap("cutkosky/1-large-diameter", "Large diameter heavy wrap", "cylinder_thick"),
-    _wrap("cutkosky/2-small-diameter", "Small diameter heavy wrap", "cylinder_thin"),
-    _wrap("cutkosky/3-medium-wrap", "Medium wrap", "cylinder_medium"),
-    _wrap("cutkosky/4-adducted-thumb", "Adducted thumb wrap", "cylinder_medium", "adducted"),
-    _wrap("cutkosky/5-light-tool", "Light tool", "tool_handle", "adducted"),
+    _wrap("cutkosky/1-large-diameter", "Large diameter heavy wrap", "cylinder_thick",
+          thumb=dict(thumb_cmc_abd=50.0, thumb_cmc_flex=15.0, thumb_cmc_rot=25.0),
+          aperture=(5.0, 5.0), spread=dict(index_mcp_abd=4.0, little_mcp_abd=-6.0),
+          notes="the hand opened wide, the thumb fully abducted, the fingers a little apart"),
+    _wrap("cutkosky/2-small-diameter", "Small diameter heavy wrap", "cylinder_thin",
+          thumb=dict(thumb_cmc_abd=35.0, thumb_cmc_flex=30.0, thumb_cmc_rot=15.0),
+          aperture=(25.0, 30.0),
+          notes="the fingers pre-curled for a thin bar, the thumb wrapping over them"),
+    _wrap("cutkosky/3-medium-wrap", "Medium wrap", "cylinder_medium",
+          thumb=dict(thumb_cmc_abd=40.0, thumb_cmc_flex=25.0, thumb_cmc_rot=20.0),
+          aperture=(15.0, 15.0),
+          notes="between the heavy wraps: the fingers half open, the thumb less abducted"),
+    _wrap("cutkosky/4-adducted-thumb", "Adducted thumb wrap", "cylinder_medium",
+          thumb=_ADDUCTED_THUMB),
+    _wrap("cutkosky/5-light-tool", "Light tool", "tool_handle",
+          thumb=dict(thumb_cmc_abd=15.0, thumb_cmc_flex=10.0), aperture=(20.0, 20.0),
+          notes="a thin handle: the fingers pre-curled, the thumb adducted along it"),
     _precision(
         "cutkosky/6-thumb-4-finger", "Thumb-4 finger", ("thumb", *FINGERS), "small_box",
     ),
@@ -170,22 +211,29 @@ _POSTURES = (
     ),
     _precision(
         "cutkosky/8-thumb-2-finger", "Thumb-2 finger", ("thumb", "index", "middle"), "pen",
+        curled=True, notes="index and middle side by side on the object, ring and little folded",
     ),
     _precision(
         "cutkosky/9-thumb-index-finger", "Thumb-index finger", ("thumb", "index"),
-        "marble_15mm",
+        "marble_15mm", curled=True,
+        notes="the index's tip against the thumb's, the other fingers folded",
     ),
-    _power_round("cutkosky/10-power-disk", "Power disk", "jar_lid"),
-    _power_round("cutkosky/11-power-sphere", "Power sphere", "sphere_65mm"),
+    _power_round("cutkosky/10-power-disk", "Power disk", "jar_lid", spread=_WIDE_SPREAD,
+                 aperture=(5.0, 10.0)),
+    _power_round("cutkosky/11-power-sphere", "Power sphere", "sphere_65mm",
+                 spread=_WIDE_SPREAD,
+                 thumb=dict(thumb_cmc_abd=50.0, thumb_cmc_flex=20.0, thumb_cmc_rot=25.0)),
     _precision(
         "cutkosky/12-precision-disk", "Precision disk", ("thumb", *FINGERS), "cd_disk",
-        spread=True,
+        spread=_WIDE_SPREAD, flexion=(20.0, 10.0),
     ),
     _precision(
         "cutkosky/13-precision-sphere", "Precision sphere", ("thumb", *FINGERS), "sphere_40mm",
-        spread=True,
+        spread=_SPREAD, flexion=(25.0, 30.0),
     ),
-    _precision("cutkosky/14-tripod", "Tripod", ("thumb", "index", "middle"), "tennis_ball"),
+    _precision("cutkosky/14-tripod", "Tripod", ("thumb", "index", "middle"), "tennis_ball",
+               spread=dict(index_mcp_abd=8.0, middle_mcp_abd=-4.0),
+               notes="index and middle apart round the object, the thumb between them"),
     Posture(
         "cutkosky/15-hook-platform", "Hook, platform, push", "non-prehensile", "none", FINGERS,
         (*_pads(FINGERS, ("proximal", "middle")), "palm_center"), True,
