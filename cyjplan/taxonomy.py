@@ -90,8 +90,7 @@ _WRAP = _pads(FINGERS, ("proximal", "middle", "distal"))
 _OPPOSED_THUMB = dict(thumb_cmc_abd=45.0, thumb_cmc_flex=20.0, thumb_cmc_rot=20.0)
 _ADDUCTED_THUMB = dict(thumb_cmc_abd=10.0, thumb_cmc_flex=5.0)
 _SPREAD = dict(index_mcp_abd=8.0, ring_mcp_abd=-6.0, little_mcp_abd=-15.0)
-_WIDE_SPREAD = dict(index_mcp_abd=12.0, middle_mcp_abd=2.0, ring_mcp_abd=-9.0,
-                    little_mcp_abd=-15.0)
+_WIDE_SPREAD = dict(index_mcp_abd=15.0, ring_mcp_abd=-13.0, little_mcp_abd=-15.0)
 _FINGERS_FIRST = ("index", "middle", "ring", "little", "thumb")
 _THUMB_FIRST = ("thumb", "index", "middle", "ring", "little")
 

@@ -141,3 +141,40 @@ def test_a_power_grasp_without_the_palm_says_so(hand):
     palm = any(c.link == "palm" for c in grasp.contacts)
     assert result.palm_contact == palm
     assert ("power grasp without a palm contact" in result.reasons) == (not palm)
+
+
+def test_candidate_preshapes_are_deterministic_distinct_and_in_range(hand):
+    from cyjplan.sim.grasp_search import PRESHAPE_OFFSET, preshape_variant
+    from cyjplan.taxonomy import posture
+
+    template = posture("schlesinger/cylindrical")
+    assert preshape_variant(hand, template, 0) is template
+    variants = [preshape_variant(hand, template, k) for k in range(1, 7)]
+    assert variants[0] == preshape_variant(hand, template, 1)
+    shapes = [tuple(sorted(v.preshape.items())) for v in variants]
+    assert len(set(shapes)) == len(shapes)
+    for variant in variants:
+        assert variant.id == template.id
+        for joint, value in variant.preshape.items():
+            i = hand.q_names.index(joint)
+            assert hand.lower[i] <= value <= hand.upper[i]
+            assert abs(value - template.preshape[joint]) <= 2 * PRESHAPE_OFFSET + 1e-12
+    closed = variants[0].preshape["index_mcp"] - template.preshape["index_mcp"]
+    assert closed == pytest.approx(PRESHAPE_OFFSET)
+    assert variants[2].preshape["index_mcp"] == template.preshape["index_mcp"]
+
+
+def test_validated_search_is_bounded_by_its_timeout(hand):
+    from cyjplan.exceptions import PlanningTimeout
+    from cyjplan.sim.grasp_search import plan_grasp_motion
+
+    with pytest.raises(PlanningTimeout, match="grasp candidate 0"):
+        plan_grasp_motion(hand, "bottle_550ml", "schlesinger/cylindrical", validate=True,
+                          timeout=1e-9)
+
+
+def test_the_facade_is_the_validated_search():
+    import cyjplan
+    from cyjplan.sim import grasp_search
+
+    assert cyjplan.plan_grasp_motion is grasp_search.plan_grasp_motion

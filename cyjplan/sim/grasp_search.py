@@ -82,13 +82,15 @@ def preshape_variant(hand: Hand, template: Posture, index: int) -> Posture:
 
     Indices 1, 2 close (+) and open (-) the fingers' flexion joints the pre-shape names by
     :data:`PRESHAPE_OFFSET` [rad]; 3, 4 move the thumb's abduction and rotation instead; from
-    5 on the same again with twice the offset, and so on. Angles are clipped to the joints'
-    ranges.
+    5 on the same again, closing by twice the offset and opening by half of it (a pre-shape
+    opened by the full offset often sits on the joints' stops already), and so on. Angles are
+    clipped to the joints' ranges.
     """
     if index == 0:
         return template
     sign = 1.0 if index % 2 else -1.0
-    size = PRESHAPE_OFFSET * (1 + (index - 1) // 4)
+    rounds = 1 + (index - 1) // 4
+    size = PRESHAPE_OFFSET * (rounds if sign > 0 else 1.0 / rounds)
     thumb = (index - 1) // 2 % 2 == 1
     preshape = dict(template.preshape)
     for name, value in template.preshape.items():
