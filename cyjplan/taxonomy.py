@@ -130,7 +130,7 @@ def _precision(id, title, digits, obj, approach: Approach = "tips", spread=None,
     preshape = {**_OPEN_FINGERS, **_OPPOSED_THUMB, **(spread or {})}
     for finger in FINGERS:
         if finger in digits:
-            preshape.update(_fingers(*flexion, (finger,)))
+            preshape.update(_fingers(flexion[0], flexion[1], (finger,)))
         elif curled:
             preshape.update(_fingers(70.0, 80.0, (finger,)))
     return Posture(
