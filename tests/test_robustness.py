@@ -1,13 +1,14 @@
 """Grasp robustness: pinch antipodality, the perturbation set, holding under pose errors."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from cyjplan.exceptions import InvalidInput
-from cyjplan.grasp import plan_grasp
+from cyjplan.grasp import Contact, plan_grasp
 from cyjplan.grasp.holding import ContactSet, max_object_mass
 from cyjplan.grasp.robustness import (
     FRICTIONS,
@@ -18,6 +19,7 @@ from cyjplan.grasp.robustness import (
     antipodal_margin,
     holding_margins,
     perturbed_contacts,
+    pinch_margin,
     pose_perturbations,
     robustness,
 )
@@ -178,3 +180,19 @@ def test_the_facade_is_the_validated_search():
     from cyjplan.sim import grasp_search
 
     assert cyjplan.plan_grasp_motion is grasp_search.plan_grasp_motion
+
+
+def _contact(link, position, normal):
+    return Contact(link, np.array(position, dtype=float), np.array(normal, dtype=float), 0.0)
+
+
+def test_a_pinch_patch_acts_through_its_best_aligned_pair(ball_grasp):
+    _, grasp = ball_grasp
+    thumb = [_contact("thumb_distal", [-R, 0, z], [-1.0, 0, 0]) for z in (0.0, 0.005)]
+    index = [_contact("index_distal", [R, 0, 0.005], [1.0, 0, 0])]
+    pinch = replace(grasp, contacts=(*thumb, *index))
+    assert pinch_margin(pinch, 0.4) == pytest.approx(math.atan(0.4), abs=1e-12)
+    off = replace(grasp, contacts=(thumb[0], *index))
+    assert pinch_margin(off, 0.4) == pytest.approx(math.atan(0.4) - math.atan(0.005 / (2 * R)))
+    third = _contact("middle_distal", [0, R, 0], [0, 1.0, 0])
+    assert pinch_margin(replace(grasp, contacts=(*thumb, *index, third)), 0.4) is None

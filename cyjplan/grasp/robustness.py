@@ -69,8 +69,9 @@ class Robustness:
         worst_margin: Smallest, over those pairs, of the mass the tendons hold over the mass
             required (dimensionless; >= 1 holds everywhere).
         antipodal_margin_deg: For a two-digit pinch, the friction cone's half-angle minus the
-            larger angle between the pinch line and a pad's inward normal [deg] (the object's
-            friction; negative: outside the cone); None for other grasps.
+            larger angle between the pinch line and a pad's inward normal, for the best pair
+            of the two pads' contacts (:func:`pinch_margin`) [deg] (the object's friction;
+            negative: outside the cone); None for other grasps.
         palm_contact: Whether the palm touches the object.
         reasons: What falls short, in words (empty when nothing does).
     """
@@ -167,20 +168,25 @@ def _digit(link: str) -> str:
     return link.split("_")[0]
 
 
-def _pinch_pads(grasp: Grasp) -> tuple[np.ndarray, np.ndarray] | None:
-    """Each pinching digit's contact patch as one point and normal (its samples' means)."""
+def pinch_margin(grasp: Grasp, mu: float) -> float | None:
+    """Antipodal margin [rad] of a two-digit grasp, None unless exactly two digits touch.
+
+    Each digit touches along a patch (several contacts); the pad's force can act anywhere on
+    it, so the margin is the best over pairs of one contact from each digit
+    (:func:`antipodal_margin`).
+    """
     digits: dict[str, list] = {}
     for contact in grasp.contacts:
         if contact.link != "palm":
             digits.setdefault(_digit(contact.link), []).append(contact)
     if len(digits) != 2:
         return None
-    points, normals = [], []
-    for contacts in digits.values():
-        points.append(np.mean([c.position for c in contacts], axis=0))
-        normal = np.sum([c.normal for c in contacts], axis=0)
-        normals.append(normal / np.linalg.norm(normal))
-    return np.array(points), np.array(normals)
+    first, second = digits.values()
+    margins = [antipodal_margin(np.array([a.position, b.position]),
+                                np.array([a.normal, b.normal]), mu)
+               for a in first for b in second
+               if np.linalg.norm(a.position - b.position) > 1e-9]
+    return max(margins) if margins else None
 
 
 def _directions(posture: Posture, object_pose: pin.SE3) -> Sequence[Sequence[float]]:
@@ -244,12 +250,11 @@ def robustness(hand: Hand, obj: GraspObject, grasp: Grasp,
     terms = [holds, float(np.mean(np.minimum(margins, MARGIN_CAP))) / MARGIN_CAP]
     antipodal = None
     if template.prehensile and len(template.digits) == 2:
-        pads = _pinch_pads(grasp)
-        if pads is None:
+        margin = pinch_margin(grasp, obj.friction)
+        if margin is None:
             reasons.append("the pinch does not touch with exactly two digits")
             terms.append(-1.0)
         else:
-            margin = antipodal_margin(*pads, obj.friction)
             antipodal = math.degrees(margin)
             terms.append(float(np.clip(margin / math.atan(obj.friction), -1.0, 1.0)))
             if margin <= 0.0:
