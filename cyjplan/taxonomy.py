@@ -5,6 +5,14 @@ whether the thumb opposes the fingers or lies adducted beside them, power or pre
 pre-shape the hand opens to before approaching, how the object sits relative to the palm
 (the approach family), the digits' closing order, and the catalog object the posture is shown
 on. Names follow the paper (Schlesinger) and Cutkosky's numbering (Cutkosky 1989, Fig. 22a).
+
+No two templates are the same grasp under two names: the heavy wraps open wider and abduct the
+thumb further the larger the diameter (large, medium, small), the adducted-thumb wrap and the
+light tool differ in the fingers' pre-curl, the power sphere and the power disk spread the
+fingers wider than Schlesinger's spherical grasp, Cutkosky's thumb-index and thumb-2-finger
+pinches fold the fingers that do not take part, the tripod spreads index and middle apart, the
+precision sphere curls its fingers more than the precision disk, and the side pinch of a flat
+card flexes the index less than the lateral pinch of a key.
 """
 
 from __future__ import annotations
