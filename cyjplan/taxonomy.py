@@ -236,7 +236,7 @@ _POSTURES = (
     ),
     _precision(
         "cutkosky/13-precision-sphere", "Precision sphere", ("thumb", *FINGERS), "sphere_40mm",
-        spread=_SPREAD, flexion=(25.0, 30.0),
+        spread=_SPREAD,
     ),
     _precision("cutkosky/14-tripod", "Tripod", ("thumb", "index", "middle"), "tennis_ball",
                spread=dict(index_mcp_abd=8.0, middle_mcp_abd=-4.0),
