@@ -1,16 +1,39 @@
-"""Time one differential-IK step of the whole hand, cyjplan against pink, in the same run.
+"""Time one differential-IK step of the whole hand: cyjplan, pink and mink on the same QP.
 
 The step: move the configuration (forward kinematics + Jacobians), build the QP of 5
 fingertip position tasks + a posture task + joint-range and joint-speed limits, solve it.
-Run twice: without and with the self-collision limit (pink: its ``SelfCollisionBarrier`` over
-the same 105 capsule pairs). Both libraries visit the same sequence of configurations, use
-the same model (coupled, 17 coordinates with mimic DIPs) and the same QP solver.
+Run twice: without and with the self-collision limit over the hand's 105 link pairs.
+
+The three libraries are given the same problem, and the benchmark checks that they solve it
+before it times anything: at every timed configuration, each library's joint velocity must
+equal cyjplan's to ``AGREEMENT`` [rad/s] (max over the 17 coordinates), else it stops.
+What "the same problem" takes:
+
+- Position tasks. pink's and mink's ``FrameTask`` error is the body twist
+  ``log6(T^-1 T*)``; with a zero orientation cost its translation part still couples with
+  the rotation error. Their target rotation is therefore set, at every step, to the tip's
+  current rotation: the error is then the pure position error (in the tip's axes, which
+  an isotropic cost does not see). That re-targeting is inside the timed step, as a pink or
+  mink user needs it for a position task.
+- The coupling. pink reads the same URDF with mimic DIPs (17 coordinates). mink works on
+  MuJoCo's 21 joints: the 4 DIP = 0.6667 PIP equalities of the MJCF go in as exact equality
+  constraints (``constraints=[EqualityConstraintTask]``), the posture task costs nothing on
+  the DIPs, and its 21 velocities are compared through the coupling matrix.
+- Limits. Joint ranges with gain 0.5, joint speeds 2 rad/s, and the collision rows
+  ``-J_d dq <= 0.5 (d - 1 mm)`` for pairs closer than 10 mm. pink has no collision limit:
+  its ``SelfCollisionBarrier`` gives ``-J_d dq / dt <= gain (d - d_min)`` on every pair,
+  so gain = 0.5 / dt and no safe-displacement cost. mink's ``CollisionAvoidanceLimit``
+  bounds ``J_d dq`` by ``gain (d - d_min) / dt``, so gain = 0.5 dt.
+
+Only moving steps are timed: the configurations cyjplan's own loop visits from the open hand
+towards a named pose's fingertips, up to the first whose velocity has fallen under
+``MOVING`` of its largest (a converged step has no active rows and is not what IK costs).
 
 Then the QP solvers alone on the problems cyjplan built: daqp, proxqp and osqp through
 qpsolvers, and OSQP's own API set up once and updated with warm starts.
 
-Usage: ``python benchmarks/bench_ik.py [--steps N] [--solver daqp] [--pose fist]``. Prints
-median and p95 per step [us] and the ratio cyjplan / pink.
+Usage: ``python benchmarks/bench_ik.py [--steps N] [--repeats N] [--solver daqp]
+[--pose fist] [--quick]``. Prints median and p95 per step [us] and the ratios to cyjplan.
 """
 
 from __future__ import annotations
@@ -19,6 +42,7 @@ import argparse
 import platform
 import time
 import warnings
+from importlib.metadata import version
 
 import numpy as np
 import pinocchio as pin
@@ -40,6 +64,15 @@ from cyjplan.ik import (
 TIPS = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "little_tip")
 DT = 0.01  # [s]
 POSTURE_COST = 1e-3  # [cost/rad]
+LIMIT_GAIN = 0.5  # joint ranges and collision pairs: the fraction of the margin per step
+SAFETY_DISTANCE = 1e-3  # [m]
+INFLUENCE_DISTANCE = 1e-2  # [m]
+AGREEMENT = 1e-5  # [rad/s]: largest velocity difference to cyjplan accepted
+MOVING = 0.02  # a step is timed while its velocity is above this fraction of the largest
+
+
+class Disagreement(RuntimeError):
+    """A library solved a different problem than cyjplan's."""
 
 
 def stats(samples: list[float]) -> tuple[float, float]:
@@ -62,78 +95,235 @@ def tip_tasks(hand, targets: dict[str, np.ndarray]) -> list:
 
 def limits_of(hand, collision: bool) -> list:
     """Joint ranges and speeds, and the self-collision limit if ``collision``."""
-    limits = [ConfigurationLimit(hand), VelocityLimit(hand)]
-    return [*limits, CollisionLimit(hand)] if collision else limits
+    limits = [ConfigurationLimit(hand, gain=LIMIT_GAIN), VelocityLimit(hand)]
+    if collision:
+        limits.append(CollisionLimit(hand, safety_distance=SAFETY_DISTANCE,
+                                     influence_distance=INFLUENCE_DISTANCE, gain=LIMIT_GAIN))
+    return limits
 
 
 def trajectory(hand, steps: int, collision: bool, pose: str) -> tuple[list[np.ndarray], dict]:
-    """The configurations cyjplan's loop visits, from the open hand to a named pose's tips."""
+    """The moving configurations cyjplan's loop visits, from the open hand to a pose's tips."""
     goal = hand.pose(pose)
     targets = {tip: hand.frame_placement(goal, tip).translation.copy() for tip in TIPS}
     configuration = Configuration(hand, hand.neutral())
     result = converge(configuration, tip_tasks(hand, targets), DT,
                       limits=limits_of(hand, collision), max_steps=steps, tolerance=0.0,
                       record=True)
-    return list(result.path[:steps]), targets
+    path = np.asarray(result.path[: steps + 1])
+    speed = np.abs(np.diff(path, axis=0)).max(axis=1) / DT  # [rad/s] of each step
+    slow = np.flatnonzero(speed < MOVING * speed.max())
+    end = int(slow[0]) if slow.size else len(speed)
+    return [q.copy() for q in path[:end]], targets
 
 
-def time_cyjplan(hand, visited, targets, collision: bool, solver: str, repeats: int):
-    all_tasks = tip_tasks(hand, targets)
-    limits = limits_of(hand, collision)
-    configuration = Configuration(hand, visited[0])
-    samples, velocities = [], []
+class Cyjplan:
+    """cyjplan's step: update the configuration, solve the QP."""
+
+    name = "cyjplan"
+
+    def __init__(self, hand, targets, collision: bool, solver: str):
+        self.tasks = tip_tasks(hand, targets)
+        self.limits = limits_of(hand, collision)
+        self.configuration = Configuration(hand, hand.neutral())
+        self.solver = solver
+
+    def step(self, q: np.ndarray) -> np.ndarray:
+        self.configuration.update(q)
+        return solve_ik(self.configuration, self.tasks, DT, solver=self.solver,
+                        limits=self.limits)
+
+
+def pink_position_task(frame: str, target: np.ndarray):
+    """A position-only task on pink's ``Task`` base: e = p - p* [m], J = J_v (palm axes).
+
+    pink has no position task; its ``FrameTask``'s translation rows are those of
+    ``Jlog6(T*^-1 T)``, which carry ``1/2 [t]x J_omega`` whenever the position error t is not
+    zero, even with the target rotation set to the current one.
+    """
+    from pink.tasks import Task as PinkTask
+
+    class PositionTask(PinkTask):
+        def __init__(self):
+            super().__init__(cost=1.0)
+            self.frame, self.target = frame, target
+
+        def compute_error(self, configuration):
+            return configuration.get_transform_frame_to_world(self.frame).translation - target
+
+        def compute_jacobian(self, configuration):
+            model, data = configuration.model, configuration.data
+            frame_id = model.getFrameId(self.frame)
+            return pin.getFrameJacobian(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]
+
+        def __repr__(self):
+            return f"PositionTask({self.frame!r})"
+
+    return PositionTask()
+
+
+class Pink:
+    """pink's step on the same URDF model (mimic DIPs): update, solve.
+
+    ``frame_task=True``: pink's own ``FrameTask`` (zero orientation cost), its target rotation
+    set to the tip's current one at every step, inside the timed step. Not the same problem
+    (see :func:`pink_position_task`): it is timed for reference, its difference reported.
+    """
+
+    def __init__(self, hand, targets, collision: bool, solver: str, frame_task: bool = False):
+        import pink
+        from pink.barriers import SelfCollisionBarrier
+        from pink.limits import ConfigurationLimit as PinkConfigurationLimit
+        from pink.limits import VelocityLimit as PinkVelocityLimit
+        from pink.tasks import FrameTask as PinkFrameTask
+        from pink.tasks import PostureTask as PinkPostureTask
+
+        self.pink, self.solver, self.targets = pink, solver, targets
+        self.name = "pink FrameTask" if frame_task else "pink"
+        model = hand.model
+        self.frames = {tip: PinkFrameTask(tip, position_cost=1.0, orientation_cost=0.0)
+                       for tip in TIPS} if frame_task else {}
+        positions = [] if frame_task else [pink_position_task(tip, targets[tip]) for tip in TIPS]
+        posture = PinkPostureTask(cost=POSTURE_COST)
+        posture.set_target(hand.neutral())
+        self.tasks = [*self.frames.values(), *positions, posture]
+        self.limits = [PinkConfigurationLimit(model, config_limit_gain=LIMIT_GAIN),
+                       PinkVelocityLimit(model)]
+        collision_model = hand.collision_model if collision else None
+        self.configuration = pink.Configuration(model, model.createData(), hand.neutral(),
+                                                collision_model=collision_model)
+        self.barriers = None
+        if collision:
+            self.barriers = [SelfCollisionBarrier(
+                n_collision_pairs=len(hand.collision_model.collisionPairs),
+                gain=LIMIT_GAIN / DT, safe_displacement_gain=0.0, d_min=SAFETY_DISTANCE)]
+
+    def step(self, q: np.ndarray) -> np.ndarray:
+        configuration = self.configuration
+        configuration.update(q)
+        for tip, task in self.frames.items():
+            rotation = configuration.get_transform_frame_to_world(tip).rotation
+            task.set_target(pin.SE3(rotation, self.targets[tip]))
+        return self.pink.solve_ik(configuration, self.tasks, DT, solver=self.solver,
+                                  limits=self.limits, barriers=self.barriers,
+                                  safety_break=False)
+
+
+class Mink:
+    """mink's step on the MJCF (21 joints, the DIP couplings as equality constraints)."""
+
+    name = "mink"
+
+    def __init__(self, hand, targets, collision: bool, solver: str):
+        import mink
+        import mujoco
+
+        self.mink, self.solver, self.targets = mink, solver, targets
+        self.coupling = np.asarray(hand.coupling_matrix)  # (21, 17): joint angles from q
+        model = mujoco.MjModel.from_xml_path(str(hand.mjcf_path))
+        names = [model.joint(j).name for j in range(model.njnt)]
+        if names != list(hand.joint_names):
+            raise Disagreement(f"MJCF joints {names} are not the hand's {hand.joint_names}")
+        self.frames = {tip: mink.FrameTask(tip, "site", position_cost=1.0,
+                                           orientation_cost=0.0) for tip in TIPS}
+        mimic = [i for i, name in enumerate(names) if name not in hand.q_names]
+        cost = np.full(model.nv, POSTURE_COST)
+        cost[mimic] = 0.0
+        posture = mink.PostureTask(model, cost=cost)
+        posture.set_target(self.coupling @ hand.neutral())
+        self.tasks = [*self.frames.values(), posture]
+        self.constraints = [mink.EqualityConstraintTask(model, cost=1.0)]
+        speeds = np.asarray(hand.model.velocityLimit)
+        velocity = {name: float(speeds[hand.q_names.index(name)]) if name in hand.q_names
+                    else float(speeds.max()) for name in names}  # a DIP is bound by its PIP
+        self.limits = [mink.ConfigurationLimit(model, gain=LIMIT_GAIN),
+                       mink.VelocityLimit(model, velocity)]
+        if collision:
+            pairs = [([a], [b]) for a, b in self_collision_pairs(hand)]
+            self.limits.append(mink.CollisionAvoidanceLimit(
+                model, pairs, gain=LIMIT_GAIN * DT,
+                minimum_distance_from_collisions=SAFETY_DISTANCE,
+                collision_detection_distance=INFLUENCE_DISTANCE))
+        self.configuration = mink.Configuration(model, self.coupling @ hand.neutral())
+
+    def step(self, q: np.ndarray) -> np.ndarray:
+        mink, configuration = self.mink, self.configuration
+        configuration.update(self.coupling @ q)
+        for tip, task in self.frames.items():
+            rotation = mink.SO3.from_matrix(configuration.data.site(tip).xmat.reshape(3, 3))
+            task.set_target(mink.SE3.from_rotation_and_translation(rotation, self.targets[tip]))
+        return mink.solve_ik(configuration, self.tasks, DT, solver=self.solver,
+                             limits=self.limits, constraints=self.constraints,
+                             safety_break=False)
+
+    def in_coupled(self, velocity: np.ndarray) -> np.ndarray:
+        """The 21 joint velocities as cyjplan's 17, after checking they obey the coupling."""
+        coupled, *_ = np.linalg.lstsq(self.coupling, velocity, rcond=None)
+        off = float(np.abs(self.coupling @ coupled - velocity).max())
+        if off > AGREEMENT:
+            raise Disagreement(f"mink's DIP velocities break the coupling by {off:.2e} rad/s")
+        return coupled
+
+
+def self_collision_pairs(hand) -> list[tuple[str, str]]:
+    """The hand's checked link pairs by MJCF geom name (the URDF's and the MJCF's agree)."""
+    objects = hand.collision_model.geometryObjects
+    return [(objects[p.first].name, objects[p.second].name)
+            for p in hand.collision_model.collisionPairs]
+
+
+def differences(reference, others, visited: list[np.ndarray]) -> dict[str, float]:
+    """Largest velocity difference [rad/s] of each library to ``reference`` over ``visited``."""
+    worst = {runner.name: 0.0 for runner in others}
+    for q in visited:
+        expected = reference.step(q)
+        for runner in others:
+            velocity = runner.step(q)
+            if isinstance(runner, Mink):
+                velocity = runner.in_coupled(velocity)
+            worst[runner.name] = max(worst[runner.name],
+                                     float(np.abs(velocity - expected).max()))
+    return worst
+
+
+def time_steps(runners, visited: list[np.ndarray], repeats: int) -> dict[str, list[float]]:
+    """Per-step times [s]; the libraries alternate pass by pass (same machine load)."""
+    samples: dict[str, list[float]] = {runner.name: [] for runner in runners}
     for _ in range(repeats):
-        for q in visited:
-            start = time.perf_counter()
-            configuration.update(q)
-            velocity = solve_ik(configuration, all_tasks, DT, solver=solver, limits=limits)
-            samples.append(time.perf_counter() - start)
-            velocities.append(velocity)
-    return samples, velocities[: len(visited)]
+        for runner in runners:
+            times = samples[runner.name]
+            for q in visited:
+                start = time.perf_counter()
+                runner.step(q)
+                times.append(time.perf_counter() - start)
+    return samples
 
 
-def time_pink(hand, visited, targets, collision: bool, solver: str, repeats: int):
-    import pink
-    from pink.barriers import SelfCollisionBarrier
-    from pink.tasks import FrameTask as PinkFrameTask
-    from pink.tasks import PostureTask as PinkPostureTask
-
-    model = hand.model
-    tasks = []
-    for tip in TIPS:
-        task = PinkFrameTask(tip, position_cost=1.0, orientation_cost=0.0)
-        task.set_target(pin.SE3(np.eye(3), targets[tip]))
-        tasks.append(task)
-    posture = PinkPostureTask(cost=POSTURE_COST)
-    posture.set_target(hand.neutral())
-    all_tasks = [*tasks, posture]
-    collision_model = hand.collision_model if collision else None
-    configuration = pink.Configuration(
-        model, model.createData(), visited[0], collision_model=collision_model
-    )
-    barriers = None
-    if collision:
-        barriers = [
-            SelfCollisionBarrier(
-                n_collision_pairs=len(hand.collision_model.collisionPairs), d_min=1e-3
-            )
-        ]
-    samples, velocities = [], []
-    for _ in range(repeats):
-        for q in visited:
-            start = time.perf_counter()
-            configuration.update(q)
-            velocity = pink.solve_ik(
-                configuration,
-                all_tasks,
-                DT,
-                solver=solver,
-                barriers=barriers,
-                safety_break=False,
-            )
-            samples.append(time.perf_counter() - start)
-            velocities.append(velocity)
-    return samples, velocities[: len(visited)]
+def compare(hand, args, collision: bool) -> None:
+    """Check that pink and mink solve cyjplan's problem on the moving steps, then time them."""
+    visited, targets = trajectory(hand, args.steps, collision, args.pose)
+    same = [kind(hand, targets, collision, args.solver) for kind in (Cyjplan, Pink, Mink)]
+    stock = Pink(hand, targets, collision, args.solver, frame_task=True)
+    worst = differences(same[0], [*same[1:], stock], visited)
+    for runner in same[1:]:
+        if worst[runner.name] > AGREEMENT:
+            raise Disagreement(f"{runner.name}'s velocities differ from cyjplan's by"
+                               f" {worst[runner.name]:.2e} rad/s (more than {AGREEMENT:.0e}):"
+                               " not the same problem")
+    samples = time_steps([*same, stock], visited, args.repeats)
+    label = "with self-collision limits" if collision else "joint limits only"
+    print(f"IK step, {label}: {len(visited)} moving steps x {args.repeats} passes")
+    print("  max |v - v_cyjplan| [rad/s]: " + ", ".join(
+        f"{runner.name} {worst[runner.name]:.1e}" for runner in same[1:])
+        + f" (asserted <= {AGREEMENT:.0e}); {stock.name} {worst[stock.name]:.1e}"
+        " (log6 coupling: another problem, timed for reference)")
+    m_ours, p_ours = stats(samples["cyjplan"])
+    for name, times in samples.items():
+        median, p95 = stats(times)
+        ratio = "" if name == "cyjplan" else (
+            f"   / cyjplan: median {median / m_ours:.2f}, p95 {p95 / p_ours:.2f}")
+        print(f"  {name:15s} median {median:8.1f} us   p95 {p95:8.1f} us{ratio}")
+    print()
 
 
 class OsqpWarm:
@@ -154,16 +344,8 @@ class OsqpWarm:
         order = np.lexsort((self.a_rows, self.a_cols))
         self.a_rows, self.a_cols = self.a_rows[order], self.a_cols[order]
         self.solver = osqp.OSQP()
-        self.solver.setup(
-            upper,
-            np.zeros(nv),
-            A,
-            -np.ones(nv + max_rows),
-            np.ones(nv + max_rows),
-            verbose=False,
-            warm_starting=True,
-            **settings,
-        )
+        self.solver.setup(upper, np.zeros(nv), A, -np.ones(nv + max_rows),
+                          np.ones(nv + max_rows), verbose=False, warm_starting=True, **settings)
 
     def solve(self, problem: qpsolvers.Problem) -> np.ndarray:
         nv, rows = self.nv, self.max_rows
@@ -176,86 +358,69 @@ class OsqpWarm:
             m = problem.G.shape[0]
             dense_A[nv : nv + m] = problem.G
             upper[nv : nv + m] = problem.h
-        self.solver.update(
-            q=problem.q,
-            l=lower,
-            u=upper,
-            Px=problem.P[self.p_rows, self.p_cols],
-            Ax=dense_A[self.a_rows, self.a_cols],
-        )
-        result = self.solver.solve()
-        return result.x
+        self.solver.update(q=problem.q, l=lower, u=upper, Px=problem.P[self.p_rows, self.p_cols],
+                           Ax=dense_A[self.a_rows, self.a_cols])
+        return self.solver.solve().x
+
+
+def _time_solver(solve, problems, reference, repeats: int) -> tuple[float, float, float]:
+    samples, errors = [], []
+    for _ in range(repeats):
+        for problem, x_ref in zip(problems, reference, strict=True):
+            start = time.perf_counter()
+            x = solve(problem)
+            samples.append(time.perf_counter() - start)
+            errors.append(np.inf if x is None or x_ref is None else float(np.abs(x - x_ref).max()))
+    return (*stats(samples), max(errors))
 
 
 def time_solvers(problems: list[qpsolvers.Problem], repeats: int) -> None:
     reference = [qpsolvers.solve_problem(p, solver="daqp").x for p in problems]
     rows = []
-    for solver in ("daqp", "proxqp", "osqp"):
-        if solver not in qpsolvers.available_solvers:
-            continue
-        samples, errors = [], []
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            for _ in range(repeats):
-                for problem, x_ref in zip(problems, reference, strict=True):
-                    start = time.perf_counter()
-                    x = qpsolvers.solve_problem(problem, solver=solver).x
-                    samples.append(time.perf_counter() - start)
-                    if x is None or x_ref is None:
-                        errors.append(np.inf)
-                    else:
-                        errors.append(float(np.abs(x - x_ref).max()))
-        rows.append((f"{solver} (qpsolvers)", *stats(samples), max(errors)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for solver in ("daqp", "proxqp", "osqp"):
+            if solver in qpsolvers.available_solvers:
+                def solve(p, solver=solver):
+                    return qpsolvers.solve_problem(p, solver=solver).x
+                rows.append((f"{solver} (qpsolvers)",
+                             *_time_solver(solve, problems, reference, repeats)))
     try:
         max_rows = max(p.G.shape[0] if p.G is not None else 0 for p in problems)
-        for label, settings in (
-            ("osqp own API, warm", {}),
-            ("osqp own API, warm, eps 1e-8", {"eps_abs": 1e-8, "eps_rel": 1e-8}),
-        ):
+        for label, settings in (("osqp own API, warm", {}),
+                                ("osqp own API, warm, eps 1e-8",
+                                 {"eps_abs": 1e-8, "eps_rel": 1e-8})):
             warm = OsqpWarm(problems[0].P.shape[0], max(max_rows, 1), **settings)
-            samples, errors = [], []
-            for _ in range(repeats):
-                for problem, x_ref in zip(problems, reference, strict=True):
-                    start = time.perf_counter()
-                    x = warm.solve(problem)
-                    samples.append(time.perf_counter() - start)
-                    errors.append(float(np.abs(x - x_ref).max()))
-            rows.append((label, *stats(samples), max(errors)))
+            rows.append((label, *_time_solver(warm.solve, problems, reference, repeats)))
     except ImportError:
         pass
-    print(
-        f"{'solver':34s} {'median [us]':>12s} {'p95 [us]':>10s} {'max |dq - dq_daqp| [rad]':>26s}"
-    )
+    header = f"{'solver':34s} {'median [us]':>12s} {'p95 [us]':>10s}"
+    print(f"{header} {'max |dq - dq_daqp| [rad]':>26s}")
     for label, median, p95, error in rows:
         print(f"{label:34s} {median:12.1f} {p95:10.1f} {error:26.2e}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=200, help="IK steps per trajectory")
-    parser.add_argument("--quick", action="store_const", const=10, dest="steps", help="10 steps")
+    parser.add_argument("--steps", type=int, default=200, help="IK steps per trajectory at most")
+    parser.add_argument("--quick", action="store_true", help="10 steps, 1 pass")
     parser.add_argument("--repeats", type=int, default=5, help="passes over the trajectory")
-    parser.add_argument("--solver", default="daqp", help="QP solver for both libraries")
+    parser.add_argument("--solver", default="daqp", help="QP solver for every library")
     parser.add_argument("--pose", default="fist", help="named pose: its fingertips are the targets")
     args = parser.parse_args()
+    if args.quick:
+        args.steps, args.repeats = 10, 1
+    import mujoco
+
     hand = cyjplan.load_hand()
-    print(
-        f"machine: {platform.processor() or platform.machine()}, {platform.python_version()},"
-        f" pinocchio {pin.__version__}, qpsolvers {qpsolvers.__version__}"
-    )
-    print(f"hand: {hand}; 5 fingertip tasks + posture; dt = {DT} s; solver {args.solver}\n")
+    print(f"machine: {platform.processor() or platform.machine()}, {platform.python_version()},"
+          f" pinocchio {pin.__version__}, qpsolvers {qpsolvers.__version__}, pink"
+          f" {version('pin-pink')}, mink {version('mink')}, mujoco"
+          f" {mujoco.__version__}")
+    print(f"hand: {hand}; 5 fingertip position tasks + posture; dt = {DT} s; solver"
+          f" {args.solver}\n")
     for collision in (False, True):
-        visited, targets = trajectory(hand, args.steps, collision, args.pose)
-        ours, ours_v = time_cyjplan(hand, visited, targets, collision, args.solver, args.repeats)
-        theirs, theirs_v = time_pink(hand, visited, targets, collision, args.solver, args.repeats)
-        m_ours, p_ours = stats(ours)
-        m_pink, p_pink = stats(theirs)
-        label = "with self-collision limits" if collision else "joint limits only"
-        print(f"IK step, {label} ({len(ours)} steps):")
-        print(f"  cyjplan  median {m_ours:8.1f} us   p95 {p_ours:8.1f} us")
-        print(f"  pink     median {m_pink:8.1f} us   p95 {p_pink:8.1f} us")
-        print(f"  ratio cyjplan / pink: median {m_ours / m_pink:.3f}, p95 {p_ours / p_pink:.3f}")
-        print()
+        compare(hand, args, collision)
     visited, targets = trajectory(hand, args.steps, True, args.pose)
     tasks, limits = tip_tasks(hand, targets), limits_of(hand, True)
     problems = [build_ik(Configuration(hand, q), tasks, DT, limits=limits) for q in visited]
