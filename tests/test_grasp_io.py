@@ -15,17 +15,13 @@ from cyjplan.grasp import (
     ObjectReference,
     read_grasp,
 )
-from cyjplan.motion import plan_motion
 
 OBJECT, POSTURE = "bottle_550ml", "schlesinger/cylindrical"
 
 
 @pytest.fixture(scope="module")
-def planned(hand):
-    import cyjplan
-
-    grasp = cyjplan.plan_grasp(hand, OBJECT, POSTURE)
-    return grasp, plan_motion(hand, OBJECT, grasp)
+def planned(plans):
+    return plans.motion(OBJECT, POSTURE)
 
 
 def assert_same(a, b):

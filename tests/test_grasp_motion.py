@@ -7,8 +7,7 @@ import pytest
 from cyjplan.exceptions import NoSolutionFound
 from cyjplan.grasp.contact_geometry import HandObjectDistances
 from cyjplan.grasp.object_parts import convex_parts
-from cyjplan.grasp.planner import plan_grasp
-from cyjplan.motion import plan_grasp_motion, plan_motion
+from cyjplan.motion import plan_motion
 from cyjplan.objects import load
 
 PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
@@ -19,12 +18,12 @@ PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
     ["schlesinger/cylindrical", "schlesinger/spherical", "cutkosky/9-thumb-index-finger",
      "cutkosky/15-hook-platform", "schlesinger/hook"],
 )
-def test_motion_of_a_grasp(hand, posture):
+def test_motion_of_a_grasp(hand, posture, plans):
     from cyjplan.taxonomy import posture as get
 
     template = get(posture)
     obj = load(template.object)
-    grasp, motion = plan_grasp_motion(hand, obj, template.id)
+    grasp, motion = plans.grasp_motion(template.object, template.id)
     # Phases appear in order, each at least once.
     kinds = [label.phase.value for label in motion.phases]
     order = [PHASES.index(k) for k in kinds]
@@ -54,9 +53,9 @@ def test_motion_of_a_grasp(hand, posture):
         assert hand.min_self_distance(q)[0] > -1e-4
 
 
-def test_motion_refuses_a_grasp_it_cannot_reach(hand):
+def test_motion_refuses_a_grasp_it_cannot_reach(hand, plans):
     obj = load("cylinder_medium")
-    grasp = plan_grasp(hand, obj, "cutkosky/3-medium-wrap")
+    grasp = plans.grasp("cylinder_medium", "cutkosky/3-medium-wrap")
     # The same grasp with the object moved into the palm: no collision-free approach.
     sunk = pin.SE3(np.array(grasp.wrist)) * pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.03]))
     from dataclasses import replace
@@ -65,9 +64,9 @@ def test_motion_refuses_a_grasp_it_cannot_reach(hand):
         plan_motion(hand, obj, replace(grasp, wrist=sunk.homogeneous))
 
 
-def test_the_hook_comes_in_open_and_curls_round_the_bar(hand):
+def test_the_hook_comes_in_open_and_curls_round_the_bar(hand, plans):
     obj = load("mug")
-    grasp, motion = plan_grasp_motion(hand, obj, "schlesinger/hook")
+    grasp, motion = plans.grasp_motion("mug", "schlesinger/hook")
     kinds = [label.phase.value for label in motion.phases]
     entry = max(i for i, k in enumerate(kinds) if k == "approach")
     pip = [hand.q_names.index(f"{d}_pip") for d in ("index", "middle")]
@@ -108,12 +107,12 @@ def test_hook_entry_refuses_a_hook_that_cannot_open(hand):
         hook_entry(room, q, pin.SE3.Identity(), np.ones(hand.nq, bool), [np.eye(3)[0]], 0.05)
 
 
-def test_wires_take_their_grasp_angles_before_the_approach(hand):
+def test_wires_take_their_grasp_angles_before_the_approach(hand, plans):
     """SMA-only coordinates stay at the grasp's values from the approach on: a wire that had
     to cool for its spring to turn a joint back while the digit closes would lag its flexors."""
     from cyjplan.tendons.reach import sma_coordinates
 
-    grasp, motion = plan_grasp_motion(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
+    grasp, motion = plans.grasp_motion("cylinder_medium", "cutkosky/3-medium-wrap")
     kinds = [label.phase.value for label in motion.phases]
     sma = sma_coordinates(hand)
     start = kinds.index("approach")

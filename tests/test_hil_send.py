@@ -62,13 +62,12 @@ def test_compiled_gesture_runs_at_its_scheduled_times(mega, gesture, hand,
     assert report.max_event_error <= 2.0
 
 
-def test_compiled_grasp_runs_at_its_scheduled_times(mega, hand):
+def test_compiled_grasp_runs_at_its_scheduled_times(mega, hand, plans):
     """A grasp schedule (plan_grasp -> plan_motion -> compile_schedule) through send()."""
     import cyjplan
     from cyjplan.motion import Trajectory
 
-    grasp = cyjplan.plan_grasp(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
-    motion = cyjplan.plan_motion(hand, "cylinder_medium", grasp)
+    grasp, motion = plans.motion("cylinder_medium", "cutkosky/3-medium-wrap")
     schedule = cyjplan.compile_schedule(hand, Trajectory.from_samples(motion))
     assert cyjplan.validate_schedule(hand, schedule) == []
     result = send(schedule, mega.port, hand=hand)

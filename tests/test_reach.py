@@ -7,8 +7,6 @@ import pytest
 
 from cyjplan.actuators.sma import SmaParams, max_tension, stroke
 from cyjplan.actuators.sma import initial_state as sma_initial
-from cyjplan.grasp.planner import plan_grasp
-from cyjplan.motion import plan_motion
 from cyjplan.tendons.channels import spring_torques
 from cyjplan.tendons.reach import (
     ANGLE_STEP,
@@ -67,9 +65,8 @@ def test_the_wire_force_model_is_linear_in_the_stroke():
         assert stroke(params, state) == pytest.approx(params.stroke * (1.0 - xi), abs=1e-12)
 
 
-def test_grasp_and_motion_keep_sma_joints_at_rest_or_held(hand):
-    grasp = plan_grasp(hand, "tennis_ball", "cutkosky/14-tripod")
-    motion = plan_motion(hand, "tennis_ball", grasp)
+def test_grasp_and_motion_keep_sma_joints_at_rest_or_held(hand, plans):
+    grasp, motion = plans.motion("tennis_ball", "cutkosky/14-tripod")
     held = np.abs(held_angles(hand))
     mask = sma_coordinates(hand) & ~sma_pair_coordinates(hand)
     # where the hand dwells: the grasp and the end of every phase (it moves through the rest)
@@ -79,9 +76,8 @@ def test_grasp_and_motion_keep_sma_joints_at_rest_or_held(hand):
         assert np.all((values < 1e-9) | (values >= held[mask] - 1e-9))
 
 
-def test_thumb_ab_ad_never_turns_back_in_a_wrap(hand):
-    grasp = plan_grasp(hand, "cylinder_medium", "cutkosky/3-medium-wrap")
-    motion = plan_motion(hand, "cylinder_medium", grasp)
+def test_thumb_ab_ad_never_turns_back_in_a_wrap(hand, plans):
+    grasp, motion = plans.motion("cylinder_medium", "cutkosky/3-medium-wrap")
     j = hand.q_names.index("thumb_cmc_abd")
     steps = np.diff(motion.q[:, j])
     assert abs(grasp.q[j]) > np.radians(10.0)  # the wrap does adduct the thumb

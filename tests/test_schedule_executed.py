@@ -140,14 +140,14 @@ def test_verify_needs_a_target(hand):
         reconstruct(hand, schedule, step=0.0)
 
 
-def test_the_grasped_object_stops_the_squeeze(hand, act):
+def test_the_grasped_object_stops_the_squeeze(hand, act, plans):
     """A squeezed finger presses on the object; without it, it would close on into free space."""
-    from cyjplan.motion import Phase, Trajectory, gesture_trajectory, plan_grasp_motion
+    from cyjplan.motion import Phase, Trajectory, gesture_trajectory
     from cyjplan.schedule import compile_schedule
     from cyjplan.schedule.executed import object_stops
     from cyjplan.schedule.verification import FINAL_TOLERANCE
 
-    grasp, motion = plan_grasp_motion(hand, "pen", "cutkosky/8-thumb-2-finger")
+    grasp, motion = plans.grasp_motion("pen", "cutkosky/8-thumb-2-finger")
     schedule = compile_schedule(hand, Trajectory.from_samples(motion))
     stops = object_stops(hand, schedule)
     squeeze = schedule.timing.starts(Phase.SQUEEZE)

@@ -103,10 +103,10 @@ def test_compiled_schedule_is_played(hand, planned):
     assert len(report.joint_errors) == len(hand.joint_names)
 
 
-def test_the_hook_carries_the_mug_by_its_handle(hand):
+def test_the_hook_carries_the_mug_by_its_handle(hand, plans):
     """A non-prehensile grasp: lifted where the hand holds it, held against world -z only."""
     template = cyjplan.taxonomy.posture("schlesinger/hook")
-    grasp, motion = cyjplan.plan_grasp_motion(hand, template.object, template.id)
+    grasp, motion = plans.grasp_motion(template.object, template.id)
     schedule = compile_schedule(hand, motion)
     report = validate(hand, template.object, schedule, posture=template)
     assert report.success, report.summary()

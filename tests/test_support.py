@@ -63,9 +63,9 @@ def test_a_platform_object_is_put_on_the_hand():
     ("tennis_ball", "schlesinger/spherical", "stand"),
     ("cylinder_medium", "cutkosky/3-medium-wrap", "table"),
 ])
-def test_a_grasp_keeps_the_hand_off_the_support(hand, name, posture_id, kind):
+def test_a_grasp_keeps_the_hand_off_the_support(hand, name, posture_id, kind, plans):
     obj = load(name)
-    grasp = cyjplan.plan_grasp(hand, obj, posture_id)
+    grasp = plans.grasp(name, posture_id)
     assert grasp.support == kind
     # measured again here, independently of the planner's own figure
     parts = support_of(obj).parts()

@@ -23,13 +23,10 @@ def needs(available: bool, what: str):
 
 
 @pytest.fixture(scope="module")
-def planned(hand):
-    import cyjplan
-    from cyjplan.motion import plan_motion
+def planned(plans):
     from cyjplan.objects import load
 
-    grasp = cyjplan.plan_grasp(hand, OBJECT, POSTURE)
-    return grasp, plan_motion(hand, OBJECT, grasp), load(OBJECT)
+    return (*plans.motion(OBJECT, POSTURE), load(OBJECT))
 
 
 def test_import_cyjplan_does_not_import_viser():
