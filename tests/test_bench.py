@@ -290,6 +290,7 @@ def quick_run(tmp_path_factory):
     return out, result.output
 
 
+@pytest.mark.slow
 def test_the_quick_run_writes_complete_records(quick_run):
     out, output = quick_run
     suite = build_suite(quick=True)
@@ -323,6 +324,7 @@ def test_the_quick_run_writes_complete_records(quick_run):
     assert "14 tasks" in output and "Kapandji test" in output
 
 
+@pytest.mark.slow
 def test_ray_gives_the_same_records_as_the_process_executor(quick_run, tmp_path):
     pytest.importorskip("ray")
     out, _ = quick_run

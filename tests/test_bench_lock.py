@@ -27,6 +27,7 @@ def bench(out, *extra):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
 
 
+@pytest.mark.slow
 def test_two_runs_on_one_folder_the_second_is_refused_and_no_record_is_lost(tmp_path):
     out = tmp_path / "bench"
     first = bench(out)

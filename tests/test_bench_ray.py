@@ -9,6 +9,7 @@ from cyjplan.bench.ray_executor import LOOPBACK, run_on_ray
 
 ray = pytest.importorskip("ray")  # imported before cyjplan asks for a local-only Ray
 psutil = pytest.importorskip("psutil")  # Ray brings its own copy
+pytestmark = pytest.mark.slow  # a local Ray cluster
 
 
 def listening_addresses():

@@ -16,6 +16,7 @@ def test_the_five_scripts_are_found():
     assert len(SCRIPTS) >= 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.stem)
 def test_a_benchmark_runs_quick(script, tmp_path):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(

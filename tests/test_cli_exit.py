@@ -126,6 +126,7 @@ sys.argv = ["cyjplan", "validate", "sphere_40mm", "schlesinger/spherical"]"""
     assert "FAILED" in run.stdout
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     out = tmp_path / "bench"
     bench = subprocess.Popen(
@@ -148,6 +149,7 @@ def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     assert not (out / ".running").exists()
 
 
+@pytest.mark.slow
 def test_a_failed_grasp_is_drawn_as_failed(tmp_path):
     from PIL import Image
 

@@ -1,5 +1,6 @@
 """The command line's tendon and actuator parts: the channel table and the two figures."""
 
+import pytest
 from PIL import Image
 from typer.testing import CliRunner
 
@@ -42,6 +43,7 @@ def test_plot_without_a_figure_lists_them():
     assert "tendons" in result.output and "actuators" in result.output
 
 
+@pytest.mark.slow
 def test_demo_prints_the_channel_table_too(tmp_path):
     result = runner.invoke(app, ["demo", "--out", str(tmp_path)], env={"COLUMNS": "120"})
     assert result.exit_code == 0, result.output

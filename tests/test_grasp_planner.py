@@ -45,6 +45,7 @@ def _distance_to_link(hand, q, link, point):
     return abs(np.max(offset)) if np.all(offset <= 0) else np.linalg.norm(np.maximum(offset, 0))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("posture", postures(), ids=IDS)
 def test_posture_grasp_on_its_canonical_object(hand, posture):
     result = _plan(hand, posture)

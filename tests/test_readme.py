@@ -8,9 +8,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
+@pytest.mark.slow
 def test_readme_example_prints_its_documented_output(tmp_path):
     text = README.read_text()
     section = text[text.index("## Python") :]

@@ -17,6 +17,7 @@ from cyjplan.schedule import compile_schedule
 from cyjplan.sim import DIRECTIONS, validate
 
 POSTURE = "cutkosky/2-small-diameter"
+pytestmark = pytest.mark.slow  # MuJoCo validation runs
 
 
 @pytest.fixture(scope="module")

@@ -118,6 +118,7 @@ def test_the_page_in_a_real_browser(hand, planned, tmp_path):
     assert blue.mean() > 0.005, "no object on the picture"
 
 
+@pytest.mark.slow
 def test_plan_json_then_view_screenshot_from_the_command_line(tmp_path):
     needs(importlib.util.find_spec("viser") is not None, "viser (pip install -e '.[viz]')")
     needs(browser() is not None, "chromium (apt-get install -y chromium)")
