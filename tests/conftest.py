@@ -13,6 +13,7 @@ import fcntl
 import hashlib
 import os
 import pickle
+import re
 import tempfile
 import types
 from contextlib import contextmanager
@@ -31,6 +32,17 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if any(name in getattr(item, "fixturenames", ()) for name in SLOW_FIXTURES):
             item.add_marker(pytest.mark.slow)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    """Under xdist, tests with "ray" in their name or file run one at a time (one local Ray)."""
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if run and "ray" in re.split(r"[\W_]+", item.nodeid.lower()):
+        with file_lock(Path(tempfile.gettempdir()) / f"cyjplan-ray-{run}.lock"):
+            yield
+    else:
+        yield
 
 
 @pytest.fixture(scope="session")
