@@ -23,13 +23,10 @@ def needs(available: bool, what: str):
 
 
 @pytest.fixture(scope="module")
-def planned(hand):
-    import cyjplan
-    from cyjplan.motion import plan_motion
+def planned(plans):
     from cyjplan.objects import load
 
-    grasp = cyjplan.plan_grasp(hand, OBJECT, POSTURE)
-    return grasp, plan_motion(hand, OBJECT, grasp), load(OBJECT)
+    return (*plans.motion(OBJECT, POSTURE), load(OBJECT))
 
 
 def test_import_cyjplan_does_not_import_viser():
@@ -121,6 +118,7 @@ def test_the_page_in_a_real_browser(hand, planned, tmp_path):
     assert blue.mean() > 0.005, "no object on the picture"
 
 
+@pytest.mark.slow
 def test_plan_json_then_view_screenshot_from_the_command_line(tmp_path):
     needs(importlib.util.find_spec("viser") is not None, "viser (pip install -e '.[viz]')")
     needs(browser() is not None, "chromium (apt-get install -y chromium)")
