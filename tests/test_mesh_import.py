@@ -183,10 +183,11 @@ def test_a_y_up_mesh_stands_on_z(tmp_path):
 # --- a handle found from the mesh ----------------------------------------------------------------
 
 
-def _mug(gap=0.022, thickness=0.010, z=(0.020, 0.075)):
-    return shapes.mug(outer_diameter=0.076, height=0.090, wall=0.004, base=0.006,
-                      handle_width=0.014, handle_thickness=thickness, handle_gap=gap,
-                      handle_z=z, handle_bend_radius=0.012, sections=64)
+def _mug(gap=0.025, bend=0.015):
+    """A mug unlike the catalog's: 80 x 95 mm, its handle's bar 11 mm thick, 25 mm clear."""
+    return shapes.mug(outer_diameter=0.080, height=0.095, wall=0.005, base=0.007,
+                      handle_width=0.015, handle_thickness=0.011, handle_gap=gap,
+                      handle_z=(0.018, 0.083), handle_bend_radius=bend, sections=64)
 
 
 @pytest.mark.parametrize("turn", [0.0, 90.0])
@@ -196,7 +197,7 @@ def test_a_mug_handle_is_found_where_it_is(tmp_path, turn):
     mesh.apply_transform(R)
     obj, _ = _load(_write(tmp_path, [mesh], "cup.obj"), mass=0.3)
     handle = objects.find_handle(obj)
-    grip = R[:3, :3] @ [0.038 + 0.022 + 0.005, 0.0, 0.5 * (0.020 + 0.075)]  # centre line
+    grip = R[:3, :3] @ [0.040 + 0.025 + 0.0055, 0.0, 0.5 * (0.018 + 0.083)]  # centre line
     assert np.linalg.norm(np.array(handle.center) - (grip + obj.frame_offset)) < 0.0015
     assert np.allclose(np.abs(handle.axis), [0, 0, 1])
     towards_cup = -R[:3, :3] @ [1.0, 0.0, 0.0]
@@ -219,7 +220,7 @@ def test_no_handle_asks_for_one(name, match):
 
 
 def test_a_handle_too_close_to_the_body_is_refused(tmp_path):
-    obj, _ = _load(_write(tmp_path, [_mug(gap=0.008)]), mass=0.3)  # no finger gets through
+    obj, _ = _load(_write(tmp_path, [_mug(gap=0.008, bend=0.012)]), mass=0.3)  # no finger fits
     with pytest.raises(InvalidInput, match="no handle bar"):
         objects.find_handle(obj)
 
@@ -287,3 +288,15 @@ def test_a_decomposition_asked_for_at_import_gives_the_parts(monkeypatch, tmp_pa
 def test_an_unknown_decomposition_method_is_refused():
     with pytest.raises(InvalidInput, match="valid: auto, slabs, coacd"):
         object_parts.part_points(objects.load("mug"), method="vhacd")
+
+
+def test_a_user_mug_is_hooked_by_the_handle_found_in_its_mesh(tmp_path):
+    from cyjplan.grasp import plan_grasp, problems
+    from cyjplan.hand import load_hand
+    from cyjplan.taxonomy import posture
+
+    mesh = _mug()
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 0, 1]))
+    obj, _ = _load(_write(tmp_path, [mesh], "user_mug.obj"), mass=0.3)
+    grasp = plan_grasp(load_hand(), obj, "schlesinger/hook", seeds=4, raise_on_failure=False)
+    assert problems(grasp, posture("schlesinger/hook")) == [] and grasp.resists_load
