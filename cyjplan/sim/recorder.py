@@ -75,7 +75,6 @@ class Recorder:
         self.peak_height = -math.inf  # the object's highest position [m] (world z)
         self.dropped = False  # the object lay on the floor after the hold
         self.settled = (0.0, 0.0)  # its move in the settle [m], [rad]
-        self.touching = False  # a hand-object contact at the last tick
 
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""
@@ -103,7 +102,6 @@ class Recorder:
     def _record_contacts(self, data: Any) -> None:
         """The deepest overlap [m] of each pair kind so far."""
         ncon = data.ncon
-        self.touching = False
         if not ncon:
             return
         contacts = data.contact
@@ -115,4 +113,3 @@ class Recorder:
             mask = (low == pair[0]) & (high == pair[1])
             if np.any(mask):
                 self.depth[name] = max(self.depth[name], float(-dist[mask].min()))
-                self.touching |= name == "hand-object"

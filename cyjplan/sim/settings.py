@@ -35,7 +35,11 @@ class SimSettings:
         noslip_iterations: Iterations of MuJoCo's noslip post-solver (0: off). MuJoCo's soft
             contacts let an object held inside its friction cones creep under a steady load
             (a few mm/s: the 40 mm ball slid out of its three-finger pinch in 4 s); the
-            noslip pass removes that creep, as Coulomb friction has none.
+            noslip pass removes that creep, as Coulomb friction has none. It runs from the
+            lift on (the hand carries the object), where it is three quarters of a step's
+            time.
+        noslip_before_lift: Run the noslip pass from the start (the settle, the approach,
+            the closing on the support) too.
         table: Whether to put a table under the object.
         settle_time: Time the object rests on the table before the schedule starts, in [s].
         hold_time: Time the lifted object is held (gravity down) before the test, in [s].
@@ -64,6 +68,7 @@ class SimSettings:
     impratio: float = 10.0
     solver_iterations: int = 50
     noslip_iterations: int = 10
+    noslip_before_lift: bool = False
     table: bool = True
     settle_time: float = 0.3
     hold_time: float = 1.0

@@ -199,9 +199,9 @@ def validate(
     player = Player(scene, events, initial=_initial_positions(hand, schedule))
     data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
     frames = _video(scene, video) if video is not None else None
-    # 1. settle (before the schedule's clock starts): every actuator holds at its zero;
-    # nothing holds the object, so no noslip pass until the hand touches it
-    scene.model.opt.noslip_iterations = 0
+    # 1. settle (before the schedule's clock starts): every actuator holds at its zero
+    scene.model.opt.noslip_iterations = \
+        settings.noslip_iterations if settings.noslip_before_lift else 0
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None, frames)
     rest = body_pose(data, scene.object_body)
     # 2. play, 3. hold
@@ -238,26 +238,29 @@ def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorde
     """Play the schedule with the wrist on its path, then hold; returns the time reached [s].
 
     An object placed onto the hand is let go once the hand is under it (the end of the free
-    phases). MuJoCo's noslip pass is off until the hand first touches the object (a tick of
-    the free phases with a hand-object contact: it holds nothing before).
+    phases). MuJoCo's noslip pass (:attr:`SimSettings.noslip_iterations`: three quarters of
+    a step's time once the hand holds the object) runs from the lift on, where the hand
+    carries the object's weight and soft contacts would let it creep; before, the support
+    carries it (unless :attr:`SimSettings.noslip_before_lift`).
     """
     path = WristPath(plan.times, plan.wrist)
     end = max(float(plan.times[-1]), player.end)
-    arrived = float(max((plan.times[i] for i, p in enumerate(plan.phases)
-                         if p.phase in FREE_PHASES), default=0.0))
-    model, noslip = scene.model, scene.settings.noslip_iterations
-    # MuJoCo's noslip pass (a quarter of a step) only matters where the hand holds the object
-    model.opt.noslip_iterations = 0
-    try:
-        t = run_until(scene, data, player, path, 0.0, arrived, recorder, frames,
-                      lambda _t: recorder.touching)
-    finally:
-        model.opt.noslip_iterations = noslip
+    settings = scene.settings
+    t = 0.0
     if support.kind == "hand":
-        t = run_until(scene, data, player, path, t, arrived, recorder, frames)
+        arrived = [plan.times[i] for i, p in enumerate(plan.phases) if p.phase in FREE_PHASES]
+        t = run_until(scene, data, player, path, 0.0, float(max(arrived, default=0.0)),
+                      recorder, frames)
         release(scene, data)
-    return run_until(scene, data, player, path, t, end + scene.settings.hold_time, recorder,
-                     frames)
+    t = run_until(scene, data, player, path, t, max(t, _lift_start(plan)), recorder, frames)
+    scene.model.opt.noslip_iterations = settings.noslip_iterations
+    return run_until(scene, data, player, path, t, end + settings.hold_time, recorder, frames)
+
+
+def _lift_start(plan: _Plan) -> float:
+    """When the plan's lift begins [s] (its end without a lift)."""
+    lifting = [i for i, p in enumerate(plan.phases) if p.phase is Phase.LIFT]
+    return float(plan.times[max(lifting[0] - 1, 0)]) if lifting else plan.end
 
 
 def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, posture: Any,
