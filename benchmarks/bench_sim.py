@@ -129,6 +129,8 @@ def _validate(args: tuple[str, str, int, bool]) -> dict:
         "wall": report.wall_time, "rtf": report.real_time_factor, "cpu": cpu,
         "penetration": report.max_penetration, "burned": report.burned_motors,
         "directions": [d.passed for d in report.directions],
+        "lift": report.lift_height, "grasp_error": report.grasp_error,
+        "displacements": [d.displacement for d in report.directions],
     }
 
 
@@ -248,8 +250,10 @@ def _compare(args: argparse.Namespace, ready: list) -> None:
           f"{'RTF':>5s}  cause")
     for a, b in zip(current, baseline, strict=True):
         for label, r in (("this", a), ("baseline", b)):
+            moved = " ".join(f"{1e3 * d:.1f}" for d in r["displacements"])
             print(f"{r['posture']:34s} {label:9s} {'ok' if r['success'] else 'FAIL':8s} "
-                  f"{r['simulated']:7.1f} {r['wall']:8.2f} {r['rtf']:5.1f}  {r['failure']}")
+                  f"{r['simulated']:7.1f} {r['wall']:8.2f} {r['rtf']:5.1f}  {r['failure']} "
+                  f"(lift {1e3 * r['lift']:.1f} mm, test moves [mm] {moved})")
     print(f"this tree: {stats(current)}")
     print(f"baseline:  {stats(baseline)}")
     ratio = sum(r["wall"] for r in baseline) / sum(r["wall"] for r in current)
