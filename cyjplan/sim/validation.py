@@ -200,8 +200,7 @@ def validate(
     data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
     frames = _video(scene, video) if video is not None else None
     # 1. settle (before the schedule's clock starts): every actuator holds at its zero
-    scene.model.opt.noslip_iterations = \
-        settings.noslip_iterations if settings.noslip_before_lift else 0
+    scene.model.opt.noslip_iterations = settings.noslip_iterations * settings.noslip_before_lift
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None, frames)
     rest = body_pose(data, scene.object_body)
     # 2. play, 3. hold
