@@ -10,7 +10,9 @@ The run (all on one simulated clock, the schedule's):
 2. **play**: the schedule's events drive the actuators (:mod:`cyjplan.sim.actuation`) while
    the mount follows the trajectory's wrist path (the trajectory must be on the schedule's
    clock: the compiler's re-timed trajectory), including its lift;
-3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`;
+3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`
+   (MuJoCo's noslip pass, against the creep of soft contacts, runs from the lift on: before
+   it the support carries the object; :attr:`SimSettings.noslip_before_lift`);
 4. **test** (DexGraspNet's): from the held state, gravity is turned to each of the six
    directions :math:`\pm x, \pm y, \pm z` of the world (the object's initial frame) for
    :attr:`SimSettings.test_time`, the hand still; each direction starts from the same held
