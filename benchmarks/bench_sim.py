@@ -73,9 +73,9 @@ def _plan(args: tuple[str, str, int, bool]) -> tuple[str, str, float]:
 
     started = time.perf_counter()
     hand = _hand()
-    template = posture(posture_id)
-    obj = load(template.object)
     try:
+        template = posture(posture_id)  # an unknown id: a row, not a broken process pool
+        obj = load(template.object)
         grasp, motion = plan_grasp_motion(hand, obj, template.id)
         if rule:
             document, timed = _rule_schedule(hand, motion)
