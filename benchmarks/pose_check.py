@@ -82,6 +82,7 @@ def closing_poses(hand, obj, schedule, posture) -> dict:
     player = Player(scene, schedule_events(hand, schedule),
                     initial=_initial_positions(hand, schedule))
     data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
+    scene.model.opt.noslip_iterations = 0  # as validate runs until the lift
     start = body_pose(data, scene.object_body)  # the plan's pose and the placement noise
     run_until(scene, data, None, None, -scene.settings.settle_time, 0.0, None)
     rest = np.linalg.inv(start) @ body_pose(data, scene.object_body)  # the settle's move
