@@ -11,8 +11,8 @@ thumb further the larger the diameter (large, medium, small), the adducted-thumb
 light tool differ in the fingers' pre-curl, the power sphere and the power disk spread the
 fingers wider than Schlesinger's spherical grasp, Cutkosky's thumb-index and thumb-2-finger
 pinches fold the fingers that do not take part, the tripod spreads index and middle apart, the
-precision sphere curls its fingers more than the precision disk, and the side pinch of a flat
-card flexes the index less than the lateral pinch of a key.
+precision disk spreads the fingers wider than the precision sphere, and the side pinch of a
+flat card flexes the index less than the lateral pinch of a key.
 """
 
 from __future__ import annotations
@@ -232,7 +232,7 @@ _POSTURES = (
                  thumb=dict(thumb_cmc_abd=50.0, thumb_cmc_flex=20.0, thumb_cmc_rot=25.0)),
     _precision(
         "cutkosky/12-precision-disk", "Precision disk", ("thumb", *FINGERS), "cd_disk",
-        spread=_WIDE_SPREAD, flexion=(20.0, 10.0),
+        spread=_WIDE_SPREAD,
     ),
     _precision(
         "cutkosky/13-precision-sphere", "Precision sphere", ("thumb", *FINGERS), "sphere_40mm",
