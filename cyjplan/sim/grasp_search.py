@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..deadline import Deadline
-from ..exceptions import CyjplanError, NoSolutionFound
+from ..exceptions import CyjplanError, NoSolutionFound, PlanningTimeout
 from ..grasp import Grasp, plan_grasp, problems
 from ..grasp.robustness import Robustness, robustness
 from ..hand import Hand
@@ -123,6 +123,8 @@ def candidates(hand: Hand, obj: GraspObject, template: Posture, count: int,
         variant = preshape_variant(hand, template, index)
         try:
             grasp = plan_grasp(hand, obj, variant, seed=index, raise_on_failure=False)
+        except PlanningTimeout:
+            raise
         except CyjplanError as error:
             failures.append(f"candidate {index}: grasp: {error}")
             continue
@@ -159,6 +161,8 @@ def _search(hand: Hand, obj: GraspObject, template: Posture, attempts: int,
         deadline.check(f"validation of candidate {candidate.index}")
         try:
             plan, schedule, report = _validated(hand, obj, template, candidate, settings, seed)
+        except PlanningTimeout:
+            raise
         except CyjplanError as error:
             failures.append(f"candidate {candidate.index} (robustness "
                             f"{candidate.robustness.score:.2f}): {error}")
