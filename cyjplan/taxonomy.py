@@ -6,8 +6,9 @@ pre-shape the hand opens to before approaching, how the object sits relative to 
 (the approach family), the digits' closing order, and the catalog object the posture is shown
 on. Names follow the paper (Schlesinger) and Cutkosky's numbering (Cutkosky 1989, Fig. 22a).
 
-No two templates are the same grasp under two names: the heavy wraps open wider and abduct the
-thumb further the larger the diameter (large, medium, small), the adducted-thumb wrap and the
+No two templates are the same grasp under two names: the wraps open wider and abduct the
+thumb further the larger the diameter (large, medium, small; Schlesinger's cylindrical grasp
+opens wider than the medium wrap), the adducted-thumb wrap and the
 light tool differ in the fingers' pre-curl, the power sphere and the power disk spread the
 fingers wider than Schlesinger's spherical grasp, Cutkosky's thumb-index and thumb-2-finger
 pinches fold the fingers that do not take part, the tripod spreads index and middle apart, the
@@ -200,10 +201,8 @@ _POSTURES = (
           thumb=dict(thumb_cmc_abd=35.0, thumb_cmc_flex=30.0, thumb_cmc_rot=15.0),
           aperture=(25.0, 30.0),
           notes="the fingers pre-curled for a thin bar, the thumb wrapping over them"),
-    _wrap("cutkosky/3-medium-wrap", "Medium wrap", "cylinder_medium",
-          thumb=dict(thumb_cmc_abd=40.0, thumb_cmc_flex=25.0, thumb_cmc_rot=20.0),
-          aperture=(15.0, 15.0),
-          notes="between the heavy wraps: the fingers half open, the thumb less abducted"),
+    _wrap("cutkosky/3-medium-wrap", "Medium wrap", "cylinder_medium", aperture=(15.0, 15.0),
+          notes="between the heavy wraps: the fingers half open, the thumb opposed"),
     _wrap("cutkosky/4-adducted-thumb", "Adducted thumb wrap", "cylinder_medium",
           thumb=_ADDUCTED_THUMB),
     _wrap("cutkosky/5-light-tool", "Light tool", "tool_handle",
