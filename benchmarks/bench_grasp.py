@@ -68,7 +68,7 @@ def main() -> None:
         results = list(pool.map(_task, tasks))
     wall = time.perf_counter() - started
     print(f"{'posture':34s} {'median [s]':>10s} {'p95 [s]':>8s} {'verified':>9s}")
-    times = []
+    times: list[float] = []
     for p in chosen:
         rows = [r for r in results if r[0] == p.id]
         t = np.array([r[2] for r in rows])
