@@ -9,6 +9,7 @@ come with each, so that the distance rate is ``u . (v_hand(p_hand) - v_object(p_
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import coal
@@ -126,6 +127,14 @@ class HandObjectDistances:
         self._hull: tuple | None = None  # the screening model, built on first use
         self._disabled = [False] * self._n_shapes
 
+    def reset(self) -> None:
+        """Start the hand's own pairs afresh (Pinocchio keeps each pair's last GJK guess there).
+
+        A planning call resets them first, so that its distances do not depend on an earlier
+        call's.
+        """
+        self.self_data = self.hand.collision_model.createData()
+
     def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Each hand shape against the object's hull (one convex shape), hand model's order."""
         if self._hull is None:
@@ -231,8 +240,10 @@ def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
     bit, whatever came before.
     """
     data = model.createData()
-    for request in data.distanceRequests:
-        request.enable_cached_gjk_guess = False
+    with warnings.catch_warnings():  # coal marks the flag deprecated; it still decides
+        warnings.simplefilter("ignore", DeprecationWarning)
+        for request in data.distanceRequests:
+            request.enable_cached_gjk_guess = False
     return data
 
 
@@ -263,42 +274,38 @@ def object_point_jacobian(point: np.ndarray) -> np.ndarray:
     return np.hstack([np.eye(3), -pin.skew(point)])
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of (k, 3) arrays (np.cross's overhead dominates small arrays)."""
-    return np.column_stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]])
+class _Jacobians:
+    """Joint Jacobians (LOCAL_WORLD_ALIGNED) read once each for one set of rows."""
 
+    def __init__(self, hand: Hand):
+        self.hand = hand
+        self._cache: dict[int, np.ndarray] = {}
 
-def _hand_rates(hand: Hand, u: np.ndarray, points: np.ndarray, joints) -> np.ndarray:
-    """Rows ``u_k . J(p_k)`` (k, nv): rates along ``u`` of hand points ``p_k`` on ``joints``."""
-    jacobians = {j: pin.getJointJacobian(hand.model, hand.data, j, pin.WORLD)
-                 for j in set(joints)}
-    J = np.array([jacobians[j] for j in joints])  # (k, 6, nv), twists at the palm origin
-    # u . (v + w x p) = u . v + (p x u) . w
-    return np.einsum("kd,kdn->kn", np.hstack([u, _cross(points, u)]), J)
+    def point(self, joint: int, point: np.ndarray) -> np.ndarray:
+        """:func:`point_jacobian`, the same arithmetic, the joint's Jacobian cached."""
+        J = self._cache.get(joint)
+        if J is None:
+            J = pin.getJointJacobian(self.hand.model, self.hand.data, joint,
+                                     pin.LOCAL_WORLD_ALIGNED)
+            self._cache[joint] = J
+        return J[:3] - pin.skew(point - self.hand.data.oMi[joint].translation) @ J[3:]
 
 
 def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
 
-    ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`). With a
-    joint's world-frame Jacobian (the twist ``(v, w)`` at the palm origin, read once per
-    joint), a hand point ``p`` on it moves with ``v + w x p``. Needs
+    ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`); the hand
+    point moves with :func:`point_jacobian` (each joint's Jacobian read once). Needs
     ``pinocchio.computeJointJacobians`` for the current ``q``.
     """
-    nv = hand.nv
     if not proximities:
-        return np.zeros((0, nv + 6))
-    u = np.array([p.normal for p in proximities])
-    p_hand = np.array([p.point_hand for p in proximities])
-    p_object = np.array([p.point_object for p in proximities])
-    rows = np.empty((len(proximities), nv + 6))
-    rows[:, :nv] = _hand_rates(hand, u, p_hand, [p.joint for p in proximities])
-    # the object point moves with v + w x p; the distance rate has the opposite sign
-    rows[:, nv : nv + 3] = -u
-    rows[:, nv + 3 :] = -_cross(p_object, u)
-    return rows
+        return np.zeros((0, hand.nv + 6))
+    jacobians = _Jacobians(hand)
+    return np.array([
+        np.concatenate([p.normal @ jacobians.point(p.joint, p.point_hand),
+                        -(p.normal @ object_point_jacobian(p.point_object))])
+        for p in proximities
+    ])
 
 
 _SELF_PAIRS: dict[int, tuple] = {}
@@ -341,14 +348,11 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     results, pairs = data.distanceResults, geometry.collisionPairs
     near = [(pairs[k], results[k]) for k in map(int, np.flatnonzero(gaps <= within))
             if results[k].min_distance <= within]
-    if not near:
-        return
-    u = -np.array([result.normal for _, result in near])  # from b towards a
-    p_a = np.array([result.getNearestPoint1() for _, result in near])
-    p_b = np.array([result.getNearestPoint2() for _, result in near])
-    objects = geometry.geometryObjects
-    rows = (_hand_rates(hand, u, p_a, [int(objects[pair.first].parentJoint) for pair, _ in near])
-            - _hand_rates(hand, u, p_b, [int(objects[pair.second].parentJoint)
-                                         for pair, _ in near]))
-    for row, (_, result) in zip(rows, near, strict=True):
+    jacobians, objects = _Jacobians(hand), geometry.geometryObjects
+    for pair, result in near:
+        p_a = np.array(result.getNearestPoint1())
+        p_b = np.array(result.getNearestPoint2())
+        u = -np.array(result.normal)  # from b towards a
+        row = u @ (jacobians.point(objects[pair.first].parentJoint, p_a)
+                   - jacobians.point(objects[pair.second].parentJoint, p_b))
         yield row, float(result.min_distance)

@@ -157,6 +157,8 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
 
     posture = ctx.scene.posture
     started = time.perf_counter()
+    for synthesis in ctx.syntheses:
+        synthesis.distances.reset()
     best: Grasp | None = None
     bar: int | None = None
     verified: list[Grasp] = []
