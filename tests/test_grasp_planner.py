@@ -200,11 +200,20 @@ def test_rate_rows_are_distance_derivatives(hand):
     assert changes == pytest.approx(rows @ step, abs=3e-6)
 
 
+def _bottle_set(hand):
+    from cyjplan.grasp import plan_grasps
+
+    if "bottle set" not in _CACHE:
+        _CACHE["bottle set"] = plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical",
+                                           n=64, seed=0)
+    return _CACHE["bottle set"]
+
+
 def test_plan_grasps_gives_many_distinct_verified_bottle_grasps(hand, tmp_path):
     """64 starts on the bottle: >= 32 distinct grasps, each verified, saved and read back."""
-    from cyjplan.grasp import GraspSet, plan_grasps
+    from cyjplan.grasp import GraspSet
 
-    grasps = plan_grasps(hand, "bottle_550ml", "schlesinger/cylindrical", n=64, seed=0)
+    grasps = _bottle_set(hand)
     assert len(grasps) >= 32
     assert grasps.force_closure.all() and grasps.feasible.all()
     bottle = load("bottle_550ml")
@@ -218,6 +227,7 @@ def test_plan_grasps_gives_many_distinct_verified_bottle_grasps(hand, tmp_path):
     for i in (0, len(grasps) - 1):  # the independent mesh check, from the arrays alone
         pose = pin_pose(grasps.wrist[i]).inverse()
         assert max(penetrations(hand, grasps.q[i], bottle, pose).values()) <= 1e-3
+        assert hand.min_self_distance(grasps.q[i])[0] > 0.0
     back = GraspSet.load(grasps.save(tmp_path / "bottle.npz"))
     assert len(back) == len(grasps) and back.posture == grasps.posture
     for name in ("q", "wrist", "quality", "capacity", "feasible", "force_closure"):
