@@ -201,7 +201,8 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
                 group = (digits,) if isinstance(digits, str) else tuple(digits)
                 mask = np.array([name.split("_")[0] in group for name in hand.q_names])
                 target = np.where(mask, q_grasp, q)
-                label = PhaseLabel(Phase.CLOSE, group)
+                # a pinch's digits keep to the path together; a wrap's each to its own time
+                label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
                 for step in checker.closing_path(q, target, wrist_grasp):
                     closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
                     q = step

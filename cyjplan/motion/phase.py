@@ -2,7 +2,9 @@
 
 A motion's samples each carry a :class:`PhaseLabel`: the phase of the motion that *arrives*
 at the sample (see :class:`~cyjplan.motion.plan.Plan`). A closing phase names the digits that
-close in it (``close:thumb+index`` in the JSON spelling), every other phase none. The string
+close in it, every other phase none: ``close:thumb+index`` (JSON spelling) closes them in
+lockstep along the motion's path, as a pinch must; ``close:index,middle,thumb`` closes them
+each on its own time, all starting and arriving together (a wrap). The string
 spelling is read and written only at the edges (:meth:`PhaseLabel.parse`, ``str(label)``).
 """
 
@@ -37,10 +39,13 @@ class PhaseLabel:
     Attributes:
         phase: The phase.
         digits: The digits closing together (``("thumb", "index")``); empty for other phases.
+        lockstep: Whether several closing digits keep to the motion's path in time (``+``)
+            rather than each to its own time (``,``); True for a single digit.
     """
 
     phase: Phase
     digits: tuple[str, ...] = ()
+    lockstep: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.phase, Phase):
@@ -51,6 +56,7 @@ class PhaseLabel:
         if not all(isinstance(d, str) and d and d.isidentifier() for d in digits):
             raise InvalidInput(f"digits must be names such as 'index', got {digits!r}")
         object.__setattr__(self, "digits", digits)
+        object.__setattr__(self, "lockstep", bool(self.lockstep) or len(digits) <= 1)
 
     @classmethod
     def parse(cls, value: PhaseLabel | Phase | str) -> PhaseLabel:
@@ -71,9 +77,14 @@ class PhaseLabel:
         except ValueError:
             raise InvalidInput(
                 f"unknown phase {value!r}; the phases: {', '.join(p.value for p in Phase)} "
-                "(a closing phase may name its digits: 'close:thumb+index')"
+                "(a closing phase may name its digits: 'close:thumb+index', "
+                "'close:index,thumb')"
             ) from None
-        return cls(phase, tuple(digits.split("+")) if digits else ())
+        if "+" in digits and "," in digits:
+            raise InvalidInput(f"phase {value!r} mixes '+' (lockstep) and ',' (own times)")
+        lockstep = "," not in digits
+        return cls(phase, tuple(digits.split("+" if lockstep else ",")) if digits else (),
+                   lockstep)
 
     @property
     def together(self) -> bool:
@@ -82,7 +93,7 @@ class PhaseLabel:
 
     def __str__(self) -> str:
         if self.digits:
-            return f"{self.phase.value}:{'+'.join(self.digits)}"
+            return f"{self.phase.value}:{('+' if self.lockstep else ',').join(self.digits)}"
         return self.phase.value
 
 

@@ -3,10 +3,14 @@
 The phases are kept in order (each starts when every clock has finished the previous one).
 A phase in which no joint and no motor moves is *static*: it keeps the trajectory's own
 durations (holds, wrist motions without the hand). A phase whose wrist moves while the hand
-does runs on one clock (``"sync"``), and so does a phase in which several digits close
-together (``close:thumb+index``): they arrive at the object at the same time, as a pinch must.
-Any other phase starts ``"async"`` (each clock on its own time) and may have clocks put on one
-time where they would collide (:func:`merge_clocks`).
+does runs on one clock (``"sync"``), and so does a phase in which several digits close in
+lockstep (``close:thumb+index``): they meet the object at the same time, as a pinch must (a
+light object is pushed over if one side arrives first). A phase in which several digits
+close each on its own time (``close:index,middle,thumb``, a wrap) *arrives together*: each
+clock follows its own path as fast as its actuators allow, then its intervals are stretched
+in proportion so that every clock starts with the phase and ends with it; the phase lasts
+as long as its slowest clock. Any other phase starts ``"async"`` (each clock on its own time); an
+async phase may have clocks put on one time where they would collide (:func:`merge_clocks`).
 """
 
 from __future__ import annotations
@@ -35,6 +39,8 @@ class Block:
         fixed: The fixed duration of each interval [ms] (static phases; 0 otherwise).
         mode: ``"async"`` or ``"sync"``.
         groups: The clocks that share their durations (``"async"``).
+        together: Whether every clock's intervals are stretched to end with the phase (a
+            closing of several digits, ``"async"`` only).
         start: Its start [ms] (set by the timing).
         end: Its end [ms] (set by the timing).
         idle_request: Per clock, the waiting an SMA needs at the phase's end [ms].
@@ -48,6 +54,7 @@ class Block:
     fixed: NDArray[np.int64]
     mode: str = "async"
     groups: list[list[str]] = field(default_factory=list)
+    together: bool = False
     start: int = 0
     end: int = 0
     idle_request: dict[str, int] = field(default_factory=dict)
@@ -86,8 +93,10 @@ def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64]) -> 
         # digits that close in one phase meet the object together (a pinch pushes a light
         # object over if one side arrives first)
         together = span.phase.phase is Phase.CLOSE and span.phase.together
-        mode = "sync" if static or wrist or together else "async"
-        blocks.append(Block(span.phase, first, last, static, wrist, fixed, mode))
+        lockstep = together and span.phase.lockstep
+        mode = "sync" if static or wrist or lockstep else "async"
+        blocks.append(Block(span.phase, first, last, static, wrist, fixed, mode,
+                            together=together and mode == "async"))
     return blocks
 
 

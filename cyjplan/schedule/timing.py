@@ -59,6 +59,20 @@ def base_durations(act: Actuation, clocks: Clocks, X: NDArray[np.float64]
     return out
 
 
+def _stretched(own: dict[str, list[float]], length: float, idle: dict[str, int]
+               ) -> dict[str, list[float]]:
+    """Each clock's durations [ms] scaled to end at ``length`` (less its idle request).
+
+    A clock that does not move in the phase (all durations 0) keeps them.
+    """
+    out = {}
+    for clock, durations in own.items():
+        total = sum(durations)
+        scale = (length - idle.get(clock, 0)) / total if total > 0.0 else 1.0
+        out[clock] = [d * max(scale, 1.0) for d in durations]
+    return out
+
+
 class Timer:
     """Times the phases' clocks, with the SMA plans' requests (module docstring).
 
@@ -109,6 +123,8 @@ class Timer:
             block.start = round(now)
             own = self._durations(block)
             length = max(sum(own[c]) + block.idle_request.get(c, 0) for c in self.clocks.names)
+            if block.together and block.mode == "async":
+                own = _stretched(own, length, block.idle_request)
             for c in self.clocks.coordinates:
                 times, points, owner = per[c]
                 t = now
