@@ -6,7 +6,9 @@ object (:func:`cyjplan.motion.plan_grasp_motion`): the trajectory is compiled ``
 times (timed), then reconstructed once and validated. Prints per item the compile time (median,
 p95), events, duration, the makespan ratio against the lower bound (``meta.makespan``: the
 phases' fixed durations plus the largest motor travel over speed or SMA heating) and against
-the phase-wise bound, the executed final error and whether it validates; then the medians.
+the phase-wise bound, the executed final error, the error at the end of the closing that the
+executed path predicts with the joints' dry friction (``reconstruct(..., friction=True)``: median
+and max over the coordinates, deg) and whether it validates; then the medians.
 
 Usage: ``python benchmarks/bench_schedule.py [--repeat 3] [--no-grasps] [--only 01100 ...]``;
 ``--quick``: the gesture 01100 compiled once, no grasps.
@@ -23,6 +25,7 @@ import numpy as np
 import cyjplan
 from cyjplan.gestures import GESTURE_NAMES
 from cyjplan.motion import gesture_trajectory
+from cyjplan.motion.phase import Phase
 from cyjplan.schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
 
 
@@ -44,15 +47,27 @@ def measure(hand, name: str, trajectory, repeat: int) -> dict:
     violations = validate_schedule(hand, schedule, executed=path)
     report = verify_executed(hand, schedule, executed=path)
     check = time.perf_counter() - start
+    closing = closing_error(hand, schedule)
     median, p95 = stats(times)
     return {
         "name": name, "median": median, "p95": p95, "check": check * 1e3,
         "events": len(schedule.events), "duration": schedule.duration,
         "ratio": schedule.makespan.ratio, "phase_ratio": schedule.makespan.phase_ratio,
         "error": float(np.degrees(report.max_error)), "valid": not violations,
-        "passed": report.passed,
+        "passed": report.passed, "closing": closing,
         "rules": sorted({v.rule for v in violations}),
     }
+
+
+def closing_error(hand, schedule) -> tuple[float, float]:
+    """Median and max [deg] of |predicted - planned| over the coordinates where the closing
+    ends (the end of the schedule for a motion without a squeeze), friction included."""
+    squeeze = schedule.timing.starts(Phase.SQUEEZE) if schedule.timing else []
+    end = min(squeeze) if squeeze else schedule.duration
+    path = reconstruct(hand, schedule, collisions=False, friction=True)
+    i = max(int(np.searchsorted(path.times, end - 1e-9)) - 1, 0) if squeeze else -1
+    error = np.degrees(np.abs(path.q[i] - schedule.plan.at(float(path.times[i]))))
+    return float(np.median(error)), float(error.max())
 
 
 def grasp_trajectories(hand):
@@ -72,12 +87,12 @@ def grasp_trajectories(hand):
 def print_rows(title: str, rows: list[dict], failures: list[tuple[str, str]]) -> None:
     print(f"\n{title}")
     print(f"{'name':34s} {'compile ms':>10s} {'p95':>7s} {'check ms':>8s} {'events':>6s} "
-          f"{'dur s':>6s} {'ratio':>6s} {'phase':>6s} {'err deg':>7s}  valid")
+          f"{'dur s':>6s} {'ratio':>6s} {'phase':>6s} {'err deg':>7s} {'fric med/max':>12s}  valid")
     for r in rows:
         flag = "yes" if r["valid"] and r["passed"] else f"NO {' '.join(r['rules'])}"
         print(f"{r['name']:34s} {r['median']:10.1f} {r['p95']:7.1f} {r['check']:8.0f} "
               f"{r['events']:6d} {r['duration']:6.2f} {r['ratio']:6.3f} {r['phase_ratio']:6.3f} "
-              f"{r['error']:7.2f}  {flag}")
+              f"{r['error']:7.2f} {r['closing'][0]:5.2f}/{r['closing'][1]:6.2f}  {flag}")
     for name, reason in failures:
         print(f"{name:34s} not compiled: {reason}")
     if rows:
