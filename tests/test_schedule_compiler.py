@@ -14,6 +14,9 @@ from cyjplan.gestures import GESTURE_NAMES
 from cyjplan.motion import Phase, PhaseLabel
 from cyjplan.schedule import Actuation, reconstruct, verify_executed
 from cyjplan.schedule.commands import Commands, motor_positions
+from cyjplan.schedule.compiler import TRACKING_TOLERANCE
+from cyjplan.schedule.friction import JOINT_FRICTION
+from cyjplan.schedule.targets import actuator_targets
 
 REACHABLE = [n for n in GESTURE_NAMES if n != "index_ulnar"]  # index_ulnar: test_trajectory.py
 SPEED = MotorParams().speed
@@ -66,7 +69,15 @@ def test_time_optimal_single_motor_motion(hand):
     schedule = compile_schedule(hand, tr)
     act = Actuation(hand)
     c = act.names.index("index_flex_proximal")
-    travel = float(act.slack(tr.final)[c] - act.slack(tr.q[0])[c])
+    slack = float(act.slack(tr.final)[c] - act.slack(tr.q[0])[c])
+    # the flexor also takes up the stretch of the tension that overcomes the joint's friction
+    # (and the springs'): the compiler's targets
+    k = list(act.motor_index).index(c)
+    X = actuator_targets(act, np.array(tr.q), TRACKING_TOLERANCE, True).X[:, k]
+    travel = float(X[-1] - X[0])
+    arm = -float(hand.moment_arms(tr.final)[c, list(hand.q_names).index("index_mcp")])
+    friction = JOINT_FRICTION / arm / act.tendon_stiffness
+    assert travel - slack == pytest.approx(friction, rel=0.5)
     stretch = schedule.initial.position("index_flex_proximal")
     assert stretch == pytest.approx(0.0, abs=1e-9)
     motion = schedule.timing.phases[0]
