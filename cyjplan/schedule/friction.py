@@ -15,8 +15,8 @@ Two uses:
   coordinates (non-negative least squares over the digit's motors); a coordinate keeps its
   last direction while it rests (the friction that stopped it still loads the tendon). A
   grasp's squeeze presses the object with the tension its plan asks for (the object, not the
-  friction, stops the digits there): the feed-forward fades out over the squeeze
-  (:func:`feed_forward_weights`).
+  friction, stops the digits there): the feed-forward fades out over the squeeze, and a
+  pinch has none (:func:`feed_forward_weights`).
 - **Prediction** (:func:`frictional_pose`): the quasi-static pose under dry friction, the
   minimizer of :math:`V(q) + \sum_i \tau_i |q_i - q_{i,\text{prev}}|`. Each coordinate first
   finds the way the frictionless equilibrium moves it; on that side of where it was, the
@@ -74,8 +74,15 @@ def feed_forward_weights(labels: Sequence[PhaseLabel]) -> NDArray[np.float64]:
     """How much of the friction feed-forward each path point gets [-], (n,).
 
     1 up to a squeeze, falling linearly to 0 over it, 0 after (the lift); 1 everywhere in a
-    motion without a squeeze.
+    motion without a squeeze. 0 everywhere in a motion with a lockstep closing of several
+    digits (a pinch, a hook: ``close:thumb+index``): measured in MuJoCo on the 22 canonical
+    grasps, pinches fed forward came 2 to 10 times closer to their planned closing, but two
+    that held (Cutkosky's thumb-3-finger and precision sphere) then slipped; a pinch keeps
+    the tensions its grasps were checked with.
     """
+    if any(label.phase is Phase.CLOSE and label.together and label.lockstep
+           for label in labels):
+        return np.zeros(len(labels))
     out = np.ones(len(labels))
     squeeze = [i for i, label in enumerate(labels) if label.phase is Phase.SQUEEZE]
     if squeeze:
