@@ -86,3 +86,17 @@ def test_friction_stops_a_joint_short_and_the_feed_forward_makes_up_for_it(hand,
     free = reconstruct(hand, compensated, collisions=False).final
     beyond = np.degrees(free[mcp] - compensated.plan.q[-1][mcp])
     assert 0.0 < beyond < 3.0
+
+
+def test_feed_forward_fades_over_the_squeeze_and_a_pinch_has_none():
+    from cyjplan.motion.phase import PhaseLabel
+    from cyjplan.schedule.friction import feed_forward_weights
+
+    wrap = [PhaseLabel.parse(s) for s in
+            ["open", "close:index,thumb", "close:index,thumb", "squeeze", "squeeze", "squeeze",
+             "lift"]]
+    assert feed_forward_weights(wrap) == pytest.approx([1.0, 1.0, 1.0, 2 / 3, 1 / 3, 0.0, 0.0])
+    gesture = [PhaseLabel.parse(s) for s in ["open", "gesture", "hold"]]
+    assert feed_forward_weights(gesture).tolist() == [1.0, 1.0, 1.0]
+    pinch = [PhaseLabel.parse(s) for s in ["open", "close:thumb+index", "squeeze", "lift"]]
+    assert not np.any(feed_forward_weights(pinch))
