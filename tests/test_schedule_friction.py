@@ -73,7 +73,8 @@ def test_friction_stops_a_joint_short_and_the_feed_forward_makes_up_for_it(hand,
     compensated = compile_schedule(hand, flexion)
     plain_targets = compiler.actuator_targets
     monkeypatch.setattr(compiler, "actuator_targets",
-                        lambda *a, **k: plain_targets(*a, friction=False))
+                        lambda act, q, tolerance, assist, *_: plain_targets(
+                            act, q, tolerance, assist, friction=False))
     plain = compile_schedule(hand, flexion)
     # without friction in the model the plain schedule reaches the plan; with it, short
     assert _final_error(hand, plain, friction=False) < 0.2
