@@ -100,11 +100,18 @@ def test_motors_follow_their_plan_within_the_tolerance(hand):
     act = Actuation(hand)
     commands = Commands.from_schedule(schedule, act.names)
     times = np.linspace(0.0, schedule.duration, 400)
+    # the planned nut positions: the tendon take-up with the stretch of the holding and
+    # friction tensions (the compiler's targets), on the index motors' clock
+    plan = schedule.plan
+    X = actuator_targets(act, np.array(plan.q), tolerance, True).X
+    clock = np.concatenate([[0.0], plan.clock_times["index.motor"]])
+    X = np.vstack([X[:1], X])
     for name in ("index_flex_proximal", "index_flex_middle", "index_flex_distal"):
         c = act.names.index(name)
         start = schedule.initial.position(name)
         x = motor_positions(commands, c, start, SPEED, 0.02, times)
-        planned = np.array([act.slack(schedule.planned_q(t))[c] for t in times])
+        k = list(act.motor_index).index(c)
+        planned = np.interp(times, clock, X[:, k])
         lead = x - planned  # flexion only: the nut must never fall behind
         assert lead.min() > -2 * tolerance and lead.max() < 3 * tolerance, name
         assert x[-1] == pytest.approx(
