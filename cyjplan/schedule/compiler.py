@@ -6,7 +6,9 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
 2. **Actuator targets** at every point (:mod:`~cyjplan.schedule.targets`): the
    motors' nut positions :math:`x = l^0 - l(q) + t/k` and the SMAs' contractions, with the
    tendon stretch :math:`t/k` that holding the springs needs added (tensions from
-   :meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`). A *spring*-role SMA holds
+   :meth:`~cyjplan.tendons.actuation.Actuation.holding_tensions`), and, fed forward, the
+   stretch that overcoming a flexing joint's dry friction takes (faded out over a squeeze,
+   none in a pinch: :mod:`~cyjplan.schedule.friction`). A *spring*-role SMA holds
    its coordinate whenever it is off its rest; a *pair*-role SMA from the start of a pull to
    the start of the next release; an *extensor* takes up its tendon while its joint extends
    by at least :data:`ASSIST_MIN_RISE` (short of taut by :data:`EXTENSOR_MARGIN` plus
@@ -30,9 +32,11 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    put on one time (sharing every interval's duration) and the phase is timed again, until it
    is clear; at worst the whole hand runs on one clock (``"sync"``, the trajectory's own
    path). A phase whose wrist moves while the hand does always runs on one clock, and so does
-   a phase in which several digits close together (``close:thumb+index``): they arrive at
+   a phase in which several digits close in lockstep (``close:thumb+index``): they arrive at
    the object at the same time, as a pinch must (a light object is pushed over by whichever
-   side arrives first).
+   side arrives first). Digits that close each on its own time (``close:index,thumb``, a
+   wrap) start together and arrive together: each clock's intervals are stretched to end with
+   the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
