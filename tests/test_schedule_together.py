@@ -63,3 +63,13 @@ def test_a_wrap_arrives_together_as_fast_as_its_slowest_digit(hand):
     # the phase lasts its slowest channel's travel: the global bound, nothing else moves
     assert wrap.makespan.ratio == pytest.approx(1.0, abs=0.02)
     assert pinch.makespan.ratio > wrap.makespan.ratio + 0.02
+
+
+def test_a_wrap_schedule_reads_back_with_its_labels(hand):
+    from cyjplan import Schedule
+
+    wrap = compile_schedule(hand, _closing(hand, "close:index,little"))
+    back = Schedule.from_json(wrap.to_json())
+    assert _window(back).phase == _window(wrap).phase
+    assert not _window(back).phase.lockstep
+    assert back.plan.phases == wrap.plan.phases
