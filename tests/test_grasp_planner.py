@@ -108,6 +108,7 @@ def test_grasp_on_a_user_mesh(hand, tmp_path):
     assert max(penetrations(hand, grasp.q, can, grasp.object_pose).values()) <= 1e-3
 
 
+@pytest.mark.slow  # every seed is tried before it gives up
 def test_too_heavy_is_reported_not_labelled_good(hand):
     heavy = GraspObject("lead_bar", load("cylinder_medium").mesh.copy(), mass=2.0)
     with pytest.raises(GraspNotFound) as failure:

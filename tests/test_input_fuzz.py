@@ -10,6 +10,7 @@ import json
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
@@ -168,6 +169,7 @@ def _unsafe(hand, prepared) -> str | None:
     return "overload" if over.any() else None
 
 
+@pytest.mark.slow  # 200 documents, each reconstructed
 @FUZZ
 @given(documents)
 def test_fuzz_schedule_documents(hand, document):
@@ -261,6 +263,7 @@ def _tension_of_travel(hand, motor):
     return _RAMPS[motor]
 
 
+@pytest.mark.slow  # each train reconstructed over 17 s
 @settings(max_examples=12, deadline=20_000, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(st.sampled_from([50, 100]) | st.integers(21, 100), st.integers(20, 60),

@@ -102,6 +102,7 @@ def test_unknown_position(hand):
         K.solve_position(hand, 11)
 
 
+@pytest.mark.slow  # the CLI solves the ten positions again
 def test_cli_writes_json_per_position(tmp_path):
     import json
 
