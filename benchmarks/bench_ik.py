@@ -5,16 +5,19 @@ fingertip position tasks + a posture task + joint-range and joint-speed limits, 
 Run twice: without and with the self-collision limit over the hand's 105 link pairs.
 
 The three libraries are given the same problem, and the benchmark checks that they solve it
-before it times anything: at every timed configuration, each library's joint velocity must
-equal cyjplan's to ``AGREEMENT`` [rad/s] (max over the 17 coordinates), else it stops.
-What "the same problem" takes:
+before it times anything: at every timed configuration, pink's and mink's joint velocities must
+equal cyjplan's to ``AGREEMENT`` [rad/s] (max over the 17 coordinates), else it stops. The one
+exception is stated where it is printed: mink on a step where a pair is already closer than the
+safety distance (see below). What "the same problem" takes:
 
 - Position tasks. pink's and mink's ``FrameTask`` error is the body twist
-  ``log6(T^-1 T*)``; with a zero orientation cost its translation part still couples with
-  the rotation error. Their target rotation is therefore set, at every step, to the tip's
-  current rotation: the error is then the pure position error (in the tip's axes, which
-  an isotropic cost does not see). That re-targeting is inside the timed step, as a pink or
-  mink user needs it for a position task.
+  ``log6(T*^-1 T)``; with a zero orientation cost its translation part still couples with the
+  rotation. mink's target rotation is set, at every step, to the tip's current one (inside the
+  timed step, as a mink user needs it): its error and Jacobian are then the position ones.
+  pink's Jacobian is ``Jlog6``'s, whose translation rows keep ``1/2 [t]x J_omega`` for a
+  position error t even then, so pink gets a position task written on its own ``Task`` base
+  (:func:`pink_position_task`); its stock ``FrameTask``, re-targeted the same way, is timed
+  beside it for reference, with its (large) velocity difference printed.
 - The coupling. pink reads the same URDF with mimic DIPs (17 coordinates). mink works on
   MuJoCo's 21 joints: the 4 DIP = 0.6667 PIP equalities of the MJCF go in as exact equality
   constraints (``constraints=[EqualityConstraintTask]``), the posture task costs nothing on
@@ -23,7 +26,9 @@ What "the same problem" takes:
   ``-J_d dq <= 0.5 (d - 1 mm)`` for pairs closer than 10 mm. pink has no collision limit:
   its ``SelfCollisionBarrier`` gives ``-J_d dq / dt <= gain (d - d_min)`` on every pair,
   so gain = 0.5 / dt and no safe-displacement cost. mink's ``CollisionAvoidanceLimit``
-  bounds ``J_d dq`` by ``gain (d - d_min) / dt``, so gain = 0.5 dt.
+  bounds ``-J_d dq`` by ``gain (d - d_min) / dt``, so gain = 0.5 dt; but for a pair already
+  closer than ``d_min`` its bound is 0 (do not come closer) where cyjplan's and pink's is
+  ``0.5 (d - d_min) < 0`` (move apart): on those steps mink's velocity is not asserted.
 
 Only moving steps are timed: the configurations cyjplan's own loop visits from the open hand
 towards a named pose's fingertips, up to the first whose velocity has fallen under
@@ -272,18 +277,32 @@ def self_collision_pairs(hand) -> list[tuple[str, str]]:
             for p in hand.collision_model.collisionPairs]
 
 
-def differences(reference, others, visited: list[np.ndarray]) -> dict[str, float]:
-    """Largest velocity difference [rad/s] of each library to ``reference`` over ``visited``."""
+def differences(reference, others, visited: list[np.ndarray]) -> tuple[dict, dict, int]:
+    """Largest velocity difference [rad/s] of each library to ``reference`` over ``visited``.
+
+    Returns the differences on the steps where every pair is at least the safety distance
+    apart, the differences on the others (mink's rule differs there: a pair already closer
+    than ``d_min`` gets ``J_d dq >= 0``, cyjplan's and pink's must move apart by
+    ``0.5 (d_min - d)``), and the number of those other steps.
+    """
     worst = {runner.name: 0.0 for runner in others}
+    inside = {runner.name: 0.0 for runner in others}
+    collision = next((limit for limit in reference.limits if isinstance(limit, CollisionLimit)),
+                     None)
+    count = 0
     for q in visited:
         expected = reference.step(q)
+        close = collision is not None and min(
+            collision.distances(reference.configuration).values()) < SAFETY_DISTANCE
+        count += close
         for runner in others:
             velocity = runner.step(q)
             if isinstance(runner, Mink):
                 velocity = runner.in_coupled(velocity)
-            worst[runner.name] = max(worst[runner.name],
-                                     float(np.abs(velocity - expected).max()))
-    return worst
+            error = float(np.abs(velocity - expected).max())
+            bucket = inside if close and isinstance(runner, Mink) else worst
+            bucket[runner.name] = max(bucket[runner.name], error)
+    return worst, inside, count
 
 
 def time_steps(runners, visited: list[np.ndarray], repeats: int) -> dict[str, list[float]]:
@@ -304,7 +323,7 @@ def compare(hand, args, collision: bool) -> None:
     visited, targets = trajectory(hand, args.steps, collision, args.pose)
     same = [kind(hand, targets, collision, args.solver) for kind in (Cyjplan, Pink, Mink)]
     stock = Pink(hand, targets, collision, args.solver, frame_task=True)
-    worst = differences(same[0], [*same[1:], stock], visited)
+    worst, inside, count = differences(same[0], [*same[1:], stock], visited)
     for runner in same[1:]:
         if worst[runner.name] > AGREEMENT:
             raise Disagreement(f"{runner.name}'s velocities differ from cyjplan's by"
@@ -317,6 +336,9 @@ def compare(hand, args, collision: bool) -> None:
         f"{runner.name} {worst[runner.name]:.1e}" for runner in same[1:])
         + f" (asserted <= {AGREEMENT:.0e}); {stock.name} {worst[stock.name]:.1e}"
         " (log6 coupling: another problem, timed for reference)")
+    if count:
+        print(f"  {count} steps with a pair inside the safety distance, where mink's rule differs:"
+              f" max |v - v_cyjplan| {inside['mink']:.1e} rad/s there (not asserted)")
     m_ours, p_ours = stats(samples["cyjplan"])
     for name, times in samples.items():
         median, p95 = stats(times)
