@@ -22,6 +22,11 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # xdist workers get COLUMNS=80 and LINES=24; the CLI's console and the tests' own runs
+    # must see what a serial run sees.
+    for variable in ("COLUMNS", "LINES"):
+        os.environ.pop(variable, None)
 
 
 SLOW_FIXTURES = ("mega", "plans")

@@ -106,7 +106,7 @@ def test_cli_dry_run(tmp_path):
     path.write_text(json.dumps(SMALL))
     result = runner.invoke(app, ["send", str(path), "--port", "/nonexistent", "--dry-run"])
     assert result.exit_code == 0, result.output
-    assert "dry run" in result.output and "stream_bytes" in result.output
+    assert "dry run" in " ".join(result.output.split()) and "stream_bytes" in result.output
 
 
 def test_cli_refuses_an_unsafe_schedule(tmp_path):
