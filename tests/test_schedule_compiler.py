@@ -31,12 +31,14 @@ def compiled(hand):
     return out
 
 
+@pytest.mark.slow  # the 42 gestures compiled, reconstructed and verified
 def test_every_gesture_compiles_to_a_valid_schedule(compiled):
     assert len(compiled) == 42
     unsafe = {name: v for name, (_, v, _) in compiled.items() if v}
     assert not unsafe
 
 
+@pytest.mark.slow  # the 42 gestures compiled, reconstructed and verified
 def test_executed_gestures_end_within_2_deg_and_collision_free(compiled):
     for name, (_, _, report) in compiled.items():
         assert report.collision_free, (name, report.closest_pair, report.min_distance)
@@ -44,6 +46,7 @@ def test_executed_gestures_end_within_2_deg_and_collision_free(compiled):
         assert report.passed
 
 
+@pytest.mark.slow  # the 42 gestures compiled, reconstructed and verified
 def test_makespan_ratios_are_reported(compiled):
     ratios = {name: s.makespan.ratio for name, (s, _, _) in compiled.items()}
     assert all(r >= 1.0 - 1e-3 for r in ratios.values())
