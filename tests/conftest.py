@@ -64,8 +64,13 @@ def uncoupled():
     return cyjplan.load_hand(coupled=False)
 
 
+def read_only(mapping: dict) -> types.MappingProxyType:
+    """A read-only view of ``mapping`` (how a pickled ``MappingProxyType`` is rebuilt)."""
+    return types.MappingProxyType(mapping)
+
+
 # Plans go between xdist workers as pickles; some results hold a read-only dict view.
-copyreg.pickle(types.MappingProxyType, lambda view: (types.MappingProxyType, (dict(view),)))
+copyreg.pickle(types.MappingProxyType, lambda view: (read_only, (dict(view),)))
 
 
 class Plans:
