@@ -133,11 +133,16 @@ class Plans:
 
 
 @pytest.fixture(scope="session")
-def plans(hand, tmp_path_factory):
-    """:class:`Plans` shared by every test file of the run (and every xdist worker)."""
+def plans(tmp_path_factory):
+    """:class:`Plans` shared by every test file of the run (and every xdist worker).
+
+    It loads its own hand: some test files override ``hand`` with a module fixture.
+    """
+    import cyjplan
+
     worker = os.environ.get("PYTEST_XDIST_WORKER")
     shared = tmp_path_factory.getbasetemp().parent if worker else None
-    return Plans(hand, shared)
+    return Plans(cyjplan.load_hand(), shared)
 
 
 @contextmanager
