@@ -19,6 +19,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = shutil.which("cyjplan", path=str(Path(sys.executable).parent))
 LAUNCHERS = {"module": [sys.executable, "-m", "cyjplan.cli"]}
+pytestmark = pytest.mark.slow  # every test runs the CLI in a fresh interpreter
 if SCRIPT is not None:
     LAUNCHERS["script"] = [SCRIPT]
 
@@ -126,7 +127,6 @@ sys.argv = ["cyjplan", "validate", "sphere_40mm", "schlesinger/spherical"]"""
     assert "FAILED" in run.stdout
 
 
-@pytest.mark.slow
 def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     out = tmp_path / "bench"
     bench = subprocess.Popen(
@@ -149,7 +149,6 @@ def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     assert not (out / ".running").exists()
 
 
-@pytest.mark.slow
 def test_a_failed_grasp_is_drawn_as_failed(tmp_path):
     from PIL import Image
 

@@ -12,6 +12,7 @@ from cyjplan.cli.common import titled_table
 from cyjplan.taxonomy import postures
 
 ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.slow  # the help texts are read from the CLI run in a subprocess
 
 
 def cyjplan(*args, columns=80):
