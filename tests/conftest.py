@@ -22,6 +22,11 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # xdist workers get COLUMNS=80 and LINES=24; the CLI's console and the tests' own runs
+    # must see what a serial run sees.
+    for variable in ("COLUMNS", "LINES"):
+        os.environ.pop(variable, None)
 
 
 SLOW_FIXTURES = ("mega", "plans")
@@ -59,8 +64,13 @@ def uncoupled():
     return cyjplan.load_hand(coupled=False)
 
 
+def read_only(mapping: dict) -> types.MappingProxyType:
+    """A read-only view of ``mapping`` (how a pickled ``MappingProxyType`` is rebuilt)."""
+    return types.MappingProxyType(mapping)
+
+
 # Plans go between xdist workers as pickles; some results hold a read-only dict view.
-copyreg.pickle(types.MappingProxyType, lambda view: (types.MappingProxyType, (dict(view),)))
+copyreg.pickle(types.MappingProxyType, lambda view: (read_only, (dict(view),)))
 
 
 class Plans:
@@ -123,11 +133,16 @@ class Plans:
 
 
 @pytest.fixture(scope="session")
-def plans(hand, tmp_path_factory):
-    """:class:`Plans` shared by every test file of the run (and every xdist worker)."""
+def plans(tmp_path_factory):
+    """:class:`Plans` shared by every test file of the run (and every xdist worker).
+
+    It loads its own hand: some test files override ``hand`` with a module fixture.
+    """
+    import cyjplan
+
     worker = os.environ.get("PYTEST_XDIST_WORKER")
     shared = tmp_path_factory.getbasetemp().parent if worker else None
-    return Plans(hand, shared)
+    return Plans(cyjplan.load_hand(), shared)
 
 
 @contextmanager
