@@ -24,7 +24,8 @@ from typing import Any
 
 from ..exceptions import MeshError, ModelError, UnknownName
 from .catalog import objects_dir
-from .grasp_object import GraspObject, from_mesh
+from .grasp_object import GraspObject
+from .mesh_import import from_mesh
 
 REPAIRS = ("weld", "union", "hull")
 """How a source mesh is made closed: weld its split vertices, union its closed shells, hull."""
