@@ -39,6 +39,9 @@ class GraspObject:
         hulls: Vertices (object frame, [m]) of the object's convex parts for the grasp
             optimiser: the hulls of a hull set (VHACD) the mesh is the union of, or a convex
             decomposition asked for (``from_mesh(..., decomposition="coacd")``); else ``()``.
+        up: The ``up`` the mesh file was read with (:func:`~cyjplan.objects.from_mesh`):
+            ``"+z"`` (as given), another axis, or ``"auto"``; kept so a saved grasp reloads it.
+        decomposition: The ``decomposition`` it was read with (``"coacd"`` or None).
         inertia: Inertia tensor about the centre of mass, object frame [kg m^2] (uniform
             density, from the mesh), read-only (3, 3).
         characteristic_length: Largest distance from the centre of mass to the surface [m]
@@ -57,6 +60,8 @@ class GraspObject:
     source: str = ""
     repairs: tuple[str, ...] = ()
     hulls: tuple[np.ndarray, ...] = field(default=(), repr=False)
+    up: str = "+z"
+    decomposition: str | None = None
     inertia: np.ndarray = field(init=False, repr=False)
     characteristic_length: float = field(init=False)
     extents: np.ndarray = field(init=False, repr=False)

@@ -24,8 +24,11 @@ from .decomposition import coacd_hulls
 from .grasp_object import GraspObject, _positive
 from .mesh_checks import check_density, check_size
 from .mesh_repair import close_mesh
+from .stability import resting_pose, standing_margin
 
 MESH_FORMATS = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
+#: The values of ``from_mesh(up=...)``: the file's axis that points up, or "auto".
+UP_CHOICES = ("+z", "-z", "+y", "-y", "+x", "-x", "auto")
 _QUARTER = np.array([[0.0, -1.0], [1.0, 0.0]])  # +90 deg in the plane of the other two axes
 
 
@@ -38,10 +41,9 @@ def up_rotation(up: str) -> np.ndarray:
     Raises:
         InvalidInput: Another value.
     """
-    choices = ("+z", "-z", "+y", "-y", "+x", "-x")
-    if up not in choices:
-        raise InvalidInput(f"up must be one of {', '.join(choices)} (the mesh's axis that"
-                           f" points up), got {up!r}")
+    if up not in UP_CHOICES[:-1]:
+        raise InvalidInput(f"up must be one of {', '.join(UP_CHOICES)} (the mesh's axis that"
+                           f" points up, or 'auto': its most probable resting pose), got {up!r}")
     R = np.eye(3)
     if up == "-z":
         R = np.diag([1.0, -1.0, -1.0])  # half a turn about x
@@ -92,6 +94,9 @@ def from_mesh(
         scale: Factor from the file's units to [m] (0.001 for a file in mm).
         up: The file's axis that points up (``"+z"``, ``"+y"``, ``"-y"``, ``"+x"``, ...): the
             mesh is turned so that it becomes +z (a quarter or half turn, :func:`up_rotation`).
+            ``"auto"``: turned onto its most probable stable resting pose on the table
+            (:func:`~cyjplan.objects.stability.resting_pose`; the rotation is warned and
+            recorded in :attr:`GraspObject.repairs`).
         decomposition: ``"coacd"``: cut a concave mesh into convex parts with CoACD
             (:func:`~cyjplan.objects.decomposition.coacd_hulls`, cached on disk) and keep them
             as :attr:`GraspObject.hulls`, the parts the grasp optimiser uses; None: a hull
@@ -110,12 +115,15 @@ def from_mesh(
             (grams given as kg, or a unit slip: the message names the ``scale=``).
 
     Warns:
-        MeshWarning: For each repair, and for a density outside 50-5000 kg/m^3.
+        MeshWarning: For each repair, for a density outside 50-5000 kg/m^3, and when the object
+            as given (after the ``up`` turn) would not stand on the table: its centre of mass
+            does not project inside the hull face it rests on, so it moves while a simulation
+            settles (``up="auto"`` turns it onto a stable pose).
     """
     path = Path(path)
     factor = _positive("scale", scale)
     mass = _positive("mass [kg]", mass)
-    R = up_rotation(up)
+    R = np.eye(3) if up == "auto" else up_rotation(up)
     if decomposition not in (None, "coacd"):
         raise InvalidInput(f"decomposition must be None or 'coacd', got {decomposition!r}")
     mesh = _read(path)
@@ -123,12 +131,46 @@ def from_mesh(
     size = float(mesh.extents.max())
     check_size(str(path), size, abs(float(mesh.volume)), scale=factor, mass=mass)
     closed = close_mesh(mesh, str(path))
-    for repair in closed.repairs:
-        warnings.warn(f"mesh {path}: {repair}", MeshWarning, stacklevel=2)
+    repairs = closed.repairs
     volume = float(closed.mesh.volume)
     check_density(str(path), mass, volume, size, scale=factor)
     hulls = tuple(np.asarray(h.vertices, dtype=float) for h in closed.hulls)
+    if up == "auto":
+        rotation, turned = _rest(closed.mesh)
+        repairs += (turned,)
+        hulls = tuple(h @ rotation.T for h in hulls)
+    for repair in repairs:
+        warnings.warn(f"mesh {path}: {repair}", MeshWarning, stacklevel=2)
+    _warn_if_toppling(path, closed.mesh, up)
     if decomposition == "coacd" and not hulls:
         hulls = coacd_hulls(closed.mesh)
     return GraspObject(name or path.stem, closed.mesh, mass, friction, source=str(path),
-                       repairs=closed.repairs, hulls=hulls)
+                       repairs=repairs, hulls=hulls, up=up, decomposition=decomposition)
+
+
+def _rest(mesh: trimesh.Trimesh) -> tuple[np.ndarray, str]:
+    """Turn ``mesh`` (in place) onto its most probable resting pose: the rotation, in words."""
+    margin = standing_margin(mesh)
+    pose = resting_pose(mesh)
+    mesh.apply_transform(np.block([[pose.rotation, np.zeros((3, 1))],
+                                   [np.zeros((1, 3)), 1.0]]))
+    given = ("it stood as given" if margin > 0.0 else
+             "as given it would not stand on the table")
+    return pose.rotation, (f"turned onto its most probable stable resting pose (up='auto';"
+                           f" quasi-static probability {pose.probability:.2f}; {given}):"
+                           f" {pose.describe()}")
+
+
+def _warn_if_toppling(path: Path, mesh: trimesh.Trimesh, up: str) -> None:
+    """Warn if ``mesh`` (+z up) does not stand: its centre of mass is not over its support."""
+    margin = standing_margin(mesh)
+    if margin > 0.0:
+        return
+    where = (f"its centre of mass projects {-margin * 1e3:.1f} mm outside the hull face"
+             " it rests on" if margin < 0.0 else "it balances on an edge or a point")
+    hint = ("" if up == "auto" else
+            "; pass up='auto' to turn it onto its most probable stable pose (or give the up"
+            " axis it stands on)")
+    warnings.warn(f"mesh {path}: with up={up!r} it would not stand on the table ({where}), so"
+                  f" it tips while a simulation settles and its grasps miss{hint}",
+                  MeshWarning, stacklevel=3)
