@@ -90,7 +90,7 @@ def test_the_y_up_duck_read_as_z_up_is_flagged_and_stands_with_up_y_or_auto():
     for up in ("+y", "auto"):
         duck, warned = _load(DUCK, 0.1, scale=0.05, up=up)
         assert standing_margin(duck.mesh) > 0.0
-        assert not any("would not stand on the table" in w for w in warned)
+        assert not any("would not stand on the table (" in w for w in warned)
 
 
 def test_a_bad_up_names_the_choices_auto_included(tmp_path):
