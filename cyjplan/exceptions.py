@@ -8,7 +8,23 @@ from typing import Any
 
 
 class CyjplanError(Exception):
-    """Root of every error raised by cyjplan."""
+    """Root of every error raised by cyjplan.
+
+    Every one pickles (so one raised in a process-pool worker reaches the caller as itself):
+    it is rebuilt from its message and attributes, not by calling ``__init__`` again.
+    """
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return _rebuild, (type(self), self.args, dict(self.__dict__))
+
+
+def _rebuild(cls: type[CyjplanError], args: tuple[Any, ...], state: dict[str, Any]
+             ) -> CyjplanError:
+    """The error ``cls`` with ``args`` and attributes ``state``, without its ``__init__``."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
 
 
 class InvalidInput(CyjplanError, ValueError):
