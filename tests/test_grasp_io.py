@@ -193,3 +193,44 @@ def test_a_mesh_file_in_mm_is_referenced_with_its_scale(tmp_path):
     np.testing.assert_array_equal(reloaded.mesh.vertices, obj.mesh.vertices)
     np.testing.assert_allclose(reference.frame_offset, (-0.005, 0.002, -0.06), atol=1e-9)
     assert ObjectReference.of(obj, scale=0.002).scale == 0.002  # what the caller says wins
+
+
+@pytest.mark.parametrize("up", ["+y", "auto"])
+def test_a_turned_mesh_reloads_turned_the_same_way(tmp_path, up):
+    import warnings
+
+    import trimesh
+
+    from cyjplan.exceptions import MeshWarning
+    from cyjplan.objects import from_mesh
+
+    mesh = trimesh.creation.box(extents=(40.0, 120.0, 60.0))  # mm, y-up: 120 mm tall
+    mesh.apply_translation((3.0, 60.0, -1.0))
+    mesh.export(tmp_path / "box_y_up.stl")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MeshWarning)  # up="auto" warns the turn it makes
+        obj = from_mesh(tmp_path / "box_y_up.stl", 0.3, scale=0.001, up=up)
+    reference = ObjectReference.of(obj)
+    assert (reference.up, reference.decomposition, reference.scale) == (up, None, 0.001)
+    again = ObjectReference.from_dict(json.loads(json.dumps(reference.to_dict())))
+    assert again == reference
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MeshWarning)
+        reloaded = again.load()
+    assert reloaded.up == up
+    np.testing.assert_allclose(reloaded.mesh.vertices, obj.mesh.vertices, atol=1e-12)
+    if up == "+y":  # +y -> +z: the 120 mm side stands up
+        np.testing.assert_allclose(reloaded.extents, (0.04, 0.06, 0.12), atol=1e-7)
+
+
+def test_an_old_grasp_file_without_up_loads_as_plus_z(tmp_path):
+    import trimesh
+
+    trimesh.creation.box(extents=(0.04, 0.05, 0.06)).export(tmp_path / "box.stl")
+    old = {"name": "box", "catalog": False, "mesh": str(tmp_path / "box.stl"), "scale": 1.0,
+           "mass": 0.1, "friction": 0.5, "frame_offset": [0.0, 0.0, 0.0]}
+    reference = ObjectReference.from_dict(old)
+    assert (reference.up, reference.decomposition) == ("+z", None)
+    np.testing.assert_allclose(reference.load().extents, (0.04, 0.05, 0.06), atol=1e-7)
+    with pytest.raises(GraspFormatError, match="object.up"):
+        ObjectReference.from_dict({**old, "up": 3})

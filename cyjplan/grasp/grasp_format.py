@@ -143,7 +143,11 @@ class ObjectReference:
         mass: Mass the grasp was planned for [kg].
         friction: Coulomb friction coefficient used.
         frame_offset: Translation [m] from the scaled mesh file's coordinates to the object
-            frame (origin at the centre of mass): ``p_object = scale * p_file + frame_offset``.
+            frame (origin at the centre of mass): ``p_object = scale * p_file + frame_offset``
+            (after the ``up`` turn).
+        up: The ``up`` the mesh file was read with (:func:`cyjplan.objects.from_mesh`):
+            ``"+z"``, another axis or ``"auto"``; ``"+z"`` in files that predate it.
+        decomposition: The ``decomposition`` it was read with (``"coacd"`` or None).
     """
 
     name: str
@@ -153,6 +157,8 @@ class ObjectReference:
     mass: float = 0.0
     friction: float = 0.5
     frame_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    up: str = "+z"
+    decomposition: str | None = None
 
     @classmethod
     def of(cls, obj: GraspObject | str, scale: float | None = None) -> ObjectReference:
@@ -171,19 +177,22 @@ class ObjectReference:
             scale = 1.0 if in_catalog else _file_scale(obj)
         offset = tuple(float(v) for v in obj.frame_offset)
         return cls(obj.name, in_catalog, str(obj.source), float(scale), float(obj.mass),
-                   float(obj.friction), (offset[0], offset[1], offset[2]))
+                   float(obj.friction), (offset[0], offset[1], offset[2]), obj.up,
+                   obj.decomposition)
 
     def load(self) -> GraspObject:
         """The object (from the catalogue, or from its mesh file with its scale and mass)."""
         if self.catalog:
             return load(self.name)
-        return from_mesh(self.mesh, self.mass, self.friction, name=self.name, scale=self.scale)
+        return from_mesh(self.mesh, self.mass, self.friction, name=self.name, scale=self.scale,
+                         up=self.up, decomposition=self.decomposition)
 
     def to_dict(self) -> dict[str, Any]:
         """The reference as JSON values."""
         return {"name": self.name, "catalog": self.catalog, "mesh": self.mesh,
                 "scale": self.scale, "mass": self.mass, "friction": self.friction,
-                "frame_offset": list(self.frame_offset)}
+                "frame_offset": list(self.frame_offset), "up": self.up,
+                "decomposition": self.decomposition}
 
     @classmethod
     def from_dict(cls, value: Any, where: str = "object") -> ObjectReference:
@@ -194,17 +203,30 @@ class ObjectReference:
         offset = array(field(value, "frame_offset", where), f"{where}.frame_offset", (3,))
         scale, mass, friction = (number(field(value, k, where), f"{where}.{k}")
                                  for k in ("scale", "mass", "friction"))
+        up = typed(value, "up", where, str, "an up axis") if "up" in value else "+z"
+        decomposition = value.get("decomposition")
+        if decomposition is not None and not isinstance(decomposition, str):
+            raise GraspFormatError(f"{where}.decomposition",
+                                   f"expected a string or null, got {decomposition!r}")
         return cls(name, in_catalog, mesh, scale, mass, friction,
-                   (float(offset[0]), float(offset[1]), float(offset[2])))
+                   (float(offset[0]), float(offset[1]), float(offset[2])), up, decomposition)
 
 
 def _file_scale(obj: GraspObject) -> float:
-    """The factor from ``obj``'s mesh file's units to its size [m] (1 if unreadable)."""
+    """The factor from ``obj``'s mesh file's units to its size [m] (1 if unreadable).
+
+    The ratio of the convex hulls' radii (about their vertices' mean), which a turn of the
+    object (``up``) does not change.
+    """
     import trimesh
+
+    def radius(mesh: Any) -> float:
+        hull = np.asarray(mesh.convex_hull.vertices, dtype=float)
+        return float(np.linalg.norm(hull - hull.mean(axis=0), axis=1).max())
 
     try:
         raw = trimesh.load(obj.source, force="mesh", process=True)
-        ratio = float(np.max(obj.extents) / np.max(raw.extents))
+        ratio = radius(obj.mesh) / radius(raw)
     except Exception:  # trimesh raises many kinds on a bad file; the caller gave no scale
         return 1.0
     return float(f"{ratio:.12g}") if math.isfinite(ratio) and ratio > 0 else 1.0
