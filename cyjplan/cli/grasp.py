@@ -7,7 +7,7 @@ from pathlib import Path
 import typer
 
 from ..exceptions import GraspNotFound
-from .common import console, load_hand, titled_table, write_json
+from .common import UP, UpAxis, console, load_hand, target_object, titled_table, write_json
 
 OBJECT = typer.Argument(..., metavar="OBJECT", help="Catalog name or a mesh file.")
 POSTURE = typer.Argument(..., help="Posture id, e.g. schlesinger/cylindrical.")
@@ -22,6 +22,7 @@ def plan(
     seed: int = typer.Option(0, help="Random seed of the starts."),
     mass: float = MASS,
     scale: float = SCALE,
+    up: UpAxis = UP,
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the grasp."),
     json_path: Path | None = typer.Option(None, "--json",
                                           help="Write the grasp as JSON (cyjplan view reads it)."),
@@ -30,7 +31,7 @@ def plan(
     from ..grasp.planner import plan_grasp
 
     hand = load_hand()
-    target = _target(obj, mass, scale)
+    target = target_object(obj, mass, scale, up)
     try:
         grasp = plan_grasp(hand, target, posture, seed=seed)
     except GraspNotFound as failure:
@@ -62,13 +63,6 @@ def plan(
         _save_grasp(hand, target, grasp, json_path, _file_scale(obj, scale))
 
 
-def _target(obj: str, mass: float, scale: float):
-    """The catalogue object ``obj``, or the mesh file ``obj`` at ``mass`` [kg] and ``scale``."""
-    from ..objects import from_mesh, load
-
-    return from_mesh(obj, mass, scale=scale) if Path(obj).suffix else load(obj)
-
-
 def _file_scale(obj: str, scale: float) -> float | None:
     """The scale to record for a mesh file (None for a catalogue object)."""
     return scale if Path(obj).suffix else None
@@ -93,6 +87,7 @@ def validate_command(
     seed: int = typer.Option(0, help="Seed of the grasp's starts and the object's placement."),
     mass: float = MASS,
     scale: float = SCALE,
+    up: UpAxis = UP,
     render_to: Path | None = typer.Option(None, "--render", help="PNG of the lifted grasp."),
     video: Path | None = typer.Option(None, "--video", help="MP4 of the run (needs imageio)."),
     json_path: Path | None = typer.Option(None, "--json", help="Write the report as JSON."),
@@ -104,7 +99,7 @@ def validate_command(
     from ..sim import validate
 
     hand = load_hand()
-    target = _target(obj, mass, scale)
+    target = target_object(obj, mass, scale, up)
     grasp = plan_grasp(hand, target, posture, seed=seed)
     schedule = compile_schedule(hand, plan_motion(hand, target, grasp))
     report = validate(hand, target, schedule, posture=posture, seed=seed, render=render_to,

@@ -9,13 +9,7 @@ import typer
 
 from ..exceptions import InvalidInput
 from ..hand import load_hand
-from .common import console
-
-
-def _target_object(obj: str, mass: float, scale: float):
-    from ..objects import from_mesh, load
-
-    return from_mesh(obj, mass, scale=scale) if Path(obj).suffix else load(obj)
+from .common import UP, UpAxis, console, target_object
 
 
 def view(
@@ -28,6 +22,7 @@ def view(
                                    help="With a schedule: the object it grasps."),
     mass: float = typer.Option(0.2, help="Mass \\[kg] of a mesh file's object."),
     scale: float = typer.Option(1.0, help="Mesh file units to metres (0.001 for mm)."),
+    up: UpAxis = UP,
     seed: int = typer.Option(0, help="With OBJECT: random seed of the grasp's starts."),
     port: int = typer.Option(8080, help="TCP port of the page (localhost)."),
 ) -> None:
@@ -36,12 +31,12 @@ def view(
 
     hand = load_hand()
     if target.endswith(".json"):
-        held = _target_object(obj, mass, scale) if obj else None
+        held = target_object(obj, mass, scale, up) if obj else None
         scene = file_scene(hand, target, held, posture)
     elif posture is None:
         raise InvalidInput("view OBJECT needs a POSTURE (or give a GRASP.json / SCHEDULE.json)")
     else:
-        scene = planned_scene(hand, _target_object(target, mass, scale), posture, seed)
+        scene = planned_scene(hand, target_object(target, mass, scale, up), posture, seed)
     server = serve(scene, port=port)
     address = f"http://127.0.0.1:{server.get_port()}/"
     try:
