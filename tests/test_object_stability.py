@@ -1,14 +1,14 @@
 """Whether an imported object stands on the table, and ``from_mesh(up="auto")``."""
 
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
+from test_mesh_import import _load  # from_mesh and the MeshWarning messages it gave
 
 from cyjplan import objects
-from cyjplan.exceptions import InvalidInput, MeshWarning
+from cyjplan.exceptions import InvalidInput
 from cyjplan.objects.stability import resting_pose, standing_margin
 
 DUCK = Path("/work/dl/src/pybullet_data/duck_vhacd.obj")
@@ -18,13 +18,6 @@ def _turned(mesh, degrees, axis=(1.0, 0.0, 0.0)):
     mesh = mesh.copy()
     mesh.apply_transform(trimesh.transformations.rotation_matrix(np.radians(degrees), axis))
     return mesh
-
-
-def _load(path, mass, **options):
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        obj = objects.from_mesh(path, mass=mass, **options)
-    return obj, [str(w.message) for w in caught if issubclass(w.category, MeshWarning)]
 
 
 def test_a_box_on_its_long_face_stands_with_its_centre_half_its_width_inside():
