@@ -11,19 +11,24 @@
 from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
 from .grasp_object import GraspObject
 from .handle import Handle, find_handle
-from .mesh_import import from_mesh, up_rotation
+from .mesh_import import UP_CHOICES, from_mesh, up_rotation
 from .proximity import SurfacePoints
+from .stability import RestingPose, resting_pose, standing_margin
 
 __all__ = [
     "CatalogEntry",
     "GraspObject",
     "Handle",
+    "RestingPose",
     "SurfacePoints",
+    "UP_CHOICES",
     "catalog",
     "catalog_entry",
     "find_handle",
     "from_mesh",
     "load",
     "objects_dir",
+    "resting_pose",
+    "standing_margin",
     "up_rotation",
 ]

@@ -4,11 +4,13 @@
 >>> can.repairs  # doctest: +SKIP
 ('rebuilt as a watertight surface: the mesh has 72 open edges ...',)
 
-:func:`from_mesh` scales the file's coordinates to [m], turns the given ``up`` axis to +z,
+:func:`from_mesh` scales the file's coordinates to [m], turns the given ``up`` axis to +z
+(or, ``up="auto"``, the object onto its most probable stable pose: :mod:`.stability`),
 refuses a size no hand holds (naming the ``scale=`` that fixes it), closes the mesh
 (:func:`cyjplan.objects.mesh_repair.close_mesh`: welding, hole filling, joining shells, or a
 watertight rebuild), warns with a :class:`~cyjplan.exceptions.MeshWarning` for each repair and
-for an unusual density, and records the repairs on the object (:attr:`GraspObject.repairs`).
+for an unusual density and for an object that would not stand on the table as given, and
+records the repairs on the object (:attr:`GraspObject.repairs`).
 """
 
 from __future__ import annotations

@@ -8,8 +8,13 @@ dropped object most probably ends in (the quasi-static toppling of
 :func:`trimesh.poses.compute_stable_poses`: each hull face draws the directions of gravity
 that point through it, an unstable face hands them on to the face it tips onto).
 
->>> margin = standing_margin(box_on_edge)  # doctest: +SKIP
->>> margin < 0.0   # balanced on an edge: it falls
+>>> import trimesh
+>>> box = trimesh.creation.box([0.2, 0.1, 0.04])   # on its 0.2 x 0.1 face
+>>> round(standing_margin(box), 6)   # its centre 5 cm inside the long edges: it stands
+0.05
+>>> box.apply_transform(trimesh.transformations.rotation_matrix(0.785398, [1, 0, 0]))
+<trimesh.Trimesh(vertices.shape=(8, 3), faces.shape=(12, 3))>
+>>> standing_margin(box) < 0.0   # turned 45 deg, on an edge: it falls
 True
 """
 
