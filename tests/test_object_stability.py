@@ -91,3 +91,17 @@ def test_a_bad_up_names_the_choices_auto_included(tmp_path):
     trimesh.creation.box([0.05, 0.05, 0.05]).export(path)
     with pytest.raises(InvalidInput, match="auto"):
         objects.from_mesh(path, mass=0.1, up="sideways")
+
+
+def test_a_ball_balanced_on_a_vertex_is_not_warned_about_it_rolls(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.02)
+    assert standing_margin(ball) == pytest.approx(0.0, abs=1e-12)  # on its pole vertex
+    path = tmp_path / "ball.stl"
+    ball.export(path)
+    _, warned = _load(path, 0.03)
+    assert not any("would not stand" in w for w in warned)
+    box = tmp_path / "box.stl"
+    _turned(trimesh.creation.box([0.04, 0.04, 0.04]), 45.0).export(box)  # a cube on an edge
+    _, warned = _load(box, 0.06)
+    assert any("would not stand on the table (it balances on an edge or a point)" in w
+               for w in warned)

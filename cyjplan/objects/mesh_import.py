@@ -26,7 +26,7 @@ from .decomposition import coacd_hulls
 from .grasp_object import GraspObject, _positive
 from .mesh_checks import check_density, check_size
 from .mesh_repair import close_mesh
-from .stability import resting_pose, standing_margin
+from .stability import is_round, resting_pose, standing_margin, stands
 
 MESH_FORMATS = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
 #: The values of ``from_mesh(up=...)``: the file's axis that points up, or "auto".
@@ -120,7 +120,7 @@ def from_mesh(
         MeshWarning: For each repair, for a density outside 50-5000 kg/m^3, and when the object
             as given (after the ``up`` turn) would not stand on the table: its centre of mass
             does not project inside the hull face it rests on, so it moves while a simulation
-            settles (``up="auto"`` turns it onto a stable pose).
+            settles (``up="auto"`` turns it onto a stable pose); not for a ball, which rolls.
     """
     path = Path(path)
     factor = _positive("scale", scale)
@@ -152,11 +152,11 @@ def from_mesh(
 
 def _rest(mesh: trimesh.Trimesh) -> tuple[np.ndarray, str]:
     """Turn ``mesh`` (in place) onto its most probable resting pose: the rotation, in words."""
-    margin = standing_margin(mesh)
+    stood = stands(mesh)
     pose = resting_pose(mesh)
     mesh.apply_transform(np.block([[pose.rotation, np.zeros((3, 1))],
                                    [np.zeros((1, 3)), 1.0]]))
-    given = ("it stood as given" if margin > 0.0 else
+    given = ("it stood as given" if stood else
              "as given it would not stand on the table")
     return pose.rotation, (f"turned onto its most probable stable resting pose (up='auto';"
                            f" quasi-static probability {pose.probability:.2f}; {given}):"
@@ -165,11 +165,11 @@ def _rest(mesh: trimesh.Trimesh) -> tuple[np.ndarray, str]:
 
 def _warn_if_toppling(path: Path, mesh: trimesh.Trimesh, up: str) -> None:
     """Warn if ``mesh`` (+z up) does not stand: its centre of mass is not over its support."""
-    margin = standing_margin(mesh)
-    if margin > 0.0:
+    if stands(mesh) or is_round(mesh):
         return
+    margin = standing_margin(mesh)
     where = (f"its centre of mass projects {-margin * 1e3:.1f} mm outside the hull face"
-             " it rests on" if margin < 0.0 else "it balances on an edge or a point")
+             " it rests on" if margin < -1e-9 else "it balances on an edge or a point")
     hint = ("" if up == "auto" else
             "; pass up='auto' to turn it onto its most probable stable pose (or give the up"
             " axis it stands on)")

@@ -28,6 +28,7 @@ from scipy.spatial import ConvexHull, QhullError
 
 #: Height [fraction of the object's size] above the lowest hull point still counted as support.
 SUPPORT_TOLERANCE = 1e-3
+_ZERO = 1e-9  # [m]: a margin this small is a balance on an edge, up to rounding
 _TIE = 1e-6  # probabilities this close are equal (the faces of a symmetric object)
 
 
@@ -56,6 +57,11 @@ class RestingPose:
         return f"rotated {np.degrees(self.angle):.1f} deg about ({axis})"
 
 
+def stands(mesh: trimesh.Trimesh) -> bool:
+    """Whether the object stands, +z up: :func:`standing_margin` above rounding (1e-9 m)."""
+    return standing_margin(mesh) > _ZERO
+
+
 def standing_margin(mesh: trimesh.Trimesh, center: np.ndarray | None = None) -> float:
     """How far inside its support the centre of mass projects, with +z up [m].
 
@@ -81,6 +87,18 @@ def standing_margin(mesh: trimesh.Trimesh, center: np.ndarray | None = None) -> 
         return -_distance_to_points(com, support)
     # equations: n . p + d <= 0 inside, n a unit normal
     return float(-(polygon.equations[:, :2] @ com + polygon.equations[:, 2]).max())
+
+
+def is_round(mesh: trimesh.Trimesh) -> bool:
+    """A ball: its hull's vertices and face centres within 3 % of one distance from its centre.
+
+    (A cylinder's vertices alone all are.) It has no pose to stand in (any is as good, it
+    rolls), so it is not warned about.
+    """
+    hull = mesh.convex_hull
+    points = np.vstack([hull.vertices, hull.triangles_center])
+    radius = np.linalg.norm(points - mesh.center_mass, axis=1)
+    return bool(len(hull.vertices) >= 24 and np.ptp(radius) < 0.03 * radius.max())
 
 
 def _distance_to_points(point: np.ndarray, support: np.ndarray) -> float:
