@@ -13,7 +13,7 @@ from .grasp_object import GraspObject
 from .handle import Handle, find_handle
 from .mesh_import import UP_CHOICES, from_mesh, up_rotation
 from .proximity import SurfacePoints
-from .stability import RestingPose, resting_pose, standing_margin
+from .stability import RestingPose, is_round, resting_pose, standing_margin, stands
 
 __all__ = [
     "CatalogEntry",
@@ -26,9 +26,11 @@ __all__ = [
     "catalog_entry",
     "find_handle",
     "from_mesh",
+    "is_round",
     "load",
     "objects_dir",
     "resting_pose",
     "standing_margin",
+    "stands",
     "up_rotation",
 ]
