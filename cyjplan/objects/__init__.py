@@ -11,19 +11,26 @@
 from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
 from .grasp_object import GraspObject
 from .handle import Handle, find_handle
-from .mesh_import import from_mesh, up_rotation
+from .mesh_import import UP_CHOICES, from_mesh, up_rotation
 from .proximity import SurfacePoints
+from .stability import RestingPose, is_round, resting_pose, standing_margin, stands
 
 __all__ = [
     "CatalogEntry",
     "GraspObject",
     "Handle",
+    "RestingPose",
     "SurfacePoints",
+    "UP_CHOICES",
     "catalog",
     "catalog_entry",
     "find_handle",
     "from_mesh",
+    "is_round",
     "load",
     "objects_dir",
+    "resting_pose",
+    "standing_margin",
+    "stands",
     "up_rotation",
 ]
