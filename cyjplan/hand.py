@@ -81,6 +81,11 @@ class Hand:
         )
         self._frame_ids = {name: self.model.getFrameId(name) for name in self.frame_names}
         self.collision_model = self._build_collision_model()
+        # coal completes some shape data on a shape's first distance query, which moves
+        # later GJK answers by ~1e-6 m: query once here so that no result depends on
+        # whether anything ran before it in the process
+        pin.computeDistances(self.model, self.model.createData(), self.collision_model,
+                             self.collision_model.createData(), pin.neutral(self.model))
 
     # ---- names and coordinates -------------------------------------------------------------
     @property
