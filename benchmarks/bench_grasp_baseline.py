@@ -11,7 +11,7 @@ load resistance, tendon feasibility, no collision). With ``--batch N`` this vers
 
 Prints per version the median and p95 time per call, verified grasps per second, and the
 ratios. Run: ``python benchmarks/bench_grasp_baseline.py --baseline a9664fd
-[--postures ID ...] [--seeds 2] [--batch 16]``
+[--postures ID ...] [--seeds 2] [--batch 16] [--quick]``
 """
 
 from __future__ import annotations
@@ -126,7 +126,11 @@ def main() -> None:
                         help="also time plan_grasps(n=BATCH) on this version")
     parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"))
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--quick", action="store_true",
+                        help="one posture, one seed (checks the two-venv run end to end)")
     args = parser.parse_args()
+    if args.quick:
+        args.postures, args.seeds = ["schlesinger/three-finger-pinch"], 1
     if args.worker:
         _worker()
         return

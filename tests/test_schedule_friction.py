@@ -70,7 +70,10 @@ def test_friction_stops_a_joint_short_and_the_feed_forward_makes_up_for_it(hand,
                                                                           monkeypatch):
     import cyjplan.schedule.compiler as compiler
 
-    compensated = compile_schedule(hand, flexion)
+    # the take-up's maths, on the compiler's first pass (compile_schedule returns it only
+    # when the gate accepts it)
+    compensated = compiler._compile(hand, flexion.check(hand), hand.actuation,
+                                    compiler.TRACKING_TOLERANCE, True, True, "async")
     plain_targets = compiler.actuator_targets
     monkeypatch.setattr(compiler, "actuator_targets",
                         lambda act, q, tolerance, assist, *_: plain_targets(

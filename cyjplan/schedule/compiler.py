@@ -76,6 +76,7 @@ from .records import InitialState, PhaseWindow, Timing
 from .sma_control import DutyPlan, hold_temperature
 from .targets import ASSIST_MIN_RISE, EXTENSOR_LEAD, EXTENSOR_MARGIN, Targets, actuator_targets
 from .timing import Timeline, Timer
+from .validator import validate_schedule
 
 __all__ = ["ASSIST_MIN_RISE", "CLOCK_CLEARANCE", "EXTENSOR_LEAD", "EXTENSOR_MARGIN",
            "MAX_JOINT_STEP", "TIMINGS", "TRACKING_TOLERANCE", "UNREACHABLE_ANGLE",
@@ -212,13 +213,13 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
-             check_collisions: bool, timing: str) -> Schedule:
+             check_collisions: bool, timing: str, feed_forward: bool = True) -> Schedule:
     """The steps of :func:`compile_schedule` (module docstring)."""
     path = path_points(tr)
     clocks = digit_clocks(act)
     labels = path.labels(tr)  # of the points after the first (the ready copy)
-    targets = actuator_targets(act, path.q, tolerance, extensor_assist,
-                               feed_forward_weights((labels[0], *labels)))
+    weights = feed_forward_weights((labels[0], *labels)) if feed_forward else False
+    targets = actuator_targets(act, path.q, tolerance, extensor_assist, weights)
     check_reachable(hand, act, path.q, targets.needed)
     blocks = phase_blocks(tr, path, targets.X)
     ends = sorted({b.last for b in blocks if not b.static} | {path.n - 1})
@@ -267,7 +268,9 @@ def compile_schedule(
         actuation: The actuation model (default: built from ``hand``).
 
     Returns:
-        The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios.
+        The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios. When
+        the flexors' friction take-up makes it break a rule of :func:`validate_schedule`
+        (self-collision, antagonists), it is compiled again without the take-up.
 
     Raises:
         InvalidInput: A trajectory that does not fit the hand, or a bad option.
@@ -282,5 +285,8 @@ def compile_schedule(
     if timing not in TIMINGS:
         raise InvalidInput(f"timing must be one of {TIMINGS}, got {timing!r}")
     act = actuation or hand.actuation
-    return _compile(hand, tr, act, float(tracking_tolerance), extensor_assist,
-                    check_collisions, timing)
+    options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing)
+    schedule = _compile(*options)
+    if validate_schedule(hand, schedule, actuation=act):  # the friction take-up made it unsafe
+        schedule = _compile(*options, feed_forward=False)
+    return schedule
