@@ -35,7 +35,11 @@ def test_each_object_loads_through_from_mesh_closed_centred_at_its_real_size(nam
     # The committed file is already in the object frame: centred on its centre of mass.
     raw = trimesh.load(entry.mesh_path, force="mesh")
     assert np.linalg.norm(raw.center_mass) < 1e-5
-    np.testing.assert_allclose(obj.extents, entry.size, atol=5e-4)
+    np.testing.assert_allclose(raw.extents, entry.size, atol=5e-4)  # the file's frame
+    if entry.up == "+z":
+        np.testing.assert_allclose(obj.extents, entry.size, atol=5e-4)
+    else:  # turned onto its resting pose: the same solid
+        assert obj.volume == pytest.approx(raw.volume, rel=1e-6)
     # A hand this size grasps it: 40-120 mm across (its middle extent: the span a grasp
     # closes on), nothing longer than 250 mm, 10-600 g.
     across = sorted(entry.size)[1]
@@ -45,6 +49,15 @@ def test_each_object_loads_through_from_mesh_closed_centred_at_its_real_size(nam
     density = entry.mass / obj.volume
     assert 50.0 <= density <= 3000.0, f"{name}: {density:.0f} kg/m3"
     assert 0.2 <= entry.friction <= 1.2
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_object_rests_on_the_table_as_loaded(name):
+    """No object topples before the hand comes (the simulator reports that as a failure)."""
+    from cyjplan.objects import is_round, stands
+
+    mesh = load_real(name).mesh
+    assert stands(mesh) or is_round(mesh), f"{name} would topple; give it up = \"auto\""
 
 
 @pytest.mark.parametrize("name", NAMES)

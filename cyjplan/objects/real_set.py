@@ -15,6 +15,7 @@ by ``python -m cyjplan.objects.real_build SRC_DIR``; :func:`load_real` reads one
 from __future__ import annotations
 
 import tomllib
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache, lru_cache
@@ -22,7 +23,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from ..exceptions import MeshError, ModelError, UnknownName
+from ..exceptions import MeshError, MeshWarning, ModelError, UnknownName
 from .catalog import objects_dir
 from .grasp_object import GraspObject
 from .mesh_import import from_mesh
@@ -51,6 +52,8 @@ class RealObject:
         repair: How the source mesh was made closed (one of :data:`REPAIRS`).
         repair_reason: Why.
         postures: The natural postures' ids (:func:`cyjplan.taxonomy.posture`).
+        up: ``from_mesh``'s ``up`` on load: ``"+z"`` (the file stands as it is) or
+            ``"auto"`` (it would topple: turned onto its most probable resting pose).
     """
 
     name: str
@@ -65,6 +68,7 @@ class RealObject:
     repair: str
     repair_reason: str
     postures: tuple[str, ...]
+    up: str = "+z"
 
     @property
     def mesh_path(self) -> Path:
@@ -101,7 +105,15 @@ def _entry(name: str, table: Mapping[str, Any]) -> RealObject:
         mass=float(table["mass_g"]) / 1000.0, friction=float(table["friction"]),
         repair=str(table["repair"]), repair_reason=str(table["repair_reason"]),
         postures=tuple(str(p) for p in table["postures"]),
+        up=_up(name, table.get("up", "+z")),
     )
+
+
+def _up(name: str, value: Any) -> str:
+    if value not in ("+z", "auto"):
+        raise ModelError(f"objects/real/catalog.toml: [{name}] up {value!r} is not one of +z, "
+                         "auto")
+    return str(value)
 
 
 @lru_cache(maxsize=1)
@@ -151,4 +163,6 @@ def load_real(name: str) -> GraspObject:
     if not entry.mesh_path.is_file():
         raise MeshError(entry.mesh_path, "real-set mesh missing; run `python -m "
                                          "cyjplan.objects.real_build SRC_DIR`")
-    return from_mesh(entry.mesh_path, entry.mass, entry.friction, name=name)
+    with warnings.catch_warnings():  # the turn is the catalogue's choice, not news
+        warnings.simplefilter("ignore", MeshWarning)
+        return from_mesh(entry.mesh_path, entry.mass, entry.friction, name=name, up=entry.up)
