@@ -153,7 +153,9 @@ def test_a_mesh_that_does_not_rest_where_planned_is_reported(hand, objects):
     assert turned.failure.startswith("not at rest where planned"), turned.failure
     scene = build_scene(hand, objects["turned"], settings)
     data = scene.new_data(hand.neutral(), away)
-    scene.model.opt.noslip_iterations = 0  # as validate settles: nothing holds the object
+    # as validate settles (noslip runs then unless noslip_before_lift is False)
+    scene.model.opt.noslip_iterations = settings.noslip_iterations * \
+        settings.noslip_before_lift
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None)  # the settle again
     moved = pose_change(scene.object_pose, body_pose(data, scene.object_body))
     assert moved == pytest.approx(turned.settle_shift)

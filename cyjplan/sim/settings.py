@@ -35,11 +35,12 @@ class SimSettings:
         noslip_iterations: Iterations of MuJoCo's noslip post-solver (0: off). MuJoCo's soft
             contacts let an object held inside its friction cones creep under a steady load
             (a few mm/s: the 40 mm ball slid out of its three-finger pinch in 4 s); the
-            noslip pass removes that creep, as Coulomb friction has none. It runs from the
-            lift on (the hand carries the object), where it is three quarters of a step's
-            time.
+            noslip pass removes that creep, as Coulomb friction has none (three quarters of a
+            step's time once the hand holds the object).
         noslip_before_lift: Run the noslip pass from the start (the settle, the approach,
-            the closing on the support) too.
+            the closing on the support), not only from the lift on. The default: from the
+            lift on only saves ~15 % of a validation, but it changed a verdict (the 40 mm
+            ball's precision-sphere grasp slipped in 4 of 6 directions; it holds with it).
         table: Whether to put a table under the object.
         settle_time: Time the object rests on the table before the schedule starts, in [s].
         hold_time: Time the lifted object is held (gravity down) before the test, in [s].
@@ -68,7 +69,7 @@ class SimSettings:
     impratio: float = 10.0
     solver_iterations: int = 50
     noslip_iterations: int = 10
-    noslip_before_lift: bool = False
+    noslip_before_lift: bool = True
     table: bool = True
     settle_time: float = 0.3
     hold_time: float = 1.0

@@ -11,8 +11,8 @@ The run (all on one simulated clock, the schedule's):
    the mount follows the trajectory's wrist path (the trajectory must be on the schedule's
    clock: the compiler's re-timed trajectory), including its lift;
 3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`
-   (MuJoCo's noslip pass, against the creep of soft contacts, runs from the lift on: before
-   it the support carries the object; :attr:`SimSettings.noslip_before_lift`);
+   (MuJoCo's noslip pass, against the creep of soft contacts, runs in every phase unless
+   :attr:`SimSettings.noslip_before_lift` is False);
 4. **test** (DexGraspNet's): from the held state, gravity is turned to each of the six
    directions :math:`\pm x, \pm y, \pm z` of the world (the object's initial frame) for
    :attr:`SimSettings.test_time`, the hand still; each direction starts from the same held
@@ -240,9 +240,8 @@ def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorde
 
     An object placed onto the hand is let go once the hand is under it (the end of the free
     phases). MuJoCo's noslip pass (:attr:`SimSettings.noslip_iterations`: three quarters of
-    a step's time once the hand holds the object) runs from the lift on, where the hand
-    carries the object's weight and soft contacts would let it creep; before, the support
-    carries it (unless :attr:`SimSettings.noslip_before_lift`).
+    a step's time once the hand holds the object) runs in every phase, or from the lift on
+    only with ``SimSettings(noslip_before_lift=False)``.
     """
     path = WristPath(plan.times, plan.wrist)
     end = max(float(plan.times[-1]), player.end)
