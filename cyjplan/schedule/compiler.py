@@ -213,12 +213,16 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
-             check_collisions: bool, timing: str, feed_forward: bool = True) -> Schedule:
-    """The steps of :func:`compile_schedule` (module docstring)."""
+             check_collisions: bool, timing: str, feed_forward: bool = True
+             ) -> tuple[Schedule, bool]:
+    """The steps of :func:`compile_schedule` (module docstring).
+
+    Returns the schedule and whether any flexor took up friction (the feed-forward changed it).
+    """
     path = path_points(tr)
     clocks = digit_clocks(act)
     labels = path.labels(tr)  # of the points after the first (the ready copy)
-    weights = feed_forward_weights((labels[0], *labels)) if feed_forward else False
+    weights = feed_forward_weights((labels[0], *labels)) if feed_forward else np.zeros(1)
     targets = actuator_targets(act, path.q, tolerance, extensor_assist, weights)
     check_reachable(hand, act, path.q, targets.needed)
     blocks = phase_blocks(tr, path, targets.X)
@@ -238,7 +242,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                     sma_pwm_period=act.pwm_period, initial=initial,
                     makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                     timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=_compiled_plan(hand, tr, path, clocks, timelines))
+                    plan=_compiled_plan(hand, tr, path, clocks, timelines)), bool(np.any(weights))
 
 
 def compile_schedule(
@@ -286,7 +290,7 @@ def compile_schedule(
         raise InvalidInput(f"timing must be one of {TIMINGS}, got {timing!r}")
     act = actuation or hand.actuation
     options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing)
-    schedule = _compile(*options)
-    if validate_schedule(hand, schedule, actuation=act):  # the friction take-up made it unsafe
-        schedule = _compile(*options, feed_forward=False)
+    schedule, took_up = _compile(*options)
+    if took_up and validate_schedule(hand, schedule, actuation=act):  # the take-up made it unsafe
+        schedule, _ = _compile(*options, feed_forward=False)
     return schedule
