@@ -28,11 +28,6 @@ from pathlib import Path
 
 import numpy as np
 
-MILK = Path("/work/dl/src/robosuite/models/assets/objects/meshes/milk.obj")
-MILK_MASS = 0.25  # [kg]; the file is in metres (44 x 44 x 160 mm; milk.xml scales it by 0.9)
-DUCK = Path("/work/dl/src/pybullet_data/duck_vhacd.obj")  # y up, scale 0.05 (duck_vhacd.urdf)
-DUCK_MASS = 0.05  # [kg]
-
 
 def _angle(R: np.ndarray) -> float:
     return math.degrees(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
@@ -43,6 +38,9 @@ def objects(folder: Path, only: list[str] | None) -> dict:
     import trimesh
 
     from cyjplan.objects import from_mesh, load
+    from cyjplan.objects.real_set import real_object
+
+    milk, duck = real_object("milk_carton"), real_object("rubber_duck")  # robosuite, pybullet
 
     bottle = load("bottle_550ml")
     rotated = bottle.mesh.copy()
@@ -54,9 +52,8 @@ def objects(folder: Path, only: list[str] | None) -> dict:
     offset.export(folder / "bottle_offset.obj")
     makers = {
         "bottle": lambda: bottle,
-        "milk": lambda: from_mesh(MILK, MILK_MASS, name="milk"),
-        "milk_0.9": lambda: from_mesh(MILK, MILK_MASS, scale=0.9, name="milk_0.9"),
-        "duck": lambda: from_mesh(DUCK, DUCK_MASS, scale=0.05, name="duck"),
+        "milk": lambda: from_mesh(milk.mesh_path, milk.mass, milk.friction, name="milk"),
+        "duck": lambda: from_mesh(duck.mesh_path, duck.mass, duck.friction, name="duck"),
         "bottle_rotated": lambda: from_mesh(folder / "bottle_rotated.obj", bottle.mass,
                                             bottle.friction),
         "bottle_offset": lambda: from_mesh(folder / "bottle_offset.obj", bottle.mass,
@@ -131,7 +128,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--posture", default="schlesinger/cylindrical")
     parser.add_argument("--only", nargs="*", help="These objects (default: bottle, milk, "
-                        "bottle_rotated, bottle_offset; also milk_0.9, duck).")
+                        "bottle_rotated, bottle_offset; also duck).")
     parser.add_argument("--posture-of", nargs="*", default=[], metavar="NAME=POSTURE",
                         help="Another posture for one object, e.g. duck=schlesinger/spherical.")
     args = parser.parse_args()

@@ -1,7 +1,5 @@
 """Whether an imported object stands on the table, and ``from_mesh(up="auto")``."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import trimesh
@@ -10,8 +8,6 @@ from test_mesh_import import _load  # from_mesh and the MeshWarning messages it 
 from cyjplan import objects
 from cyjplan.exceptions import InvalidInput
 from cyjplan.objects.stability import resting_pose, standing_margin
-
-DUCK = Path("/work/dl/src/pybullet_data/duck_vhacd.obj")
 
 
 def _turned(mesh, degrees, axis=(1.0, 0.0, 0.0)):
@@ -76,13 +72,16 @@ def test_a_standing_object_gives_no_warning_and_plus_z_stays_the_default(tmp_pat
     assert obj.extents[2] == pytest.approx(0.2, abs=1e-7)
 
 
-@pytest.mark.skipif(not DUCK.is_file(), reason="pybullet_data's duck is not on this machine")
-def test_the_y_up_duck_read_as_z_up_is_flagged_and_stands_with_up_y_or_auto():
-    duck, warned = _load(DUCK, 0.1, scale=0.05)
+def test_a_y_up_mesh_read_as_z_up_is_flagged_and_stands_with_up_y_or_auto(tmp_path):
+    """A cone exported y up (as pybullet's duck is): read z up it lies on its slant."""
+    cone = _turned(trimesh.creation.cone(radius=0.03, height=0.08, sections=32), -90.0)
+    path = tmp_path / "cone_y_up.stl"
+    cone.export(path)
+    _, warned = _load(path, 0.1)
     assert any("would not stand on the table" in w for w in warned)
     for up in ("+y", "auto"):
-        duck, warned = _load(DUCK, 0.1, scale=0.05, up=up)
-        assert standing_margin(duck.mesh) > 0.0
+        turned, warned = _load(path, 0.1, up=up)
+        assert standing_margin(turned.mesh) > 0.0
         assert not any("would not stand on the table (" in w for w in warned)
 
 
