@@ -61,6 +61,7 @@ class _DevTools:
 
     def __init__(self, profile: Path, deadline: float):
         try:
+            from websockets.exceptions import InvalidHandshake
             from websockets.sync.client import connect
         except ImportError as e:  # installed with viser
             raise MissingExtra("viz", "screenshots of the viewer") from e
@@ -74,8 +75,14 @@ class _DevTools:
                 pages = [t for t in json.load(r) if t.get("type") == "page"]
             return pages[0]["webSocketDebuggerUrl"] if pages else None
 
-        self.socket = connect(_until(page, deadline, "the page"), max_size=None,
-                              open_timeout=30)
+        def opened() -> Any:
+            try:
+                return connect(_until(page, deadline, "the page"), max_size=None,
+                               open_timeout=30)
+            except (OSError, InvalidHandshake):  # a page still starting refuses the upgrade
+                return None
+
+        self.socket = _until(opened, deadline, "the page's DevTools connection")
         self.count = 0
 
     def call(self, method: str, **params: Any) -> dict[str, Any]:
@@ -112,7 +119,9 @@ def screenshot(address: str, path: str | Path, size: tuple[int, int] = (1280, 80
         raise RenderError("a screenshot needs Chromium: apt-get install -y chromium")
     path = Path(path).resolve()
     deadline = time.monotonic() + timeout
-    with tempfile.TemporaryDirectory(prefix="cyjplan-chromium-") as folder:
+    # Chromium's helper processes may still write to the profile as it is removed
+    with tempfile.TemporaryDirectory(prefix="cyjplan-chromium-",
+                                     ignore_cleanup_errors=True) as folder:
         profile = Path(folder)
         command = [executable, *FLAGS, f"--user-data-dir={profile}",
                    f"--window-size={size[0]},{size[1]}", address]
