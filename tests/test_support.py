@@ -1,5 +1,7 @@
 """What objects rest on: the planner, the motion and the MuJoCo scene share one support."""
 
+import math
+
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -7,9 +9,13 @@ import pytest
 
 import cyjplan
 from cyjplan.grasp.contact_geometry import HandObjectDistances
-from cyjplan.grasp.support import STAND_RADIUS, TABLE_CLEARANCE, support_of
+from cyjplan.grasp.support import STAND_RADIUS, STUD_RADIUS, TABLE_CLEARANCE, support_of
 from cyjplan.objects import load
+from cyjplan.objects.real_set import load_real
 from cyjplan.sim import build_scene
+from cyjplan.sim.gravity_test import pose_change
+from cyjplan.sim.settings import SimSettings
+from cyjplan.sim.support_geoms import stud_geometry
 from cyjplan.sim.scene import body_pose, release
 from cyjplan.taxonomy import posture
 
@@ -86,8 +92,34 @@ def test_scene_builds_the_planners_support(hand):
     mujoco.mj_step(scene.model, data, 500)  # 1 s or so: it rests on the post
     assert abs(body_pose(data, scene.object_body)[2, 3] - z0) < 1e-3
     marble = build_scene(hand, load("marble_15mm"))
-    assert all(marble.model.geom(f"table_stud_{k}").type[0] == mujoco.mjtGeom.mjGEOM_SPHERE
+    assert all(marble.model.geom(f"table_stud_{k}").type[0] == mujoco.mjtGeom.mjGEOM_CAPSULE
                for k in range(3))
+
+
+@pytest.mark.parametrize("obj", [load("tennis_ball"), load("marble_15mm"),
+                                 load_real("toy_ball")], ids=lambda o: o.name)
+def test_a_ball_rests_on_the_three_stud_tips_alone(hand, obj):
+    support = support_of(obj)
+    tip, top = stud_geometry(support)
+    R = float(np.linalg.norm(np.asarray(obj.mesh.vertices), axis=1).max())
+    # each tip's centre is a ball radius plus a stud radius from the ball's centre
+    assert np.hypot(support.radius, tip) == pytest.approx(math.hypot(support.top,
+                                                                     support.radius)
+                                                          + STUD_RADIUS)
+    assert top < -R  # the post's top is below the ball's lowest point
+    scene = build_scene(hand, obj, seed=0)
+    data = scene.new_data(hand.neutral(), _far_away())
+    start = body_pose(data, scene.object_body)
+    mujoco.mj_step(scene.model, data, 200)  # 0.6 s: the nest centres it (placement noise)
+    settled = body_pose(data, scene.object_body)
+    shift, turn = pose_change(start, settled)
+    assert shift < 1e-3 and turn < SimSettings().max_settle_shift[1]
+    mujoco.mj_step(scene.model, data, 200)  # then it stays
+    shift, turn = pose_change(settled, body_pose(data, scene.object_body))
+    assert shift < 1e-5 and turn < math.radians(0.01)
+    touching = {scene.model.geom(int(g)).name for c in data.contact[:data.ncon]
+                for g in c.geom if int(g) not in scene.object_geoms}
+    assert touching == {f"table_stud_{k}" for k in range(3)}
 
 
 def test_an_object_put_on_the_hand_is_held_until_released(hand):

@@ -44,6 +44,9 @@ STAND_RADIUS = (0.003, 0.012)
 STAND_HEIGHT = 0.3
 #: Radius of the studs a round object sits on [m].
 STUD_RADIUS = 0.0015
+#: A ball: every vertex within this fraction of the largest vertex radius of it, and as wide
+#: every way to this fraction.
+ROUNDNESS = 0.02
 #: An object that tips over at a smaller tilt than this stands in a holder [rad].
 MIN_TIP_ANGLE = np.radians(7.0)
 #: Holder: height (at most this fraction of the object's height) [m], gap, wall [m].
@@ -93,8 +96,8 @@ def _is_round(obj: GraspObject) -> bool:
     vertices = np.asarray(obj.mesh.vertices)
     radius = np.linalg.norm(vertices, axis=1)
     extents = np.asarray(obj.extents)
-    return bool(len(vertices) >= 24 and np.ptp(extents) < 0.02 * extents.max()
-                and np.ptp(radius) < 0.02 * radius.max())
+    return bool(len(vertices) >= 24 and np.ptp(extents) < ROUNDNESS * extents.max()
+                and np.ptp(radius) < ROUNDNESS * radius.max())
 
 
 def support_of(obj: GraspObject, posture: Posture | None = None) -> Support:

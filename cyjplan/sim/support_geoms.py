@@ -1,7 +1,8 @@
 """What the object of a validation scene rests on, as world geoms named ``table*``.
 
 The planner's support (:func:`cyjplan.grasp.support.support_of`): a table (a box whose top is
-the object's lowest point), a post (with three studs for a ball), a pen cup (smooth walls,
+the object's lowest point), a post (with three round-tipped studs for a ball, which it
+rests on alone: :func:`stud_geometry`), a pen cup (smooth walls,
 friction :data:`HOLDER_FRICTION`, whatever the object's), or nothing for an object put on the
 palm (:func:`cyjplan.sim.object_body.add_object_hold`). Under every one of them, and under
 nothing, lies the **floor** (:func:`add_floor`, the world geom ``floor``,
@@ -18,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..grasp.support import HOLDER_WALL, STAND_HEIGHT, STUD_RADIUS, Support
+from ..grasp.support import HOLDER_WALL, ROUNDNESS, STAND_HEIGHT, STUD_RADIUS, Support
 
 TABLE_SIZE = (0.6, 0.6, 0.02)
 """Table box size (x, y, thickness) in [m]."""
@@ -107,16 +108,41 @@ def _add_post(spec: Any, support: Support, friction: list[float]) -> None:
 
     top = support.top
     if support.studs:
-        # stud centres where a ball of the object's radius touches them
-        for k in range(3):
-            angle = 2 * math.pi * k / 3
-            spec.worldbody.add_geom(
-                name=f"table_stud_{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                size=[STUD_RADIUS, 0, 0], friction=friction, condim=3, rgba=COLOR,
-                pos=[support.radius * math.cos(angle), support.radius * math.sin(angle),
-                     top - STUD_RADIUS])
-        top -= STUD_RADIUS
+        top = _add_studs(spec, support, friction)
     half = 0.5 * STAND_HEIGHT
     spec.worldbody.add_geom(
         name="table", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[support.radius, half, 0],
         pos=[0.0, 0.0, top - half], friction=friction, condim=3, rgba=COLOR)
+
+
+def stud_geometry(support: Support) -> tuple[float, float]:
+    """Height of the studs' tip centres and of the post's top under them [m] (object frame).
+
+    The ball (radius :math:`R = \\sqrt{top^2 + r^2}`, ``support.top`` being the height at
+    which it meets a circle of the post's radius :math:`r`) touches each stud's round tip
+    (radius :math:`r_s`) where its centre is :math:`R + r_s` from the ball's:
+    :math:`z_c = -\\sqrt{(R + r_s)^2 - r^2}`. The post's top lies below the ball's lowest
+    point, by the roundness a ball may lack (:data:`ROUNDNESS`) and a stud's radius, so the
+    ball rests on the three tips only: a ball resting on the flat top besides the studs
+    rolls on its facets (a faceted 70 mm ball rolled 4 mm off its post in 0.3 s).
+    """
+    r, rs = support.radius, STUD_RADIUS
+    R = math.hypot(support.top, r)
+    tip = -math.sqrt((R + rs) ** 2 - r * r)
+    return tip, min(tip, -R * (1.0 + ROUNDNESS) - rs)
+
+
+def _add_studs(spec: Any, support: Support, friction: list[float]) -> float:
+    """Three pins with round tips on the post's rim (a ball's support); the post's top [m]."""
+    import mujoco
+
+    tip, top = stud_geometry(support)
+    half = 0.5 * (tip - top)
+    for k in range(3):
+        angle = 2 * math.pi * k / 3
+        spec.worldbody.add_geom(
+            name=f"table_stud_{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[STUD_RADIUS, max(half, 1e-6), 0], friction=friction, condim=3, rgba=COLOR,
+            pos=[support.radius * math.cos(angle), support.radius * math.sin(angle),
+                 top + half])
+    return top
