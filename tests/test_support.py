@@ -14,9 +14,9 @@ from cyjplan.objects import load
 from cyjplan.objects.real_set import load_real
 from cyjplan.sim import build_scene
 from cyjplan.sim.gravity_test import pose_change
+from cyjplan.sim.scene import body_pose, release
 from cyjplan.sim.settings import SimSettings
 from cyjplan.sim.support_geoms import stud_geometry
-from cyjplan.sim.scene import body_pose, release
 from cyjplan.taxonomy import posture
 
 

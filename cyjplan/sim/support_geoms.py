@@ -116,12 +116,12 @@ def _add_post(spec: Any, support: Support, friction: list[float]) -> None:
 
 
 def stud_geometry(support: Support) -> tuple[float, float]:
-    """Height of the studs' tip centres and of the post's top under them [m] (object frame).
+    r"""Height of the studs' tip centres and of the post's top under them [m] (object frame).
 
-    The ball (radius :math:`R = \\sqrt{top^2 + r^2}`, ``support.top`` being the height at
+    The ball (radius :math:`R = \sqrt{top^2 + r^2}`, ``support.top`` being the height at
     which it meets a circle of the post's radius :math:`r`) touches each stud's round tip
     (radius :math:`r_s`) where its centre is :math:`R + r_s` from the ball's:
-    :math:`z_c = -\\sqrt{(R + r_s)^2 - r^2}`. The post's top lies below the ball's lowest
+    :math:`z_c = -\sqrt{(R + r_s)^2 - r^2}`. The post's top lies below the ball's lowest
     point, by the roundness a ball may lack (:data:`ROUNDNESS`) and a stud's radius, so the
     ball rests on the three tips only: a ball resting on the flat top besides the studs
     rolls on its facets (a faceted 70 mm ball rolled 4 mm off its post in 0.3 s).
