@@ -75,6 +75,7 @@ class Recorder:
         self.peak_height = -math.inf  # the object's highest position [m] (world z)
         self.dropped = False  # the object lay on the floor after the hold
         self.settled = (0.0, 0.0)  # its move in the settle [m], [rad]
+        self.pushed = (0.0, 0.0)  # its move from the settle's end to the lift's start
 
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""

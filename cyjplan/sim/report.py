@@ -12,6 +12,9 @@ from typing import Any
 
 import numpy as np
 
+OFF_PLAN = math.radians(10.0)
+"""A joint this far [rad] from its plan at the end of the closing is named in a failure."""
+
 
 @dataclass(frozen=True)
 class DirectionResult:
@@ -72,6 +75,10 @@ class SimReport:
             dropped it or knocked it off its support.
         settle_shift: How far the object moved while it settled on its support before the
             schedule started, from where the plan put it: (translation [m], rotation [rad]).
+        pushed: How far the object moved on its support from its settled pose until the
+            lift started, (translation [m], rotation [rad]): a grasp holds the object where
+            it stands, so a move here is the closing or the squeeze pushing it (contacts whose
+            forces do not balance); zero for an object put on the hand.
     """
 
     object: str
@@ -98,6 +105,7 @@ class SimReport:
     failure: str = ""
     dropped: bool = False
     settle_shift: tuple[float, float] = (0.0, 0.0)
+    pushed: tuple[float, float] = (0.0, 0.0)
     extra: Mapping[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -171,7 +179,9 @@ def direction_name(direction: Sequence[float]) -> str:
 
 def failure_reason(lifted: bool, lift_height: float, risen: float, min_lift: float,
                    support: str, slipped: Sequence[DirectionResult],
-                   dropped: bool = False, unsettled: tuple[float, float] | None = None) -> str:
+                   dropped: bool = False, unsettled: tuple[float, float] | None = None,
+                   pushed: tuple[float, float] | None = None,
+                   off_plan: tuple[str, float] | None = None) -> str:
     """Why a run failed, in words (``""`` when it did not).
 
     Args:
@@ -185,8 +195,20 @@ def failure_reason(lifted: bool, lift_height: float, risen: float, min_lift: flo
         unsettled: How far (translation [m], rotation [rad]) the object moved while it
             settled, when more than allowed: the plan was for a pose it does not rest in
             (said first).
+        pushed: How far (translation [m], rotation [rad]) the hand pushed the object on its
+            support before the lift, when more than allowed (said last).
+        off_plan: The joint furthest from its plan at the end of the closing and by how much
+            [rad], when more than :data:`OFF_PLAN` (said after the cause: the digit did not
+            get where the grasp needs it).
     """
     cause = _failure(lifted, lift_height, risen, min_lift, support, slipped, dropped)
+    if cause and off_plan is not None and off_plan[1] > OFF_PLAN:
+        cause += (f", with {off_plan[0]} {math.degrees(off_plan[1]):.0f} deg off its plan at "
+                  "the end of the closing")
+    if cause and pushed is not None:
+        shift, turn = pushed
+        cause += (f", after the closing pushed it {shift * 1e3:.0f} mm, "
+                  f"{math.degrees(turn):.0f} deg on the {support} before the lift")
     if cause and unsettled is not None:
         shift, turn = unsettled
         return (f"not at rest where planned (it moved {shift * 1e3:.0f} mm, "

@@ -52,7 +52,9 @@ class SimSettings:
             where the plan put it (translation [m], rotation [rad]), that is not reported as
             "not at rest where planned" (a mesh whose pose in its file is not a stable one
             on the table topples in the settle, and the plan is then for an object that is
-            not there).
+            not there); the same bound for the move of the object on its support from the
+            settle to the lift (``SimReport.pushed``: a failure then says the closing pushed
+            it).
         placement_noise: Standard deviations of the object's starting pose (translation [m],
             rotation [rad]): a real setup never places the object exactly; drawn from
             ``seed``.

@@ -9,7 +9,9 @@ The run (all on one simulated clock, the schedule's):
    stable one topples);
 2. **play**: the schedule's events drive the actuators (:mod:`cyjplan.sim.actuation`) while
    the mount follows the trajectory's wrist path (the trajectory must be on the schedule's
-   clock: the compiler's re-timed trajectory), including its lift;
+   clock: the compiler's re-timed trajectory), including its lift (``SimReport.pushed``: how
+   far the object moved on its support before the lift; beyond
+   :attr:`SimSettings.max_settle_shift` a failure says so last);
 3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`
    (MuJoCo's noslip pass, against the creep of soft contacts, runs in every phase unless
    :attr:`SimSettings.noslip_before_lift` is False);
@@ -208,7 +210,7 @@ def validate(
     # 2. play, 3. hold
     recorder = Recorder(scene, plan, trace)
     recorder.settled = pose_change(scene.object_pose, rest)
-    t = _play_and_hold(scene, data, player, plan, recorder, frames, support)
+    t = _play_and_hold(scene, data, player, plan, recorder, frames, support, rest)
     height = lift_height(rest, body_pose(data, scene.object_body),
                          lift_point(hand, obj, posture, plan.wrist, plan.phases, rest))
     recorder.dropped = on_floor(scene.model, data, scene.object_body)
@@ -235,8 +237,11 @@ def _video(scene: Scene, path: str | Path) -> VideoFrames:
 
 
 def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorder: Recorder,
-                   frames: VideoFrames | None, support: Support) -> float:
+                   frames: VideoFrames | None, support: Support, rest: np.ndarray) -> float:
     """Play the schedule with the wrist on its path, then hold; returns the time reached [s].
+
+    ``recorder.pushed`` gets how far the object moved from ``rest`` (its settled pose, 4x4)
+    until the lift starts: the closing and the squeeze pushed it on its support.
 
     An object placed onto the hand is let go once the hand is under it (the end of the free
     phases). MuJoCo's noslip pass (:attr:`SimSettings.noslip_iterations`: three quarters of
@@ -253,6 +258,8 @@ def _play_and_hold(scene: Scene, data: Any, player: Player, plan: _Plan, recorde
                       recorder, frames)
         release(scene, data)
     t = run_until(scene, data, player, path, t, max(t, _lift_start(plan)), recorder, frames)
+    if support.kind != "hand":
+        recorder.pushed = pose_change(rest, body_pose(data, scene.object_body))
     scene.model.opt.noslip_iterations = settings.noslip_iterations
     return run_until(scene, data, player, path, t, end + settings.hold_time, recorder, frames)
 
@@ -261,6 +268,11 @@ def _lift_start(plan: _Plan) -> float:
     """When the plan's lift begins [s] (its end without a lift)."""
     lifting = [i for i, p in enumerate(plan.phases) if p.phase is Phase.LIFT]
     return float(plan.times[max(lifting[0] - 1, 0)]) if lifting else plan.end
+
+
+def _beyond(shift: tuple[float, float], limit: tuple[float, float]) -> bool:
+    """Whether a move (translation [m], rotation [rad]) exceeds ``limit`` in either."""
+    return shift[0] > limit[0] or shift[1] > limit[1]
 
 
 def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, posture: Any,
@@ -285,8 +297,8 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
     peaks = {names[i]: float(player.state.peak_temperature[i]) for i in player.sma_index}
     failed = [r for r in directions if r.required and not r.passed]
     settled = recorder.settled
-    unsettled = settled if (settled[0] > settings.max_settle_shift[0]
-                            or settled[1] > settings.max_settle_shift[1]) else None
+    unsettled = settled if _beyond(settled, settings.max_settle_shift) else None
+    pushed = recorder.pushed if _beyond(recorder.pushed, settings.max_settle_shift) else None
     wall = time.perf_counter() - started
     return SimReport(
         object=scene.obj.name,
@@ -312,9 +324,11 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
         real_time_factor=simulated / wall if wall > 0 else math.inf,
         seed=seed,
         failure=failure_reason(lifted, height, risen, settings.min_lift, support.kind, failed,
-                               recorder.dropped, unsettled),
+                               recorder.dropped, unsettled, pushed,
+                               max(joint_errors.items(), key=lambda item: item[1])),
         dropped=recorder.dropped,
         settle_shift=settled,
+        pushed=recorder.pushed,
         extra={"trace": {k: np.array(v) for k, v in recorder.trace.items()}}
         if recorder.trace is not None else {},
     )
