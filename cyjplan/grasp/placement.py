@@ -21,6 +21,13 @@ PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 ELONGATED = 1.6
 """An object whose longest extent is at least this many times the others is elongated."""
 
+WRAP_CROSSINGS = (-12.0, -30.0)
+"""Angles [deg] about the palm normal at which an elongated object's axis crosses the palm in
+a wrap's starts, in turn (the first is the nominal start). The steeper crossing, as a
+person's power grasp from the hypothenar to the index's base, brings the thumb round the
+object's side lower down: on a tall object whose support keeps the little finger up, the
+first crossing leaves the thumb on the top rim."""
+
 
 #: Handles of catalog objects (object frame). A user mesh passes its own to plan_grasp.
 HANDLES = {
@@ -70,7 +77,7 @@ def nominal_placement(
     fk = hand.fk(q)
     if posture.approach == "wrap":
         if shape == "elongated":
-            R = _rz(np.radians(-12.0)) @ _rx(-np.pi / 2)
+            R = _rz(np.radians(WRAP_CROSSINGS[0])) @ _rx(-np.pi / 2)
             center = np.array([0.070, -0.004, PALM_SURFACE - 0.5 * ex - 0.004])
         elif shape == "flat":
             R = np.eye(3)  # lying on its support, the palm comes down onto it
@@ -123,6 +130,21 @@ def nominal_placement(
         center = np.array([0.065, -0.004, PALM_SURFACE - 0.5 * height - 0.003])
         return pin.SE3(R, center), np.array([0.0, 0.0, -1.0])
     raise InvalidInput(f"unknown approach family {posture.approach!r}")
+
+
+def nominal_placements(
+    hand: Hand, obj: GraspObject, posture: Posture, q: np.ndarray, handle: Handle | None = None
+) -> tuple[tuple[pin.SE3, ...], np.ndarray | None]:
+    """The nominal starts a search takes in turn, and the approach direction (or None).
+
+    One start, :func:`nominal_placement`'s, but for the wrap of an elongated object: one per
+    :data:`WRAP_CROSSINGS` angle, at the same place (arguments as there).
+    """
+    pose, direction = nominal_placement(hand, obj, posture, q, handle)
+    if posture.approach != "wrap" or _shape_class(obj) != "elongated":
+        return (pose,), direction
+    return tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), pose.translation)
+                 for angle in WRAP_CROSSINGS), direction
 
 
 def perturbed(

@@ -28,7 +28,7 @@ from .contact_geometry import HandObjectDistances
 from .evaluation import Scene, grasp_problems, scene
 from .grasp import Grasp
 from .object_parts import convex_parts
-from .placement import HANDLES, Handle, nominal_placement, perturbed
+from .placement import HANDLES, Handle, nominal_placements, perturbed
 from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
 
@@ -49,7 +49,7 @@ class Context(NamedTuple):
     scene: Scene
     syntheses: tuple[GraspSynthesis, ...]
     q0: np.ndarray
-    nominal: pin.SE3
+    nominals: tuple[pin.SE3, ...]  # the starts taken in turn (the first is start 0)
     direction: np.ndarray | None
     spin: bool
     keys: tuple  # the objects the cache key names (kept alive, so ids stay theirs)
@@ -72,8 +72,8 @@ def context(hand: Hand, obj: GraspObject, posture: Posture,
     syntheses = tuple(GraspSynthesis(hand, parts, posture, v, support.parts())
                       for v in variants)
     q0 = hand.q_from_joints({k: v for k, v in posture.preshape.items() if k in hand.q_names})
-    nominal, direction = nominal_placement(hand, obj, posture, q0, handle)
-    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominal,
+    nominals, direction = nominal_placements(hand, obj, posture, q0, handle)
+    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominals,
                    direction, posture.approach != "hook", (hand, obj))
     _CONTEXTS[key] = made
     while len(_CONTEXTS) > _KEEP:
@@ -130,12 +130,18 @@ class Outcome(NamedTuple):
 
 def _attempts(ctx: Context, seed: int, count: int,
               deadline: Deadline) -> Iterator[tuple[int, SynthesisResult]]:
-    """Per start that does not dead-end: its index and the synthesis result."""
+    """Per start that does not dead-end: its index and the synthesis result.
+
+    Start ``i`` perturbs nominal ``i % len(ctx.nominals)``; the first of each is unperturbed.
+    """
     rng = np.random.default_rng(seed)
     first = ctx.syntheses[0]
+    turns = len(ctx.nominals)
     for index in range(count):
         deadline.check("grasp synthesis")
-        start = perturbed(ctx.nominal, ctx.scene.obj, rng, index, spin=ctx.spin)
+        nominal = ctx.nominals[index % turns]
+        start = perturbed(nominal, ctx.scene.obj, rng, 0 if index < turns else index,
+                          spin=ctx.spin)
         start = back_off(first.distances, ctx.q0, start, ctx.direction)
         try:
             result = ctx.syntheses[index % len(ctx.syntheses)].run(ctx.q0, start, deadline)
