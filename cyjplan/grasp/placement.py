@@ -21,7 +21,7 @@ PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 ELONGATED = 1.6
 """An object whose longest extent is at least this many times the others is elongated."""
 
-WRAP_CROSSINGS = (-12.0, -30.0)
+WRAP_CROSSINGS = (-12.0, -45.0)
 """Angles [deg] about the palm normal at which an elongated object's axis crosses the palm in
 a wrap's starts, in turn (the first is the nominal start). The steeper crossing, as a
 person's power grasp from the hypothenar to the index's base, brings the thumb round the
