@@ -12,6 +12,7 @@ every verdict, are the same as checking everything.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import NamedTuple
 
 import coal
@@ -25,7 +26,14 @@ from ..taxonomy import Posture
 from .contact_geometry import HandObjectDistances, ObjectPart
 from .contact_model import primitive_sets
 from .grasp import Contact, Grasp
-from .holding import DIRECTIONS, ContactSet, Statics, direction_masses, holding_allocation
+from .holding import (
+    DIRECTIONS,
+    ContactSet,
+    Statics,
+    direction_masses,
+    holding_allocation,
+    weakest_direction,
+)
 from .quality import GraspQuality, grasp_quality, gravity_wrench, resists_wrench
 from .support import Support
 from .verify import penetrations
@@ -148,9 +156,10 @@ def grasp_problems(grasp: Grasp, posture: Posture) -> list[Problem]:
                       grasp.support)
     out += _holding_problems(grasp.contacts, grasp.force_closure, grasp.resists_load, posture)
     if not grasp.feasible:
+        weakest = f"; {grasp.allocation.weakest}" if grasp.allocation.weakest else ""
         out.append(Problem(GraspFailure.ACTUATORS_TOO_WEAK,
                            f"hold {grasp.max_object_mass:.3f} kg, object "
-                           f"{grasp.allocation.mass:.3f} kg"))
+                           f"{grasp.allocation.mass:.3f} kg{weakest}"))
     return out
 
 
@@ -240,6 +249,9 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     resists = holds() if resists is None else resists
     allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
                                     directions, statics=statics, hopeless=hopeless)
+    if not allocation.all_feasible and contacts:
+        allocation = replace(allocation,
+                             weakest=weakest_direction(hand, statics, directions, masses))
     return Grasp(
         posture=posture.id, object=obj.name, q=_frozen(q),
         wrist=_frozen(pose.inverse().homogeneous),

@@ -60,6 +60,8 @@ class HoldingAllocation:
         tensions: (directions, 32) tensions [N] in ``hand.channels`` order (NaN where
             infeasible).
         utilization: Largest tension / limit over channels and feasible directions.
+        weakest: Where the grasp is weakest, in words (:func:`weakest_direction`; empty
+            when every direction holds, or not known: a grasp read from a file).
     """
 
     directions: tuple[tuple[float, float, float], ...]
@@ -67,6 +69,7 @@ class HoldingAllocation:
     feasible: tuple[bool, ...]
     tensions: np.ndarray
     utilization: float
+    weakest: str = ""
 
     @property
     def all_feasible(self) -> bool:
@@ -138,27 +141,62 @@ def direction_masses(
     if len(contacts.links) == 0:
         return [0.0] * len(directions)
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
     out = []
     for direction in directions:
-        # x = (lambda, t, stop reactions, m); maximise m
-        cost = np.zeros(k + n_t + n_s + 1)
-        cost[-1] = -1.0
-        A_eq = np.block([
-            [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
-            [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
-        ])
-        b_eq = np.concatenate([np.zeros(6), s.spring])
-        bounds = (
-            [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
-            + [(0.0, None)] * n_s + [(0.0, 50.0)]
-        )
-        result = linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+        result = _mass_program(hand, s, direction)
         if result.status == 0:
             out.append(float(result.x[-1]))
         else:  # 2: proven infeasible; anything else is not proven
             out.append(0.0 if result.status == 2 else math.nan)
     return out
+
+
+def _mass_program(hand: Hand, s: Statics, direction):
+    """The LP of :func:`direction_masses` for one direction, solved (scipy's result)."""
+    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    # x = (lambda, t, stop reactions, m); maximise m
+    cost = np.zeros(k + n_t + n_s + 1)
+    cost[-1] = -1.0
+    A_eq = np.block([
+        [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
+        [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
+    ])
+    b_eq = np.concatenate([np.zeros(6), s.spring])
+    bounds = (
+        [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
+        + [(0.0, None)] * n_s + [(0.0, 50.0)]
+    )
+    return linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+
+
+def _axis_name(direction) -> str:
+    d = np.asarray(direction, dtype=float)
+    i = int(np.argmax(np.abs(d)))
+    if abs(abs(d[i]) - 1.0) < 1e-9:
+        return f"{'+-'[int(d[i] < 0)]}{'xyz'[i]}"
+    return "(" + ", ".join(f"{v:+.2f}" for v in d) + ")"
+
+
+def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
+    """Where a grasp is weakest, in words: the gravity direction holding the least mass and
+    the channels at their tension limit when it holds the most it can there.
+
+    ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``). The channels
+    named are those of one optimum of that LP (others may share the load differently).
+    """
+    held = np.nan_to_num(np.asarray(masses, dtype=float), nan=np.inf)
+    i = int(np.argmin(held))
+    where = f"weakest with gravity along {_axis_name(directions[i])} (object frame)"
+    result = _mass_program(hand, statics, directions[i])
+    if result.status != 0:
+        return f"{where}: no tensions within limits balance the contacts and the springs"
+    k, n_t = statics.n_lambda, statics.n_tensions
+    tensions = result.x[k : k + n_t]
+    names = [channel.name for channel, t, top in zip(hand.channels, tensions, statics.t_max,
+                                                     strict=True) if t >= top * (1 - 1e-6)]
+    if not names:
+        return f"{where}: the contact forces, not a tension limit (friction cones, stops)"
+    return f"{where}: {', '.join(names)} at the tension limit"
 
 
 def max_object_mass(

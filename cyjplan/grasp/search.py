@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import time
 from collections import OrderedDict
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
 import numpy as np
@@ -128,19 +128,23 @@ class Outcome(NamedTuple):
     best: Grasp | None
 
 
-def _attempts(ctx: Context, seed: int, count: int,
-              deadline: Deadline) -> Iterator[tuple[int, SynthesisResult]]:
-    """Per start that does not dead-end: its index and the synthesis result.
+def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
+              stop: Callable[[int], bool] = lambda family: False,
+              ) -> Iterator[tuple[int, SynthesisResult]]:
+    """Per start of ``count`` that does not dead-end: its index and the synthesis result.
 
-    Start ``i`` perturbs nominal ``i % len(ctx.nominals)``; the first of each is unperturbed.
+    The starts perturb the nominals in turn, ``run`` starts each (start ``i`` the nominal
+    ``i // run``); the first of a run is its nominal itself. ``stop(nominal)`` is asked as
+    each run opens: True ends the search there.
     """
     rng = np.random.default_rng(seed)
     first = ctx.syntheses[0]
-    turns = len(ctx.nominals)
     for index in range(count):
         deadline.check("grasp synthesis")
-        nominal = ctx.nominals[index % turns]
-        start = perturbed(nominal, ctx.scene.obj, rng, 0 if index < turns else index,
+        family, opening = index // run, index % run == 0
+        if opening and stop(family):
+            return
+        start = perturbed(ctx.nominals[family], ctx.scene.obj, rng, 0 if opening else index,
                           spin=ctx.spin)
         start = back_off(first.distances, ctx.q0, start, ctx.direction)
         try:
@@ -154,10 +158,14 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
            stop_early: bool) -> Outcome:
     """Run ``count`` starts of ``seed``'s stream and check each (:mod:`.evaluation`).
 
+    ``count`` starts per nominal start (:attr:`Context.nominals`) with ``stop_early``, the
+    later nominals' only when the earlier gave no grasp that passes; else ``count`` in all,
+    shared among the nominals.
+
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
-    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`);
-    otherwise a start that lands next to a verified grasp (:func:`_near`) is not checked, as
+    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`),
+    or at the end of a nominal's run of starts that gave one that passes; otherwise a start that lands next to a verified grasp (:func:`_near`) is not checked, as
     the set would not keep it.
     """
     from .evaluation import evaluate
@@ -169,7 +177,13 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     best: Grasp | None = None
     bar: int | None = None
     verified: list[Grasp] = []
-    for index, result in _attempts(ctx, seed, count, deadline):
+
+    def passed(family: int) -> bool:  # a later nominal is a fallback: not needed now
+        return stop_early and family > 0 and bar == 0
+
+    run = count if stop_early else math.ceil(count / len(ctx.nominals))
+    total = count * len(ctx.nominals) if stop_early else count
+    for index, result in _attempts(ctx, seed, total, run, deadline, passed):
         deadline.check("grasp checks")
         if not stop_early and _near(result.object_pose, verified):
             continue
