@@ -1,8 +1,9 @@
 """A wrap of an elongated object keeps its contacts on the side, off the rims and end faces.
 
-The rule (:meth:`GraspSynthesis._tilts`) reads the object's surface normal under a pad: one
-tilted more than :data:`LATERAL_TILT` along the axis is on a rim, an end face or a roof, and
-its rate row slides the pad along the axis towards the side. Checked here on the real mesh
+The rule (:func:`cyjplan.grasp.lateral.tilted`, through ``GraspSynthesis._tilts``) reads the
+object's surface normal under a pad: one tilted more than ``LATERAL_TILT`` along the axis is
+on a rim, an end face or a roof, and its rate row slides the pad along the axis towards the
+side. Checked here on the real mesh
 normals of a cylinder and of a box, and on the row's sign; then end to end on the real set's
 can, whose thumb ended on the top rim before.
 """
@@ -12,9 +13,10 @@ import pinocchio as pin
 import pytest
 
 from cyjplan.grasp.contact_geometry import Proximity, rate_rows
+from cyjplan.grasp.lateral import LATERAL_TILT
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.grasp.placement import WRAP_CROSSINGS, nominal_placements
-from cyjplan.grasp.synthesis import LATERAL_TILT, GraspSynthesis, default_settings
+from cyjplan.grasp.synthesis import GraspSynthesis, default_settings
 from cyjplan.objects import GraspObject
 from cyjplan.objects.shapes import box, cylinder, sphere
 from cyjplan.taxonomy import posture

@@ -178,8 +178,10 @@ def _axis_name(direction) -> str:
 
 
 def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
-    """Where a grasp is weakest, in words: the gravity direction holding the least mass and
-    the channels at their tension limit when it holds the most it can there.
+    """Where a grasp is weakest, in words: direction and the channels at their limit.
+
+    The gravity direction holding the least mass, and the channels at their tension limit
+    when it holds the most it can there.
 
     ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``). The channels
     named are those of one optimum of that LP (others may share the load differently).

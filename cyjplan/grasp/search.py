@@ -165,8 +165,9 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
     first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`),
-    or at the end of a nominal's run of starts that gave one that passes; otherwise a start that lands next to a verified grasp (:func:`_near`) is not checked, as
-    the set would not keep it.
+    or at the end of a nominal's run of starts that gave one that passes; otherwise a start
+    that lands next to a verified grasp (:func:`_near`) is not checked, as the set would not
+    keep it.
     """
     from .evaluation import evaluate
 

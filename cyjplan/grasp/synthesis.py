@@ -24,7 +24,7 @@ thumb meets an end face, and the hand holds one end of it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -44,21 +44,12 @@ from .contact_geometry import (
     rate_rows,
     self_distance_rows,
 )
+from .lateral import LATERAL_WEIGHT, slide_rows, tilt_errors, tilted
 from .placement import ELONGATED
 from .support import TABLE_CLEARANCE
 
 AXIAL_WEIGHT = 0.3
 """Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
-
-LATERAL_WEIGHT = 1.0
-"""Weight of a wrap's side-surface rows (:attr:`SynthesisSettings.lateral_weight`)."""
-
-LATERAL_TILT = 0.3
-"""Largest axial component of the object normal under a wrap's pad (about 17 deg): more is a
-rim, an end face or a roof, where a squeeze pushes the object along its axis."""
-
-LATERAL_PULL = 5e-3
-"""Slide [m] asked per iteration of a pad whose normal is fully axial (less, in proportion)."""
 
 #: Least-squares rows of the synthesis objective: rows (each n = nv + 6), targets, weights.
 _Rows = tuple[list[np.ndarray], list[float], list[float]]
@@ -86,10 +77,9 @@ class SynthesisSettings:
         axial_weight: Weight of the row bringing an elongated object's centre, along its
             axis, midway between the outermost pads (errors in [m]): the hand then closes
             round its middle, not with the thumb on an end face.
-        lateral_weight: Weight of the rows sliding a wrap's pads, along an elongated object's
-            axis, off a rim or an end face onto its side (errors in [m]): a pad pressing
-            where the surface normal tilts more than :data:`LATERAL_TILT` along the axis
-            pushes the object along it, and friction on the side must carry that push.
+        lateral_weight: Weight of the rows sliding a wrap's pads and digit links, along an
+            elongated object's axis, off a rim or an end face onto its side (errors in [m],
+            :mod:`cyjplan.grasp.lateral`).
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
@@ -310,7 +300,8 @@ class GraspSynthesis:
             (*self._opposition_rows(), s.alignment_weight),
             (*self._across_rows(), s.across_weight),
             (*self._axial_rows(pose, pads), s.axial_weight),
-            (*self._lateral_rows(pose, pads + links), s.lateral_weight),
+            (*slide_rows(self.hand, self._tilts(pose, pads + links), s.contact_gain),
+             s.lateral_weight),
             (*self._palm_rows(links), 1.0),
         ):
             rows.extend(more)
@@ -349,33 +340,11 @@ class GraspSynthesis:
         row = np.concatenate([np.zeros(self._nv), axis, np.cross(centre, axis)])
         return [row], [-s.contact_gain * (float(axis @ centre) - middle)]
 
-    def _tilts(self, pose, pads: list[Proximity]) -> list[tuple[Proximity, float]]:
-        """Per pad or digit link within 1 cm on a rim or end face: it, and its normal's
-        excess axial tilt.
-
-        The :class:`Proximity` comes back with its normal replaced by the unit axis pointing
-        from that face towards the object's side (its rate row is then the shape's slide
-        along the axis, relative to the object). Wraps of elongated objects only; the palm
-        is left where it is (the wrist carries its load, not the tendons).
-        """
+    def _tilts(self, pose, shapes: list[Proximity]) -> list[tuple[Proximity, float]]:
+        """:func:`~cyjplan.grasp.lateral.tilted` for a wrap of an elongated object, else []."""
         if not (self.settings.lateral_weight > 0.0 and self._axis is not None):
             return []
-        axis = pose.rotation @ self._axis
-        out = []
-        for pad in pads:
-            tilt = float(axis @ pad.normal)
-            if pad.name != "palm" and pad.distance < 0.01 and abs(tilt) > LATERAL_TILT:
-                out.append((replace(pad, normal=-np.sign(tilt) * axis), abs(tilt) - LATERAL_TILT))
-        return out
-
-    def _lateral_rows(self, pose, pads: list[Proximity]):
-        """A wrap: pads and links on a rim or end face slide along the axis onto the side [m]."""
-        tilted = self._tilts(pose, pads)
-        if not tilted:
-            return [], []
-        rows = rate_rows(self.hand, [pad for pad, _ in tilted])
-        scale = self.settings.contact_gain * LATERAL_PULL / (1.0 - LATERAL_TILT)
-        return list(rows), [scale * excess for _, excess in tilted]
+        return tilted(pose.rotation @ self._axis, shapes)
 
     def _palm_rows(self, links: list[Proximity]):
         """Power grasps with a palm contact: the palm's distance to the object [m]."""
@@ -451,9 +420,8 @@ class GraspSynthesis:
             for p, local in zip(pads, self._pad_normals, strict=True)
         ]
         errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
-        # a pad tilted 0.15 past LATERAL_TILT (about 9 deg) counts as the tolerance
-        errors.extend(excess * self.settings.alignment_tolerance / 0.15
-                      for _, excess in self._tilts(pose, pads + links))
+        errors.extend(tilt_errors(self._tilts(pose, pads + links),
+                                  self.settings.alignment_tolerance))
         _, opposition = self._opposition_rows()
         if opposition:
             errors.append(float(np.linalg.norm(opposition)) / self.settings.contact_gain)
