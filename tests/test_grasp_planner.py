@@ -236,9 +236,9 @@ def test_plan_grasps_gives_many_distinct_verified_bottle_grasps(hand, tmp_path):
         assert np.array_equal(getattr(back, name), getattr(grasps, name)), name
 
 
-@pytest.mark.xfail(strict=True, reason="issue 18 asks >= 32 distinct verified grasps of 64 "
-                   "starts; the engine gives 30 today")
 def test_plan_grasps_reaches_32_distinct_bottle_grasps(hand):
+    """Issue 18's figure: >= 32 distinct verified grasps of 64 starts (30 before the wrap's
+    second crossing, :data:`cyjplan.grasp.placement.WRAP_CROSSINGS`)."""
     assert len(_bottle_set(hand)) >= 32
 
 

@@ -69,10 +69,13 @@ def plan_grasp(
         obj: A :class:`~cyjplan.objects.GraspObject` or a catalog name.
         posture: A :class:`~cyjplan.taxonomy.Posture` or its id.
         seed: Random seed of the perturbed starts (same seed, same grasp).
-        seeds: Number of starts tried (the first is the nominal one); the search stops at
-            the first grasp that satisfies the template and holds :data:`HOLD_MARGIN` times
-            the object's mass, else the best is kept (fewest problems, then the mass margin,
-            then epsilon).
+        seeds: Number of starts tried per nominal start (the first is the nominal one); the
+            search stops at the first grasp that satisfies the template and holds
+            :data:`HOLD_MARGIN` times the object's mass, else the best is kept (fewest
+            problems, then the mass margin, then epsilon). The wrap of an elongated object
+            has a second nominal, a steeper crossing of the palm
+            (:data:`~cyjplan.grasp.placement.WRAP_CROSSINGS`), whose starts run only when
+            the first's give no grasp that satisfies the template.
         settings: Numbers of the QP loop (default: the seeds take the posture's
             :func:`default_settings` in turn).
         handle: The bar to hook, for hook postures on a non-catalog object.
@@ -129,8 +132,9 @@ def plan_grasps(
 ) -> GraspSet:
     """Many grasps of ``obj`` in ``posture``: every one of ``n`` starts, verified.
 
-    The starts are those :func:`plan_grasp` tries with the same ``seed`` (start 0 nominal,
-    then the seeded perturbations), without its early stop. A start's grasp is kept when it
+    The starts are those :func:`plan_grasp` tries with the same ``seed`` and its default 16
+    seeds (start 0 nominal, then the seeded perturbations; a second nominal from start 16
+    on where there is one), without its early stop. A start's grasp is kept when it
     passes every check (:func:`problems` empty: penetration, self-collision, the support,
     contacts, force closure or load resistance, tendon feasibility) and its wrist differs from
     every earlier kept one's by more than :data:`DISTINCT_SHIFT` [m] or

@@ -1,7 +1,9 @@
 """The seed search behind :func:`plan_grasp` and :func:`plan_grasps`: one engine for both.
 
 A search runs starts ``0, 1, 2, ...`` of one seeded random stream (start 0 is the nominal
-placement, :func:`~cyjplan.grasp.placement.perturbed`): each is backed off along the approach,
+placement, :func:`~cyjplan.grasp.placement.perturbed`; a wrap of an elongated object has a
+second nominal, :func:`~cyjplan.grasp.placement.nominal_placements`, taken after the first's
+run of starts): each is backed off along the approach,
 pulled onto the object by the QP loop (:class:`~cyjplan.grasp.synthesis.GraspSynthesis`), then
 checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first). What is built per
 (hand, object, posture) - convex parts, distance models, the syntheses, the support, the
@@ -34,6 +36,7 @@ from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, defau
 
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
+NOMINAL_RUN = 16  # starts per nominal in plan_grasps (plan_grasp's default seeds)
 HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends plan_grasp's search
 #: Two grasps of a set differ by more than this wrist shift [m] ...
 DISTINCT_SHIFT = 5e-3
@@ -141,7 +144,8 @@ def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
     first = ctx.syntheses[0]
     for index in range(count):
         deadline.check("grasp synthesis")
-        family, opening = index // run, index % run == 0
+        family = min(index // run, len(ctx.nominals) - 1)
+        opening = index == family * run
         if opening and stop(family):
             return
         start = perturbed(ctx.nominals[family], ctx.scene.obj, rng, 0 if opening else index,
@@ -158,9 +162,10 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
            stop_early: bool) -> Outcome:
     """Run ``count`` starts of ``seed``'s stream and check each (:mod:`.evaluation`).
 
-    ``count`` starts per nominal start (:attr:`Context.nominals`) with ``stop_early``, the
+    With ``stop_early``, ``count`` starts per nominal start (:attr:`Context.nominals`), the
     later nominals' only when the earlier gave no grasp that passes; else ``count`` in all,
-    shared among the nominals.
+    :data:`NOMINAL_RUN` per nominal but the last, which takes the rest (so that start ``i``
+    is the same start as :func:`plan_grasp`'s ``i`` with its default 16 seeds).
 
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
@@ -182,7 +187,7 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     def passed(family: int) -> bool:  # a later nominal is a fallback: not needed now
         return stop_early and family > 0 and bar == 0
 
-    run = count if stop_early else math.ceil(count / len(ctx.nominals))
+    run = count if stop_early else NOMINAL_RUN
     total = count * len(ctx.nominals) if stop_early else count
     for index, result in _attempts(ctx, seed, total, run, deadline, passed):
         deadline.check("grasp checks")
