@@ -102,16 +102,30 @@ def test_the_slide_row_is_the_pads_axial_speed_relative_to_the_object(hand, can)
 
 def test_an_elongated_wrap_starts_at_each_crossing(hand, can):
     q0 = hand.q_from_joints({k: v for k, v in WRAP.preshape.items() if k in hand.q_names})
-    poses, direction = nominal_placements(hand, can, WRAP, q0)
+    poses, direction, across = nominal_placements(hand, can, WRAP, q0)
     assert len(poses) == len(WRAP_CROSSINGS)
     axes = [pose.rotation @ [0, 0, 1.0] for pose in poses]
     for axis, angle in zip(axes, WRAP_CROSSINGS, strict=True):
         assert axis[2] == pytest.approx(0.0, abs=1e-12)  # in the palm plane
         assert np.degrees(np.arctan2(-axis[0], axis[1])) == pytest.approx(angle)
     assert np.allclose(poses[0].translation, poses[1].translation)
-    ball = GraspObject("ball", sphere(0.07), mass=0.1)
-    assert len(nominal_placements(hand, ball, WRAP, q0)[0]) == 1
+    assert across == (True,) * len(WRAP_CROSSINGS)
     assert direction is not None
+
+
+def test_an_upright_round_object_gets_side_starts_only_in_a_cylinder_wrap(hand):
+    body = GraspObject("body", cylinder(0.08, 0.09), mass=0.3)  # round, not elongated
+    flat = GraspObject("flat", cylinder(0.09, 0.03), mass=0.1)
+    q0 = hand.q_from_joints({k: v for k, v in WRAP.preshape.items() if k in hand.q_names})
+    poses, _, across = nominal_placements(hand, body, WRAP, q0)
+    assert across == (False,) + (True,) * len(WRAP_CROSSINGS)
+    assert np.allclose(poses[0].rotation, np.eye(3))  # first from the top, as before
+    for pose in poses[1:]:  # then from the side: z across the palm, beside it
+        assert abs((pose.rotation @ [0, 0, 1.0])[2]) < 1e-12
+        assert pose.translation[2] == pytest.approx(-0.0125 - 0.04 - 0.004)
+    sphere_wrap = posture("schlesinger/spherical")
+    assert nominal_placements(hand, body, sphere_wrap, q0)[2] == (False,)
+    assert nominal_placements(hand, flat, WRAP, q0)[2] == (False,)
 
 
 @pytest.mark.slow

@@ -132,19 +132,41 @@ def nominal_placement(
     raise InvalidInput(f"unknown approach family {posture.approach!r}")
 
 
+def _cylinder_template(posture: Posture) -> bool:
+    """Whether a wrap template closes round a cylinder: its canonical object is elongated."""
+    from ..objects import load
+
+    return posture.approach == "wrap" and _shape_class(load(posture.object)) == "elongated"
+
+
 def nominal_placements(
     hand: Hand, obj: GraspObject, posture: Posture, q: np.ndarray, handle: Handle | None = None
-) -> tuple[tuple[pin.SE3, ...], np.ndarray | None]:
-    """The nominal starts a search takes in turn, and the approach direction (or None).
+) -> tuple[tuple[pin.SE3, ...], np.ndarray | None, tuple[bool, ...]]:
+    """The nominal starts a search takes in turn, the approach direction, their sideways.
 
-    One start, :func:`nominal_placement`'s, but for the wrap of an elongated object: one per
-    :data:`WRAP_CROSSINGS` angle, at the same place (arguments as there).
+    Returns the starts, the approach direction (or None) and, per start, whether the object
+    lies across the palm (its z axis in the palm plane).
+
+    One start, :func:`nominal_placement`'s (arguments as there), but for a wrap: an
+    elongated object gets one per :data:`WRAP_CROSSINGS` angle, at the same place; an upright
+    object that is not (a mug's body, as tall as half its width or more) in a template that
+    closes round a cylinder gets, after the top-down start, the same side starts, its z axis
+    across the palm.
     """
     pose, direction = nominal_placement(hand, obj, posture, q, handle)
-    if posture.approach != "wrap" or _shape_class(obj) != "elongated":
-        return (pose,), direction
-    return tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), pose.translation)
-                 for angle in WRAP_CROSSINGS), direction
+    shape = _shape_class(obj)
+    ex, ey, ez = obj.extents
+    across = shape == "elongated" or (
+        shape == "round" and ez >= 0.5 * max(ex, ey) and _cylinder_template(posture))
+    if posture.approach != "wrap" or not across:
+        return (pose,), direction, (False,)
+    centre = (pose.translation if shape == "elongated" else
+              np.array([0.070, -0.004, PALM_SURFACE - 0.5 * max(ex, ey) - 0.004]))
+    sides = tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), centre)
+                  for angle in WRAP_CROSSINGS)
+    if shape == "elongated":
+        return sides, direction, (True,) * len(sides)
+    return (pose, *sides), direction, (False,) + (True,) * len(sides)
 
 
 def perturbed(

@@ -36,6 +36,7 @@ from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, defau
 
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
+Z_AXIS = np.array([0.0, 0.0, 1.0])
 NOMINAL_RUN = 16  # starts per nominal in plan_grasps (plan_grasp's default seeds)
 HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends plan_grasp's search
 #: Two grasps of a set differ by more than this wrist shift [m] ...
@@ -53,6 +54,7 @@ class Context(NamedTuple):
     syntheses: tuple[GraspSynthesis, ...]
     q0: np.ndarray
     nominals: tuple[pin.SE3, ...]  # the starts taken in turn (the first is start 0)
+    across: tuple[bool, ...]  # per nominal: the object's z axis lies across the palm
     direction: np.ndarray | None
     spin: bool
     keys: tuple  # the objects the cache key names (kept alive, so ids stay theirs)
@@ -75,8 +77,8 @@ def context(hand: Hand, obj: GraspObject, posture: Posture,
     syntheses = tuple(GraspSynthesis(hand, parts, posture, v, support.parts())
                       for v in variants)
     q0 = hand.q_from_joints({k: v for k, v in posture.preshape.items() if k in hand.q_names})
-    nominals, direction = nominal_placements(hand, obj, posture, q0, handle)
-    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominals,
+    nominals, direction, across = nominal_placements(hand, obj, posture, q0, handle)
+    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominals, across,
                    direction, posture.approach != "hook", (hand, obj))
     _CONTEXTS[key] = made
     while len(_CONTEXTS) > _KEEP:
@@ -152,7 +154,8 @@ def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
                           spin=ctx.spin)
         start = back_off(first.distances, ctx.q0, start, ctx.direction)
         try:
-            result = ctx.syntheses[index % len(ctx.syntheses)].run(ctx.q0, start, deadline)
+            result = ctx.syntheses[index % len(ctx.syntheses)].run(
+                ctx.q0, start, deadline, Z_AXIS if ctx.across[family] else None)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
         yield index, result

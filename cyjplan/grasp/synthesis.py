@@ -208,18 +208,24 @@ class GraspSynthesis:
         points = np.vstack([np.asarray(part.shape.points()) for part in parts])
         extents = np.ptp(points, axis=0)
         longest = int(np.argmax(extents))
-        self._axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
+        self._long_axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
+        self._axis = self._long_axis
 
-    def run(self, q0: np.ndarray, object_pose: pin.SE3,
-            deadline: Deadline | None = None) -> SynthesisResult:
+    def run(self, q0: np.ndarray, object_pose: pin.SE3, deadline: Deadline | None = None,
+            axis: np.ndarray | None = None) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame.
+
+        ``axis``: the object's axis (object frame, unit) for a wrap's axial and side rows,
+        where the object lies across the palm; None: its longest extent if elongated, else
+        no such rows.
 
         Raises:
             PlanningTimeout: ``deadline`` passed (checked every iteration).
         """
         s = self.settings
         hand = self.hand
+        self._axis = self._long_axis if axis is None else np.asarray(axis, dtype=float)
         q = np.clip(q0, self.lower, self.upper)
         pose = pin.SE3(object_pose)
         converged = False
