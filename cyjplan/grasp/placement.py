@@ -21,6 +21,13 @@ PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 ELONGATED = 1.6
 """An object whose longest extent is at least this many times the others is elongated."""
 
+WRAP_CROSSINGS = (-12.0, -45.0)
+"""Angles [deg] about the palm normal at which an elongated object's axis crosses the palm in
+a wrap's starts, in turn (the first is the nominal start). The steeper crossing, as a
+person's power grasp from the hypothenar to the index's base, brings the thumb round the
+object's side lower down: on a tall object whose support keeps the little finger up, the
+first crossing leaves the thumb on the top rim."""
+
 
 #: Handles of catalog objects (object frame). A user mesh passes its own to plan_grasp.
 HANDLES = {
@@ -70,7 +77,7 @@ def nominal_placement(
     fk = hand.fk(q)
     if posture.approach == "wrap":
         if shape == "elongated":
-            R = _rz(np.radians(-12.0)) @ _rx(-np.pi / 2)
+            R = _rz(np.radians(WRAP_CROSSINGS[0])) @ _rx(-np.pi / 2)
             center = np.array([0.070, -0.004, PALM_SURFACE - 0.5 * ex - 0.004])
         elif shape == "flat":
             R = np.eye(3)  # lying on its support, the palm comes down onto it
@@ -123,6 +130,43 @@ def nominal_placement(
         center = np.array([0.065, -0.004, PALM_SURFACE - 0.5 * height - 0.003])
         return pin.SE3(R, center), np.array([0.0, 0.0, -1.0])
     raise InvalidInput(f"unknown approach family {posture.approach!r}")
+
+
+def _cylinder_template(posture: Posture) -> bool:
+    """Whether a wrap template closes round a cylinder: its canonical object is elongated."""
+    from ..objects import load
+
+    return posture.approach == "wrap" and _shape_class(load(posture.object)) == "elongated"
+
+
+def nominal_placements(
+    hand: Hand, obj: GraspObject, posture: Posture, q: np.ndarray, handle: Handle | None = None
+) -> tuple[tuple[pin.SE3, ...], np.ndarray | None, tuple[bool, ...]]:
+    """The nominal starts a search takes in turn, the approach direction, their sideways.
+
+    Returns the starts, the approach direction (or None) and, per start, whether the object
+    lies across the palm (its z axis in the palm plane).
+
+    One start, :func:`nominal_placement`'s (arguments as there), but for a wrap: an
+    elongated object gets one per :data:`WRAP_CROSSINGS` angle, at the same place; an upright
+    object that is not (a mug's body, as tall as half its width or more) in a template that
+    closes round a cylinder gets, after the top-down start, the same side starts, its z axis
+    across the palm.
+    """
+    pose, direction = nominal_placement(hand, obj, posture, q, handle)
+    shape = _shape_class(obj)
+    ex, ey, ez = obj.extents
+    across = shape == "elongated" or (
+        shape == "round" and ez >= 0.5 * max(ex, ey) and _cylinder_template(posture))
+    if posture.approach != "wrap" or not across:
+        return (pose,), direction, (False,)
+    centre = (pose.translation if shape == "elongated" else
+              np.array([0.070, -0.004, PALM_SURFACE - 0.5 * max(ex, ey) - 0.004]))
+    sides = tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), centre)
+                  for angle in WRAP_CROSSINGS)
+    if shape == "elongated":
+        return sides, direction, (True,) * len(sides)
+    return (pose, *sides), direction, (False,) + (True,) * len(sides)
 
 
 def perturbed(

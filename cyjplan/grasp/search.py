@@ -1,7 +1,9 @@
 """The seed search behind :func:`plan_grasp` and :func:`plan_grasps`: one engine for both.
 
 A search runs starts ``0, 1, 2, ...`` of one seeded random stream (start 0 is the nominal
-placement, :func:`~cyjplan.grasp.placement.perturbed`): each is backed off along the approach,
+placement, :func:`~cyjplan.grasp.placement.perturbed`; a wrap of an elongated object has a
+second nominal, :func:`~cyjplan.grasp.placement.nominal_placements`, taken after the first's
+run of starts): each is backed off along the approach,
 pulled onto the object by the QP loop (:class:`~cyjplan.grasp.synthesis.GraspSynthesis`), then
 checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first). What is built per
 (hand, object, posture) - convex parts, distance models, the syntheses, the support, the
@@ -13,7 +15,7 @@ from __future__ import annotations
 import math
 import time
 from collections import OrderedDict
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
 import numpy as np
@@ -28,12 +30,14 @@ from .contact_geometry import HandObjectDistances
 from .evaluation import Scene, grasp_problems, scene
 from .grasp import Grasp
 from .object_parts import convex_parts
-from .placement import HANDLES, Handle, nominal_placement, perturbed
+from .placement import HANDLES, Handle, nominal_placements, perturbed
 from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
 
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
+Z_AXIS = np.array([0.0, 0.0, 1.0])
+NOMINAL_RUN = 16  # starts per nominal in plan_grasps (plan_grasp's default seeds)
 HOLD_MARGIN = 2.0  # a start that holds this many times the mass ends plan_grasp's search
 #: Two grasps of a set differ by more than this wrist shift [m] ...
 DISTINCT_SHIFT = 5e-3
@@ -49,7 +53,8 @@ class Context(NamedTuple):
     scene: Scene
     syntheses: tuple[GraspSynthesis, ...]
     q0: np.ndarray
-    nominal: pin.SE3
+    nominals: tuple[pin.SE3, ...]  # the starts taken in turn (the first is start 0)
+    across: tuple[bool, ...]  # per nominal: the object's z axis lies across the palm
     direction: np.ndarray | None
     spin: bool
     keys: tuple  # the objects the cache key names (kept alive, so ids stay theirs)
@@ -72,8 +77,8 @@ def context(hand: Hand, obj: GraspObject, posture: Posture,
     syntheses = tuple(GraspSynthesis(hand, parts, posture, v, support.parts())
                       for v in variants)
     q0 = hand.q_from_joints({k: v for k, v in posture.preshape.items() if k in hand.q_names})
-    nominal, direction = nominal_placement(hand, obj, posture, q0, handle)
-    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominal,
+    nominals, direction, across = nominal_placements(hand, obj, posture, q0, handle)
+    made = Context(scene(hand, obj, posture, parts, support), syntheses, q0, nominals, across,
                    direction, posture.approach != "hook", (hand, obj))
     _CONTEXTS[key] = made
     while len(_CONTEXTS) > _KEEP:
@@ -128,17 +133,29 @@ class Outcome(NamedTuple):
     best: Grasp | None
 
 
-def _attempts(ctx: Context, seed: int, count: int,
-              deadline: Deadline) -> Iterator[tuple[int, SynthesisResult]]:
-    """Per start that does not dead-end: its index and the synthesis result."""
+def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
+              stop: Callable[[int], bool] = lambda family: False,
+              ) -> Iterator[tuple[int, SynthesisResult]]:
+    """Per start of ``count`` that does not dead-end: its index and the synthesis result.
+
+    The starts perturb the nominals in turn, ``run`` starts each (start ``i`` the nominal
+    ``i // run``); the first of a run is its nominal itself. ``stop(nominal)`` is asked as
+    each run opens: True ends the search there.
+    """
     rng = np.random.default_rng(seed)
     first = ctx.syntheses[0]
     for index in range(count):
         deadline.check("grasp synthesis")
-        start = perturbed(ctx.nominal, ctx.scene.obj, rng, index, spin=ctx.spin)
+        family = min(index // run, len(ctx.nominals) - 1)
+        opening = index == family * run
+        if opening and stop(family):
+            return
+        start = perturbed(ctx.nominals[family], ctx.scene.obj, rng, 0 if opening else index,
+                          spin=ctx.spin)
         start = back_off(first.distances, ctx.q0, start, ctx.direction)
         try:
-            result = ctx.syntheses[index % len(ctx.syntheses)].run(ctx.q0, start, deadline)
+            result = ctx.syntheses[index % len(ctx.syntheses)].run(
+                ctx.q0, start, deadline, Z_AXIS if ctx.across[family] else None)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
         yield index, result
@@ -148,11 +165,17 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
            stop_early: bool) -> Outcome:
     """Run ``count`` starts of ``seed``'s stream and check each (:mod:`.evaluation`).
 
+    With ``stop_early``, ``count`` starts per nominal start (:attr:`Context.nominals`), the
+    later nominals' only when the earlier gave no grasp that passes; else ``count`` in all,
+    :data:`NOMINAL_RUN` per nominal but the last, which takes the rest (so that start ``i``
+    is the same start as :func:`plan_grasp`'s ``i`` with its default 16 seeds).
+
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
-    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`);
-    otherwise a start that lands next to a verified grasp (:func:`_near`) is not checked, as
-    the set would not keep it.
+    first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`),
+    or at the end of a nominal's run of starts that gave one that passes; otherwise a start
+    that lands next to a verified grasp (:func:`_near`) is not checked, as the set would not
+    keep it.
     """
     from .evaluation import evaluate
 
@@ -163,7 +186,13 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     best: Grasp | None = None
     bar: int | None = None
     verified: list[Grasp] = []
-    for index, result in _attempts(ctx, seed, count, deadline):
+
+    def passed(family: int) -> bool:  # a later nominal is a fallback: not needed now
+        return stop_early and family > 0 and bar == 0
+
+    run = count if stop_early else NOMINAL_RUN
+    total = count * len(ctx.nominals) if stop_early else count
+    for index, result in _attempts(ctx, seed, total, run, deadline, passed):
         deadline.check("grasp checks")
         if not stop_early and _near(result.object_pose, verified):
             continue

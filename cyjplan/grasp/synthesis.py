@@ -44,6 +44,7 @@ from .contact_geometry import (
     rate_rows,
     self_distance_rows,
 )
+from .lateral import LATERAL_WEIGHT, slide_rows, tilt_errors, tilted
 from .placement import ELONGATED
 from .support import TABLE_CLEARANCE
 
@@ -76,6 +77,9 @@ class SynthesisSettings:
         axial_weight: Weight of the row bringing an elongated object's centre, along its
             axis, midway between the outermost pads (errors in [m]): the hand then closes
             round its middle, not with the thumb on an end face.
+        lateral_weight: Weight of the rows sliding a wrap's pads and digit links, along an
+            elongated object's axis, off a rim or an end face onto its side (errors in [m],
+            :mod:`cyjplan.grasp.lateral`).
         damping_joint: Weight of the joint-step damping.
         damping_object: Weight of the object-step damping.
         tolerance: Converged when every pad is within this of the object [m].
@@ -99,6 +103,7 @@ class SynthesisSettings:
     lateral_hold: float = 2e-4
     across_weight: float = 0.0
     axial_weight: float = 0.0
+    lateral_weight: float = 0.0
     damping_joint: float = 1e-4
     damping_object: float = 1e-3
     tolerance: float = 7e-4
@@ -121,7 +126,7 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
             SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
         )
     if posture.approach == "wrap":
-        return (SynthesisSettings(axial_weight=AXIAL_WEIGHT),)
+        return (SynthesisSettings(axial_weight=AXIAL_WEIGHT, lateral_weight=LATERAL_WEIGHT),)
     return (SynthesisSettings(),)
 
 
@@ -203,18 +208,24 @@ class GraspSynthesis:
         points = np.vstack([np.asarray(part.shape.points()) for part in parts])
         extents = np.ptp(points, axis=0)
         longest = int(np.argmax(extents))
-        self._axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
+        self._long_axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
+        self._axis = self._long_axis
 
-    def run(self, q0: np.ndarray, object_pose: pin.SE3,
-            deadline: Deadline | None = None) -> SynthesisResult:
+    def run(self, q0: np.ndarray, object_pose: pin.SE3, deadline: Deadline | None = None,
+            axis: np.ndarray | None = None) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame.
+
+        ``axis``: the object's axis (object frame, unit) for a wrap's axial and side rows,
+        where the object lies across the palm; None: its longest extent if elongated, else
+        no such rows.
 
         Raises:
             PlanningTimeout: ``deadline`` passed (checked every iteration).
         """
         s = self.settings
         hand = self.hand
+        self._axis = self._long_axis if axis is None else np.asarray(axis, dtype=float)
         q = np.clip(q0, self.lower, self.upper)
         pose = pin.SE3(object_pose)
         converged = False
@@ -238,13 +249,13 @@ class GraspSynthesis:
                 residual < s.tolerance
                 and deepest > -s.penetration_slack - 1e-4
                 and clear
-                and self._misalignment(pads) < s.alignment_tolerance
+                and self._misalignment(pose, pads, links) < s.alignment_tolerance
             ):
                 converged = True
                 break
             step = self._step(q, pose, links, pads, below)
             dq, xi = step[: self._nv], step[self._nv :]
-            progress = residual + 2e-3 * self._misalignment(pads)
+            progress = residual + 2e-3 * self._misalignment(pose, pads, links)
             if progress < best - 5e-5:
                 best, since = progress, 0
             else:
@@ -295,6 +306,8 @@ class GraspSynthesis:
             (*self._opposition_rows(), s.alignment_weight),
             (*self._across_rows(), s.across_weight),
             (*self._axial_rows(pose, pads), s.axial_weight),
+            (*slide_rows(self.hand, self._tilts(pose, pads + links), s.contact_gain),
+             s.lateral_weight),
             (*self._palm_rows(links), 1.0),
         ):
             rows.extend(more)
@@ -332,6 +345,12 @@ class GraspSynthesis:
         middle = 0.5 * (min(along) + max(along))
         row = np.concatenate([np.zeros(self._nv), axis, np.cross(centre, axis)])
         return [row], [-s.contact_gain * (float(axis @ centre) - middle)]
+
+    def _tilts(self, pose, shapes: list[Proximity]) -> list[tuple[Proximity, float]]:
+        """:func:`~cyjplan.grasp.lateral.tilted` for a wrap of an elongated object, else []."""
+        if not (self.settings.lateral_weight > 0.0 and self._axis is not None):
+            return []
+        return tilted(pose.rotation @ self._axis, shapes)
 
     def _palm_rows(self, links: list[Proximity]):
         """Power grasps with a palm contact: the palm's distance to the object [m]."""
@@ -399,7 +418,7 @@ class GraspSynthesis:
         ])
         return Bounds(lower, upper)
 
-    def _misalignment(self, pads: list[Proximity]) -> float:
+    def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
         hand = self.hand
         normals = [
@@ -407,6 +426,8 @@ class GraspSynthesis:
             for p, local in zip(pads, self._pad_normals, strict=True)
         ]
         errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
+        errors.extend(tilt_errors(self._tilts(pose, pads + links),
+                                  self.settings.alignment_tolerance))
         _, opposition = self._opposition_rows()
         if opposition:
             errors.append(float(np.linalg.norm(opposition)) / self.settings.contact_gain)
