@@ -23,18 +23,11 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import nnls
 
+from ..deadline import Deadline
 from ..exceptions import GraspNotFound, NoSolutionFound
 from ..grasp import Grasp
-from ..grasp.contact_geometry import (
-    HandObjectDistances,
-    point_jacobian,
-    self_distance_rows,
-)
-from ..grasp.object_parts import convex_parts
 from ..grasp.placement import HANDLES, nominal_placement
-from ..grasp.support import support_of
 from ..hand import Hand
-from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, converge
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
 from ..tendons.reach import (
@@ -43,6 +36,7 @@ from ..tendons.reach import (
     sma_coordinates,
     sma_pair_coordinates,
 )
+from .collision import MAX_JOINT_STEP, MotionChecker
 from .hook_entry import hook_entry
 from .phase import Phase, PhaseLabel
 from .plan import Plan
@@ -52,11 +46,8 @@ LIFT = 0.10  # [m]
 WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actuators
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
-MAX_JOINT_STEP = np.radians(1.0)  # [rad]
 SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
-CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
-CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
 
 
 MotionSamples = Plan
@@ -105,7 +96,8 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     return np.clip(out, lower, upper)
 
 
-def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
+def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
+                timeout: float | Deadline | None = None) -> Plan:
     """Plan the grasp's motion (see the module docstring).
 
     The approach is made along the posture family's direction (or that direction tilted by 30
@@ -123,21 +115,30 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp) -> Plan:
         hand: The hand.
         obj: The object (a catalog name or the :class:`~cyjplan.objects.GraspObject`).
         grasp: A grasp of it from :func:`cyjplan.plan_grasp`.
+        timeout: Wall-time bound [s] or a :class:`~cyjplan.deadline.Deadline` (None: none).
 
     Returns:
         The motion: the collision-checked samples with nominal times [s], the wrist in the
         object's initial frame, a :class:`~cyjplan.motion.PhaseLabel` each.
 
     Raises:
-        NoSolutionFound: No collision-free motion was found (the message says where).
+        NoSolutionFound: No collision-free motion was found (the message says where), or
+            the grasp itself collides (self-collision, the support, a contact overlapping by
+            more than 1 mm), checked before any approach is tried.
+        PlanningTimeout: Past ``timeout`` (stage ``"motion"``).
     """
+    deadline = Deadline.of(timeout)
     obj = load(obj) if isinstance(obj, str) else obj
     template = get_posture(grasp.posture)
     q_grasp = np.array(grasp.q)
     q_pre = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     wrist_grasp = pin.SE3(np.array(grasp.wrist))
     _, direction = nominal_placement(hand, obj, template, q_pre)
-    checker = _Checker(hand, obj, grasp)
+    checker = MotionChecker(hand, obj, grasp, deadline)
+    failure = checker.first_collision([(q_grasp, wrist_grasp, PhaseLabel(Phase.CLOSE), 0.0)])
+    if failure:
+        raise NoSolutionFound(f"{grasp.posture} on {obj.name}: the grasp itself collides "
+                              f"({failure.replace(' in phase close', '')})")
     if direction is None:
         approach, closing = _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp)
     else:
@@ -308,140 +309,9 @@ def _approach_directions(direction: np.ndarray, down: np.ndarray) -> list[np.nda
     return out
 
 
-class _Checker:
-    """Collision checks of samples against the object and the hand itself."""
-
-    def __init__(self, hand: Hand, obj: GraspObject, grasp: Grasp):
-        self.hand = hand
-        self.grasp = grasp
-        self.distances = HandObjectDistances(hand, convex_parts(obj))
-        parts = support_of(obj, get_posture(grasp.posture)).parts()
-        self.support = HandObjectDistances(hand, parts) if parts else None
-        self.touching = set(grasp.contact_links)
-
-    def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
-               fixed: np.ndarray | None = None):
-        """Open ``q`` until every link clears the object, its support and the others.
-
-        ``clearance`` [m] is the distance kept; the coordinates in the mask ``fixed`` stay.
-
-        Gradient steps on the link-object distances (the rows of the distance rates), the
-        wrist held, joints kept where the actuators hold them; returns the best configuration
-        reached.
-        """
-        hand = self.hand
-        q = q.copy()
-        lower, upper = reachable_bounds(hand)
-        for _ in range(40):
-            pin.computeJointJacobians(hand.model, hand.data, q)
-            rows, gaps = [], []
-            for wrist in wrists:
-                below = self.support.links(q, wrist.inverse()) if self.support else []
-                for link in [*self.distances.links(q, wrist.inverse()), *below]:
-                    if link.distance < clearance:
-                        J = point_jacobian(hand, link.joint, link.point_hand)
-                        rows.append(link.normal @ J)
-                        gaps.append(clearance + 1e-3 - link.distance)
-            for row, distance in self_distance_rows(self.distances, q, clearance):
-                rows.append(row)
-                gaps.append(clearance + 1e-3 - distance)
-            if not rows:
-                break
-            A, b = np.array(rows), np.array(gaps)
-            if fixed is not None:
-                A[:, fixed] = 0.0
-            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            q = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
-        return q
-
-    def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
-        """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
-        if self.support is None:
-            return wrist
-        low = min(p.distance for p in self.support.links(q, wrist.inverse()))
-        if low >= clearance:
-            return wrist
-        return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
-
-    def closing_path(self, q: np.ndarray, target: np.ndarray, wrist: pin.SE3):
-        """Waypoints from ``q`` to ``target`` [rad] by QP-IK with hard collision limits.
-
-        A posture task pulls towards ``target``; a :class:`~cyjplan.ik.CollisionLimit` keeps
-        every link off the object and off the others, so the digit stops where it touches;
-        the last waypoint is ``target`` itself (the grasp's contacts, within 0.5 mm).
-        """
-        configuration = Configuration(self.hand, q)
-        task = PostureTask(cost=1.0, gain=0.5)
-        task.set_target(target)
-        limit = CollisionLimit(self.hand, safety_distance=-5e-4, influence_distance=0.01)
-        object_pose = wrist.inverse()
-        for i, part in enumerate(self.distances.parts):
-            limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
-        for i, part in enumerate(self.support.parts if self.support is not None else ()):
-            limit.add_obstacle(f"support_{i}", part.shape, object_pose * part.placement)
-        # within what the actuators can hold; an SMA-only coordinate only between its start
-        # and its target (never onto its return spring's side)
-        bounds = ConfigurationLimit(self.hand)
-        bounds.lower, bounds.upper = reachable_bounds(self.hand)
-        sma = sma_coordinates(self.hand)
-        bounds.lower[sma] = np.minimum(q, target)[sma]
-        bounds.upper[sma] = np.maximum(q, target)[sma]
-        # stops at the target, where a step is under 1e-5 rad (blocked: the digit touches)
-        # or where the limits admit no step (as blocked)
-        closed = converge(
-            configuration, [task], 1.0, limits=[bounds, limit], max_steps=60,
-            tolerance=1e-5, norm_ord=np.inf, apply_small_step=False,
-            max_displacement=MAX_JOINT_STEP * 4, safety_break=False, record=True,
-            goal=lambda c: bool(np.max(np.abs(target - c.q)) < np.radians(0.5)),
-        )
-        return [*closed.path[1:], target]
-
-    def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
-        """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.
-
-        The smallest of: each link's distance to the object beyond what it may overlap
-        (:data:`CONTACT_OVERLAP` for the grasp's contact links, :data:`CLEARANCE` for the
-        others) and each link's distance to the support; negative where
-        :meth:`first_collision` fails the sample.
-        """
-        pose = wrist.inverse()
-        out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
-                                   -CLEARANCE) for link in self.distances.links(q, pose))
-        if self.support is not None:
-            out = min(out, min(p.distance - CLEARANCE for p in self.support.links(q, pose)))
-        return out
-
-    def first_collision(self, samples) -> str | None:
-        """Description of the first colliding sample, or None.
-
-        In ``squeeze`` and ``lift`` the commanded flexion goes past the contacts; the hand
-        itself stays at the grasp, so those samples are checked at the grasp configuration.
-        """
-        hand = self.hand
-        for q, wrist, phase, _ in samples:
-            physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
-            self_distance, pair = hand.min_self_distance(physical)
-            if self_distance < -1e-4:
-                return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
-            if self.support is not None:
-                low = min(self.support.links(physical, wrist.inverse()), key=lambda p: p.distance)
-                if low.distance < CLEARANCE - 1e-4:
-                    return (f"{low.name} hits what the object rests on "
-                            f"({low.distance * 1e3:.1f} mm) in phase {phase}")
-            if phase.phase is Phase.LIFT:
-                continue  # the object moves with the hand
-            for link in self.distances.links(physical, wrist.inverse()):
-                floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4
-                if link.distance < floor:
-                    return (
-                        f"{link.name} hits the object ({link.distance * 1e3:.1f} mm) "
-                        f"in phase {phase}"
-                    )
-        return None
-
-
 def plan_grasp_motion(
-    hand: Hand, obj: GraspObject | str, posture: str, attempts: int = 4
+    hand: Hand, obj: GraspObject | str, posture: str, attempts: int = 4,
+    timeout: float | Deadline | None = None,
 ) -> tuple[Grasp, Plan]:
     """Plan a grasp and its motion, trying grasp seeds until the motion is collision-free.
 
@@ -450,19 +320,23 @@ def plan_grasp_motion(
         obj: The object (catalog name or :class:`~cyjplan.objects.GraspObject`).
         posture: The posture id.
         attempts: Number of grasp seeds tried (0, 1, ...).
+        timeout: Wall-time bound [s] of the whole search or a
+            :class:`~cyjplan.deadline.Deadline` (None: none).
 
     Raises:
         NoSolutionFound: No seed gave a grasp with a collision-free motion (the reasons: a
             seed without a grasp counts as one that failed).
+        PlanningTimeout: Past ``timeout`` (its stage: grasp synthesis or motion).
     """
     from ..grasp import plan_grasp
 
+    deadline = Deadline.of(timeout)
     obj = load(obj) if isinstance(obj, str) else obj
     reasons = []
     for seed in range(attempts):
         try:
-            grasp = plan_grasp(hand, obj, posture, seed=seed)
-            return grasp, plan_motion(hand, obj, grasp)
+            grasp = plan_grasp(hand, obj, posture, seed=seed, timeout=deadline)
+            return grasp, plan_motion(hand, obj, grasp, timeout=deadline)
         except (NoSolutionFound, GraspNotFound) as failure:
             reasons.append(f"seed {seed}: {failure}")
     raise NoSolutionFound(f"no collision-free motion for {posture}: " + "; ".join(reasons))

@@ -1,0 +1,186 @@
+"""Collision checks of a grasp's motion: :class:`MotionChecker`.
+
+Samples are checked with the hand's coal capsules against the object's convex parts, against
+what the object rests on (:mod:`cyjplan.grasp.support`) and against each other. The links
+that touch the object at the grasp (its contact links, and any other link that meets the
+convex parts there: they hull the mesh the grasp was planned on, so a link a fraction of a
+millimetre off the mesh may overlap them) may touch it at any sample, overlapping at most
+:data:`CONTACT_OVERLAP`; every other link keeps :data:`CLEARANCE`; no link may touch the
+support. The checker also opens a configuration until it clears the object
+(:meth:`MotionChecker.opened`) and finds the closing path of digits that stop where they
+touch (:meth:`MotionChecker.closing_path`).
+
+Units: [m], [rad].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from ..deadline import Deadline
+from ..grasp import Grasp
+from ..grasp.contact_geometry import HandObjectDistances, point_jacobian, self_distance_rows
+from ..grasp.object_parts import convex_parts
+from ..grasp.support import support_of
+from ..hand import Hand
+from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask, converge
+from ..objects import GraspObject
+from ..taxonomy import posture as get_posture
+from ..tendons.reach import reachable_bounds, sma_coordinates
+from .phase import Phase
+
+CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
+CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
+MAX_JOINT_STEP = np.radians(1.0)  # [rad] between collision-checked samples
+
+
+class MotionChecker:
+    """Collision checks of a grasp's motion samples against the object and the hand itself.
+
+    Args:
+        hand: The hand.
+        obj: The object.
+        grasp: The grasp the motion ends in.
+        deadline: The motion's time bound; each check raises
+            :class:`~cyjplan.exceptions.PlanningTimeout` (stage ``"motion"``) once it is up.
+    """
+
+    def __init__(self, hand: Hand, obj: GraspObject, grasp: Grasp,
+                 deadline: Deadline | None = None):
+        self.hand = hand
+        self.grasp = grasp
+        self.deadline = deadline or Deadline()
+        self.distances = HandObjectDistances(hand, convex_parts(obj))
+        parts = support_of(obj, get_posture(grasp.posture)).parts()
+        self.support = HandObjectDistances(hand, parts) if parts else None
+        # the links the grasp touches with, and any other link that meets the object's
+        # convex parts at the grasp itself (the parts hull the mesh the grasp was made on):
+        # each may touch along the way, up to the overlap it has at the grasp
+        at_grasp = self.distances.links(np.array(grasp.q), pin.SE3(np.array(grasp.wrist)).inverse())
+        self.touching = set(grasp.contact_links) | {
+            link.name for link in at_grasp if link.distance < CLEARANCE}
+
+    def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
+               fixed: np.ndarray | None = None):
+        """Open ``q`` until every link clears the object, its support and the others.
+
+        ``clearance`` [m] is the distance kept; the coordinates in the mask ``fixed`` stay.
+
+        Gradient steps on the link-object distances (the rows of the distance rates), the
+        wrist held, joints kept where the actuators hold them; returns the best configuration
+        reached.
+        """
+        hand = self.hand
+        q = q.copy()
+        lower, upper = reachable_bounds(hand)
+        for _ in range(40):
+            self.deadline.check("motion")
+            pin.computeJointJacobians(hand.model, hand.data, q)
+            rows, gaps = [], []
+            for wrist in wrists:
+                below = self.support.links(q, wrist.inverse()) if self.support else []
+                for link in [*self.distances.links(q, wrist.inverse()), *below]:
+                    if link.distance < clearance:
+                        J = point_jacobian(hand, link.joint, link.point_hand)
+                        rows.append(link.normal @ J)
+                        gaps.append(clearance + 1e-3 - link.distance)
+            for row, distance in self_distance_rows(self.distances, q, clearance):
+                rows.append(row)
+                gaps.append(clearance + 1e-3 - distance)
+            if not rows:
+                break
+            A, b = np.array(rows), np.array(gaps)
+            if fixed is not None:
+                A[:, fixed] = 0.0
+            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
+            q = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
+        return q
+
+    def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
+        """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
+        if self.support is None:
+            return wrist
+        low = min(p.distance for p in self.support.links(q, wrist.inverse()))
+        if low >= clearance:
+            return wrist
+        return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
+
+    def closing_path(self, q: np.ndarray, target: np.ndarray, wrist: pin.SE3):
+        """Waypoints from ``q`` to ``target`` [rad] by QP-IK with hard collision limits.
+
+        A posture task pulls towards ``target``; a :class:`~cyjplan.ik.CollisionLimit` keeps
+        every link off the object and off the others, so the digit stops where it touches;
+        the last waypoint is ``target`` itself (the grasp's contacts, within 0.5 mm).
+        """
+        self.deadline.check("motion")
+        configuration = Configuration(self.hand, q)
+        task = PostureTask(cost=1.0, gain=0.5)
+        task.set_target(target)
+        limit = CollisionLimit(self.hand, safety_distance=-5e-4, influence_distance=0.01)
+        object_pose = wrist.inverse()
+        for i, part in enumerate(self.distances.parts):
+            limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
+        for i, part in enumerate(self.support.parts if self.support is not None else ()):
+            limit.add_obstacle(f"support_{i}", part.shape, object_pose * part.placement)
+        # within what the actuators can hold; an SMA-only coordinate only between its start
+        # and its target (never onto its return spring's side)
+        bounds = ConfigurationLimit(self.hand)
+        bounds.lower, bounds.upper = reachable_bounds(self.hand)
+        sma = sma_coordinates(self.hand)
+        bounds.lower[sma] = np.minimum(q, target)[sma]
+        bounds.upper[sma] = np.maximum(q, target)[sma]
+        # stops at the target, where a step is under 1e-5 rad (blocked: the digit touches)
+        # or where the limits admit no step (as blocked)
+        closed = converge(
+            configuration, [task], 1.0, limits=[bounds, limit], max_steps=60,
+            tolerance=1e-5, norm_ord=np.inf, apply_small_step=False,
+            max_displacement=MAX_JOINT_STEP * 4, safety_break=False, record=True,
+            goal=lambda c: bool(np.max(np.abs(target - c.q)) < np.radians(0.5)),
+        )
+        return [*closed.path[1:], target]
+
+    def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
+        """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.
+
+        The smallest of: each link's distance to the object beyond what it may overlap
+        (:data:`CONTACT_OVERLAP` for the grasp's contact links, :data:`CLEARANCE` for the
+        others) and each link's distance to the support; negative where
+        :meth:`first_collision` fails the sample.
+        """
+        self.deadline.check("motion")
+        pose = wrist.inverse()
+        out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
+                                   -CLEARANCE) for link in self.distances.links(q, pose))
+        if self.support is not None:
+            out = min(out, min(p.distance - CLEARANCE for p in self.support.links(q, pose)))
+        return out
+
+    def first_collision(self, samples) -> str | None:
+        """Description of the first colliding sample, or None.
+
+        In ``squeeze`` and ``lift`` the commanded flexion goes past the contacts; the hand
+        itself stays at the grasp, so those samples are checked at the grasp configuration.
+        """
+        self.deadline.check("motion")
+        hand = self.hand
+        for q, wrist, phase, _ in samples:
+            physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
+            self_distance, pair = hand.min_self_distance(physical)
+            if self_distance < -1e-4:
+                return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
+            if self.support is not None:
+                low = min(self.support.links(physical, wrist.inverse()), key=lambda p: p.distance)
+                if low.distance < CLEARANCE - 1e-4:
+                    return (f"{low.name} hits what the object rests on "
+                            f"({low.distance * 1e3:.1f} mm) in phase {phase}")
+            if phase.phase is Phase.LIFT:
+                continue  # the object moves with the hand
+            for link in self.distances.links(physical, wrist.inverse()):
+                floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4
+                if link.distance < floor:
+                    return (
+                        f"{link.name} hits the object ({link.distance * 1e3:.1f} mm) "
+                        f"in phase {phase}"
+                    )
+        return None
