@@ -54,9 +54,8 @@ class MotionChecker:
         self.distances = HandObjectDistances(hand, convex_parts(obj))
         parts = support_of(obj, get_posture(grasp.posture)).parts()
         self.support = HandObjectDistances(hand, parts) if parts else None
-        # the links the grasp touches with, and any other link that meets the object's
-        # convex parts at the grasp itself (the parts hull the mesh the grasp was made on):
-        # each may touch along the way, up to the overlap it has at the grasp
+        # the grasp's contact links, and any other link that meets the convex parts at the
+        # grasp itself: the motion ends there, so each may touch as a contact link does
         at_grasp = self.distances.links(np.array(grasp.q), pin.SE3(np.array(grasp.wrist)).inverse())
         self.touching = set(grasp.contact_links) | {
             link.name for link in at_grasp if link.distance < CLEARANCE}
