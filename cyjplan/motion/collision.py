@@ -59,6 +59,7 @@ class MotionChecker:
         at_grasp = self.distances.links(np.array(grasp.q), pin.SE3(np.array(grasp.wrist)).inverse())
         self.touching = set(grasp.contact_links) | {
             link.name for link in at_grasp if link.distance < CLEARANCE}
+        self._limits: dict[bytes, CollisionLimit] = {}
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
                fixed: np.ndarray | None = None):
@@ -105,6 +106,23 @@ class MotionChecker:
             return wrist
         return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
 
+    def _collision_limit(self, wrist: pin.SE3) -> CollisionLimit:
+        """The closing's collision limit with the object and its support at ``wrist``.
+
+        Built once per wrist pose (each obstacle added rebuilds the limit's pairs, which cost
+        more than the closing's QP steps) and reused by every closing from there.
+        """
+        key = wrist.homogeneous.tobytes()
+        if key not in self._limits:
+            limit = CollisionLimit(self.hand, safety_distance=-5e-4, influence_distance=0.01)
+            object_pose = wrist.inverse()
+            for i, part in enumerate(self.distances.parts):
+                limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
+            for i, part in enumerate(self.support.parts if self.support is not None else ()):
+                limit.add_obstacle(f"support_{i}", part.shape, object_pose * part.placement)
+            self._limits[key] = limit
+        return self._limits[key]
+
     def closing_path(self, q: np.ndarray, target: np.ndarray, wrist: pin.SE3):
         """Waypoints from ``q`` to ``target`` [rad] by QP-IK with hard collision limits.
 
@@ -116,12 +134,7 @@ class MotionChecker:
         configuration = Configuration(self.hand, q)
         task = PostureTask(cost=1.0, gain=0.5)
         task.set_target(target)
-        limit = CollisionLimit(self.hand, safety_distance=-5e-4, influence_distance=0.01)
-        object_pose = wrist.inverse()
-        for i, part in enumerate(self.distances.parts):
-            limit.add_obstacle(f"object_{i}", part.shape, object_pose * part.placement)
-        for i, part in enumerate(self.support.parts if self.support is not None else ()):
-            limit.add_obstacle(f"support_{i}", part.shape, object_pose * part.placement)
+        limit = self._collision_limit(wrist)
         # within what the actuators can hold; an SMA-only coordinate only between its start
         # and its target (never onto its return spring's side)
         bounds = ConfigurationLimit(self.hand)
@@ -163,9 +176,13 @@ class MotionChecker:
         """
         self.deadline.check("motion")
         hand = self.hand
+        selves: dict[bytes, tuple] = {}  # the approach's samples share one configuration
         for q, wrist, phase, _ in samples:
             physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
-            self_distance, pair = hand.min_self_distance(physical)
+            key = np.asarray(physical).tobytes()
+            if key not in selves:
+                selves[key] = hand.min_self_distance(physical)
+            self_distance, pair = selves[key]
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
             if self.support is not None:

@@ -141,17 +141,19 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
                               f"({failure.replace(' in phase close', '')})")
     if direction is None:
         approach, closing = _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp)
-    else:
+        unchecked = approach + closing
+    else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
                                                wrist_grasp, direction)
-    samples = approach + closing
+        unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     squeezed = squeeze(hand, grasp, template.digits)
-    samples += _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
-    samples += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
-    failure = checker.first_collision(samples) or ""
+    tail = _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
+    tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
+    failure = checker.first_collision(unchecked + tail) or ""
     if failure:
         raise NoSolutionFound(f"{grasp.posture} on {obj.name}: {failure}")
+    samples = approach + closing + tail
     times = np.cumsum([dt for *_, dt in samples])
     return Plan(
         times=times,
