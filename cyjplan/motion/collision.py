@@ -33,6 +33,7 @@ from .phase import Phase
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
 MAX_JOINT_STEP = np.radians(1.0)  # [rad] between collision-checked samples
+STALLED = 1e-5  # [rad] the opening stops where its steps are smaller
 
 
 class MotionChecker:
@@ -68,8 +69,8 @@ class MotionChecker:
         ``clearance`` [m] is the distance kept; the coordinates in the mask ``fixed`` stay.
 
         Gradient steps on the link-object distances (the rows of the distance rates), the
-        wrist held, joints kept where the actuators hold them; returns the best configuration
-        reached.
+        wrist held, joints kept where the actuators hold them, at most 40, stopping once no
+        joint moves by :data:`STALLED`; returns the configuration reached.
         """
         hand = self.hand
         q = q.copy()
@@ -93,8 +94,13 @@ class MotionChecker:
             A, b = np.array(rows), np.array(gaps)
             if fixed is not None:
                 A[:, fixed] = 0.0
+            if not np.any(A):
+                break  # only links no free joint moves (the palm at the grasp) are close
             step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            q = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
+            moved = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
+            if np.max(np.abs(moved - q)) < STALLED:
+                break  # stalled (at the bounds, or only what cannot clear is left)
+            q = moved
         return q
 
     def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
