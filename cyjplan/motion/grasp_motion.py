@@ -11,10 +11,12 @@ the world; the object frame's z is up for objects standing on their base).
 Collision checks are by sampling: the hand's coal capsules against the object's convex parts
 and against each other at every sample, with samples no more than 2 mm of wrist travel or
 1 deg of any joint apart (the motion is piecewise linear in the wrist position, wrist rotation
-and the joint coordinates). The links the grasp touches with may touch the object at any
-sample, overlapping at most 1 mm (the bound of the grasp itself); every other link must stay
-clear of it, and no link may touch what the object rests on (:mod:`cyjplan.grasp.support`)
-at any sample.
+and the joint coordinates). The links that touch the object at the grasp (its contact links
+and any other link meeting the convex parts there) may touch it at any sample, overlapping at
+most 1 mm (the bound of the grasp itself); every other link must stay clear of it, and no link
+may touch what the object rests on (:mod:`cyjplan.grasp.support`) at any sample
+(:class:`~cyjplan.motion.collision.MotionChecker`). The grasp itself is checked first: if it
+collides, no approach is tried.
 """
 
 from __future__ import annotations
