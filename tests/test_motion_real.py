@@ -84,3 +84,25 @@ def test_a_grasp_that_itself_collides_fails_at_once(hand, roll, roll_grasp):
     with pytest.raises(NoSolutionFound, match="the grasp itself collides"):
         plan_motion(hand, roll, replace(roll_grasp, wrist=sunk.homogeneous))
     assert time.perf_counter() - start < 10.0
+
+
+
+def test_the_way_in_never_flexes_a_pip_or_the_thumb_ip_past_the_grasp(hand):
+    """Only flexors turn a PIP or the thumb IP back (the IP's spring is weaker than its
+    friction): the pre-shape and the approach keep them at or below the grasp's angle, so the
+    closing only flexes them. On the 40 mm ball's precision sphere the way in used to curl
+    the middle PIP to 97 deg for a grasp at 75 deg; MuJoCo's finger then stayed there."""
+    import cyjplan
+    from cyjplan.motion.grasp_motion import _flexor_only
+
+    curl = _flexor_only(hand)
+    names = {n for n, c in zip(hand.q_names, curl, strict=True) if c}
+    assert names == {"index_pip", "middle_pip", "ring_pip", "little_pip", "thumb_ip"}
+    grasp = cyjplan.plan_grasp(hand, "sphere_40mm", "cutkosky/13-precision-sphere", seed=0)
+    motion = plan_motion(hand, "sphere_40mm", grasp, timeout=120.0)
+    kinds = [label.phase.value for label in motion.phases]
+    q_grasp = np.array(grasp.q)
+    way_in = [q for q, k in zip(motion.q, kinds, strict=True) if k in ("open", "preshape",
+                                                                       "approach")]
+    assert way_in
+    assert np.all(np.array(way_in)[:, curl] <= q_grasp[curl] + 1e-9)

@@ -182,17 +182,29 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    tries = [(STANDOFF, o, wide, fixed, a) for a in _approach_directions(direction, down)
+    # the closing only flexes the joints the flexors alone can move back (a PIP, the thumb
+    # IP): flexed past the grasp on the way in, nothing extends them against their friction
+    # (the thumb IP's spring) or their extensor hardly changes length; the pre-shape's
+    # flexion is kept only where the approach collides without it
+    curl = _flexor_only(hand)
+    overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
+    tries = [(STANDOFF, o, wide, fixed, a, limit)
+             for limit in ((True, False) if overflexed else (True,))
+             for a in _approach_directions(direction, down)
              for o, wide, fixed in blends]
-    for distance, opening, wide, fixed, approach_direction in tries:
+    for distance, opening, wide, fixed, approach_direction, limit in tries:
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
+        if limit:
+            wide = np.where(curl, np.minimum(wide, q_grasp), wide)
         q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
             fixed=fixed,
         ), q_grasp)
+        if limit:
+            q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
@@ -223,6 +235,11 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
             f"approaches failed, the last: {failures[-1]})"
         )
     return approach, closing
+
+
+def _flexor_only(hand: Hand) -> np.ndarray:
+    """Mask of the coordinates only flexors turn back from extension: PIPs, the thumb IP."""
+    return np.array([name.endswith("_pip") or name == "thumb_ip" for name in hand.q_names])
 
 
 def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
