@@ -12,6 +12,7 @@ A cause is the stage and its reason, comparable across tasks (the record keeps t
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from collections.abc import Sequence
 from typing import Any, NamedTuple
@@ -76,6 +77,7 @@ class PairRow(NamedTuple):
         result: ``"ok"``, ``"FAIL"`` or ``"CRASH"``.
         cause: :func:`cause` (``""`` on success).
         time: The task's wall time [s].
+        tried: Candidates tried (``--candidates`` K > 1), else None.
     """
 
     object: str
@@ -84,6 +86,7 @@ class PairRow(NamedTuple):
     result: str
     cause: str
     time: float
+    tried: int | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """A JSON-ready mapping."""
@@ -96,7 +99,36 @@ def pair_rows(records: Sequence[Record]) -> list[PairRow]:
                     key=lambda r: (str(r.object), r.name, r.seed or 0))
     return [PairRow(str(r.object), r.name, r.seed,
                     "ok" if r.success else "CRASH" if r.crashed else "FAIL", cause(r),
-                    float(r.timings.get("total", 0.0))) for r in grasps]
+                    float(r.timings.get("total", 0.0)),
+                    None if r.search is None else int(r.search["tried"])) for r in grasps]
+
+
+def candidate_counts(records: Sequence[Record]) -> list[int]:
+    """The distinct ``--candidates`` values of the grasp records, smallest first."""
+    return sorted({int((r.search or {}).get("candidates", 1)) for r in records
+                   if r.kind == "grasp"})
+
+
+def mode(records: Sequence[Record]) -> str:
+    """The grasp tasks' mode in words: single-shot, or K candidates judged on their seed."""
+    counts = candidate_counts(records)
+    if not counts or counts == [1]:
+        return "single-shot: one grasp, one motion, one MuJoCo run (--candidates 1)"
+    ks = "/".join(str(k) for k in counts)
+    return (f"--candidates {ks}: plan_grasp_motion(validate=True) with its own MuJoCo checks "
+            f"on seed 1000 + seed, the schedule it returns judged on the task's seed")
+
+
+def _search_line(records: Sequence[Record]) -> list[str]:
+    searched = [r.search for r in records if r.kind == "grasp" and r.search is not None]
+    if not searched:
+        return []
+    tried = sorted(int(s["tried"]) for s in searched)
+    held = sum(bool(s["planner_held"]) for s in searched)
+    judged_out = sum(bool(s["judge_failed"]) for s in searched)
+    return [f"Candidates tried per task: median {tried[len(tried) // 2]}, mean "
+            f"{sum(tried) / len(tried):.2f}, max {tried[-1]}; the planner's MuJoCo check held "
+            f"in {held} tasks, of which the judge (the task's seed) failed {judged_out}.", ""]
 
 
 def histogram(records: Sequence[Record]) -> list[tuple[str, int]]:
@@ -117,14 +149,19 @@ def outcome_section(records: Sequence[Record]) -> list[str]:
         return []
     succeeded = sum(r.result == "ok" for r in rows)
     times = sorted(r.time for r in rows)
+    searched = any(r.tried is not None for r in rows)
     lines = ["", f"## Per object ({' + '.join(object_sets(records))} set)", "",
+             f"Mode: {mode(records)}.", "",
              f"{succeeded} of {len(rows)} (object, posture) tasks succeeded in MuJoCo "
              f"({100.0 * succeeded / len(rows):.0f} %); time per task: median "
-             f"{times[len(times) // 2]:.1f} s, max {times[-1]:.1f} s.", ""]
-    lines += ["| object | posture | seed | result | cause | time [s] |",
-              "|---|---|---|---|---|---|"]
-    lines += [f"| {r.object} | {r.posture} | {r.seed} | {r.result} | {r.cause} | {r.time:.1f} |"
-              for r in rows]
+             f"{times[len(times) // 2]:.1f} s, p95 {_quantile(times, 0.95):.1f} s, max "
+             f"{times[-1]:.1f} s.", "", *_search_line(records)]
+    tried = " tried |" if searched else ""
+    lines += [f"| object | posture | seed | result | cause |{tried} time [s] |",
+              "|---|---|---|---|---|" + ("---|" if searched else "") + "---|"]
+    lines += [f"| {r.object} | {r.posture} | {r.seed} | {r.result} | {r.cause} |"
+              + (f" {'' if r.tried is None else r.tried} |" if searched else "")
+              + f" {r.time:.1f} |" for r in rows]
     causes = histogram(records)
     if causes:
         lines += ["", "### Failure causes", "", "| cause | tasks |", "|---|---|"]
@@ -132,11 +169,17 @@ def outcome_section(records: Sequence[Record]) -> list[str]:
     return lines
 
 
+def _quantile(values: Sequence[float], q: float) -> float:
+    """The ``q`` quantile of sorted ``values`` (nearest rank)."""
+    return values[min(len(values) - 1, max(0, math.ceil(q * len(values)) - 1))]
+
+
 def outcome_json(records: Sequence[Record]) -> dict[str, Any]:
     """The per-pair table and the histogram as a JSON-ready mapping (``summary.json``)."""
     rows = pair_rows(records)
     return {
         "object_sets": object_sets(records),
+        "candidates": candidate_counts(records),
         "succeeded": sum(r.result == "ok" for r in rows),
         "tasks": len(rows),
         "pairs": [r.as_dict() for r in rows],

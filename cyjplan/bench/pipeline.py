@@ -26,15 +26,15 @@ import math
 import time
 import traceback
 import warnings
-from collections.abc import Callable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping
 from functools import cache
-from typing import Any, NamedTuple
 
 from ..deadline import Deadline
 from ..exceptions import CyjplanError, GraspNotFound, InvalidInput, PlanningTimeout
 from ..hand import Hand, load_hand
+from .candidates import run_candidates
 from .records import Record
+from .stages import Run, compile_checked, grasp_fields, load_object, sim_fields
 from .suite import Task
 from .timeout import alarm, bounded
 
@@ -48,84 +48,13 @@ def _hand() -> Hand:
     return load_hand()
 
 
-class _Run:
-    """The state of one task's run: the stage it is in, its timings, the fields found.
+def run_grasp(hand: Hand, task: Task, run: Run) -> str:
+    """Grasp -> motion -> schedule -> MuJoCo; returns the failure ("" on success).
 
-    Args:
-        deadline: The task's time bound.
-        on_stage: Called with each stage's name as it starts (a worker reports its progress).
+    A task with more than one candidate is :func:`cyjplan.bench.candidates.run_candidates`.
     """
-
-    def __init__(self, deadline: Deadline | None = None,
-                 on_stage: Callable[[str], None] | None = None) -> None:
-        self.stage = "setup"
-        self.timings: dict[str, float] = {}
-        self.fields: dict[str, Any] = {}
-        self.deadline = deadline or Deadline()
-        self.on_stage = on_stage
-
-    @contextmanager
-    def step(self, stage: str) -> Iterator[None]:
-        """Time ``stage``; an error raised inside it is the task's, at this stage."""
-        self.stage = stage
-        if self.on_stage is not None:
-            self.on_stage(stage)
-        self.deadline.check(stage)
-        started = time.perf_counter()
-        try:
-            yield
-        finally:
-            self.timings[stage] = time.perf_counter() - started
-
-
-def _grasp_fields(grasp: Any) -> dict[str, Any]:
-    return {
-        "quality": grasp.quality.epsilon_l1,
-        "force_closure": bool(grasp.force_closure),
-        "penetration": float(grasp.penetration),
-        "max_object_mass": float(grasp.max_object_mass),
-    }
-
-
-class _Compiled(NamedTuple):
-    """A compiled schedule and its checks' verdict."""
-
-    schedule: Any
-    failure: str  # "" when it passed
-    unsafe: bool  # it breaks a safety rule: it must not be run
-
-
-def _schedule(hand: Hand, trajectory: Any, run: _Run) -> _Compiled:
-    """Compile, validate on the executed path, verify it."""
-    from ..schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
-
-    with run.step("schedule"):
-        schedule = compile_schedule(hand, trajectory)
-        makespan = schedule.makespan
-        run.fields["makespan_ratio"] = makespan.ratio if makespan else None
-        executed = reconstruct(hand, schedule)
-        violations = validate_schedule(hand, schedule, executed=executed)
-        report = verify_executed(hand, schedule, executed=executed)
-    run.fields["schedule"] = {
-        "events": len(schedule.events),
-        "duration": schedule.duration,
-        "lower_bound": makespan.lower_bound if makespan else None,
-        "phase_ratio": makespan.phase_ratio if makespan else None,
-        "violations": sorted({v.rule for v in violations}),
-        "executed_passed": report.passed,
-        "executed_error": report.max_error,
-        "executed_worst_joint": report.worst_joint,
-        "executed_min_distance": report.min_distance,
-    }
-    if violations:
-        rules = ", ".join(sorted({v.rule for v in violations}))
-        return _Compiled(schedule, f"unsafe schedule: {len(violations)} violation(s) of {rules}",
-                         True)
-    return _Compiled(schedule, "" if report.passed else str(report), False)
-
-
-def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
-    """Grasp -> motion -> schedule -> MuJoCo; returns the failure ("" on success)."""
+    if task.candidates > 1:
+        return run_candidates(hand, task, run)
     from ..grasp import plan_grasp
     from ..motion import Trajectory, plan_motion
     from ..taxonomy import posture as get_posture
@@ -141,51 +70,33 @@ def run_grasp(hand: Hand, task: Task, run: _Run) -> str:
         except GraspNotFound as error:
             run.fields["grasp_failure"] = str(error.reason)
             if error.best is not None:
-                run.fields.update(_grasp_fields(error.best))
+                run.fields.update(grasp_fields(error.best))
             raise
-    run.fields.update(_grasp_fields(grasp))
+    run.fields.update(grasp_fields(grasp))
     with run.step("motion"):
         motion = plan_motion(hand, obj, grasp, **bounded(plan_motion, run.deadline))
-    compiled = _schedule(hand, Trajectory.from_samples(motion), run)
+    compiled = compile_checked(hand, Trajectory.from_samples(motion), run)
     if compiled.unsafe:
         return compiled.failure
-    schedule = compiled.schedule
     from ..sim import validate
 
     with run.step("sim"):
-        report = validate(hand, obj, schedule, posture=posture, seed=task.seed,
+        report = validate(hand, obj, compiled.schedule, posture=posture, seed=task.seed,
                           **bounded(validate, run.deadline))
-    sim = report.as_dict()
-    del sim["wall_time"]
-    run.timings["sim_real_time_factor"] = sim.pop("real_time_factor")
-    sim["hardware_safe"] = report.hardware_safe
-    run.fields["sim"] = sim
+    run.fields["sim"] = sim_fields(report, run)
     return "" if report.success else f"MuJoCo: {report.failure}"
 
 
-def load_object(task: Task) -> Any:
-    """The :class:`~cyjplan.objects.GraspObject` of a grasp task, from its object set."""
-    if task.object is None:
-        raise InvalidInput(f"task {task.id} has no object")
-    if task.object_set == "real":
-        from ..objects.real_set import load_real
-
-        return load_real(task.object)
-    from ..objects import load
-
-    return load(task.object)
-
-
-def run_gesture(hand: Hand, task: Task, run: _Run) -> str:
+def run_gesture(hand: Hand, task: Task, run: Run) -> str:
     """Gesture motion -> schedule -> executed path; returns the failure ("" on success)."""
     from ..motion import gesture_trajectory
 
     with run.step("motion"):
         trajectory = gesture_trajectory(hand, task.name)
-    return _schedule(hand, trajectory, run).failure
+    return compile_checked(hand, trajectory, run).failure
 
 
-def run_kapandji(hand: Hand, task: Task, run: _Run) -> str:
+def run_kapandji(hand: Hand, task: Task, run: Run) -> str:
     """One Kapandji position; returns the failure ("" on success)."""
     from ..kapandji import MAX_PENETRATION, PAD_TOLERANCE, solve_position
 
@@ -208,7 +119,7 @@ def run_kapandji(hand: Hand, task: Task, run: _Run) -> str:
     )
 
 
-PIPELINES: Mapping[str, Callable[[Hand, Task, _Run], str]] = {
+PIPELINES: Mapping[str, Callable[[Hand, Task, Run], str]] = {
     "grasp": run_grasp,
     "gesture": run_gesture,
     "kapandji": run_kapandji,
@@ -250,7 +161,7 @@ def run_task(task: Task, hand: Hand | None = None, timeout: float | None = None,
         record with ``crashed`` set and the traceback.
     """
     started = time.perf_counter()
-    run = _Run(Deadline.of(timeout), on_stage)
+    run = Run(Deadline.of(timeout), on_stage)
     crash = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

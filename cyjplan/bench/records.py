@@ -83,6 +83,14 @@ class Record:
             gravity directions' results.
         kapandji: The Kapandji position's checks: ``target``, ``pad_distance`` [m],
             ``normal_angle`` [rad], ``min_distance`` [m], ``within_limits``.
+        search: A grasp task with more than one candidate (:mod:`cyjplan.bench.candidates`):
+            ``candidates`` (K), ``order``, ``planner_sim_seed``, ``planned``, ``satisfied``
+            (candidates whose grasp satisfied the template), ``tried`` (candidates run
+            through motion, schedule and the planner's MuJoCo check), ``planner_held``,
+            ``judge_failed`` (the planner's check held, the judge's run on the task's seed
+            did not), ``chosen`` (the candidate returned, or None), ``attempts`` (each
+            candidate's ``index``, ``stage``, ``reason``, ``robustness``, ``seconds`` [s],
+            ``planner_sim``); absent (None) for the single-shot pipeline.
         warnings: Python warnings raised while the task ran (unique messages).
         timings: Wall-clock time of each stage that ran and ``total`` [s]; for a MuJoCo
             run also ``sim_real_time_factor`` (simulated over wall time, [-]). The only
@@ -112,10 +120,14 @@ class Record:
     kapandji: Mapping[str, Any] | None = None
     warnings: tuple[str, ...] = ()
     timings: Mapping[str, float] = field(default_factory=dict)
+    search: Mapping[str, Any] | None = None
 
     def as_dict(self) -> dict[str, Any]:
-        """The record as it is stored in ``results.json``."""
-        return json_ready(asdict(self))
+        """The record as it is stored in ``results.json`` (no ``search`` key when None)."""
+        out = json_ready(asdict(self))
+        if out["search"] is None:
+            del out["search"]
+        return out
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Record:

@@ -19,7 +19,7 @@ on 2 cores from a cold start.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..exceptions import InvalidInput, UnknownName
 
@@ -64,6 +64,9 @@ class Task:
         object_set: Where ``object`` comes from: ``"canonical"`` (the catalogue,
             :func:`cyjplan.objects.load`) or ``"real"``
             (:func:`cyjplan.objects.real_set.load_real`).
+        candidates: Grasp candidates the task may try (grasp): 1 is the single-shot
+            pipeline; more runs :func:`cyjplan.plan_grasp_motion` with ``validate=True``
+            (:mod:`cyjplan.bench.candidates`).
     """
 
     kind: str
@@ -71,6 +74,7 @@ class Task:
     object: str | None = None
     seed: int | None = None
     object_set: str = "canonical"
+    candidates: int = 1
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -86,17 +90,35 @@ class Task:
             )
         if self.seed is not None and self.seed < 0:
             raise InvalidInput(f"seeds are >= 0, got {self.seed}")
+        check_candidates(self.candidates)
+        if self.candidates != 1 and self.kind != "grasp":
+            raise InvalidInput(f"a {self.kind} task has no grasp candidates, got "
+                               f"{self.candidates}")
 
     @property
     def id(self) -> str:
         """Its record's key: ``grasp/OBJECT/POSTURE/seedN``, ``gesture/NAME``, ``kapandji/N``.
 
-        A real-set grasp's key starts with ``real/`` instead of ``grasp/``.
+        A real-set grasp's key starts with ``real/`` instead of ``grasp/``; a grasp with
+        ``K`` > 1 candidates ends with ``/kK`` (a folder keeps each mode's records apart).
         """
         if self.kind == "grasp":
             prefix = "grasp" if self.object_set == "canonical" else self.object_set
-            return f"{prefix}/{self.object}/{self.name}/seed{self.seed}"
+            mode = f"/k{self.candidates}" if self.candidates != 1 else ""
+            return f"{prefix}/{self.object}/{self.name}/seed{self.seed}{mode}"
         return f"{self.kind}/{self.name}"
+
+
+def check_candidates(count: object) -> int:
+    """``count`` if it is a valid number of grasp candidates (an integer >= 1).
+
+    Raises:
+        InvalidInput: It is not.
+    """
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise InvalidInput(f"the number of grasp candidates (--candidates) must be an integer "
+                           f">= 1 (1: the single-shot pipeline), got {count!r}")
+    return count
 
 
 def parse_seeds(text: str) -> tuple[int, ...]:
@@ -140,6 +162,7 @@ def build_suite(
     seeds: Sequence[int] | None = None,
     kinds: Sequence[str] | None = None,
     object_set: str = "canonical",
+    candidates: int = 1,
 ) -> list[Task]:
     """The tasks of a benchmark run, grasps first (the longest), each once.
 
@@ -158,20 +181,23 @@ def build_suite(
             given).
         kinds: Task kinds to include (default: all; only ``grasp`` when ``objects`` or
             ``postures`` restrict the grasps).
+        candidates: Grasp candidates each grasp task may try (:attr:`Task.candidates`).
 
     Raises:
         UnknownName: An unknown object, posture or kind (the message lists the valid ones).
-        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, or an empty
-            suite.
+        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, fewer
+            than 1 candidate, or an empty suite.
     """
     from ..gestures import COMBINATIONS
     from ..objects import catalog_entry
     from ..taxonomy import posture as get_posture
     from ..taxonomy import postures as all_postures
 
+    check_candidates(candidates)
     if object_set != "canonical":
         _check_grasp_set(object_set, kinds)
-        return real_tasks(quick=quick, objects=objects, postures=postures, seeds=seeds)
+        real = real_tasks(quick=quick, objects=objects, postures=postures, seeds=seeds)
+        return [replace(t, candidates=candidates) for t in real]
     if quick and (objects or postures):
         raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
     for kind in kinds or ():
@@ -202,7 +228,7 @@ def build_suite(
         for obj, posture in grasps:
             default = [s for o, p, s in QUICK_GRASPS if (o, p) == (obj, posture)] if quick else [0]
             for seed in seeds if seeds is not None else default:
-                tasks.append(Task("grasp", posture, obj, seed))
+                tasks.append(Task("grasp", posture, obj, seed, candidates=candidates))
     if "gesture" in kinds:
         tasks += [Task("gesture", name) for name in (QUICK_GESTURES if quick else COMBINATIONS)]
     if "kapandji" in kinds:

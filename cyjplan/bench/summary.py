@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..hand import Hand
-from .causes import SUMMARY_JSON, outcome_json, outcome_section
+from .causes import SUMMARY_JSON, mode, outcome_json, outcome_section
 from .records import Record, cyjplan_version, json_ready
 
 SUMMARY = "summary.md"
@@ -158,7 +158,7 @@ def _directions(record: Record) -> str:
 
 def timing_rows(records: Sequence[Record]) -> list[tuple[str, str, list[float]]]:
     """(kind, stage, times [s]) of every stage that ran, pipeline order."""
-    order = ("grasp", "motion", "schedule", "sim", "ik", "total")
+    order = ("grasp", "motion", "schedule", "sim", "judge", "ik", "total")
     rows = []
     for kind in ("grasp", "gesture", "kapandji"):
         mine = [r for r in records if r.kind == kind]
@@ -203,7 +203,8 @@ def _header(records: Sequence[Record], wall_time: float | None) -> list[str]:
         f"{platform.python_version()}, {platform.machine()}; task time "
         f"{sum(r.timings.get('total', 0.0) for r in records):.1f} s in all{run}. Units: the "
         "records are SI (m, rad, s, kg); tables print mm and deg."
-    )]
+    ), *(["", f"Grasp mode: {mode(records)}."] if any(r.kind == "grasp" for r in records)
+         else [])]
 
 
 def _grasp_section(records: Sequence[Record]) -> list[str]:

@@ -43,6 +43,10 @@ def bench(
         "canonical", "--set", help="canonical (the catalogue, gestures, Kapandji) or real "
                                    "(household meshes, objects/real: one grasp per object "
                                    "and natural posture)."),
+    candidates: int = typer.Option(
+        1, "--candidates", help="Grasp candidates per grasp task: 1 is the single-shot "
+                                "pipeline; K > 1 runs plan_grasp_motion(validate=True, "
+                                "attempts=K) and judges its schedule on the task's seed."),
     task_timeout: float = typer.Option(
         DEFAULT_TIMEOUT, "--task-timeout",
         help="Wall-time bound of one task, in seconds; past it the task fails as a timeout "
@@ -68,7 +72,8 @@ def bench(
     suite = build_suite(quick=quick, objects=split_names(objects),
                         postures=split_names(postures),
                         seeds=parse_seeds(seeds) if seeds is not None else None,
-                        kinds=split_names(kinds), object_set=object_set)
+                        kinds=split_names(kinds), object_set=object_set,
+                        candidates=candidates)
     with folder_lock(out):
         try:
             with BenchProgress(console) as progress:
@@ -105,15 +110,18 @@ def _report(records: Sequence[Record], out: Path, wall_time: float) -> None:
 
 def _print_outcomes(records: Sequence[Record], title: str) -> None:
     """The per-object table and the failure-cause histogram of the grasp tasks."""
-    from ..bench.causes import histogram, pair_rows
+    from ..bench.causes import histogram, mode, pair_rows
 
     rows = pair_rows(records)
     if not rows:
         return
-    table = titled_table(f"grasps per object ({title})",
-                         ("object", "posture", "seed", "result", "cause", "time [s]"))
+    searched = any(row.tried is not None for row in rows)
+    table = titled_table(f"grasps per object ({title}; {mode(records)})",
+                         ("object", "posture", "seed", "result", "cause",
+                          *(("tried",) if searched else ()), "time [s]"))
     for row in rows:
-        table.add_row(row.object, row.posture, str(row.seed), row.result, row.cause,
+        tried = (str(row.tried if row.tried is not None else ""),) if searched else ()
+        table.add_row(row.object, row.posture, str(row.seed), row.result, row.cause, *tried,
                       f"{row.time:.1f}")
     console.print(table)
     causes = histogram(records)

@@ -1,12 +1,20 @@
 """Grasp and motion planning that keeps the first candidate MuJoCo says holds.
 
 :func:`plan_grasp_motion` with ``validate=False`` is :func:`cyjplan.motion.plan_grasp_motion`
-(the first grasp seed with a collision-free motion). With ``validate=True`` it plans several
-candidate grasps, orders them by their robustness (:func:`cyjplan.grasp.robustness.robustness`),
-and for each in that order plans the motion, compiles the actuator schedule, checks it against
-the hardware rules and plays it in MuJoCo (:func:`cyjplan.sim.validate`: lift, hold, the six
-gravity directions); the first that holds is returned as a :class:`ValidatedGrasp`, with how
-many candidates were tried.
+(the first grasp seed with a collision-free motion). With ``validate=True`` it tries candidate
+grasps (:func:`search`): for each it plans the motion, compiles the actuator schedule, checks
+it against the hardware rules and plays it in MuJoCo (:func:`cyjplan.sim.validate`: lift, hold,
+the six gravity directions); the first that holds is returned as a :class:`ValidatedGrasp`,
+with how many candidates were tried.
+
+The order: ``"lazy"`` (the default) plans candidate 0, tries it, and only then plans the next;
+``"robust"`` plans them all and tries them most robust first
+(:func:`cyjplan.grasp.robustness.robustness`). On the real set the robustness score did not
+predict which candidate holds in MuJoCo better than the index order (``docs/bench.md``), so
+the cheaper order is the default. A candidate's motion gets at most :data:`MOTION_BUDGET` (when
+:func:`cyjplan.plan_motion` takes a time bound): one whose motion is hard to find is left for
+the next. The MuJoCo scenes of one object are compiled once for all candidates
+(:mod:`cyjplan.sim.scene_cache`).
 
 Candidate ``k`` is :func:`cyjplan.plan_grasp` with seed ``k`` from the template's pre-shape
 moved by a small deterministic offset (:func:`preshape_variant`; candidate 0 is the template
@@ -17,6 +25,9 @@ template returns the same grasp.
 from __future__ import annotations
 
 import inspect
+import math
+import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 from typing import Any
@@ -24,7 +35,13 @@ from typing import Any
 import numpy as np
 
 from ..deadline import Deadline
-from ..exceptions import CyjplanError, NoSolutionFound, PlanningTimeout
+from ..exceptions import (
+    CyjplanError,
+    InvalidInput,
+    NoSolutionFound,
+    PlanningTimeout,
+    UnknownName,
+)
 from ..grasp import Grasp, plan_grasp, problems
 from ..grasp.robustness import Robustness, robustness
 from ..hand import Hand
@@ -39,6 +56,15 @@ from .settings import SimSettings
 
 PRESHAPE_OFFSET = np.radians(10.0)
 """Size of a candidate's pre-shape offset [rad]."""
+
+MOTION_BUDGET = 60.0
+"""Most time one candidate's motion planning may take [s] (when it takes a bound)."""
+
+ORDERS = ("lazy", "robust")
+"""The orders in which :func:`search` tries candidates (module docstring)."""
+
+STAGES = ("grasp", "motion", "schedule", "sim")
+"""A candidate's stages, in order."""
 
 _THUMB_JOINTS = ("thumb_cmc_abd", "thumb_cmc_rot")
 
@@ -77,6 +103,67 @@ class ValidatedGrasp:
     failures: tuple[str, ...] = ()
 
 
+@dataclass(frozen=True)
+class Attempt:
+    """What became of one candidate.
+
+    Attributes:
+        index: The candidate's index.
+        stage: ``"done"`` (it held), or the stage it stopped at (:data:`STAGES`).
+        reason: Why it stopped (``""`` when it held).
+        robustness: Its robustness score (None: no grasp satisfied the template).
+        seconds: Wall time spent on it [s].
+        report: MuJoCo's report, when it got that far.
+    """
+
+    index: int
+    stage: str
+    reason: str
+    robustness: float | None
+    seconds: float
+    report: SimReport | None = None
+
+    def progress(self) -> tuple[int, int, int]:
+        """How far it got: the stage, then lifted, then the gravity directions passed."""
+        rank = len(STAGES) if self.stage == "done" else STAGES.index(self.stage)
+        report = self.report
+        if report is None:
+            return rank, 0, 0
+        return rank, int(report.lifted), sum(bool(d.passed) for d in report.directions)
+
+
+@dataclass(frozen=True)
+class Search:
+    """What :func:`search` found.
+
+    Attributes:
+        found: The candidate that held, or None.
+        attempts: Each candidate planned, in the order it was planned or tried.
+        order: ``"lazy"`` or ``"robust"``.
+        count: The candidates allowed.
+    """
+
+    found: ValidatedGrasp | None
+    attempts: tuple[Attempt, ...]
+    order: str
+    count: int
+
+    @property
+    def satisfied(self) -> int:
+        """Candidates whose grasp satisfied the template (distinct ones)."""
+        return sum(a.robustness is not None for a in self.attempts)
+
+    @property
+    def tried(self) -> int:
+        """Candidates whose motion, schedule and MuJoCo run were tried."""
+        return sum(a.stage != "grasp" for a in self.attempts)
+
+    def best_failure(self) -> Attempt | None:
+        """The failed candidate that got furthest (:meth:`Attempt.progress`; first of equals)."""
+        failed = [a for a in self.attempts if a.stage != "done"]
+        return max(failed, key=Attempt.progress) if failed else None
+
+
 def preshape_variant(hand: Hand, template: Posture, index: int) -> Posture:
     """The template with candidate ``index``'s pre-shape (index 0: the template itself).
 
@@ -105,13 +192,45 @@ def _flexion(joint: str) -> bool:
     return not joint.startswith("thumb") and joint.endswith(("_mcp", "_pip"))
 
 
-def _distinct(grasp: Grasp, kept: list[Candidate]) -> bool:
-    return not any(np.allclose(grasp.q, c.grasp.q, atol=1e-4)
-                   and np.allclose(grasp.wrist, c.grasp.wrist, atol=1e-5) for c in kept)
+def _distinct(grasp: Grasp, kept: list[Candidate]) -> int | None:
+    """The index of a kept candidate with the same grasp, or None."""
+    for c in kept:
+        if (np.allclose(grasp.q, c.grasp.q, atol=1e-4)
+                and np.allclose(grasp.wrist, c.grasp.wrist, atol=1e-5)):
+            return c.index
+    return None
+
+
+def _bounded(function: Any, deadline: Deadline) -> dict[str, Any]:
+    """``{"timeout": deadline}`` when ``function`` takes it and the bound is finite."""
+    if not math.isfinite(deadline.seconds):
+        return {}
+    return {"timeout": deadline} if "timeout" in inspect.signature(function).parameters else {}
+
+
+def _plan(hand: Hand, obj: GraspObject, template: Posture, index: int, seed: int,
+          kept: list[Candidate], deadline: Deadline) -> Candidate | str:
+    """Candidate ``index`` (its grasp and robustness), or why it is not one."""
+    deadline.check(f"grasp candidate {index}")
+    variant = preshape_variant(hand, template, index)
+    try:
+        grasp = plan_grasp(hand, obj, variant, seed=seed + index, raise_on_failure=False,
+                           **_bounded(plan_grasp, deadline))
+    except PlanningTimeout:
+        raise
+    except CyjplanError as error:
+        return f"grasp: {error}"
+    issues = problems(grasp, template)
+    if issues:
+        return f"grasp: {'; '.join(issues)}"
+    same = _distinct(grasp, kept)
+    if same is not None:
+        return f"grasp: the same grasp as candidate {same}"
+    return Candidate(index, grasp, robustness(hand, obj, grasp, template))
 
 
 def candidates(hand: Hand, obj: GraspObject, template: Posture, count: int,
-               deadline: Deadline, failures: list[str]) -> list[Candidate]:
+               deadline: Deadline, failures: list[str], seed: int = 0) -> list[Candidate]:
     """Distinct candidates satisfying the template, most robust first (module docstring).
 
     A candidate that does not satisfy its template is left out and its problems appended to
@@ -119,60 +238,135 @@ def candidates(hand: Hand, obj: GraspObject, template: Posture, count: int,
     """
     kept: list[Candidate] = []
     for index in range(count):
-        deadline.check(f"grasp candidate {index}")
-        variant = preshape_variant(hand, template, index)
-        try:
-            grasp = plan_grasp(hand, obj, variant, seed=index, raise_on_failure=False)
-        except PlanningTimeout:
-            raise
-        except CyjplanError as error:
-            failures.append(f"candidate {index}: grasp: {error}")
-            continue
-        issues = problems(grasp, template)
-        if issues:
-            failures.append(f"candidate {index}: grasp: {'; '.join(issues)}")
-        elif _distinct(grasp, kept):
-            kept.append(Candidate(index, grasp, robustness(hand, obj, grasp, template)))
+        found = _plan(hand, obj, template, index, seed, kept, deadline)
+        if isinstance(found, str):
+            failures.append(f"candidate {index}: {found}")
+        else:
+            kept.append(found)
     return sorted(kept, key=lambda c: (-c.robustness.score, c.index))
 
 
-def _validated(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
-               settings: SimSettings | None, seed: int) -> tuple[Plan, Schedule, SimReport]:
-    """Motion -> schedule -> hardware rules -> MuJoCo for one candidate (raises on failure)."""
+def _try(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
+         settings: SimSettings | None, seed: int, deadline: Deadline,
+         on_stage: Callable[[str], None]) -> tuple[Attempt, ValidatedGrasp | None]:
+    """Motion -> schedule -> hardware rules -> MuJoCo for one candidate."""
     from .validation import validate
 
-    plan = plan_motion(hand, obj, candidate.grasp)
-    schedule = compile_schedule(hand, Trajectory.from_samples(plan))
-    violations = validate_schedule(hand, schedule, executed=reconstruct(hand, schedule))
-    if violations:
-        rules = ", ".join(sorted({v.rule for v in violations}))
-        raise NoSolutionFound(f"schedule: unsafe: {len(violations)} violation(s) of {rules}")
-    report = validate(hand, obj, schedule, posture=template, settings=settings, seed=seed)
-    if not report.success:
-        raise NoSolutionFound(f"MuJoCo: {report.failure}")
-    return plan, schedule, report
+    started = time.perf_counter()
+    stage, report = "motion", None
+    on_stage(stage)
+    budget = Deadline(min(MOTION_BUDGET, max(deadline.remaining, 1e-3)))
+    try:
+        plan = plan_motion(hand, obj, candidate.grasp, **_bounded(plan_motion, budget))
+        stage = "schedule"
+        on_stage(stage)
+        schedule = compile_schedule(hand, Trajectory.from_samples(plan),
+                                    **_bounded(compile_schedule, deadline))
+        violations = validate_schedule(hand, schedule, executed=reconstruct(hand, schedule))
+        if violations:
+            rules = ", ".join(sorted({v.rule for v in violations}))
+            raise NoSolutionFound(f"unsafe: {len(violations)} violation(s) of {rules}")
+        stage = "sim"
+        on_stage(stage)
+        deadline.check(f"validation of candidate {candidate.index}")
+        report = validate(hand, obj, schedule, posture=template, settings=settings, seed=seed,
+                          **_bounded(validate, deadline))
+    except PlanningTimeout as error:
+        if deadline.expired or stage != "motion":
+            raise
+        reason = f"motion: over its {budget.seconds:.0f} s budget ({error})"
+    except CyjplanError as error:
+        reason = f"{stage}: {error}"
+    else:
+        reason = "" if report.success else f"MuJoCo: {report.failure}"
+    attempt = Attempt(candidate.index, "done" if not reason else stage, reason,
+                      candidate.robustness.score, time.perf_counter() - started, report)
+    if reason or report is None:
+        return attempt, None
+    return attempt, ValidatedGrasp(candidate.grasp, plan, schedule, report,
+                                   candidate.robustness, 0, 0)
+
+
+def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
+           order: str = "lazy", settings: SimSettings | None = None, sim_seed: int = 0,
+           grasp_seed: int = 0, timeout: float | Deadline | None = None,
+           on_stage: Callable[[str], None] | None = None) -> Search:
+    """Try up to ``count`` candidates until one holds in MuJoCo; what became of each.
+
+    Args:
+        hand: The hand (coupled model).
+        obj: The object.
+        template: The posture.
+        count: Candidates planned, at most.
+        order: ``"lazy"`` (plan a candidate, try it, then plan the next: index order) or
+            ``"robust"`` (plan all ``count``, try them most robust first).
+        settings: MuJoCo's physics and test numbers.
+        sim_seed: Seed of the object's placement noise in MuJoCo.
+        grasp_seed: Candidate ``k`` plans its grasp with seed ``grasp_seed + k``.
+        timeout: Time bound [s] of the whole search (or a :class:`Deadline`); a candidate's
+            motion gets at most :data:`MOTION_BUDGET` of it.
+        on_stage: Called with each stage (:data:`STAGES`) as a candidate enters it.
+
+    Raises:
+        InvalidInput: ``count`` < 1 or an unknown ``order``.
+        PlanningTimeout: The time ran out (its stage says where).
+    """
+    if order not in ORDERS:
+        raise UnknownName("candidate order", order, ORDERS)
+    if count < 1:
+        raise InvalidInput(f"the candidate count must be >= 1, got {count}")
+    deadline = Deadline.of(timeout)
+    attempts: list[Attempt] = []
+    kept: list[Candidate] = []
+    stage = on_stage or (lambda _: None)
+
+    def run(candidate: Candidate) -> ValidatedGrasp | None:
+        attempt, found = _try(hand, obj, template, candidate, settings, sim_seed, deadline,
+                              stage)
+        attempts.append(attempt)
+        return found
+
+    def planned(index: int) -> Candidate | None:
+        stage("grasp")
+        started = time.perf_counter()
+        found = _plan(hand, obj, template, index, grasp_seed, kept, deadline)
+        if isinstance(found, str):
+            attempts.append(Attempt(index, "grasp", found, None, time.perf_counter() - started))
+            return None
+        kept.append(found)
+        return found
+
+    found = None
+    if order == "lazy":
+        for index in range(count):
+            candidate = planned(index)
+            if candidate is not None and (found := run(candidate)) is not None:
+                break
+    else:
+        for index in range(count):
+            planned(index)
+        for candidate in sorted(kept, key=lambda c: (-c.robustness.score, c.index)):
+            if (found := run(candidate)) is not None:
+                break
+    result = Search(None, tuple(attempts), order, count)
+    if found is not None:
+        failures = tuple(f"candidate {a.index}: {a.reason}" for a in attempts if a.reason)
+        found = replace(found, tried=result.tried, candidates=result.satisfied,
+                        failures=failures)
+    return replace(result, found=found)
 
 
 def _search(hand: Hand, obj: GraspObject, template: Posture, attempts: int,
-            settings: SimSettings | None, seed: int, deadline: Deadline) -> ValidatedGrasp:
-    failures: list[str] = []
-    found = candidates(hand, obj, template, attempts, deadline, failures)
-    for tried, candidate in enumerate(found, start=1):
-        deadline.check(f"validation of candidate {candidate.index}")
-        try:
-            plan, schedule, report = _validated(hand, obj, template, candidate, settings, seed)
-        except PlanningTimeout:
-            raise
-        except CyjplanError as error:
-            failures.append(f"candidate {candidate.index} (robustness "
-                            f"{candidate.robustness.score:.2f}): {error}")
-            continue
-        return ValidatedGrasp(candidate.grasp, plan, schedule, report, candidate.robustness,
-                              tried, len(found), tuple(failures))
+            settings: SimSettings | None, seed: int, deadline: Deadline,
+            order: str) -> ValidatedGrasp:
+    result = search(hand, obj, template, attempts, order=order, settings=settings,
+                    sim_seed=seed, timeout=deadline)
+    if result.found is not None:
+        return result.found
+    reasons = "; ".join(f"candidate {a.index}: {a.reason}" for a in result.attempts)
     raise NoSolutionFound(
-        f"no candidate of {template.id} on {obj.name} held in MuJoCo ({len(found)} of "
-        f"{attempts} candidates satisfied the template): " + "; ".join(failures))
-
+        f"no candidate of {template.id} on {obj.name} held in MuJoCo ({result.satisfied} of "
+        f"{attempts} candidates satisfied the template): {reasons}")
 
 def plan_grasp_motion(
     hand: Hand,
@@ -183,6 +377,7 @@ def plan_grasp_motion(
     *,
     sim_settings: SimSettings | None = None,
     sim_seed: int = 0,
+    order: str = "lazy",
     timeout: float | Deadline | None = None,
 ) -> Any:
     """Plan a grasp and its motion; with ``validate=True``, one that holds in MuJoCo.
@@ -196,6 +391,7 @@ def plan_grasp_motion(
         validate: Simulate the candidates, most robust first, and keep the first that holds.
         sim_settings: MuJoCo's physics and test numbers (``validate=True``).
         sim_seed: Seed of the object's placement noise in MuJoCo (``validate=True``).
+        order: ``"lazy"`` or ``"robust"`` (``validate=True``; :func:`search`).
         timeout: Time bound [s] (or a :class:`~cyjplan.deadline.Deadline`), checked between
             candidates and stages.
 
@@ -204,6 +400,7 @@ def plan_grasp_motion(
         ``validate=True``.
 
     Raises:
+        InvalidInput: ``attempts`` < 1; UnknownName: an unknown ``order``.
         NoSolutionFound: No candidate gave a collision-free motion (``validate=False``) or
             held in MuJoCo (``validate=True``); the message lists each candidate's failure.
         PlanningTimeout: The time ran out (its stage says where).
@@ -215,4 +412,5 @@ def plan_grasp_motion(
         return plan_first_motion(hand, obj, posture if isinstance(posture, str) else posture.id,
                                  attempts, **extra)
     obj = load(obj) if isinstance(obj, str) else obj
-    return _search(hand, obj, get_posture(posture), attempts, sim_settings, sim_seed, deadline)
+    return _search(hand, obj, get_posture(posture), attempts, sim_settings, sim_seed, deadline,
+                   order)
