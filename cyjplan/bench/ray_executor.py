@@ -31,7 +31,7 @@ its default on macOS and Windows."""
 
 
 def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None,
-               timeout: float | None = None) -> Iterator[Record]:
+               timeout: float | None = None, reuse_workers: bool = False) -> Iterator[Record]:
     """Run the tasks as Ray tasks, one CPU each; yield their records as they end.
 
     Args:
@@ -40,6 +40,8 @@ def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None,
         address: The Ray cluster (``"auto"``, ``"ray://host:10001"``, ...); None: a local
             Ray on 127.0.0.1, started here and stopped at the end.
         timeout: Wall-time bound of each task [s] (in-process alarm only), or None.
+        reuse_workers: A Ray worker runs many tasks and keeps its caches (``max_calls=0``);
+            default: a fresh worker per task (``max_calls=1``).
 
     Raises:
         MissingExtra: Ray is not installed.
@@ -54,7 +56,8 @@ def run_on_ray(tasks: Sequence[Task], jobs: int, address: str | None = None,
         started_here = not ray.is_initialized()
         if started_here:
             _start(ray, jobs, address)
-    remote: Any = ray.remote(num_cpus=1, max_retries=0, max_calls=1)(execute)
+    remote: Any = ray.remote(num_cpus=1, max_retries=0,
+                             max_calls=0 if reuse_workers else 1)(execute)
     try:
         refs = {remote.remote(task, None, timeout): task for task in tasks}
         waiting = list(refs)

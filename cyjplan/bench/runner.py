@@ -10,12 +10,15 @@ Executors (``executor=``):
   process ends the run, and the records may differ from the others' in the last digits, see
   below).
 
-Each task runs in a fresh process (``max_tasks_per_child=1``, Ray's ``max_calls=1``; about 1 s
-of start-up each) with one BLAS/OpenMP thread (:data:`THREAD_VARIABLES`). The numbers then do
-not depend on what ran before in the process: some state outlives a task in the libraries
-(after a grasp synthesis, a Kapandji IK in the same process ends 1e-12 m elsewhere), and a
-planner can turn such a difference into another result. Same suite, same records (timings
-aside), whichever executor, however many jobs, in whatever order.
+Each task runs in a fresh process (``max_tasks_per_child=1``, Ray's ``max_calls=1``; 2-4 s of
+start-up and imports each, ``docs/bench.md``) with one BLAS/OpenMP thread
+(:data:`THREAD_VARIABLES`). The numbers then do not depend on what ran before in the process:
+some state outlives a task in the libraries (after a grasp synthesis, a Kapandji IK in the same
+process ends 1e-12 m elsewhere), and a planner can turn such a difference into another result.
+Same suite, same records (timings aside), whichever executor, however many jobs, in whatever
+order. With ``reuse_workers=True`` (``--reuse-workers``) a worker runs task after task instead
+and keeps its caches (the hand, the objects, the MuJoCo scenes: :mod:`cyjplan.sim.scene_cache`):
+faster, but a record may then depend on what its worker ran before.
 
 A task's own errors are in its record (:func:`cyjplan.bench.pipeline.run_task`); a worker
 process that dies (a segfault, the out-of-memory killer) is recorded as a crash of the task it
@@ -57,7 +60,8 @@ def _serial(tasks: Sequence[Task], jobs: int, out: Path, timeout: float | None =
 
 
 def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spawn",
-             timeout: float | None = None, **_: Any) -> Iterator[Record]:
+             timeout: float | None = None, reuse_workers: bool = False,
+             **_: Any) -> Iterator[Record]:
     import multiprocessing
 
     running = out / ".running"
@@ -75,7 +79,7 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
                 finished: set[str] = set()
                 killed: set[str] = set()
                 broken = yield from _batch(batch, 1 if alone else jobs, context, running,
-                                           finished, timeout, killed)
+                                           finished, timeout, killed, reuse_workers)
                 left = [t for t in batch if t.id not in finished]
                 # A worker died: the tasks that left a marker were running (the pool then
                 # stops the other workers too); the rest go again.
@@ -105,7 +109,8 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
 
 def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
            finished: set[str], timeout: float | None = None,
-           killed: set[str] | None = None) -> Generator[Record, None, bool]:
+           killed: set[str] | None = None,
+           reuse_workers: bool = False) -> Generator[Record, None, bool]:
     """Run ``batch`` in a new pool of ``workers``.
 
     Yields the records (their ids go into ``finished``), and a timeout record for each task
@@ -114,7 +119,7 @@ def _batch(batch: Sequence[Task], workers: int, context: Any, running: Path,
     """
     fork = context.get_start_method() == "fork"
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                               max_tasks_per_child=None if fork else 1,
+                               max_tasks_per_child=None if fork or reuse_workers else 1,
                                initializer=_ignore_interrupts)
     broken = stopped = False
     try:
@@ -186,10 +191,11 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 
 def _ray(tasks: Sequence[Task], jobs: int, out: Path, address: str | None = None,
-         timeout: float | None = None, **_: Any) -> Iterator[Record]:
+         timeout: float | None = None, reuse_workers: bool = False,
+         **_: Any) -> Iterator[Record]:
     from .ray_executor import run_on_ray
 
-    return run_on_ray(tasks, jobs, address, timeout=timeout)
+    return run_on_ray(tasks, jobs, address, timeout=timeout, reuse_workers=reuse_workers)
 
 
 _RUNNERS: dict[str, Callable[..., Iterator[Record]]] = {
@@ -211,6 +217,7 @@ def run_suite(
     on_record: Callable[[Record], None] | None = None,
     mp_context: str = "spawn",
     timeout: float | None = None,
+    reuse_workers: bool = False,
 ) -> list[Record]:
     """Run the tasks that have no record in ``out/results.json`` yet, and return all of them.
 
@@ -233,6 +240,8 @@ def run_suite(
             shares this process's state, as tests may need, and reuses the workers).
         timeout: Wall-time bound of each task [s] (None: unbounded): a task past it fails
             as a timeout in the stage it was in (:mod:`cyjplan.bench.timeout`).
+        reuse_workers: Let each worker run many tasks, keeping its caches (module
+            docstring); default: a fresh process per task.
 
     Returns:
         The records of ``tasks``, in their order.
@@ -264,7 +273,8 @@ def run_suite(
             on_start(len(todo), len(tasks) - len(todo))
         if todo:
             records = _RUNNERS[executor](todo, min(jobs, len(todo)), out, address=address,
-                                         mp_context=mp_context, timeout=timeout)
+                                         mp_context=mp_context, timeout=timeout,
+                                         reuse_workers=reuse_workers)
             for record in records:
                 results.add(record)
                 if on_record is not None:

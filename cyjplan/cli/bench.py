@@ -43,6 +43,10 @@ def bench(
         "canonical", "--set", help="canonical (the catalogue, gestures, Kapandji) or real "
                                    "(household meshes, objects/real: one grasp per object "
                                    "and natural posture)."),
+    reuse_workers: bool = typer.Option(
+        False, "--reuse-workers", help="A worker runs task after task and keeps its hand, "
+                                       "object and MuJoCo scene caches (faster; default: a "
+                                       "fresh process per task)."),
     candidates: int = typer.Option(
         1, "--candidates", help="Grasp candidates per grasp task: 1 is the single-shot "
                                 "pipeline; K > 1 runs plan_grasp_motion(validate=True, "
@@ -79,7 +83,8 @@ def bench(
             with BenchProgress(console) as progress:
                 records = run_suite(suite, out, executor=executor, jobs=jobs, address=address,
                                     retry_crashed=retry_crashed, on_start=progress.on_start,
-                                    on_record=progress.on_record, timeout=task_timeout)
+                                    on_record=progress.on_record, timeout=task_timeout,
+                                    reuse_workers=reuse_workers)
         except KeyboardInterrupt:
             done = Results(out / RESULTS)
             records = [done[t.id] for t in suite if t.id in done]
