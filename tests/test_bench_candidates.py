@@ -163,3 +163,38 @@ def test_the_search_stops_at_the_task_timeout():
     assert record.failure.startswith("PlanningTimeout")
     assert record.stage in ("setup", "grasp", "motion", "schedule", "sim")
     assert record.timings["total"] < 2.0 + 10.0
+
+
+def _searched(name, attempts, chosen):
+    from cyjplan.bench import Record
+
+    search = {"candidates": 4, "order": "lazy", "planner_sim_seed": 1000,
+              "planned": len(attempts), "satisfied": sum(r is not None for r, _ in attempts),
+              "tried": sum(r is not None for r, _ in attempts),
+              "planner_held": chosen is not None, "judge_failed": False, "chosen": chosen,
+              "attempts": [{"index": i, "stage": stage, "reason": "", "robustness": r,
+                            "seconds": 1.0, "planner_sim": None}
+                           for i, (r, stage) in enumerate(attempts)]}
+    return Record(id=f"real/{name}/p/seed0/k4", kind="grasp", name="p", object=name, seed=0,
+                  success=chosen is not None, stage="done" if chosen is not None else "sim",
+                  object_set="real", search=search)
+
+
+def test_the_robustness_prediction_is_the_held_over_failed_concordance():
+    from cyjplan.bench.ordering import robustness_prediction
+
+    records = [_searched("a", [(None, "grasp"), (0.2, "motion"), (0.8, "done")], 2),
+               _searched("b", [(0.9, "sim"), (0.5, "done")], 1),
+               _searched("c", [(0.3, "sim"), (0.3, "sim")], None)]
+    found = robustness_prediction(records)
+    assert (found.held, found.failed) == (2, 4)
+    # held {0.8, 0.5} against failed {0.2, 0.9, 0.3, 0.3}: 0.8 beats 3, 0.5 beats 3 of 4
+    assert found.pooled_auc == pytest.approx(6 / 8)
+    # within a task: a (0.8 > 0.2) and b (0.5 < 0.9); c has no held candidate
+    assert found.task_pairs == 2 and found.task_auc == pytest.approx(0.5)
+    assert found.first_held == (0, 2)
+    tied = robustness_prediction([_searched("d", [(0.4, "motion"), (0.4, "done")], 1)])
+    assert tied.task_auc == pytest.approx(0.5) and tied.pooled_auc == pytest.approx(0.5)
+    assert robustness_prediction([replace(records[0], search=None)]) is None
+    lines = "\n".join(outcome_section(records))
+    assert "AUC 0.75 pooled, 0.50 within a task (2 pairs" in lines

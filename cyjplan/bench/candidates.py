@@ -110,9 +110,9 @@ def run_candidates(hand: Hand, task: Task, run: Run) -> str:
         if best.report is not None:
             run.fields["sim"] = sim_fields(best.report, run)
         reasons = "; ".join(f"candidate {a.index}: {a.reason}" for a in result.attempts)
-        return (f"NoSolutionFound: no candidate of {task.name} held in the planner's MuJoCo "
-                f"check ({result.satisfied} of {task.candidates} satisfied the template, "
-                f"{result.tried} tried): {reasons}")
+        return (f"NoSolutionFound: no candidate of {task.name} held: {result.satisfied} of "
+                f"{task.candidates} satisfied the template, {result.tried} went through "
+                f"motion, schedule and the planner's MuJoCo check: {reasons}")
     run.fields.update(grasp_fields(found.grasp))
     with run.step("schedule"):
         check_schedule(hand, found.schedule, run)

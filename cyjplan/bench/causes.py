@@ -17,6 +17,7 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
+from .ordering import prediction_line, robustness_prediction
 from .records import Record
 from .timeout import timed_out
 
@@ -155,7 +156,7 @@ def outcome_section(records: Sequence[Record]) -> list[str]:
              f"{succeeded} of {len(rows)} (object, posture) tasks succeeded in MuJoCo "
              f"({100.0 * succeeded / len(rows):.0f} %); time per task: median "
              f"{times[len(times) // 2]:.1f} s, p95 {_quantile(times, 0.95):.1f} s, max "
-             f"{times[-1]:.1f} s.", "", *_search_line(records)]
+             f"{times[-1]:.1f} s.", "", *_search_line(records), *prediction_line(records)]
     tried = " tried |" if searched else ""
     lines += [f"| object | posture | seed | result | cause |{tried} time [s] |",
               "|---|---|---|---|---|" + ("---|" if searched else "") + "---|"]
@@ -180,6 +181,8 @@ def outcome_json(records: Sequence[Record]) -> dict[str, Any]:
     return {
         "object_sets": object_sets(records),
         "candidates": candidate_counts(records),
+        "robustness_prediction": (None if (found := robustness_prediction(records)) is None
+                                  else found.as_dict()),
         "succeeded": sum(r.result == "ok" for r in rows),
         "tasks": len(rows),
         "pairs": [r.as_dict() for r in rows],
