@@ -185,8 +185,8 @@ def build_suite(
 
     Raises:
         UnknownName: An unknown object, posture or kind (the message lists the valid ones).
-        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, fewer
-            than 1 candidate, or an empty suite.
+        InvalidInput: ``quick`` with ``objects`` or ``postures``, a negative seed, K < 1,
+            or an empty suite.
     """
     from ..gestures import COMBINATIONS
     from ..objects import catalog_entry
@@ -200,14 +200,12 @@ def build_suite(
         return [replace(t, candidates=candidates) for t in real]
     if quick and (objects or postures):
         raise InvalidInput("--quick is a fixed subset: drop it, or drop --objects/--postures")
-    for kind in kinds or ():
-        if kind not in KINDS:
-            raise UnknownName("task kind", kind, KINDS)
+    for kind in (k for k in kinds or () if k not in KINDS):
+        raise UnknownName("task kind", kind, KINDS)
     for name in objects or ():
         catalog_entry(name)  # raises UnknownName
     chosen = [get_posture(p) for p in postures] if postures else list(all_postures())
-    if kinds is None:
-        kinds = ("grasp",) if objects or postures else KINDS
+    kinds = kinds if kinds is not None else ("grasp",) if objects or postures else KINDS
     if seeds is not None and any(s < 0 for s in seeds):
         raise InvalidInput(f"seeds are >= 0, got {list(seeds)}")
 
