@@ -196,3 +196,46 @@ def test_a_pinch_patch_acts_through_its_best_aligned_pair(ball_grasp):
     assert pinch_margin(off, 0.4) == pytest.approx(math.atan(0.4) - math.atan(0.005 / (2 * R)))
     third = _contact("middle_distal", [0, R, 0], [0, 1.0, 0])
     assert pinch_margin(replace(grasp, contacts=(*thumb, *index, third)), 0.4) is None
+
+
+def test_a_candidates_motion_gets_its_share_of_the_time_left():
+    from cyjplan.deadline import Deadline
+    from cyjplan.sim.grasp_search import MOTION_BUDGET, motion_budget
+
+    assert motion_budget(Deadline(), 4).seconds == MOTION_BUDGET
+    assert motion_budget(Deadline(400.0), 4).seconds == pytest.approx(100.0, abs=0.1)
+    assert motion_budget(Deadline(100.0), 4).seconds == pytest.approx(MOTION_BUDGET, abs=0.1)
+    assert motion_budget(Deadline(30.0), 4).seconds == pytest.approx(30.0, abs=0.1)
+    assert motion_budget(Deadline(400.0), 1).seconds == pytest.approx(400.0, abs=0.1)
+
+
+def test_a_candidate_whose_motion_runs_out_of_its_budget_is_left_for_the_next(hand,
+                                                                              monkeypatch):
+    from cyjplan.deadline import Deadline
+    from cyjplan.exceptions import NoSolutionFound, PlanningTimeout
+    from cyjplan.sim import grasp_search
+    from cyjplan.taxonomy import posture
+
+    given = []
+
+    def motion(hand, obj, grasp, timeout=None):  # plan_motion with a time bound
+        given.append(timeout)
+        if len(given) == 1:
+            raise PlanningTimeout("motion", timeout.seconds, timeout.seconds)
+        raise NoSolutionFound("no collision-free closing")
+
+    monkeypatch.setattr(grasp_search, "plan_motion", motion)
+    stages = []
+    found = grasp_search.search(hand, load("sphere_40mm"), posture("cutkosky/14-tripod"), 2,
+                                timeout=Deadline(400.0), on_stage=stages.append)
+    assert found.found is None
+    tried = [a for a in found.attempts if a.stage != "grasp"]
+    assert [a.stage for a in tried] == ["motion"] * len(tried) and len(tried) == len(given)
+    assert "over its" in tried[0].reason and "budget" in tried[0].reason
+    assert given[0].seconds == pytest.approx(200.0, abs=5.0)  # 400 s over 2 candidates
+    if len(tried) == 2:
+        assert "no collision-free closing" in tried[1].reason
+    assert stages[0] == "grasp" and "motion" in stages
+    with pytest.raises(PlanningTimeout):  # the search's own bound is not a candidate's
+        grasp_search.search(hand, load("sphere_40mm"), posture("cutkosky/14-tripod"), 2,
+                            timeout=1e-6)

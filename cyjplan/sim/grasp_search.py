@@ -10,13 +10,14 @@ with how many candidates were tried.
 The order: ``"lazy"`` (the default) plans candidate 0, tries it, and only then plans the next;
 ``"robust"`` plans them all and tries them most robust first
 (:func:`cyjplan.grasp.robustness.robustness`). On the real set the robustness score did not
-predict which candidate holds in MuJoCo better than the index order (``docs/bench.md``), so
-the cheaper order is the default. A candidate's motion gets at most :data:`MOTION_BUDGET` (when
-:func:`cyjplan.plan_motion` takes a time bound): one whose motion is hard to find is left for
-the next. The MuJoCo scenes of one object are compiled once for all candidates
-(:mod:`cyjplan.sim.scene_cache`).
+predict which candidate holds in MuJoCo better than the index order (``docs/bench.md``), so the
+cheaper order is the default. A candidate's motion gets its share of the time left, at least
+:data:`MOTION_BUDGET` (:func:`motion_budget`; when :func:`cyjplan.plan_motion` takes a time
+bound): one whose motion is hard to find is left for the next. The MuJoCo scenes of one object
+are compiled once for all candidates (:mod:`cyjplan.sim.scene_cache`).
 
-Candidate ``k`` is :func:`cyjplan.plan_grasp` with seed ``k`` from the template's pre-shape
+Candidate ``k`` is :func:`cyjplan.plan_grasp` with seed ``k`` (plus :func:`search`'s
+``grasp_seed``) from the template's pre-shape
 moved by a small deterministic offset (:func:`preshape_variant`; candidate 0 is the template
 itself, today's choice): otherwise every seed whose nominal start already satisfies the
 template returns the same grasp.
@@ -58,7 +59,7 @@ PRESHAPE_OFFSET = np.radians(10.0)
 """Size of a candidate's pre-shape offset [rad]."""
 
 MOTION_BUDGET = 60.0
-"""Most time one candidate's motion planning may take [s] (when it takes a bound)."""
+"""Least time one candidate's motion planning is given [s] (:func:`motion_budget`)."""
 
 ORDERS = ("lazy", "robust")
 """The orders in which :func:`search` tries candidates (module docstring)."""
@@ -246,16 +247,29 @@ def candidates(hand: Hand, obj: GraspObject, template: Posture, count: int,
     return sorted(kept, key=lambda c: (-c.robustness.score, c.index))
 
 
+def motion_budget(deadline: Deadline, left: int) -> Deadline:
+    """The time bound of one candidate's motion planning, with ``left`` candidates to go.
+
+    Its share of the time left (``remaining / left``), at least :data:`MOTION_BUDGET` [s],
+    never past ``deadline``; :data:`MOTION_BUDGET` when the search is unbounded.
+    """
+    remaining = deadline.remaining
+    if not math.isfinite(remaining):
+        return Deadline(MOTION_BUDGET)
+    share = max(MOTION_BUDGET, remaining / max(left, 1))
+    return Deadline(max(min(share, remaining), 1e-3))
+
+
 def _try(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
          settings: SimSettings | None, seed: int, deadline: Deadline,
-         on_stage: Callable[[str], None]) -> tuple[Attempt, ValidatedGrasp | None]:
+         on_stage: Callable[[str], None], left: int) -> tuple[Attempt, ValidatedGrasp | None]:
     """Motion -> schedule -> hardware rules -> MuJoCo for one candidate."""
     from .validation import validate
 
     started = time.perf_counter()
     stage, report = "motion", None
     on_stage(stage)
-    budget = Deadline(min(MOTION_BUDGET, max(deadline.remaining, 1e-3)))
+    budget = motion_budget(deadline, left)
     try:
         plan = plan_motion(hand, obj, candidate.grasp, **_bounded(plan_motion, budget))
         stage = "schedule"
@@ -304,7 +318,7 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
         sim_seed: Seed of the object's placement noise in MuJoCo.
         grasp_seed: Candidate ``k`` plans its grasp with seed ``grasp_seed + k``.
         timeout: Time bound [s] of the whole search (or a :class:`Deadline`); a candidate's
-            motion gets at most :data:`MOTION_BUDGET` of it.
+            motion gets :func:`motion_budget` of it.
         on_stage: Called with each stage (:data:`STAGES`) as a candidate enters it.
 
     Raises:
@@ -320,9 +334,9 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
     kept: list[Candidate] = []
     stage = on_stage or (lambda _: None)
 
-    def run(candidate: Candidate) -> ValidatedGrasp | None:
+    def run(candidate: Candidate, left: int) -> ValidatedGrasp | None:
         attempt, found = _try(hand, obj, template, candidate, settings, sim_seed, deadline,
-                              stage)
+                              stage, left)
         attempts.append(attempt)
         return found
 
@@ -340,13 +354,14 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
     if order == "lazy":
         for index in range(count):
             candidate = planned(index)
-            if candidate is not None and (found := run(candidate)) is not None:
+            if candidate is not None and (found := run(candidate, count - index)) is not None:
                 break
     else:
         for index in range(count):
             planned(index)
-        for candidate in sorted(kept, key=lambda c: (-c.robustness.score, c.index)):
-            if (found := run(candidate)) is not None:
+        ranked = sorted(kept, key=lambda c: (-c.robustness.score, c.index))
+        for position, candidate in enumerate(ranked):
+            if (found := run(candidate, len(ranked) - position)) is not None:
                 break
     result = Search(None, tuple(attempts), order, count)
     if found is not None:
