@@ -163,6 +163,9 @@ def test_the_search_stops_at_the_task_timeout():
     assert record.failure.startswith("PlanningTimeout")
     assert record.stage in ("setup", "grasp", "motion", "schedule", "sim")
     assert record.timings["total"] < 2.0 + 10.0
+    # the candidates that ended before the bound are kept
+    assert record.search is not None and record.search["candidates"] == 4
+    assert record.search["planned"] == len(record.search["attempts"]) < 4
 
 
 def _searched(name, attempts, chosen):

@@ -20,13 +20,16 @@ planner's seed, is the record's ``sim``), with every candidate's reason in
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..exceptions import GraspFailure
 from ..hand import Hand
 from .stages import Run, check_schedule, grasp_fields, load_object, sim_fields
 from .suite import Task
 from .timeout import bounded
+
+if TYPE_CHECKING:
+    from ..sim.grasp_search import Attempt, Search
 
 PLANNER_SEED_OFFSET = 1000
 """The planner's MuJoCo checks use placement seed ``PLANNER_SEED_OFFSET + task seed``."""
@@ -45,10 +48,23 @@ def _planner_sim(report: Any) -> dict[str, Any] | None:
             "seed": report.seed}
 
 
-def _attempt(attempt: Any) -> dict[str, Any]:
+def _attempt(attempt: Attempt) -> dict[str, Any]:
     return {"index": attempt.index, "stage": attempt.stage, "reason": attempt.reason,
             "robustness": attempt.robustness, "seconds": attempt.seconds,
             "planner_sim": _planner_sim(attempt.report)}
+
+
+def _fields(task: Task, result: Search) -> dict[str, Any]:
+    """The record's ``search`` field (``judge_failed`` is set once the judge has run)."""
+    assert task.seed is not None
+    return {
+        "candidates": task.candidates, "order": result.order,
+        "planner_sim_seed": planner_seed(task.seed), "planned": len(result.attempts),
+        "satisfied": result.satisfied, "tried": result.tried,
+        "planner_held": result.found is not None, "judge_failed": False,
+        "chosen": next((a.index for a in result.attempts if a.stage == "done"), None),
+        "attempts": [_attempt(a) for a in result.attempts],
+    }
 
 
 def _grasp_failure(reason: str) -> str | None:
@@ -81,27 +97,25 @@ def run_candidates(hand: Hand, task: Task, run: Run) -> str:
         The failure (``""`` when the judge's MuJoCo run succeeded).
     """
     from ..sim import validate
-    from ..sim.grasp_search import search
+    from ..sim.grasp_search import Search, search
     from ..taxonomy import posture as get_posture
 
     assert task.seed is not None
     obj = load_object(task)
     posture = get_posture(task.name)
     clock = _Clock(run)
+    ended: list[Attempt] = []
     try:
         result = search(hand, obj, posture, task.candidates, sim_seed=planner_seed(task.seed),
-                        grasp_seed=task.seed, timeout=run.deadline, on_stage=clock)
+                        grasp_seed=task.seed, timeout=run.deadline, on_stage=clock,
+                        on_attempt=ended.append)
+    except BaseException:  # a timeout: the record keeps the candidates that ended
+        run.fields["search"] = _fields(task, Search(None, tuple(ended), "lazy", task.candidates))
+        raise
     finally:
         clock(None)
     found, best = result.found, result.best_failure()
-    run.fields["search"] = {
-        "candidates": task.candidates, "order": result.order,
-        "planner_sim_seed": planner_seed(task.seed), "planned": len(result.attempts),
-        "satisfied": result.satisfied, "tried": result.tried,
-        "planner_held": found is not None, "judge_failed": False,
-        "chosen": next((a.index for a in result.attempts if a.stage == "done"), None),
-        "attempts": [_attempt(a) for a in result.attempts],
-    }
+    run.fields["search"] = _fields(task, result)
     if found is None:
         assert best is not None
         run.enter(best.stage)

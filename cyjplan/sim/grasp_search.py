@@ -304,7 +304,8 @@ def _try(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
 def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
            order: str = "lazy", settings: SimSettings | None = None, sim_seed: int = 0,
            grasp_seed: int = 0, timeout: float | Deadline | None = None,
-           on_stage: Callable[[str], None] | None = None) -> Search:
+           on_stage: Callable[[str], None] | None = None,
+           on_attempt: Callable[[Attempt], None] | None = None) -> Search:
     """Try up to ``count`` candidates until one holds in MuJoCo; what became of each.
 
     Args:
@@ -320,6 +321,8 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
         timeout: Time bound [s] of the whole search (or a :class:`Deadline`); a candidate's
             motion gets :func:`motion_budget` of it.
         on_stage: Called with each stage (:data:`STAGES`) as a candidate enters it.
+        on_attempt: Called with each :class:`Attempt` as it ends (a caller whose time runs
+            out keeps what was tried).
 
     Raises:
         InvalidInput: ``count`` < 1 or an unknown ``order``.
@@ -333,11 +336,13 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
     attempts: list[Attempt] = []
     kept: list[Candidate] = []
     stage = on_stage or (lambda _: None)
+    ended = on_attempt or (lambda _: None)
 
     def run(candidate: Candidate, left: int) -> ValidatedGrasp | None:
         attempt, found = _try(hand, obj, template, candidate, settings, sim_seed, deadline,
                               stage, left)
         attempts.append(attempt)
+        ended(attempt)
         return found
 
     def planned(index: int) -> Candidate | None:
@@ -346,6 +351,7 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
         found = _plan(hand, obj, template, index, grasp_seed, kept, deadline)
         if isinstance(found, str):
             attempts.append(Attempt(index, "grasp", found, None, time.perf_counter() - started))
+            ended(attempts[-1])
             return None
         kept.append(found)
         return found
