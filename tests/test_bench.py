@@ -333,3 +333,12 @@ def test_ray_gives_the_same_records_as_the_process_executor(quick_run, tmp_path)
     by_process = {r.id: r.outcome() for r in Results(out / "results.json")}
     records = run_suite(build_suite(quick=True), tmp_path, executor="ray", jobs=2)
     assert {r.id: r.outcome() for r in records} == by_process
+
+
+@pytest.mark.slow
+def test_reused_workers_give_the_records_fresh_ones_give(tmp_path):
+    fresh = run_suite(CHEAP, tmp_path / "fresh", executor="process", jobs=1)
+    reused = run_suite(CHEAP, tmp_path / "reused", executor="process", jobs=1,
+                       reuse_workers=True)
+    assert [r.outcome() for r in reused] == [r.outcome() for r in fresh]
+    assert all(r.success for r in reused)
