@@ -9,12 +9,14 @@ with how many candidates were tried.
 
 The order: ``"lazy"`` (the default) plans candidate 0, tries it, and only then plans the next;
 ``"robust"`` plans them all and tries them most robust first
-(:func:`cyjplan.grasp.robustness.robustness`). On the real set the robustness score did not
-predict which candidate holds in MuJoCo better than the index order (``docs/bench.md``), so the
-cheaper order is the default. A candidate's motion gets its share of the time left, at least
-:data:`MOTION_BUDGET` (:func:`motion_budget`; when :func:`cyjplan.plan_motion` takes a time
-bound): one whose motion is hard to find is left for the next. The MuJoCo scenes of one object
-are compiled once for all candidates (:mod:`cyjplan.sim.scene_cache`).
+(:func:`cyjplan.grasp.robustness.robustness`). On the real set (``cyjplan bench --set real
+--candidates 4``, ``docs/bench.md``) the score hardly predicted which candidate held in MuJoCo
+(AUC about 0.6 pooled; within a task too few pairs to tell) and candidate 0 was the one that
+held in most tasks where one did, so the cheaper order is the default. A candidate's motion gets
+its share of the time left, at least :data:`MOTION_BUDGET` (:func:`motion_budget`; when
+:func:`cyjplan.plan_motion` takes a time bound): one whose motion is hard to find is left for
+the next. The MuJoCo scenes of one object are compiled once for all candidates
+(:mod:`cyjplan.sim.scene_cache`).
 
 Candidate ``k`` is :func:`cyjplan.plan_grasp` with seed ``k`` (plus :func:`search`'s
 ``grasp_seed``) from the template's pre-shape
