@@ -201,3 +201,14 @@ def test_the_robustness_prediction_is_the_held_over_failed_concordance():
     assert robustness_prediction([replace(records[0], search=None)]) is None
     lines = "\n".join(outcome_section(records))
     assert "AUC 0.75 pooled, 0.50 within a task (2 pairs" in lines
+
+
+def test_the_mode_of_a_record_without_its_search_is_read_from_its_id():
+    from cyjplan.bench.causes import candidate_counts, mode
+
+    searched = _searched("a", [(0.5, "done")], 0)
+    killed = replace(searched, id="real/b/p/seed0/k4", search=None, success=False)
+    single = replace(searched, id="real/c/p/seed0", search=None)
+    assert candidate_counts([searched, killed]) == [4]
+    assert mode([searched, killed]).startswith("--candidates 4:")
+    assert candidate_counts([single]) == [1] and mode([single]).startswith("single-shot")

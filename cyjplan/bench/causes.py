@@ -104,10 +104,20 @@ def pair_rows(records: Sequence[Record]) -> list[PairRow]:
                     None if r.search is None else int(r.search["tried"])) for r in grasps]
 
 
+def candidates_of(record: Record) -> int:
+    """A grasp record's ``--candidates`` K: its ``search``, else its id's ``/kK``, else 1.
+
+    A task stopped before its search ended (its worker killed) has an id but no ``search``.
+    """
+    if record.search is not None:
+        return int(record.search["candidates"])
+    last = record.id.rsplit("/", 1)[-1]
+    return int(last[1:]) if last[:1] == "k" and last[1:].isdigit() else 1
+
+
 def candidate_counts(records: Sequence[Record]) -> list[int]:
     """The distinct ``--candidates`` values of the grasp records, smallest first."""
-    return sorted({int((r.search or {}).get("candidates", 1)) for r in records
-                   if r.kind == "grasp"})
+    return sorted({candidates_of(r) for r in records if r.kind == "grasp"})
 
 
 def mode(records: Sequence[Record]) -> str:
