@@ -79,14 +79,14 @@ def baseline_python(rev: str, home: Path) -> tuple[Path, Path]:
 
 
 class Worker:
-    """A worker process of one version."""
+    """A worker process of one version: ``script --worker`` run in the version's tree."""
 
-    def __init__(self, name: str, python: Path, tree: Path):
+    def __init__(self, name: str, python: Path, tree: Path, script: Path | None = None):
         env = {**os.environ, "PYTHONPATH": str(tree), "MUJOCO_GL": "egl"}
         self.name = name
         self.process = subprocess.Popen(
-            [str(python), str(Path(__file__).resolve()), "--worker"], cwd=str(tree), env=env,
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+            [str(python), str((script or Path(__file__)).resolve()), "--worker"],
+            cwd=str(tree), env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         ready = json.loads(self._line())
         if not str(Path(ready["ready"]).resolve()).startswith(str(tree.resolve())):
             raise RuntimeError(f"{name} imported {ready['ready']}, not {tree}")

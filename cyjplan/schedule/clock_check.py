@@ -19,6 +19,7 @@ from ..hand import Hand
 from ..motion.interpolation import interpolate
 from .blocks import Block
 from .clocks import Clocks
+from .memo import min_self_distance
 from .path import MAX_JOINT_STEP, PathPoints
 from .timing import Timeline
 
@@ -65,7 +66,7 @@ class ClockCheck:
     def own_distance(self, point: int) -> float:
         """Smallest self distance of the trajectory's own path at a point [m] (cached)."""
         if point not in self.distances:
-            self.distances[point] = self.hand.min_self_distance(self.path.q[point])[0]
+            self.distances[point] = min_self_distance(self.hand, self.path.q[point])[0]
         return self.distances[point]
 
     def _collision(self, block: Block, moving: list[str], paths: ClockPaths,
@@ -83,7 +84,7 @@ class ClockCheck:
             ):
                 continue
             last = q
-            distance, pair = self.hand.min_self_distance(q)
+            distance, pair = min_self_distance(self.hand, q)
             if distance < min(own, CLOCK_CLEARANCE) - 1e-4:
                 return pair
         return None

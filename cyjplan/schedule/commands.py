@@ -12,12 +12,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, initial_state, sma_step
+from ..actuators.sma import SmaState, initial_state, max_tension, sma_step
+from ..tendons.actuation import Actuation
 from .format import Schedule
+from .sma_control import effective_stroke
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,12 @@ class Commands:
         i = int(np.searchsorted(times, t, side="right")) - 1
         return float(self.values[channel][i]) if i >= 0 else 0.0
 
+    def values_at(self, channel: int, times: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`value_at` at every one of ``times`` [s]."""
+        after = np.searchsorted(self.times[channel], times, side="right") - 1
+        values = self.values[channel]
+        return np.where(after >= 0, values[np.maximum(after, 0)] if len(values) else 0.0, 0.0)
+
 
 def motor_positions(commands: Commands, channel: int, start: float, speed: float,
                     stroke: float, times: NDArray[np.float64], clip: bool = True
@@ -101,3 +110,48 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
         now = max(t, now)
         out.append(state)
     return out
+
+
+class Histories(NamedTuple):
+    """Every actuator's state at some times: motors (m, 15), SMAs (m, 17)."""
+
+    motor_position: NDArray[np.float64]  # [m], within the stroke
+    motor_travel: NDArray[np.float64]  # [m], without the stroke's ends
+    motor_command: NDArray[np.float64]  # -1/0/+1
+    sma_stroke: NDArray[np.float64]  # [m]
+    sma_temperature: NDArray[np.float64]  # [degC]
+    sma_force: NDArray[np.float64]  # what each wire holds [N]
+
+    def at(self, i: int) -> Histories:
+        """The states at the ``i``-th time only."""
+        return Histories(*(a[i:i + 1] for a in self))
+
+
+def histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) -> Histories:
+    """Every actuator's state at ``times`` [s] under the schedule's commands (module docstring).
+
+    Motors start at ``schedule.initial`` (0 where it says nothing) [m].
+    """
+    commands = Commands.from_schedule(schedule, act.names)
+    initial = [schedule.initial.position(act.names[int(c)]) for c in act.motor_index]
+    speed, stroke = act.motor.speed, act.motor.stroke
+    n_motor, n_sma = len(act.motor_index), len(act.sma_index)
+    positions = np.empty((len(times), n_motor))
+    travel = np.empty((len(times), n_motor))
+    command = np.empty((len(times), n_motor))
+    for j, c in enumerate(act.motor_index):
+        positions[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times)
+        travel[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times,
+                                       clip=False)
+        command[:, j] = commands.values_at(int(c), times)
+    strokes = np.zeros((len(times), n_sma))
+    temperatures = np.full((len(times), n_sma), act.sma.ambient_temperature)
+    forces = np.zeros((len(times), n_sma))
+    for j, c in enumerate(act.sma_index):
+        if len(commands.times[int(c)]) == 0:
+            continue
+        states = sma_states(commands, int(c), act.sma, times)
+        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
+        temperatures[:, j] = [s.temperature for s in states]
+        forces[:, j] = [max_tension(act.sma, s) for s in states]
+    return Histories(positions, travel, command, strokes, temperatures, forces)

@@ -32,22 +32,22 @@ Units: [s], [m], [rad], [N], [degC].
 from __future__ import annotations
 
 import math
+from collections.abc import Hashable
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import max_tension
 from ..exceptions import InvalidInput
 from ..hand import Hand
 from ..motion.phase import Phase
 from ..tendons.actuation import Actuation
 from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION: documented here)
-from .commands import Commands, motor_positions, sma_states
+from .commands import Histories, histories
 from .format import Schedule
 from .friction import coordinate_friction, frictional_pose
-from .sma_control import effective_stroke
+from .memo import min_self_distance, schedule_memo
 
 SAMPLE_STEP = 0.05
 """Time between reconstructed samples [s]."""
@@ -140,51 +140,24 @@ def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
     return ObjectStops(min(starts), grasp, lower, upper)
 
 
-class _Histories(NamedTuple):
-    """The actuators at the samples: motors (m, 15), SMAs (m, 17)."""
-
-    motor_position: NDArray[np.float64]  # [m], within the stroke
-    motor_travel: NDArray[np.float64]  # [m], without the stroke's ends
-    motor_command: NDArray[np.float64]  # -1/0/+1
-    sma_stroke: NDArray[np.float64]  # [m]
-    sma_temperature: NDArray[np.float64]  # [degC]
-    sma_force: NDArray[np.float64]  # what each wire holds [N]
-
-
-def _histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) -> _Histories:
-    """Every actuator's state at ``times`` [s] under the schedule's commands."""
-    commands = Commands.from_schedule(schedule, act.names)
-    initial = _initial_positions(schedule, act)
-    speed, stroke = act.motor.speed, act.motor.stroke
-    n_motor, n_sma = len(act.motor_index), len(act.sma_index)
-    positions = np.empty((len(times), n_motor))
-    travel = np.empty((len(times), n_motor))
-    command = np.empty((len(times), n_motor))
-    for j, c in enumerate(act.motor_index):
-        positions[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times)
-        travel[:, j] = motor_positions(commands, int(c), initial[j], speed, stroke, times,
-                                       clip=False)
-        command[:, j] = [commands.value_at(int(c), float(t)) for t in times]
-    strokes = np.zeros((len(times), n_sma))
-    temperatures = np.full((len(times), n_sma), act.sma.ambient_temperature)
-    forces = np.zeros((len(times), n_sma))
-    for j, c in enumerate(act.sma_index):
-        if len(commands.times[int(c)]) == 0:
-            continue
-        states = sma_states(commands, int(c), act.sma, times)
-        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
-        temperatures[:, j] = [s.temperature for s in states]
-        forces[:, j] = [max_tension(act.sma, s) for s in states]
-    return _Histories(positions, travel, command, strokes, temperatures, forces)
-
-
-def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: _Histories,
+def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Histories,
            guess: NDArray[np.float64], stops: ObjectStops | None,
-           friction: NDArray[np.float64] | None = None
+           friction: NDArray[np.float64] | None = None,
+           head: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The equilibrium configuration [rad] and tensions [N] at every sample.
 
-    ``friction``: each coordinate's dry friction [N m] (:func:`frictional_pose`), or None.
+    Args:
+        hand: The hand.
+        act: Its actuation model.
+        times: The sample times [s].
+        actuators: The actuators' states there.
+        guess: Where the hand starts [rad].
+        stops: The object's stops, or None (no object).
+        friction: Each coordinate's dry friction [N m] (:func:`frictional_pose`), or None.
+        head: The configurations and tensions of the first samples, already solved the same
+            way (the path with and without the object agree up to the squeeze): the solve
+            goes on from the sample after them, warm-started from the last of them.
     """
     solver = act.equilibrium
     positions, strokes, forces = (actuators.motor_position, actuators.sma_stroke,
@@ -192,10 +165,15 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: _H
     q = np.empty((len(times), hand.nq))
     tensions = np.empty((len(times), len(act.names)))
     previous = np.array(guess, dtype=float)
+    begin = 0
+    if head is not None and len(head[0]):
+        begin = len(head[0])
+        q[:begin], tensions[:begin] = head
+        previous = q[begin - 1]
     free = (hand.lower, hand.upper)
     squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
         math.inf, free)
-    for i in range(len(times)):
+    for i in range(begin, len(times)):
         blocked = times[i] >= squeeze_start
         bounds = stopped if blocked else free
         first = blocked and (i == 0 or times[i - 1] < squeeze_start)
@@ -221,12 +199,56 @@ def _self_distances(hand: Hand, q: NDArray[np.float64]
     last = None
     for i in range(len(q)):
         if last is None or i == len(q) - 1 or np.abs(q[i] - q[last]).max() > COLLISION_STEP:
-            distance, pair = hand.min_self_distance(q[i])
+            distance, pair = min_self_distance(hand, q[i])
             checked.append(i)
             distances.append(distance)
             pairs.append(pair)
             last = i
     return checked, distances, pairs
+
+
+def _read_only(array: NDArray[Any]) -> NDArray[Any]:
+    array.flags.writeable = False
+    return array
+
+
+def _sampled(schedule: Schedule, act: Actuation, step: float, memo: dict[Hashable, Any]
+             ) -> tuple[NDArray[np.float64], Histories]:
+    """The sample times [s] and the actuators there (computed once per schedule and step)."""
+    key = ("histories", step)
+    if key not in memo:
+        duration = schedule.duration
+        count = max(int(math.ceil(duration / step - 1e-9)), 1)
+        times = np.linspace(0.0, duration, count + 1) if duration > 0 else np.zeros(1)
+        actuators = histories(schedule, act, times)
+        memo[key] = (_read_only(times), Histories(*(_read_only(a) for a in actuators)))
+    return memo[key]
+
+
+def _solved(hand: Hand, schedule: Schedule, act: Actuation, step: float, with_object: bool,
+            friction: bool, memo: dict[Hashable, Any]
+            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The configurations [rad] and tensions [N] at the samples (once per set of options).
+
+    The path with the object and the one without it are solved alike until the squeeze
+    starts; whichever comes second goes on from the other's samples before it.
+    """
+    key = ("poses", step, with_object, friction)
+    if key in memo:
+        return memo[key]
+    times, actuators = _sampled(schedule, act, step, memo)
+    stops = object_stops(hand, schedule)
+    other = memo.get(("poses", step, not with_object, friction))
+    head = None
+    if other is not None:
+        shared = len(times) if stops is None else int(np.searchsorted(times, stops.start))
+        head = (other[0][:shared], other[1][:shared])
+    plan = schedule.plan
+    guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
+    q, tensions = _poses(hand, act, times, actuators, guess, stops if with_object else None,
+                         coordinate_friction(hand) if friction else None, head)
+    memo[key] = (_read_only(q), _read_only(tensions))
+    return memo[key]
 
 
 def reconstruct(
@@ -239,6 +261,9 @@ def reconstruct(
     friction: bool = False,
 ) -> ExecutedPath:
     """Reconstruct what the hardware does with ``schedule`` (module docstring).
+
+    Computed once per schedule object and set of arguments (:mod:`~cyjplan.schedule.memo`):
+    a second call returns the same :class:`ExecutedPath`.
 
     Args:
         hand: The hand.
@@ -259,22 +284,26 @@ def reconstruct(
     if not (math.isfinite(step) and step > 0.0):
         raise InvalidInput(f"step must be > 0 [s], got {step}")
     act = actuation or hand.actuation
-    duration = schedule.duration
-    count = max(int(math.ceil(duration / step - 1e-9)), 1)
-    times = np.linspace(0.0, duration, count + 1) if duration > 0 else np.zeros(1)
-    actuators = _histories(schedule, act, times)
-    plan = schedule.plan
-    guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
-    stops = object_stops(hand, schedule) if with_object else None
-    q, tensions = _poses(hand, act, times, actuators, guess, stops,
-                         coordinate_friction(hand) if friction else None)
+    memo = schedule_memo(schedule, hand, act)
+    step = float(step)
+    key = ("path", step, collisions, with_object, friction)
+    if key in memo:
+        return memo[key]
+    times, actuators = _sampled(schedule, act, step, memo)
+    q, tensions = _solved(hand, schedule, act, step, with_object, friction, memo)
     checked, distances, pairs = _self_distances(hand, q) if collisions else ([], [], [])
-    arrays = (times, q, actuators.motor_position, actuators.motor_command,
-              actuators.motor_travel, actuators.sma_stroke, actuators.sma_temperature, tensions)
-    for array in arrays:
-        array.flags.writeable = False
-    return ExecutedPath(*arrays, np.array(checked, dtype=np.int64), np.array(distances),
-                        tuple(pairs))
+    memo[key] = ExecutedPath(times, q, actuators.motor_position, actuators.motor_command,
+                             actuators.motor_travel, actuators.sma_stroke,
+                             actuators.sma_temperature, tensions,
+                             _read_only(np.array(checked, dtype=np.int64)),
+                             _read_only(np.array(distances)), tuple(pairs))
+    return memo[key]
+
+
+def is_reconstruction(hand: Hand, schedule: Schedule, act: Actuation, path: ExecutedPath) -> bool:
+    """Whether ``path`` is :func:`reconstruct`'s default path of ``schedule`` (the gate's)."""
+    default = ("path", SAMPLE_STEP, True, True, False)
+    return schedule_memo(schedule, hand, act).get(default) is path
 
 
 def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArray[np.float64],
@@ -287,19 +316,13 @@ def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArr
     """
     act = actuation or hand.actuation
     times = np.asarray(times, dtype=float)
-    actuators = _histories(schedule, act, times)
+    actuators = histories(schedule, act, times)
     stops = object_stops(hand, schedule) if with_object else None
     frictions = coordinate_friction(hand) if friction else None
     out = np.empty((len(times), len(act.names)))
     before = np.clip(np.searchsorted(path.times, times, side="right") - 1, 0, len(path.times) - 1)
     for i in range(len(times)):
-        one = _Histories(*(np.asarray(a)[i:i + 1] for a in actuators))
-        _, tension = _poses(hand, act, times[i:i + 1], one, path.q[before[i]], stops,
+        _, tension = _poses(hand, act, times[i:i + 1], actuators.at(i), path.q[before[i]], stops,
                             frictions)
         out[i] = tension[0]
     return out
-
-
-def _initial_positions(schedule: Schedule, act: Actuation) -> NDArray[np.float64]:
-    """Motor positions at time 0 from ``schedule.initial`` (default 0) [m]."""
-    return np.array([schedule.initial.position(act.names[int(c)]) for c in act.motor_index])

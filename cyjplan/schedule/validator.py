@@ -69,8 +69,9 @@ from ..hand import Hand
 from ..tendons.actuation import Actuation
 from .canonical import on_grid
 from .commands import Commands, sma_states
-from .executed import ExecutedPath, ObjectStops, object_stops, reconstruct
+from .executed import ExecutedPath, ObjectStops, is_reconstruction, object_stops, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
+from .memo import schedule_memo
 from .motor_rules import STROKE_TOLERANCE, motor_violations  # noqa: F401 (re-exported)
 from .pins import PIN_MAP
 from .sma_control import effective_stroke
@@ -303,13 +304,14 @@ def physics_violations(hand: Hand, schedule: Schedule, executed: ExecutedPath | 
     free = path
     stops = object_stops(hand, schedule)
     if stops is not None:
-        without = reconstruct(hand, schedule, act, with_object=False)
+        without = reconstruct(hand, schedule, act, collisions=False, with_object=False)
         if _past_stops(without, stops) > SQUEEZE_ALLOWANCE:
-            free = without
+            free = reconstruct(hand, schedule, act, with_object=False)  # its collisions too
     commands = Commands.from_schedule(schedule, act.names)
     antagonists = _antagonist_violations(act, path)
-    named = {v.channel for v in antagonists}
-    antagonists += [v for v in _antagonist_violations(act, free) if v.channel not in named]
+    if free is not path:
+        named = {v.channel for v in antagonists}
+        antagonists += [v for v in _antagonist_violations(act, free) if v.channel not in named]
     return (motor_violations(hand, act, schedule, path, commands)
             + _sma_violations(act, schedule, path, commands)
             + antagonists + _collision_violations(free))
@@ -331,16 +333,27 @@ def validate_schedule(
 
     Returns:
         The violations (empty: the schedule is safe to run). The physical rules are only
-        checked when the structural ones all pass.
+        checked when the structural ones all pass. The verdict on a :class:`Schedule` object
+        and its default reconstruction is worked out once (:mod:`~cyjplan.schedule.memo`): the
+        compiler's check of the schedule it returns is the caller's; a schedule read from its
+        JSON is a new object, checked afresh.
     """
     try:
         parsed = _as_schedule(schedule)
     except ScheduleFormatError as e:
         return [Violation("format", None, None, str(e))]
+    act = actuation or hand.actuation
+    shared = executed is None or is_reconstruction(hand, parsed, act, executed)
+    memo = schedule_memo(parsed, hand, act)
+    if shared and "violations" in memo:  # this schedule was validated already: same verdict
+        return list(memo["violations"])
     out = structure_violations(hand, parsed)
     if not out:
-        out = physics_violations(hand, parsed, executed, actuation)
-    return sorted(out, key=lambda v: (-1.0 if v.time is None else v.time, v.rule))
+        out = physics_violations(hand, parsed, executed, act)
+    out = sorted(out, key=lambda v: (-1.0 if v.time is None else v.time, v.rule))
+    if shared:
+        memo["violations"] = tuple(out)
+    return out
 
 
 def check_schedule(hand: Hand, schedule: Schedule, executed: ExecutedPath | None = None,

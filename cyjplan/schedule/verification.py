@@ -22,6 +22,7 @@ from ..hand import Hand
 from ..motion.phase import PhaseLabel
 from .executed import ExecutedPath, object_stops, reconstruct
 from .format import Schedule
+from .memo import min_self_distance
 
 FINAL_TOLERANCE = np.radians(2.0)
 """Largest final joint error of a verified executed path, per joint [rad]."""
@@ -81,7 +82,7 @@ def planned_clearance(hand: Hand, schedule: Schedule) -> Callable[[float], float
     own: dict[PhaseLabel, float] = {}
     for label in set(plan.phases):
         chosen = [q for q, name in zip(plan.q, plan.phases, strict=True) if name == label]
-        own[label] = min(hand.min_self_distance(q)[0] for q in chosen)
+        own[label] = min(min_self_distance(hand, q)[0] for q in chosen)
     windows = timing.phases
 
     def allowed(t: float) -> float:
@@ -127,7 +128,7 @@ def verify_executed(
         k = int(np.argmin(path.distances))
         distance, pair = float(path.distances[k]), path.pairs[k]
     else:
-        distance, pair = hand.min_self_distance(path.final)
+        distance, pair = min_self_distance(hand, path.final)
     allowed = planned_clearance(hand, schedule)
     free = not any(path.distances[k] <= allowed(float(path.times[int(path.checked[k])]))
                    for k in np.flatnonzero(path.distances <= 0.0))

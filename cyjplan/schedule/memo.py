@@ -1,0 +1,92 @@
+"""What a schedule's checks compute once: its reconstructions, their parts, its verdict.
+
+A :class:`~cyjplan.schedule.format.Schedule` is immutable (frozen, read-only arrays, and
+``eq=False``: it is its own identity), and the reconstruction
+(:func:`~cyjplan.schedule.executed.reconstruct`) and the validation
+(:func:`~cyjplan.schedule.validator.validate_schedule`) are deterministic functions of the
+schedule, the hand, the actuation model and their options. So what one call computed for a
+schedule object is what any later call with the same arguments would compute, bit for bit: the
+compiler's gate check of the schedule it returns and the caller's validation of that schedule
+are one computation, and the path without the object shares the samples before the squeeze
+with the path with it. A schedule read again from its JSON (what the hardware sender checks)
+is a new object and is checked afresh.
+
+:func:`schedule_memo` holds the values of one (schedule, hand, actuation) while the schedule
+lives; :func:`min_self_distance` remembers the hand's self distances by configuration (each
+query builds its own collision data, so a distance does not depend on the queries before it).
+
+Units: [m], [rad].
+"""
+
+from __future__ import annotations
+
+import functools
+import weakref
+from collections import OrderedDict
+from collections.abc import Hashable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+DISTANCES_KEPT = 50_000
+"""Most self distances remembered per hand (the oldest are forgotten first)."""
+
+
+@dataclass
+class _Entry:
+    hand: Any  # kept alive with the values, so that its id is not reused
+    actuation: Any
+    values: dict[Hashable, Any] = field(default_factory=dict)
+
+
+_MEMOS: dict[int, tuple[weakref.ref[Any], dict[tuple[int, int], _Entry]]] = {}
+"""By the schedule's identity (a schedule compares by its JSON and is not hashable)."""
+_DISTANCES: weakref.WeakKeyDictionary[Any, OrderedDict[bytes, tuple[float, tuple[str, str]]]] = (
+    weakref.WeakKeyDictionary())
+
+
+def _forget(key: int, ref: weakref.ref[Any]) -> None:
+    if key in _MEMOS and _MEMOS[key][0] is ref:
+        del _MEMOS[key]
+
+
+def schedule_memo(schedule: Any, hand: Any, actuation: Any) -> dict[Hashable, Any]:
+    """The values computed for ``schedule`` with ``hand`` and ``actuation`` (module docstring).
+
+    The dictionary lives as long as the schedule object; callers store what they computed
+    under a key that names every option it depends on.
+    """
+    key = id(schedule)
+    found = _MEMOS.get(key)
+    if found is None or found[0]() is not schedule:
+        ref = weakref.ref(schedule, functools.partial(_forget, key))
+        found = _MEMOS[key] = (ref, {})
+    per = found[1]
+    pair = (id(hand), id(actuation))
+    entry = per.get(pair)
+    if entry is None or entry.hand is not hand or entry.actuation is not actuation:
+        entry = per[pair] = _Entry(hand, actuation)
+    return entry.values
+
+
+def min_self_distance(hand: Any, q: NDArray[np.float64]) -> tuple[float, tuple[str, str]]:
+    """``hand.min_self_distance(q)`` [m], remembered by the configuration's bytes [rad]."""
+    q = np.ascontiguousarray(q, dtype=float)
+    known = _DISTANCES.get(hand)
+    if known is None:
+        known = _DISTANCES[hand] = OrderedDict()
+    key = q.tobytes()
+    value = known.get(key)
+    if value is None:
+        value = known[key] = hand.min_self_distance(q)
+        if len(known) > DISTANCES_KEPT:
+            known.popitem(last=False)
+    return value
+
+
+def clear() -> None:
+    """Forget everything remembered (a benchmark's cold start; results do not change)."""
+    _MEMOS.clear()
+    _DISTANCES.clear()
