@@ -8,15 +8,23 @@ them.
 """
 
 import dataclasses
+from unittest import mock
 
 import numpy as np
 import pytest
 
 from cyjplan.motion import gesture_trajectory
-from cyjplan.schedule import Schedule, compile_schedule, reconstruct, validate_schedule, validator
+from cyjplan.schedule import (
+    Schedule,
+    compile_schedule,
+    motor_rules,
+    reconstruct,
+    validate_schedule,
+    validator,
+)
 from cyjplan.schedule import memo as schedule_memo
 from cyjplan.schedule.commands import Commands, histories, motor_positions
-from cyjplan.schedule.executed import object_stops
+from cyjplan.schedule.executed import object_stops, tensions_at
 
 GESTURES = ("01100", "10101", "11111")
 
@@ -37,8 +45,13 @@ def assert_same_path(a, b):
             assert x == y, field.name
 
 
+def every_event_solved(hand, act, schedule, path, commands, times):
+    return tensions_at(hand, schedule, path, times, act)
+
+
 def old_violations(hand, schedule):
-    """The validator as it was before the memo: every path reconstructed in full, afresh."""
+    """The validator as it was before the memo: every path reconstructed in full, afresh, and
+    the equilibrium solved at every motor event."""
     act = hand.actuation
     path = reconstruct(hand, fresh(schedule))
     free = path
@@ -52,7 +65,9 @@ def old_violations(hand, schedule):
     named = {v.channel for v in antagonists}
     antagonists += [v for v in validator._antagonist_violations(act, free)
                     if v.channel not in named]
-    out = (validator.motor_violations(hand, act, schedule, path, commands)
+    with mock.patch.object(motor_rules, "_event_tensions", every_event_solved):
+        motors = validator.motor_violations(hand, act, schedule, path, commands)
+    out = (motors
            + validator._sma_violations(act, schedule, path, commands)
            + antagonists + validator._collision_violations(free))
     return sorted(out, key=lambda v: (-1.0 if v.time is None else v.time, v.rule))

@@ -308,20 +308,34 @@ def is_reconstruction(hand: Hand, schedule: Schedule, act: Actuation, path: Exec
 
 def tensions_at(hand: Hand, schedule: Schedule, path: ExecutedPath, times: NDArray[np.float64],
                 actuation: Actuation | None = None, with_object: bool = True,
-                friction: bool = False) -> NDArray[np.float64]:
+                friction: bool = False, actuators: Histories | None = None,
+                where: NDArray[np.bool_] | None = None) -> NDArray[np.float64]:
     """Tendon tensions [N], (len(times), 32), at any ``times`` [s] between the path's samples.
 
     Each time is solved on its own, warm-started from the path's last sample before it (the
     validator's exact motor rules evaluate every event time this way).
+
+    Args:
+        hand: The hand.
+        schedule: The schedule.
+        path: Its reconstruction (:func:`reconstruct`, same options).
+        times: The times [s].
+        actuation: The actuation model (default: built from ``hand``).
+        with_object: As in :func:`reconstruct`.
+        friction: As in :func:`reconstruct`.
+        actuators: The actuators' states at ``times``, if already known
+            (:func:`~cyjplan.schedule.commands.histories` at the same times).
+        where: Which times to solve (default: all); the others' rows are NaN.
     """
     act = actuation or hand.actuation
     times = np.asarray(times, dtype=float)
-    actuators = histories(schedule, act, times)
+    if actuators is None:
+        actuators = histories(schedule, act, times)
     stops = object_stops(hand, schedule) if with_object else None
     frictions = coordinate_friction(hand) if friction else None
-    out = np.empty((len(times), len(act.names)))
+    out = np.full((len(times), len(act.names)), np.nan)
     before = np.clip(np.searchsorted(path.times, times, side="right") - 1, 0, len(path.times) - 1)
-    for i in range(len(times)):
+    for i in range(len(times)) if where is None else np.flatnonzero(where).tolist():
         _, tension = _poses(hand, act, times[i:i + 1], actuators.at(i), path.q[before[i]], stops,
                             frictions)
         out[i] = tension[0]

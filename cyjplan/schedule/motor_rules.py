@@ -14,7 +14,9 @@ one of its ends. The rules are therefore checked at every knot:
   at the end of each pulse, wherever the 50 ms samples fall.
 
 Tensions at the event times are solved like the samples
-(:func:`~cyjplan.schedule.executed.tensions_at`). Units: [s], [m], [N].
+(:func:`~cyjplan.schedule.executed.tensions_at`), except where an upper bound from the energy
+the solve starts from (:mod:`~cyjplan.schedule.tension_bound`) already keeps every motor driven
+there below the overload tension. Units: [s], [m], [N].
 """
 
 from __future__ import annotations
@@ -24,9 +26,10 @@ from numpy.typing import NDArray
 
 from ..hand import Hand
 from ..tendons.actuation import Actuation
-from .commands import Commands, motor_positions
-from .executed import ExecutedPath, tensions_at
+from .commands import Commands, histories, motor_positions
+from .executed import ExecutedPath, object_stops, tensions_at
 from .format import Schedule
+from .tension_bound import motor_tension_bounds
 from .violation import Violation, first_time
 
 STROKE_TOLERANCE = 5e-6
@@ -61,6 +64,22 @@ def _driven(commands: Commands, c: int, times: NDArray[np.float64]) -> NDArray[n
     return (from_here != 0.0) | (until_here != 0.0)
 
 
+def _event_tensions(hand: Hand, act: Actuation, schedule: Schedule, path: ExecutedPath,
+                    commands: Commands, times: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Tensions [N] at the event times, (len(times), 32), where they decide the overload rule.
+
+    A time where every motor driven there is bound below the overload tension
+    (:mod:`~cyjplan.schedule.tension_bound`) is not solved: its row is NaN, which no rule
+    reads as an overload.
+    """
+    actuators = histories(schedule, act, times)
+    bounds = motor_tension_bounds(act, path, times, actuators, object_stops(hand, schedule))
+    driven = np.column_stack([_driven(commands, int(c), times) for c in act.motor_index])
+    safe = bounds * (1.0 + 1e-9) <= act.motor.overload_tension
+    where = np.any(driven & ~safe, axis=1)
+    return tensions_at(hand, schedule, path, times, act, actuators=actuators, where=where)
+
+
 def motor_violations(hand: Hand, act: Actuation, schedule: Schedule, path: ExecutedPath,
                      commands: Commands) -> list[Violation]:
     """``motor_stroke`` and ``motor_overload`` (module docstring), one of each per motor."""
@@ -69,7 +88,8 @@ def motor_violations(hand: Hand, act: Actuation, schedule: Schedule, path: Execu
     events = events[(events >= 0.0) & (events <= schedule.duration)]
     extra = np.setdiff1d(events, path.times)
     times = np.concatenate([path.times, extra])
-    tensions = np.concatenate([path.tensions, tensions_at(hand, schedule, path, extra, act)])
+    tensions = np.concatenate([path.tensions, _event_tensions(hand, act, schedule, path,
+                                                              commands, extra)])
     order = np.argsort(times, kind="stable")
     times, tensions = times[order], tensions[order]
     limit = act.motor.overload_tension
