@@ -24,6 +24,8 @@ thermal expansion between the peak and the hold is tens of micrometres, which ma
 2.35 mm lateral tendons). Before a contraction the wire is pre-heated at full power to just
 below the temperature at which its transformation resumes (:func:`heating_threshold`),
 starting as late as possible; before a release it is pre-cooled to just above :math:`M_s`.
+The branch computations (the state reached, the temperature that gives a contraction) are in
+:mod:`~cyjplan.schedule.sma_branches`.
 
 Temperatures in [degC], times in [ms] on the firmware's 1 ms grid, strokes in [m].
 """
@@ -31,7 +33,6 @@ Temperatures in [degC], times in [ms] on the firmware's 1 ms grid, strokes in [m
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,17 +44,25 @@ from ..actuators.sma import (
     cooling_time,
     heating_time,
     initial_state,
-    martensite_fraction,
     sma_step,
     steady_state_temperature,
-    stroke,
+)
+from .sma_branches import (  # noqa: F401 (the branches are read from here too)
+    HOLD_MARGIN,
+    TEMPERATURE_MARGIN,
+    cool_target,
+    cooling_threshold,
+    effective_stroke,
+    heat_target,
+    heating_threshold,
+    hold_temperature,
+    holding_stroke,
+    latched_stroke,
+    state_at,
 )
 
 DUTY_LEVELS = 255
 """Relay duty resolution of the firmware: duty = k / 255 (docs/protocol.md, section 9)."""
-
-HOLD_MARGIN = 5.0
-"""A latched contraction is held this far above :math:`M_s`, in [K]."""
 
 READY_MARGIN = 1.0
 """Pre-heating (pre-cooling) stops this far short of the transformation threshold, in [K]."""
@@ -63,23 +72,6 @@ SETTLED = 1.0
 
 IDLE_STEP_MS = 100
 """Granularity of the pre-heat and pre-cool decisions while the contraction is idle, [ms]."""
-
-TEMPERATURE_MARGIN = 10.0
-"""A plan never aims the wire above its safe temperature minus this, in [K]."""
-
-
-def hold_temperature(params: SmaParams) -> float:
-    """Temperature a latched contraction is held at: :math:`M_s` + :data:`HOLD_MARGIN`."""
-    return params.martensite_start + HOLD_MARGIN
-
-
-def effective_stroke(params: SmaParams, state: SmaState) -> float:
-    """Contraction the tendon sees, in [m]: the model's stroke, never below 0.
-
-    A cold (or hot but untransformed, thermally expanded) wire lets the module's slider rest
-    on its end stop: the tendon is then held at the module's zero, not beyond.
-    """
-    return max(stroke(params, state), 0.0)
 
 
 def quantize(duty: float) -> float:
@@ -121,138 +113,6 @@ def crossing_time(params: SmaParams, start: float, target: float, duty: float) -
     if not 0.0 < ratio <= 1.0:
         return math.inf
     return -params.time_constant * math.log(ratio)
-
-
-# ---- hysteresis branches ----------------------------------------------------------------
-
-
-def _branch(state: SmaState, heating: bool) -> tuple[float, float]:
-    """Reversal point of the branch that heating (cooling) from ``state`` would follow."""
-    if state.heating == heating:
-        return state.reversal_temperature, state.reversal_fraction
-    return state.temperature, state.martensite_fraction
-
-
-def state_at(params: SmaParams, state: SmaState, temperature: float) -> SmaState:
-    """The state reached by moving monotonically from ``state`` to ``temperature``."""
-    if temperature == state.temperature:
-        return state
-    heating = temperature > state.temperature
-    reversal_temperature, reversal_fraction = _branch(state, heating)
-    xi = martensite_fraction(params, temperature, heating, reversal_temperature,
-                             reversal_fraction)
-    return SmaState(temperature, xi, reversal_temperature, reversal_fraction, heating)
-
-
-def latched_stroke(params: SmaParams, state: SmaState) -> float:
-    """Effective stroke once the wire sits at its hold temperature with the present phase.
-
-    Above :math:`M_s` the phase is latched, so this is the contraction the module keeps while
-    held; below, the present effective stroke.
-    """
-    if state.temperature < params.martensite_start:
-        return effective_stroke(params, state)
-    held = SmaState(hold_temperature(params), state.martensite_fraction)
-    return effective_stroke(params, held)
-
-
-def holding_stroke(params: SmaParams, tension: float) -> float:
-    r"""Smallest latched contraction [m] whose wire holds ``tension`` [N] (:func:`max_tension`).
-
-    The wire holds :math:`F_{max}(1 - \xi)`; the contraction is taken at the hold
-    temperature.
-    """
-    fraction = min(max(tension / params.max_force, 0.0), 1.0)
-    held = SmaState(hold_temperature(params), 1.0 - fraction)
-    return effective_stroke(params, held)
-
-
-def heating_threshold(params: SmaParams, state: SmaState) -> float:
-    """Lowest temperature above which heating from ``state`` changes the phase [degC]."""
-    reversal_temperature, reversal_fraction = _branch(state, True)
-    if reversal_fraction <= 0.0:
-        return math.inf
-    if reversal_temperature <= params.austenite_start:
-        return max(params.austenite_start, state.temperature)
-    return state.temperature
-
-
-def cooling_threshold(params: SmaParams, state: SmaState) -> float:
-    """Highest temperature below which cooling from ``state`` changes the phase [degC]."""
-    reversal_temperature, reversal_fraction = _branch(state, False)
-    if reversal_fraction >= 1.0:
-        return -math.inf
-    if reversal_temperature >= params.martensite_start:
-        return min(params.martensite_start, state.temperature)
-    return state.temperature
-
-
-def _bisect(reached: Callable[[float], bool], good: float, bad: float) -> float:
-    """Where ``reached`` starts to hold between ``good`` and ``bad`` [degC], to 1e-7 K.
-
-    ``reached(good)`` holds and ``reached(bad)`` does not; the result is on the good side.
-    """
-    for _ in range(60):
-        middle = 0.5 * (good + bad)
-        if reached(middle):
-            good = middle
-        else:
-            bad = middle
-        if abs(good - bad) < 1e-7:
-            break
-    return good
-
-
-def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bool) -> float:
-    """Peak temperature [degC] at which heating from ``state`` reaches ``contraction`` [m].
-
-    Args:
-        params: The module.
-        state: Where the wire is.
-        contraction: The wanted effective stroke [m].
-        held: Whether it is wanted at the hold temperature (:func:`latched_stroke`) rather
-            than at the peak itself.
-
-    Returns:
-        The temperature; capped at the safe temperature minus :data:`TEMPERATURE_MARGIN`
-        when the contraction is out of reach.
-    """
-    cap = params.max_safe_temperature - TEMPERATURE_MARGIN
-    low, high = state.temperature, cap
-    if low >= high:
-        return high
-
-    def reached(temperature: float) -> bool:
-        s = state_at(params, state, temperature)
-        value = latched_stroke(params, s) if held else effective_stroke(params, s)
-        return value >= contraction
-
-    if not reached(high):
-        return high
-    low = max(low, min(heating_threshold(params, state), high))
-    if reached(low):
-        return low
-    return _bisect(reached, high, low)
-
-
-def cool_target(params: SmaParams, state: SmaState, contraction: float) -> float:
-    """Highest temperature [degC] at which cooling from ``state`` reaches ``contraction`` [m].
-
-    On the cooling branch the phase then stays there while the wire is not reheated.
-    """
-    floor = params.ambient_temperature + 1e-3
-    low, high = floor, state.temperature
-    if high <= low:
-        return low
-
-    def reached(temperature: float) -> bool:
-        return effective_stroke(params, state_at(params, state, temperature)) <= contraction
-
-    if reached(high):
-        return high
-    if not reached(low):
-        return low
-    return _bisect(reached, low, high)
 
 
 # ---- segments on the millisecond grid ---------------------------------------------------
