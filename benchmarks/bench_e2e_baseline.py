@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_grasp_baseline import ROOT, Worker, baseline_python  # noqa: E402
+from bench_grasp_baseline import ROOT, Worker, alternate, baseline_python  # noqa: E402
 
 STAGES = ("grasp", "motion", "schedule", "sim")
 
@@ -114,14 +114,14 @@ def main() -> None:
     base = Worker(args.baseline, python, tree, script)
     this = Worker("this", Path(sys.executable), ROOT, script)
     load = os.getloadavg()
-    for i, task in enumerate(ids):
-        for worker in (base, this) if i % 2 == 0 else (this, base):
-            worker.run({"id": task})
-            result = worker.results[-1]
-            print(f"[{i + 1}/{len(ids)}] {worker.name:8s} {task} {result['seconds']:.1f} s "
-                  f"{'ok' if result['success'] else 'FAIL at ' + result['stage']}", flush=True)
-    for worker in (base, this):
-        worker.close()
+
+    def show(i: int, task: dict) -> None:
+        cells = [f"{w.results[-1]['seconds']:6.1f} s "
+                 f"{'ok' if w.results[-1]['success'] else 'FAIL at ' + w.results[-1]['stage']:14s}"
+                 for w in (base, this)]
+        print(f"[{i + 1}/{len(ids)}] {task['id']:56s} {cells[0]} -> {cells[1]}", flush=True)
+
+    alternate(base, this, [{"id": task} for task in ids], show)
     print(f"load average {load[0]:.2f} at the start, {os.getloadavg()[0]:.2f} at the end "
           f"({os.cpu_count()} cores)")
     report(args.baseline, base.results, this.results)

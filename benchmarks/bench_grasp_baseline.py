@@ -22,6 +22,7 @@ import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -109,6 +110,21 @@ class Worker:
         assert self.process.stdin is not None
         self.process.stdin.close()
         self.process.wait(timeout=60)
+
+
+def alternate(base: Worker, this: Worker, tasks: list[dict],
+              after: Callable[[int, dict], None] | None = None) -> None:
+    """Send every task to both workers, alternating which goes first, then close them.
+
+    ``after(i, task)`` is called once both have answered task ``i`` (their last results).
+    """
+    for i, task in enumerate(tasks):
+        for worker in (base, this) if i % 2 == 0 else (this, base):
+            worker.run(task)
+        if after is not None:
+            after(i, task)
+    for worker in (base, this):
+        worker.close()
 
 
 def _summary(results: list[dict]) -> tuple[float, float, float, int, float]:

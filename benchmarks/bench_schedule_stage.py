@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_grasp_baseline import ROOT, Worker, baseline_python  # noqa: E402
+from bench_grasp_baseline import ROOT, Worker, alternate, baseline_python  # noqa: E402
 
 
 def _digest(schedule, violations, path, report) -> str:
@@ -142,15 +142,14 @@ def main() -> None:
     base = Worker(args.baseline, python, tree, script)
     this = Worker("this", Path(sys.executable), ROOT, script)
     load = os.getloadavg()[0]
-    for i, key in enumerate(keys):
-        for worker in (base, this) if i % 2 == 0 else (this, base):
-            worker.run({"key": key, "cache": str(args.cache)})
+
+    def show(i: int, task: dict) -> None:
         a, b = base.results[-1], this.results[-1]
         same = "identical" if a["digest"] == b["digest"] else "DIFFERENT"
-        print(f"{key:58s} {a['seconds']:7.2f} s -> {b['seconds']:7.2f} s "
+        print(f"{task['key']:58s} {a['seconds']:7.2f} s -> {b['seconds']:7.2f} s "
               f"({a['seconds'] / b['seconds']:.2f}x) {same} {b['violations']}", flush=True)
-    for worker in (base, this):
-        worker.close()
+
+    alternate(base, this, [{"key": key, "cache": str(args.cache)} for key in keys], show)
     print(f"load average {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end "
           f"({os.cpu_count()} cores)")
     (m0, p0, s0), (m1, p1, s1) = _summary(base.results), _summary(this.results)
