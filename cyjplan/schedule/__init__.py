@@ -6,10 +6,12 @@
 (``format.py``, the versioned JSON of ``docs/schedule-format.md``; its typed sections in
 ``records.py`` and ``plan_record.py``, version-1 files read by ``legacy.py``) for the Arduino
 Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule` and
-:func:`check_schedule` (``validator.py``) list or refuse the hardware rules it breaks;
+:func:`check_schedule` (``validator.py``, the exact motor rules in ``motor_rules.py`` with
+the energy bound of ``tension_bound.py``) list or refuse the hardware rules it breaks;
 :func:`reconstruct` (``executed.py``, from the command histories of ``commands.py``) and
 :func:`verify_executed` (``verification.py``) rebuild and check what the hand will really do
-with it; ``export.py`` writes CSV and a Gantt chart.
+with it, each computed once per schedule object (``memo.py``); ``export.py`` writes CSV and a
+Gantt chart. The SMA relay plans are ``sma_control.py`` and ``sma_branches.py``.
 """
 
 from ..tendons.actuation import Actuation, ChannelActuation
