@@ -11,7 +11,7 @@ results.
 
 Prints per task both times and whether the results are identical, then the median, p95 and
 sum per version and the ratios. Run: ``python benchmarks/bench_schedule_stage.py --baseline
-b46ef85 [--postures ID ...] [--gestures N]``.
+b46ef85 [--postures ID ...] [--gestures N] [--quick]``.
 """
 
 from __future__ import annotations
@@ -132,10 +132,14 @@ def main() -> None:
     parser.add_argument("--cache", type=Path, default=Path("/tmp/cyjplan-stage-motions.pickle"))
     parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"))
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--quick", action="store_true",
+                        help="the tripod only (checks the two-venv run end to end)")
     args = parser.parse_args()
     if args.worker:
         _worker()
         return
+    if args.quick:
+        args.postures, args.gestures = ["cutkosky/14-tripod"], 0
     keys = plan_motions(args.cache, args.postures, args.gestures)
     python, tree = baseline_python(args.baseline, args.home)
     script = Path(__file__)
