@@ -26,7 +26,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_grasp_baseline import ROOT, Worker, alternate, baseline_python  # noqa: E402
+from bench_grasp_baseline import (  # noqa: E402
+    alternate,
+    arguments_or_serve,
+    start_workers,
+    version_arguments,
+)
 
 STAGES = ("grasp", "motion", "schedule", "sim")
 
@@ -97,22 +102,13 @@ def main() -> None:
     parser.add_argument("--baseline", default="a9664fd", help="git revision to compare with")
     parser.add_argument("--postures", nargs="*", default=None, help="default: all 22")
     parser.add_argument("--seeds", type=int, default=1)
-    parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"))
     parser.add_argument("--json", type=Path, default=None, help="write every record here")
-    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--quick", action="store_true",
-                        help="one task (checks the two-venv run end to end)")
-    args = parser.parse_args()
-    if args.worker:
-        _worker()
+    version_arguments(parser, "one task")
+    args = arguments_or_serve(parser, _worker, {"postures": ["cutkosky/14-tripod"], "seeds": 1})
+    if args is None:
         return
-    if args.quick:
-        args.postures, args.seeds = ["cutkosky/14-tripod"], 1
     ids = task_ids(args.postures, args.seeds)
-    python, tree = baseline_python(args.baseline, args.home)
-    script = Path(__file__)
-    base = Worker(args.baseline, python, tree, script)
-    this = Worker("this", Path(sys.executable), ROOT, script)
+    base, this = start_workers(args.baseline, args.home, Path(__file__))
     load = os.getloadavg()
 
     def show(i: int, task: dict) -> None:

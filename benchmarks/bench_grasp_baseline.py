@@ -112,6 +112,14 @@ class Worker:
         self.process.wait(timeout=60)
 
 
+def start_workers(baseline: str, home: Path, script: Path | None = None) -> tuple[Worker, Worker]:
+    """A worker of the revision ``baseline`` (its virtualenv under ``home``) and one of this
+    version, both running ``script --worker`` (default: this file)."""
+    python, tree = baseline_python(baseline, home)
+    return (Worker(baseline, python, tree, script),
+            Worker("this", Path(sys.executable), ROOT, script))
+
+
 def alternate(base: Worker, this: Worker, tasks: list[dict],
               after: Callable[[int, dict], None] | None = None) -> None:
     """Send every task to both workers, alternating which goes first, then close them.
@@ -133,6 +141,29 @@ def _summary(results: list[dict]) -> tuple[float, float, float, int, float]:
     return float(np.median(t)), float(np.percentile(t, 95)), verified / t.sum(), verified, t.sum()
 
 
+def version_arguments(parser: argparse.ArgumentParser, quick: str) -> None:
+    """The options every baseline benchmark has: ``--home``, ``--quick`` (what it runs), and
+    the workers' ``--worker``."""
+    parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"),
+                        help="where the revision's clone and virtualenv are built")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--quick", action="store_true",
+                        help=f"{quick} (checks the two-venv run end to end)")
+
+
+def arguments_or_serve(parser: argparse.ArgumentParser, worker: Callable[[], None],
+                       quick: dict) -> argparse.Namespace | None:
+    """The parsed arguments (with ``--quick``, those of ``quick`` instead), or None once
+    ``worker`` has served (run with ``--worker``)."""
+    args = parser.parse_args()
+    if args.worker:
+        worker()
+        return None
+    if args.quick:
+        vars(args).update(quick)
+    return args
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline", default="a9664fd", help="git revision to compare with")
@@ -140,18 +171,12 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--batch", type=int, default=0,
                         help="also time plan_grasps(n=BATCH) on this version")
-    parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"))
-    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--quick", action="store_true",
-                        help="one posture, one seed (checks the two-venv run end to end)")
-    args = parser.parse_args()
-    if args.quick:
-        args.postures, args.seeds = ["schlesinger/three-finger-pinch"], 1
-    if args.worker:
-        _worker()
+    version_arguments(parser, "one posture, one seed")
+    args = arguments_or_serve(parser, _worker,
+                              {"postures": ["schlesinger/three-finger-pinch"], "seeds": 1})
+    if args is None:
         return
-    python, tree = baseline_python(args.baseline, args.home)
-    base, this = Worker(args.baseline, python, tree), Worker("this", Path(sys.executable), ROOT)
+    base, this = start_workers(args.baseline, args.home)
     load = os.getloadavg()[0]
     for i, (p, seed) in enumerate((p, s) for p in args.postures for s in range(args.seeds)):
         order = (base, this) if i % 2 == 0 else (this, base)

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_grasp_baseline import ROOT, Worker, alternate, baseline_python  # noqa: E402
+import bench_grasp_baseline as versions  # noqa: E402
 
 
 def _digest(schedule, violations, path, report) -> str:
@@ -130,21 +130,13 @@ def main() -> None:
     parser.add_argument("--postures", nargs="*", default=None, help="default: all 22")
     parser.add_argument("--gestures", type=int, default=0, help="also this many gestures")
     parser.add_argument("--cache", type=Path, default=Path("/tmp/cyjplan-stage-motions.pickle"))
-    parser.add_argument("--home", type=Path, default=Path("/tmp/cyjplan-baseline"))
-    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--quick", action="store_true",
-                        help="the tripod only (checks the two-venv run end to end)")
-    args = parser.parse_args()
-    if args.worker:
-        _worker()
+    versions.version_arguments(parser, "the tripod only")
+    args = versions.arguments_or_serve(parser, _worker,
+                                       {"postures": ["cutkosky/14-tripod"], "gestures": 0})
+    if args is None:
         return
-    if args.quick:
-        args.postures, args.gestures = ["cutkosky/14-tripod"], 0
     keys = plan_motions(args.cache, args.postures, args.gestures)
-    python, tree = baseline_python(args.baseline, args.home)
-    script = Path(__file__)
-    base = Worker(args.baseline, python, tree, script)
-    this = Worker("this", Path(sys.executable), ROOT, script)
+    base, this = versions.start_workers(args.baseline, args.home, Path(__file__))
     load = os.getloadavg()[0]
 
     def show(i: int, task: dict) -> None:
@@ -153,7 +145,7 @@ def main() -> None:
         print(f"{task['key']:58s} {a['seconds']:7.2f} s -> {b['seconds']:7.2f} s "
               f"({a['seconds'] / b['seconds']:.2f}x) {same} {b['violations']}", flush=True)
 
-    alternate(base, this, [{"key": key, "cache": str(args.cache)} for key in keys], show)
+    versions.alternate(base, this, [{"key": key, "cache": str(args.cache)} for key in keys], show)
     print(f"load average {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end "
           f"({os.cpu_count()} cores)")
     (m0, p0, s0), (m1, p1, s1) = _summary(base.results), _summary(this.results)

@@ -87,3 +87,12 @@ def test_a_grasp_s_events(hand, plans):
     schedule = compile_schedule(hand, motion)
     check_bound(hand, schedule)
     compare_motor_rules(hand, schedule)
+
+
+def test_the_bound_counts_the_solver_s_iterations():
+    import inspect
+
+    from cyjplan.schedule.tension_bound import ITERATIONS
+    from cyjplan.tendons.equilibrium import Equilibrium
+
+    assert inspect.signature(Equilibrium.solve).parameters["iterations"].default == ITERATIONS
