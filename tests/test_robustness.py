@@ -146,7 +146,7 @@ def test_a_power_grasp_without_the_palm_says_so(hand):
 
 
 def test_candidate_preshapes_are_deterministic_distinct_and_in_range(hand):
-    from cyjplan.sim.grasp_search import PRESHAPE_OFFSET, preshape_variant
+    from cyjplan.sim.grasp_candidates import PRESHAPE_OFFSET, preshape_variant
     from cyjplan.taxonomy import posture
 
     template = posture("schlesinger/cylindrical")

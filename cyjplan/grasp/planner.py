@@ -27,7 +27,7 @@ from .search import DISTINCT_SHIFT, DISTINCT_TURN, HOLD_MARGIN, Outcome, context
 from .synthesis import SynthesisSettings
 
 __all__ = ["CONTACT_DISTANCE", "DISTINCT_SHIFT", "DISTINCT_TURN", "HOLD_MARGIN",
-           "MAX_PENETRATION", "plan_grasp", "plan_grasps", "problems"]
+           "MAX_PENETRATION", "plan_grasp", "plan_grasps", "problems", "verified_grasps"]
 
 def problems(grasp: Grasp, posture: Posture) -> list[str]:
     """Why a grasp does not satisfy its template (empty when it does).
@@ -158,8 +158,30 @@ def plan_grasps(
         GraspNotFound: No start passes every check (with the reason and the best attempt).
         PlanningTimeout: ``timeout`` passed.
     """
+    target = load(obj) if isinstance(obj, str) else obj
+    grasps = verified_grasps(hand, target, posture, n, seed, settings, handle, timeout)
+    return GraspSet.from_grasps(grasps, hand.q_names, target)
+
+
+def verified_grasps(
+    hand: Hand,
+    obj: GraspObject | str,
+    posture: Posture | str,
+    n: int = 64,
+    seed: int = 0,
+    settings: SynthesisSettings | None = None,
+    handle: Handle | None = None,
+    timeout: float | Deadline | None = None,
+) -> tuple[Grasp, ...]:
+    """The grasps of :func:`plan_grasps` as :class:`Grasp` objects (same arguments, same
+    order: the distinct verified grasps, in start order).
+
+    Raises:
+        GraspNotFound: No start passes every check (with the reason and the best attempt).
+        PlanningTimeout: ``timeout`` passed.
+    """
     template, target, outcome = _run(hand, obj, posture, seed, n, settings, handle, timeout,
                                      False)
     if not outcome.verified:
         _best((template, target, outcome), True)
-    return GraspSet.from_grasps(outcome.verified, hand.q_names, target)
+    return tuple(outcome.verified)

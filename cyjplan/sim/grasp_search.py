@@ -18,11 +18,9 @@ its share of the time left, at least :data:`MOTION_BUDGET` (:func:`motion_budget
 the next. The MuJoCo scenes of one object are compiled once for all candidates
 (:mod:`cyjplan.sim.scene_cache`).
 
-Candidate ``k`` is :func:`cyjplan.plan_grasp` with seed ``k`` (plus :func:`search`'s
-``grasp_seed``) from the template's pre-shape
-moved by a small deterministic offset (:func:`preshape_variant`; candidate 0 is the template
-itself, today's choice): otherwise every seed whose nominal start already satisfies the
-template returns the same grasp.
+The candidates, planned on demand, are those of :mod:`cyjplan.sim.grasp_candidates`:
+candidate 0 is :func:`cyjplan.plan_grasp`'s grasp, the later ones distinct grasps of
+:func:`cyjplan.plan_grasps`.
 """
 
 from __future__ import annotations
@@ -32,10 +30,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from types import MappingProxyType
 from typing import Any
-
-import numpy as np
 
 from ..deadline import Deadline
 from ..exceptions import (
@@ -45,8 +40,8 @@ from ..exceptions import (
     PlanningTimeout,
     UnknownName,
 )
-from ..grasp import Grasp, plan_grasp, problems
-from ..grasp.robustness import Robustness, robustness
+from ..grasp import Grasp
+from ..grasp.robustness import Robustness
 from ..hand import Hand
 from ..motion import Plan, Trajectory, plan_motion
 from ..motion import plan_grasp_motion as plan_first_motion
@@ -54,11 +49,13 @@ from ..objects import GraspObject, load
 from ..schedule import Schedule, compile_schedule, reconstruct, validate_schedule
 from ..taxonomy import Posture
 from ..taxonomy import posture as get_posture
+from .grasp_candidates import (
+    Candidate,
+    CandidateSource,
+    bounded,
+)
 from .report import SimReport
 from .settings import SimSettings
-
-PRESHAPE_OFFSET = np.radians(10.0)
-"""Size of a candidate's pre-shape offset [rad]."""
 
 MOTION_BUDGET = 60.0
 """Least time one candidate's motion planning is given [s] (:func:`motion_budget`)."""
@@ -68,18 +65,6 @@ ORDERS = ("lazy", "robust")
 
 STAGES = ("grasp", "motion", "schedule", "sim")
 """A candidate's stages, in order."""
-
-_THUMB_JOINTS = ("thumb_cmc_abd", "thumb_cmc_rot")
-
-
-@dataclass(frozen=True)
-class Candidate:
-    """One candidate grasp and its robustness."""
-
-    index: int
-    grasp: Grasp
-    robustness: Robustness
-
 
 @dataclass(frozen=True)
 class ValidatedGrasp:
@@ -167,88 +152,6 @@ class Search:
         return max(failed, key=Attempt.progress) if failed else None
 
 
-def preshape_variant(hand: Hand, template: Posture, index: int) -> Posture:
-    """The template with candidate ``index``'s pre-shape (index 0: the template itself).
-
-    Indices 1, 2 close (+) and open (-) the fingers' flexion joints the pre-shape names by
-    :data:`PRESHAPE_OFFSET` [rad]; 3, 4 move the thumb's abduction and rotation instead; from
-    5 on the same again, closing by twice the offset and opening by half of it (a pre-shape
-    opened by the full offset often sits on the joints' stops already), and so on. Angles are
-    clipped to the joints' ranges.
-    """
-    if index == 0:
-        return template
-    sign = 1.0 if index % 2 else -1.0
-    rounds = 1 + (index - 1) // 4
-    size = PRESHAPE_OFFSET * (rounds if sign > 0 else 1.0 / rounds)
-    thumb = (index - 1) // 2 % 2 == 1
-    preshape = dict(template.preshape)
-    for name, value in template.preshape.items():
-        moved = name in _THUMB_JOINTS if thumb else _flexion(name)
-        if moved and name in hand.q_names:
-            i = hand.q_names.index(name)
-            preshape[name] = float(np.clip(value + sign * size, hand.lower[i], hand.upper[i]))
-    return replace(template, preshape=MappingProxyType(preshape))
-
-
-def _flexion(joint: str) -> bool:
-    return not joint.startswith("thumb") and joint.endswith(("_mcp", "_pip"))
-
-
-def _distinct(grasp: Grasp, kept: list[Candidate]) -> int | None:
-    """The index of a kept candidate with the same grasp, or None."""
-    for c in kept:
-        if (np.allclose(grasp.q, c.grasp.q, atol=1e-4)
-                and np.allclose(grasp.wrist, c.grasp.wrist, atol=1e-5)):
-            return c.index
-    return None
-
-
-def _bounded(function: Any, deadline: Deadline) -> dict[str, Any]:
-    """``{"timeout": deadline}`` when ``function`` takes it and the bound is finite."""
-    if not math.isfinite(deadline.seconds):
-        return {}
-    return {"timeout": deadline} if "timeout" in inspect.signature(function).parameters else {}
-
-
-def _plan(hand: Hand, obj: GraspObject, template: Posture, index: int, seed: int,
-          kept: list[Candidate], deadline: Deadline) -> Candidate | str:
-    """Candidate ``index`` (its grasp and robustness), or why it is not one."""
-    deadline.check(f"grasp candidate {index}")
-    variant = preshape_variant(hand, template, index)
-    try:
-        grasp = plan_grasp(hand, obj, variant, seed=seed + index, raise_on_failure=False,
-                           **_bounded(plan_grasp, deadline))
-    except PlanningTimeout:
-        raise
-    except CyjplanError as error:
-        return f"grasp: {error}"
-    issues = problems(grasp, template)
-    if issues:
-        return f"grasp: {'; '.join(issues)}"
-    same = _distinct(grasp, kept)
-    if same is not None:
-        return f"grasp: the same grasp as candidate {same}"
-    return Candidate(index, grasp, robustness(hand, obj, grasp, template))
-
-
-def candidates(hand: Hand, obj: GraspObject, template: Posture, count: int,
-               deadline: Deadline, failures: list[str], seed: int = 0) -> list[Candidate]:
-    """Distinct candidates satisfying the template, most robust first (module docstring).
-
-    A candidate that does not satisfy its template is left out and its problems appended to
-    ``failures``.
-    """
-    kept: list[Candidate] = []
-    for index in range(count):
-        found = _plan(hand, obj, template, index, seed, kept, deadline)
-        if isinstance(found, str):
-            failures.append(f"candidate {index}: {found}")
-        else:
-            kept.append(found)
-    return sorted(kept, key=lambda c: (-c.robustness.score, c.index))
-
-
 def motion_budget(deadline: Deadline, left: int) -> Deadline:
     """The time bound of one candidate's motion planning, with ``left`` candidates to go.
 
@@ -273,11 +176,11 @@ def _try(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
     on_stage(stage)
     budget = motion_budget(deadline, left)
     try:
-        plan = plan_motion(hand, obj, candidate.grasp, **_bounded(plan_motion, budget))
+        plan = plan_motion(hand, obj, candidate.grasp, **bounded(plan_motion, budget))
         stage = "schedule"
         on_stage(stage)
         schedule = compile_schedule(hand, Trajectory.from_samples(plan),
-                                    **_bounded(compile_schedule, deadline))
+                                    **bounded(compile_schedule, deadline))
         violations = validate_schedule(hand, schedule, executed=reconstruct(hand, schedule))
         if violations:
             rules = ", ".join(sorted({v.rule for v in violations}))
@@ -286,7 +189,7 @@ def _try(hand: Hand, obj: GraspObject, template: Posture, candidate: Candidate,
         on_stage(stage)
         deadline.check(f"validation of candidate {candidate.index}")
         report = validate(hand, obj, schedule, posture=template, settings=settings, seed=seed,
-                          **_bounded(validate, deadline))
+                          **bounded(validate, deadline))
     except PlanningTimeout as error:
         if deadline.expired or stage != "motion":
             raise
@@ -336,7 +239,7 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
         raise InvalidInput(f"the candidate count must be >= 1, got {count}")
     deadline = Deadline.of(timeout)
     attempts: list[Attempt] = []
-    kept: list[Candidate] = []
+    source = CandidateSource(hand, obj, template, grasp_seed, deadline)
     stage = on_stage or (lambda _: None)
     ended = on_attempt or (lambda _: None)
 
@@ -350,12 +253,11 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
     def planned(index: int) -> Candidate | None:
         stage("grasp")
         started = time.perf_counter()
-        found = _plan(hand, obj, template, index, grasp_seed, kept, deadline)
+        found = source.plan(index)
         if isinstance(found, str):
             attempts.append(Attempt(index, "grasp", found, None, time.perf_counter() - started))
             ended(attempts[-1])
             return None
-        kept.append(found)
         return found
 
     found = None
@@ -367,7 +269,7 @@ def search(hand: Hand, obj: GraspObject, template: Posture, count: int = 4, *,
     else:
         for index in range(count):
             planned(index)
-        ranked = sorted(kept, key=lambda c: (-c.robustness.score, c.index))
+        ranked = sorted(source.kept, key=lambda c: (-c.robustness.score, c.index))
         for position, candidate in enumerate(ranked):
             if (found := run(candidate, len(ranked) - position)) is not None:
                 break
