@@ -110,7 +110,9 @@ def test_grasp_on_a_user_mesh(hand, tmp_path):
 
 @pytest.mark.slow  # every seed is tried before it gives up
 def test_too_heavy_is_reported_not_labelled_good(hand):
-    heavy = GraspObject("lead_bar", load("cylinder_medium").mesh.copy(), mass=2.0)
+    # the medium wrap of this cylinder holds about 2.7 kg (2.77 kg on the canonical one):
+    # 5 kg is beyond any grasp of it (2 kg was, before wraps kept to the side surface)
+    heavy = GraspObject("lead_bar", load("cylinder_medium").mesh.copy(), mass=5.0)
     with pytest.raises(GraspNotFound) as failure:
         plan_grasp(hand, heavy, "cutkosky/3-medium-wrap")
     assert failure.value.reason == "actuators too weak"

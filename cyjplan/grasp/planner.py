@@ -173,8 +173,9 @@ def verified_grasps(
     handle: Handle | None = None,
     timeout: float | Deadline | None = None,
 ) -> tuple[Grasp, ...]:
-    """The grasps of :func:`plan_grasps` as :class:`Grasp` objects (same arguments, same
-    order: the distinct verified grasps, in start order).
+    """The grasps of :func:`plan_grasps` as :class:`Grasp` objects.
+
+    Same arguments, same order: the distinct verified grasps, in start order.
 
     Raises:
         GraspNotFound: No start passes every check (with the reason and the best attempt).
