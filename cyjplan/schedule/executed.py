@@ -15,6 +15,8 @@ validator uses.
 **Friction** (``friction=True``). Each joint has its dry friction
 (:mod:`~cyjplan.schedule.friction`): a joint moves only as far as the tendons and springs
 overcome it, and stays where it was when they do not. The validator's gate runs without it.
+**Weight** (``gravity=True``): the links' weight for the plan's wrist rotation
+(:mod:`~cyjplan.schedule.gravity`), a constant torque at each sample like the friction's.
 
 **The object.** A grasp's object is not in the schedule, but its plan (``Schedule.plan``) says
 where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
@@ -47,6 +49,7 @@ from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION:
 from .commands import Histories, histories
 from .format import Schedule
 from .friction import coordinate_friction, frictional_pose
+from .gravity import gravity_torques, wrist_rotations
 from .memo import min_self_distance, schedule_memo
 
 SAMPLE_STEP = 0.05
@@ -143,7 +146,8 @@ def object_stops(hand: Hand, schedule: Schedule) -> ObjectStops | None:
 def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Histories,
            guess: NDArray[np.float64], stops: ObjectStops | None,
            friction: NDArray[np.float64] | None = None,
-           head: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+           head: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+           rotations: NDArray[np.float64] | None = None
            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The equilibrium configuration [rad] and tensions [N] at every sample.
 
@@ -158,6 +162,9 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
         head: The configurations and tensions of the first samples, already solved the same
             way (the path with and without the object agree up to the squeeze): the solve
             goes on from the sample after them, warm-started from the last of them.
+        rotations: The wrist's rotation at each sample (n, 3, 3): the digits' weight
+            (:func:`~cyjplan.schedule.gravity.gravity_torques`) loads the joints; None: no
+            weight.
     """
     solver = act.equilibrium
     positions, strokes, forces = (actuators.motor_position, actuators.sma_stroke,
@@ -179,13 +186,18 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
         first = blocked and (i == 0 or times[i - 1] < squeeze_start)
         if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
             np.array_equal(strokes[i], strokes[i - 1])
-        ) and np.array_equal(forces[i], forces[i - 1]):
+        ) and np.array_equal(forces[i], forces[i - 1]) and (
+            rotations is None or np.array_equal(rotations[i], rotations[i - 1])
+        ):
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
         state = (positions[i], strokes[i], forces[i])
-        q[i], tensions[i] = solver.solve(previous, previous, *state, bounds=bounds)
+        load = 0.0 if rotations is None else gravity_torques(hand, previous, rotations[i])
+        q[i], tensions[i] = solver.solve(previous, previous - load / solver.friction, *state,
+                                         bounds=bounds)
         if friction is not None:
-            q[i], tensions[i] = frictional_pose(solver, previous, q[i], friction, state, bounds)
+            q[i], tensions[i] = frictional_pose(solver, previous, q[i], friction, state, bounds,
+                                                load)
         previous = q[i]
     return q, tensions
 
@@ -226,19 +238,19 @@ def _sampled(schedule: Schedule, act: Actuation, step: float, memo: dict[Hashabl
 
 
 def _solved(hand: Hand, schedule: Schedule, act: Actuation, step: float, with_object: bool,
-            friction: bool, memo: dict[Hashable, Any]
+            friction: bool, memo: dict[Hashable, Any], gravity: bool = False
             ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The configurations [rad] and tensions [N] at the samples (once per set of options).
 
     The path with the object and the one without it are solved alike until the squeeze
     starts; whichever comes second goes on from the other's samples before it.
     """
-    key = ("poses", step, with_object, friction)
+    key = ("poses", step, with_object, friction, gravity)
     if key in memo:
         return memo[key]
     times, actuators = _sampled(schedule, act, step, memo)
     stops = object_stops(hand, schedule)
-    other = memo.get(("poses", step, not with_object, friction))
+    other = memo.get(("poses", step, not with_object, friction, gravity))
     head = None
     if other is not None:
         shared = len(times) if stops is None else int(np.searchsorted(times, stops.start))
@@ -246,7 +258,8 @@ def _solved(hand: Hand, schedule: Schedule, act: Actuation, step: float, with_ob
     plan = schedule.plan
     guess = plan.at(0.0) if plan is not None and plan.nq == hand.nq else hand.neutral()
     q, tensions = _poses(hand, act, times, actuators, guess, stops if with_object else None,
-                         coordinate_friction(hand) if friction else None, head)
+                         coordinate_friction(hand) if friction else None, head,
+                         wrist_rotations(plan, times) if gravity else None)
     memo[key] = (_read_only(q), _read_only(tensions))
     return memo[key]
 
@@ -259,6 +272,7 @@ def reconstruct(
     collisions: bool = True,
     with_object: bool = True,
     friction: bool = False,
+    gravity: bool = False,
 ) -> ExecutedPath:
     """Reconstruct what the hardware does with ``schedule`` (module docstring).
 
@@ -277,6 +291,9 @@ def reconstruct(
             (:mod:`~cyjplan.schedule.friction`), as MuJoCo's and the hand's do: the
             prediction of where each joint ends; without it (the gate's model) they sit
             where the tendons and springs balance.
+        gravity: Whether the digits weigh (:mod:`~cyjplan.schedule.gravity`, the wrist's
+            rotation from the plan), as MuJoCo's and the hand's do; with ``friction`` the
+            prediction of whether a weakly pulled joint (an SMA abduction) moves at all.
 
     Returns:
         The executed path.
@@ -286,11 +303,11 @@ def reconstruct(
     act = actuation or hand.actuation
     memo = schedule_memo(schedule, hand, act)
     step = float(step)
-    key = ("path", step, collisions, with_object, friction)
+    key = ("path", step, collisions, with_object, friction, gravity)
     if key in memo:
         return memo[key]
     times, actuators = _sampled(schedule, act, step, memo)
-    q, tensions = _solved(hand, schedule, act, step, with_object, friction, memo)
+    q, tensions = _solved(hand, schedule, act, step, with_object, friction, memo, gravity)
     checked, distances, pairs = _self_distances(hand, q) if collisions else ([], [], [])
     memo[key] = ExecutedPath(times, q, actuators.motor_position, actuators.motor_command,
                              actuators.motor_travel, actuators.sma_stroke,

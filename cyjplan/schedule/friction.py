@@ -125,7 +125,8 @@ def friction_tensions(act: Actuation, q: NDArray[np.float64]) -> NDArray[np.floa
 
 
 def frictional_pose(solver, previous: NDArray[np.float64], free: NDArray[np.float64],
-                    friction: NDArray[np.float64], actuators: tuple, bounds: tuple
+                    friction: NDArray[np.float64], actuators: tuple, bounds: tuple,
+                    load: NDArray[np.float64] | float = 0.0
                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The equilibrium [rad] and tensions [N] under dry friction (module docstring).
 
@@ -136,11 +137,15 @@ def frictional_pose(solver, previous: NDArray[np.float64], free: NDArray[np.floa
         friction: Each coordinate's dry friction [N m].
         actuators: ``(motor_x, sma_y, sma_force)`` for :meth:`Equilibrium.solve`.
         bounds: The coordinates' lower and upper bounds [rad].
+        load: A constant torque the tendons and springs must hold besides [N m] (the weight,
+            :func:`~cyjplan.schedule.gravity.gravity_torques`; ``free`` solved with it).
     """
     step = free - previous
     way = np.where(step > MOVING, 1.0, np.where(step < -MOVING, -1.0, 0.0))
-    anchor = previous - way * friction / solver.friction
+    anchor = previous - (way * friction + load) / solver.friction
     lower = np.where(way > 0.0, np.maximum(bounds[0], previous), bounds[0])
     upper = np.where(way < 0.0, np.minimum(bounds[1], previous), bounds[1])
-    guess = np.clip(free, lower, upper)
+    # from where it was: a joint the pull there cannot break free stays, even when a pose
+    # further along (where the moment arms are longer) would balance
+    guess = np.clip(previous, lower, upper)
     return solver.solve(guess, anchor, *actuators, bounds=(lower, upper))

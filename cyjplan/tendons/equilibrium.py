@@ -12,8 +12,8 @@ configuration that minimizes the potential energy
          + \tfrac{\mu}{2}\,\lVert q - q_{\text{prev}} \rVert^2,
 
 within the joint ranges, where :math:`\sigma = \max(0, l(q) - \text{allowed length})` is a
-tendon's stretch (allowed length: :math:`l^0_c - x_c` for a motor, :math:`l^0_e` at the SMA
-module's stop and :math:`l^0_e - y_e` at its wire), :math:`k` the tendon stiffness
+tendon's stretch (allowed length: :math:`l^0_c - x_c` for a motor, :math:`l^0_e + F_e / k` at
+the SMA module's stop and :math:`l^0_e - y_e` at its wire), :math:`k` the tendon stiffness
 (``actuation.toml`` ``[tendon]``), and :math:`H_F` the Huber function that caps the wire's pull
 at what its austenite holds, :math:`F_e = F_{max}(1 - \xi_e)` (beyond it the wire yields). The
 small term :math:`\mu` (:data:`FRICTION`) keeps a joint that nothing loads where it was (the
@@ -22,7 +22,10 @@ lengths (:class:`~cyjplan.tendons.actuation.TendonTable`) with the moment arms a
 Jacobian: each step exactly minimizes the energy with the lengths linearized (an active-set
 walk over the slack / elastic / yielded pieces of the tendons) within the joint ranges, then a
 line search per digit (the digits do not interact). Each tendon's tension is :math:`k \sigma`
-(the wire's capped).
+(the wire's capped). An SMA tendon's tension is therefore the module's (and MuJoCo's,
+:mod:`cyjplan.sim.actuation`), :math:`\max(k (l - l^0_e),\ \min(k (l - l^0_e + y_e), F_e))^+`:
+the slider sits on its stop until the wire's pull beats the tendon's, so the stop and the wire
+never pull together (the stop's term starts where the yielded wire's ends).
 
 ``hand.actuation.equilibrium`` is the hand's solver; the executed-path reconstruction
 (:mod:`cyjplan.schedule.executed`) uses it. Units: [m], [rad], [N], [N.m/rad].
@@ -207,9 +210,9 @@ class Equilibrium:
         wire = np.full(n, np.inf)
         force = np.zeros(n)
         stop[act.motor_index] = zero[act.motor_index] - motor_x
-        stop[act.sma_index] = zero[act.sma_index]
         wire[act.sma_index] = np.where(sma_y > 0.0, zero[act.sma_index] - sma_y, np.inf)
         force[act.sma_index] = np.where(sma_y > 0.0, sma_force, 0.0)
+        stop[act.sma_index] = zero[act.sma_index] + force[act.sma_index] / self.k
         forces = np.concatenate([np.zeros(n), force])
         cap = np.concatenate([np.full(n, np.inf), force / self.k])
         q = np.clip(np.array(guess, dtype=float), lower, upper)
