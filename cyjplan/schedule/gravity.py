@@ -26,9 +26,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import InvalidInput
 from ..hand import Hand
-
-STANDARD_GRAVITY = 9.80665
-"""Gravity [m/s^2], along the world's -z (MuJoCo's)."""
+from ..units import STANDARD_GRAVITY
 
 
 def gravity_torques(hand: Hand, q: NDArray[np.float64],
