@@ -113,3 +113,31 @@ def test_the_weight_keeps_a_weakly_pulled_abduction_where_it_was(hand, abduction
     heavy = reconstruct(hand, schedule, collisions=False, friction=True, gravity=True)
     assert math.degrees(light.final[a] - start) > 8.0  # friction alone: it abducts
     assert heavy.final[a] <= start + 1e-6  # with its weight: the wire cannot lift it
+
+
+def test_sma_stalls_name_the_abduction_its_weight_holds_back(hand, abduction):
+    from cyjplan.schedule.stalls import STALL_TOLERANCE, sma_stalls
+
+    a, schedule = abduction
+    stalls = {s.coordinate: s for s in sma_stalls(hand, schedule)}
+    # the weight holds each listed coordinate back from its plan (on its side, the ring
+    # sags too: its return spring is weaker than the finger's weight)
+    assert all(s.weight * (s.planned - s.predicted) > 0.0 for s in stalls.values())
+    stall = stalls["index_mcp_abd"]
+    assert stall.planned == pytest.approx(schedule.plan.q[-1][a])
+    assert abs(stall.predicted - stall.planned) > STALL_TOLERANCE
+    assert stall.weight > 0.01  # on its side the finger's weight holds it back
+    assert [name for name, _ in stall.pulls] == ["index_lat_radial"]
+    assert "index_mcp_abd planned 10.0 deg" in str(stall)
+    # upside down the weight no longer opposes the abduction: nothing stalls
+    names = list(hand.q_names)
+    q0 = hand.neutral()
+    q1 = q0.copy()
+    q1[names.index("index_mcp_abd")] += math.radians(10.0)
+    wrist = np.eye(4)
+    wrist[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    plan = Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 3.0],
+                               wrist=np.array([wrist] * 3))
+    assert sma_stalls(hand, compile_schedule(hand, plan)) == ()
+    with pytest.raises(InvalidInput, match="tolerance"):
+        sma_stalls(hand, schedule, tolerance=0.0)

@@ -10,7 +10,10 @@ Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule` and
 the energy bound of ``tension_bound.py``) list or refuse the hardware rules it breaks;
 :func:`reconstruct` (``executed.py``, from the command histories of ``commands.py``) and
 :func:`verify_executed` (``verification.py``) rebuild and check what the hand will really do
-with it, each computed once per schedule object (``memo.py``); ``export.py`` writes CSV and a
+with it, each computed once per schedule object (``memo.py``), with the joints' friction
+(``friction.py``) and the digits' weight (``gravity.py``) on request; :func:`sma_stalls`
+(``stalls.py``) names the SMA-driven coordinates that path leaves off the plan at the end of
+the closing; ``export.py`` writes CSV and a
 Gantt chart. The SMA relay plans are ``sma_control.py`` and ``sma_branches.py``.
 """
 
@@ -20,6 +23,7 @@ from .executed import ExecutedPath, reconstruct
 from .format import ACTIONS, FORMAT, VERSION, Event, Schedule, ScheduleChannel
 from .pins import PIN_MAP, channel_records
 from .records import InitialState, Makespan, PhaseWindow, Timing
+from .stalls import Stall, sma_stalls
 from .validator import RULES, Violation, check_schedule, validate_schedule
 from .verification import ExecutedReport, verify_executed
 
@@ -39,12 +43,14 @@ __all__ = [
     "ExecutedReport",
     "Schedule",
     "ScheduleChannel",
+    "Stall",
     "Timing",
     "Violation",
     "channel_records",
     "check_schedule",
     "compile_schedule",
     "reconstruct",
+    "sma_stalls",
     "validate_schedule",
     "verify_executed",
 ]
