@@ -91,19 +91,25 @@ def test_an_sma_tendon_holds_the_larger_of_its_stop_and_its_wire(hand):
         assert tension[c] == pytest.approx(expected, rel=1e-9)
 
 
+def abduction_plan(hand, rotation, height=0.0, degrees=10.0):
+    """The index abducting ``degrees`` in 1 s and holding 2 s, the wrist still at
+    ``rotation`` (3x3), ``height`` [m] above the world's origin."""
+    names = list(hand.q_names)
+    q0 = hand.neutral()
+    q1 = q0.copy()
+    q1[names.index("index_mcp_abd")] += math.radians(degrees)
+    wrist = np.eye(4)
+    wrist[:3, :3] = rotation
+    wrist[2, 3] = height
+    return Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 3.0],
+                               wrist=np.array([wrist] * 3))
+
+
 @pytest.fixture(scope="module")
 def abduction(hand):
     """The index abducting 10 deg, with the hand on its side: the weight against it."""
-    names = list(hand.q_names)
-    a = names.index("index_mcp_abd")
-    q0 = hand.neutral()
-    q1 = q0.copy()
-    q1[a] += math.radians(10.0)
-    wrist = np.eye(4)
-    wrist[:3, :3] = ROT_X90
-    plan = Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 3.0],
-                               wrist=np.array([wrist] * 3))
-    return a, compile_schedule(hand, plan)
+    a = list(hand.q_names).index("index_mcp_abd")
+    return a, compile_schedule(hand, abduction_plan(hand, ROT_X90))
 
 
 def test_the_weight_keeps_a_weakly_pulled_abduction_where_it_was(hand, abduction):
@@ -130,14 +136,7 @@ def test_sma_stalls_name_the_abduction_its_weight_holds_back(hand, abduction):
     assert [name for name, _ in stall.pulls] == ["index_lat_radial"]
     assert "index_mcp_abd planned 10.0 deg" in str(stall)
     # upside down the weight no longer opposes the abduction: nothing stalls
-    names = list(hand.q_names)
-    q0 = hand.neutral()
-    q1 = q0.copy()
-    q1[names.index("index_mcp_abd")] += math.radians(10.0)
-    wrist = np.eye(4)
-    wrist[:3, :3] = np.diag([1.0, -1.0, -1.0])
-    plan = Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 3.0],
-                               wrist=np.array([wrist] * 3))
-    assert sma_stalls(hand, compile_schedule(hand, plan)) == ()
+    upside_down = abduction_plan(hand, np.diag([1.0, -1.0, -1.0]))
+    assert sma_stalls(hand, compile_schedule(hand, upside_down)) == ()
     with pytest.raises(InvalidInput, match="tolerance"):
         sma_stalls(hand, schedule, tolerance=0.0)

@@ -9,14 +9,12 @@ import math
 
 import numpy as np
 import pytest
+from test_schedule_gravity import ROT_X90, abduction_plan
 
-from cyjplan.motion import Plan
 from cyjplan.schedule import compile_schedule, reconstruct
 
 BOUND = math.radians(1.5)
 """Largest difference between the executed path's and MuJoCo's final angle [rad]."""
-
-ROT_X90 = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
 
 def _mujoco_final(hand, schedule, wrist, joint):
@@ -39,16 +37,11 @@ def _mujoco_final(hand, schedule, wrist, joint):
 @pytest.mark.parametrize("rotation, moves", [(np.eye(3), False), (ROT_X90, False),
                                              (ROT_X90.T, True)])
 def test_an_index_abduction_ends_where_mujoco_puts_it(hand, rotation, moves):
-    names = list(hand.q_names)
-    a = names.index("index_mcp_abd")
+    a = list(hand.q_names).index("index_mcp_abd")
     q0 = hand.neutral()
-    q1 = q0.copy()
-    q1[a] += math.radians(10.0)
-    wrist = np.eye(4)
-    wrist[:3, :3] = rotation
-    wrist[:3, 3] = [0.0, 0.0, 0.5]  # far above the object: nothing touches the hand
-    plan = Plan.from_waypoints(hand, [q0, q1, q1], times=[0.0, 1.0, 3.0],
-                               wrist=np.array([wrist] * 3))
+    # far above the object: nothing touches the hand
+    plan = abduction_plan(hand, rotation, height=0.5)
+    wrist = plan.wrist[0]
     schedule = compile_schedule(hand, plan)
     predicted = reconstruct(hand, schedule, collisions=False, friction=True,
                             gravity=True).final[a]
