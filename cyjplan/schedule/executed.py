@@ -16,7 +16,8 @@ validator uses.
 (:mod:`~cyjplan.schedule.friction`): a joint moves only as far as the tendons and springs
 overcome it, and stays where it was when they do not. The validator's gate runs without it.
 **Weight** (``gravity=True``): the links' weight for the plan's wrist rotation
-(:mod:`~cyjplan.schedule.gravity`), a constant torque at each sample like the friction's.
+(:mod:`~cyjplan.schedule.gravity`), a constant torque at each sample like the friction's, on
+the coordinates only SMA modules move (the ab/ads and the thumb's CMC).
 
 **The object.** A grasp's object is not in the schedule, but its plan (``Schedule.plan``) says
 where the hand meets it: from the ``squeeze`` phase on, each coordinate the squeeze moves is
@@ -49,7 +50,7 @@ from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION:
 from .commands import Histories, histories
 from .format import Schedule
 from .friction import coordinate_friction, frictional_pose
-from .gravity import gravity_torques, wrist_rotations
+from .gravity import gravity_torques, sma_coordinates, wrist_rotations
 from .memo import min_self_distance, schedule_memo
 
 SAMPLE_STEP = 0.05
@@ -163,8 +164,8 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
             way (the path with and without the object agree up to the squeeze): the solve
             goes on from the sample after them, warm-started from the last of them.
         rotations: The wrist's rotation at each sample (n, 3, 3): the digits' weight
-            (:func:`~cyjplan.schedule.gravity.gravity_torques`) loads the joints; None: no
-            weight.
+            (:func:`~cyjplan.schedule.gravity.gravity_torques`) loads the coordinates only SMA
+            modules move; None: no weight.
     """
     solver = act.equilibrium
     positions, strokes, forces = (actuators.motor_position, actuators.sma_stroke,
@@ -178,6 +179,7 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
         q[:begin], tensions[:begin] = head
         previous = q[begin - 1]
     free = (hand.lower, hand.upper)
+    weak = sma_coordinates(hand)
     squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
         math.inf, free)
     for i in range(begin, len(times)):
@@ -192,7 +194,8 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
         state = (positions[i], strokes[i], forces[i])
-        load = 0.0 if rotations is None else gravity_torques(hand, previous, rotations[i])
+        load = 0.0 if rotations is None else np.where(
+            weak, gravity_torques(hand, previous, rotations[i]), 0.0)
         q[i], tensions[i] = solver.solve(previous, previous - load / solver.friction, *state,
                                          bounds=bounds)
         if friction is not None:

@@ -143,8 +143,10 @@ def frictional_pose(solver, previous: NDArray[np.float64], free: NDArray[np.floa
     step = free - previous
     way = np.where(step > MOVING, 1.0, np.where(step < -MOVING, -1.0, 0.0))
     anchor = previous - (way * friction + load) / solver.friction
-    lower = np.where(way > 0.0, np.maximum(bounds[0], previous), bounds[0])
-    upper = np.where(way < 0.0, np.minimum(bounds[1], previous), bounds[1])
+    # a coordinate moves only the way the frictionless pose (with the load) takes it, if at all
+    held = np.clip(previous, bounds[0], bounds[1])
+    lower = np.where(way >= 0.0, np.maximum(bounds[0], held), bounds[0])
+    upper = np.where(way <= 0.0, np.minimum(bounds[1], held), bounds[1])
     # from where it was: a joint the pull there cannot break free stays, even when a pose
     # further along (where the moment arms are longer) would balance
     guess = np.clip(previous, lower, upper)

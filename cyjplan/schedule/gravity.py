@@ -14,6 +14,12 @@ wrist path; the hand's frame is the world's without one), computed with the hand
 model (pinocchio's ``computeGeneralizedGravity``, the coupled DIPs included): the torque the
 tendons and springs must supply to hold ``q`` still, the sign of MuJoCo's ``qfrc_bias`` at rest.
 
+The executed path loads only the coordinates SMA modules alone move (:func:`sma_coordinates`),
+where it is checked against MuJoCo (``tests/test_sim_weight.py``): on a flexion coordinate,
+whose cold extensor is slack by design, the quasi-static solve lets the weight and one flexor
+roll the MCP on past its nut while the PIP stays (not what MuJoCo does), so the flexions are
+left without it.
+
 Units: [N m], [rad], [m/s^2].
 """
 
@@ -63,6 +69,17 @@ def gravity_torques(hand: Hand, q: NDArray[np.float64],
         return np.array(pin.computeGeneralizedGravity(model, data, q))
     finally:
         model.gravity.linear = saved
+
+
+def sma_coordinates(hand: Hand) -> NDArray[np.bool_]:
+    """Which coordinates only SMA channels move, (nq,) (the ab/ads, the thumb's CMC)."""
+    E = np.asarray(hand.coupling_matrix) != 0.0
+    rows = {name: i for i, name in enumerate(hand.joint_names)}
+    out = np.zeros(hand.nq, dtype=bool)
+    for c in range(hand.nq):
+        kinds = {ch.kind for ch in hand.channels if any(E[rows[j], c] for j in ch.joints)}
+        out[c] = kinds == {"sma"}
+    return out
 
 
 def wrist_rotations(plan: Any, times: NDArray[np.float64]) -> NDArray[np.float64] | None:

@@ -25,7 +25,7 @@ from ..hand import Hand
 from ..motion.phase import Phase
 from .executed import reconstruct
 from .format import Schedule
-from .gravity import gravity_torques
+from .gravity import gravity_torques, sma_coordinates
 
 STALL_TOLERANCE = math.radians(3.0)
 """A coordinate this far from its plan at the end of the closing is listed [rad]."""
@@ -80,20 +80,14 @@ def sma_stalls(hand: Hand, schedule: Schedule, tolerance: float = STALL_TOLERANC
     rotation = plan.wrist_at(end)
     weight = gravity_torques(hand, path.q[i], rotation)
     out = []
+    weak = sma_coordinates(hand)
+    E = np.asarray(hand.coupling_matrix) != 0.0
+    rows = {name: r for r, name in enumerate(hand.joint_names)}
     for c, name in enumerate(hand.q_names):
-        channels = [j for j, ch in enumerate(hand.channels)
-                    if any(_drives(hand, joint, c) for joint in ch.joints)]
-        if not channels or any(hand.channels[j].kind != "sma" for j in channels):
+        if not weak[c] or abs(path.q[i, c] - planned[c]) <= tolerance:
             continue
-        if abs(path.q[i, c] - planned[c]) <= tolerance:
-            continue
-        pulls = tuple((hand.channels[j].name, float(path.tensions[i, j])) for j in channels)
+        pulls = tuple((ch.name, float(path.tensions[i, j])) for j, ch in enumerate(hand.channels)
+                      if any(E[rows[joint], c] for joint in ch.joints))
         out.append(Stall(name, float(path.times[i]), float(planned[c]), float(path.q[i, c]),
                          float(weight[c]), pulls))
     return tuple(out)
-
-
-def _drives(hand: Hand, joint: str, coordinate: int) -> bool:
-    """Whether ``coordinate`` moves ``joint`` (the coupling)."""
-    row = list(hand.joint_names).index(joint)
-    return bool(np.asarray(hand.coupling_matrix)[row, coordinate] != 0.0)
