@@ -141,15 +141,15 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     if failure:
         raise NoSolutionFound(f"{grasp.posture} on {obj.name}: the grasp itself collides "
                               f"({failure.replace(' in phase close', '')})")
+    squeezed = squeeze(hand, grasp, template.digits)
     if direction is None:
         approach, closing = _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp)
         unchecked = approach + closing
     else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
-                                               wrist_grasp, direction)
+                                               wrist_grasp, direction, squeezed)
         unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
-    squeezed = squeeze(hand, grasp, template.digits)
     tail = _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
     tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(unchecked + tail) or ""
@@ -166,7 +166,8 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     )
 
 
-def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
+def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction,
+                       squeezed):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
     failure = "no opening tried"
     failures: list[str] = []
@@ -182,12 +183,16 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the closing only flexes the joints the flexors alone can move back (a PIP, the thumb
-    # IP): flexed past the grasp on the way in, nothing extends them against their friction
-    # (the thumb IP's spring) or their extensor hardly changes length; the pre-shape's
-    # flexion is kept only where the approach collides without it
+    # the joints only the flexors move back (a PIP, the thumb IP) are never flexed past the
+    # last angle commanded, the squeeze's: past it, nothing extends them against their
+    # friction (the thumb IP's spring) or their extensor hardly changes length. Up to it they
+    # may be (the closing's command goes back to the grasp, the squeeze's on again): a PIP
+    # held there as the MCP closes presses the pad round the object (a lemon's fingertip
+    # sphere slipped with them at the grasp's angle). The pre-shape's flexion past it is kept
+    # only where the approach collides without it
     curl = _flexor_only(hand)
-    overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
+    bound = np.maximum(q_grasp, squeezed)
+    overflexed = any(np.any(wide[curl] > bound[curl] + 1e-9) for _, wide, _ in blends)
     tries = [(STANDOFF, o, wide, fixed, a, limit)
              for limit in ((True, False) if overflexed else (True,))
              for a in _approach_directions(direction, down)
@@ -197,14 +202,14 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
         if limit:
-            wide = np.where(curl, np.minimum(wide, q_grasp), wide)
+            wide = np.where(curl, np.minimum(wide, bound), wide)
         q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
             fixed=fixed,
         ), q_grasp)
         if limit:
-            q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
+            q_open = np.where(curl, np.minimum(q_open, bound), q_open)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
