@@ -185,14 +185,15 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
     # the joints only the flexors move back (a PIP, the thumb IP) are never flexed past the
     # last angle commanded, the squeeze's: past it, nothing extends them against their
-    # friction (the thumb IP's spring) or their extensor hardly changes length. Up to it they
-    # may be (the closing's command goes back to the grasp, the squeeze's on again): a PIP
-    # held there as the MCP closes presses the pad round the object (a lemon's fingertip
-    # sphere slipped with them at the grasp's angle). The pre-shape's flexion past it is kept
-    # only where the approach collides without it
+    # friction (the thumb IP's spring) or their extensor hardly changes length. The hand
+    # opens (``opened``) from the blend with them at most at the grasp's angle; they then
+    # take the blend's flexion again up to the squeeze's (a PIP held there as the MCP closes
+    # presses its pad into the object: a lemon's fingertip sphere slipped with the PIPs at
+    # the grasp's angle). The pre-shape's flexion past the squeeze is kept only where the
+    # approach collides without it
     curl = _flexor_only(hand)
     bound = np.maximum(q_grasp, squeezed)
-    overflexed = any(np.any(wide[curl] > bound[curl] + 1e-9) for _, wide, _ in blends)
+    overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
     tries = [(STANDOFF, o, wide, fixed, a, limit)
              for limit in ((True, False) if overflexed else (True,))
              for a in _approach_directions(direction, down)
@@ -201,15 +202,17 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
+        bent = (1.0 - opening) * q_grasp + opening * wide
         if limit:
-            wide = np.where(curl, np.minimum(wide, bound), wide)
+            wide = np.where(curl, np.minimum(wide, q_grasp), wide)
         q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
             fixed=fixed,
         ), q_grasp)
         if limit:
-            q_open = np.where(curl, np.minimum(q_open, bound), q_open)
+            q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
+            q_open = np.where(curl, np.maximum(q_open, np.minimum(bent, bound)), q_open)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
