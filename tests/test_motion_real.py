@@ -87,12 +87,11 @@ def test_a_grasp_that_itself_collides_fails_at_once(hand, roll, roll_grasp):
 
 
 
-def test_the_way_in_never_flexes_a_pip_or_the_thumb_ip_past_the_squeeze(hand):
+def test_the_way_in_never_flexes_a_pip_or_the_thumb_ip_past_the_grasp(hand):
     """Only flexors turn a PIP or the thumb IP back (the IP's spring is weaker than its
-    friction): the pre-shape and the approach keep them at or below the squeeze's angle (the
-    last one commanded), so no joint has to be extended afterwards. On the 40 mm ball's
-    precision sphere the way in used to curl the middle PIP to 97 deg for a grasp at 75 deg
-    and a squeeze at 77 deg; MuJoCo's finger then stayed there."""
+    friction): the pre-shape and the approach keep them at or below the grasp's angle, so the
+    closing only flexes them. On the 40 mm ball's precision sphere the way in used to curl
+    the middle PIP to 97 deg for a grasp at 75 deg; MuJoCo's finger then stayed there."""
     import cyjplan
     from cyjplan.motion.grasp_motion import _flexor_only
 
@@ -105,8 +104,5 @@ def test_the_way_in_never_flexes_a_pip_or_the_thumb_ip_past_the_squeeze(hand):
     q_grasp = np.array(grasp.q)
     way_in = [q for q, k in zip(motion.q, kinds, strict=True) if k in ("open", "preshape",
                                                                        "approach")]
-    squeezed = np.array([q for q, k in zip(motion.q, kinds, strict=True) if k == "squeeze"][-1])
-    assert np.all(squeezed[curl] >= q_grasp[curl] - 1e-9)
     assert way_in
-    assert np.all(np.array(way_in)[:, curl] <= squeezed[curl] + 1e-9)
-    assert np.degrees(np.max(np.array(way_in)[:, hand.q_names.index("middle_pip")])) < 90.0
+    assert np.all(np.array(way_in)[:, curl] <= q_grasp[curl] + 1e-9)

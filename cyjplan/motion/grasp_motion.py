@@ -141,15 +141,15 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     if failure:
         raise NoSolutionFound(f"{grasp.posture} on {obj.name}: the grasp itself collides "
                               f"({failure.replace(' in phase close', '')})")
-    squeezed = squeeze(hand, grasp, template.digits)
     if direction is None:
         approach, closing = _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp)
         unchecked = approach + closing
     else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
-                                               wrist_grasp, direction, squeezed)
+                                               wrist_grasp, direction)
         unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
+    squeezed = squeeze(hand, grasp, template.digits)
     tail = _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
     tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(unchecked + tail) or ""
@@ -166,8 +166,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     )
 
 
-def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction,
-                       squeezed):
+def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
     failure = "no opening tried"
     failures: list[str] = []
@@ -183,16 +182,11 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the joints only the flexors move back (a PIP, the thumb IP) are never flexed past the
-    # last angle commanded, the squeeze's: past it, nothing extends them against their
-    # friction (the thumb IP's spring) or their extensor hardly changes length. The hand
-    # opens (``opened``) from the blend with them at most at the grasp's angle; they then
-    # take the blend's flexion again up to the squeeze's (a PIP held there as the MCP closes
-    # presses its pad into the object: a lemon's fingertip sphere slipped with the PIPs at
-    # the grasp's angle). The pre-shape's flexion past the squeeze is kept only where the
-    # approach collides without it
+    # the closing only flexes the joints the flexors alone can move back (a PIP, the thumb
+    # IP): flexed past the grasp on the way in, nothing extends them against their friction
+    # (the thumb IP's spring) or their extensor hardly changes length; the pre-shape's
+    # flexion is kept only where the approach collides without it
     curl = _flexor_only(hand)
-    bound = np.maximum(q_grasp, squeezed)
     overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
     tries = [(STANDOFF, o, wide, fixed, a, limit)
              for limit in ((True, False) if overflexed else (True,))
@@ -202,7 +196,6 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
-        bent = (1.0 - opening) * q_grasp + opening * wide
         if limit:
             wide = np.where(curl, np.minimum(wide, q_grasp), wide)
         q_open = _held_lateral(hand, checker.opened(
@@ -212,7 +205,6 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         ), q_grasp)
         if limit:
             q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
-            q_open = np.where(curl, np.maximum(q_open, np.minimum(bent, bound)), q_open)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
