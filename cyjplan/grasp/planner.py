@@ -158,31 +158,24 @@ def plan_grasps(
         GraspNotFound: No start passes every check (with the reason and the best attempt).
         PlanningTimeout: ``timeout`` passed.
     """
-    target = load(obj) if isinstance(obj, str) else obj
-    grasps = verified_grasps(hand, target, posture, n, seed, settings, handle, timeout)
-    return GraspSet.from_grasps(grasps, hand.q_names, target)
+    run = _run(hand, obj, posture, seed, n, settings, handle, timeout, False)
+    if not run[2].verified:
+        _best(run, True)
+    return GraspSet.from_grasps(run[2].verified, hand.q_names, run[1])
 
 
-def verified_grasps(
-    hand: Hand,
-    obj: GraspObject | str,
-    posture: Posture | str,
-    n: int = 64,
-    seed: int = 0,
-    settings: SynthesisSettings | None = None,
-    handle: Handle | None = None,
-    timeout: float | Deadline | None = None,
-) -> tuple[Grasp, ...]:
+def verified_grasps(hand: Hand, obj: GraspObject | str, posture: Posture | str, n: int = 64,
+                    seed: int = 0, timeout: float | Deadline | None = None) -> tuple[Grasp, ...]:
     """The grasps of :func:`plan_grasps` as :class:`Grasp` objects.
 
-    Same arguments, same order: the distinct verified grasps, in start order.
+    Same arguments (the default settings, a catalog object's handle), same order: the
+    distinct verified grasps, in start order.
 
     Raises:
         GraspNotFound: No start passes every check (with the reason and the best attempt).
         PlanningTimeout: ``timeout`` passed.
     """
-    template, target, outcome = _run(hand, obj, posture, seed, n, settings, handle, timeout,
-                                     False)
+    template, target, outcome = _run(hand, obj, posture, seed, n, None, None, timeout, False)
     if not outcome.verified:
         _best((template, target, outcome), True)
     return tuple(outcome.verified)
