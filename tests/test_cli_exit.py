@@ -127,11 +127,18 @@ sys.argv = ["cyjplan", "validate", "sphere_40mm", "schlesinger/spherical"]"""
     assert "FAILED" in run.stdout
 
 
+def _default_interrupt() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_on_bench_exits_130_after_the_partial_summary(tmp_path):
     out = tmp_path / "bench"
+    # Ctrl-C as at a terminal: a shell's background job (CI started that way) starts with
+    # SIGINT ignored, and Python then leaves it ignored in every child
     bench = subprocess.Popen(
         [*LAUNCHERS["module"], "bench", "--kinds", "gesture", "--jobs", "1", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment())
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment(),
+        preexec_fn=_default_interrupt)
     waited = time.monotonic()
     while not (out / "results.json").exists():
         assert bench.poll() is None, bench.communicate()
