@@ -8,9 +8,11 @@ means no bound.
 
 from __future__ import annotations
 
+import inspect
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 from .exceptions import InvalidInput, PlanningTimeout
 
@@ -58,3 +60,14 @@ class Deadline:
         """Raise :class:`PlanningTimeout` for ``stage`` if the time is up."""
         if self.expired:
             raise PlanningTimeout(stage, self.seconds, self.elapsed)
+
+
+def timeout_argument(function: Any, deadline: Deadline) -> dict[str, Any]:
+    """``{"timeout": deadline}`` if ``function`` takes ``timeout=`` and the bound is finite."""
+    if not math.isfinite(deadline.seconds):
+        return {}
+    try:
+        parameters = inspect.signature(function).parameters
+    except (TypeError, ValueError):
+        return {}
+    return {"timeout": deadline} if "timeout" in parameters else {}

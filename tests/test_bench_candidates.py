@@ -144,8 +144,7 @@ def test_a_schedule_the_planner_held_but_the_judge_drops_is_a_failure(monkeypatc
     record = pipeline.run_task(task, timeout=600)
     search = record.search
     assert search is not None
-    if not search["planner_held"]:
-        pytest.skip(f"no candidate held in the planner's check here: {record.failure}")
+    assert search["planner_held"], record.failure  # this pair holds at the planner's seed
     assert len(judged) == 1
     assert not record.success and record.stage == "sim" and search["judge_failed"]
     assert "judge" in record.failure and "the judge refused it" in record.failure

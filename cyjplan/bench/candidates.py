@@ -22,11 +22,11 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING, Any
 
+from ..deadline import timeout_argument as bounded
 from ..exceptions import GraspFailure
 from ..hand import Hand
 from .stages import Run, check_schedule, grasp_fields, load_object, sim_fields
 from .suite import Task
-from .timeout import bounded
 
 if TYPE_CHECKING:
     from ..sim.grasp_search import Attempt, Search

@@ -30,13 +30,14 @@ from collections.abc import Callable, Mapping
 from functools import cache
 
 from ..deadline import Deadline
+from ..deadline import timeout_argument as bounded
 from ..exceptions import CyjplanError, GraspNotFound, InvalidInput, PlanningTimeout
 from ..hand import Hand, load_hand
 from .candidates import run_candidates
 from .records import Record
 from .stages import Run, compile_checked, grasp_fields, load_object, sim_fields
 from .suite import Task
-from .timeout import alarm, bounded
+from .timeout import alarm
 
 MAX_WARNINGS = 20
 """Most warnings kept per record."""

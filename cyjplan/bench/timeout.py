@@ -11,7 +11,6 @@ still running :data:`GRACE` seconds after its bound and records the stage it las
 
 from __future__ import annotations
 
-import inspect
 import math
 import signal
 import threading
@@ -59,17 +58,6 @@ def alarm(deadline: Deadline, stage: Callable[[], str]) -> Iterator[None]:
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
-
-
-def bounded(function: Callable[..., Any], deadline: Deadline) -> dict[str, Any]:
-    """``{"timeout": deadline}`` if ``function`` takes ``timeout=`` and the bound is finite."""
-    if not math.isfinite(deadline.seconds):
-        return {}
-    try:
-        parameters = inspect.signature(function).parameters
-    except (TypeError, ValueError):
-        return {}
-    return {"timeout": deadline} if "timeout" in parameters else {}
 
 
 def timed_out(failure: str) -> bool:

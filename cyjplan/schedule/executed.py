@@ -47,10 +47,11 @@ from ..hand import Hand
 from ..motion.phase import Phase
 from ..tendons.actuation import Actuation
 from ..tendons.equilibrium import FRICTION, Equilibrium  # noqa: F401 (FRICTION: documented here)
+from ..tendons.reach import sma_coordinates
 from .commands import Histories, histories
 from .format import Schedule
 from .friction import coordinate_friction, frictional_pose
-from .gravity import gravity_torques, sma_coordinates, wrist_rotations
+from .gravity import gravity_torques, wrist_rotations
 from .memo import min_self_distance, schedule_memo
 
 SAMPLE_STEP = 0.05

@@ -71,17 +71,6 @@ def gravity_torques(hand: Hand, q: NDArray[np.float64],
         model.gravity.linear = saved
 
 
-def sma_coordinates(hand: Hand) -> NDArray[np.bool_]:
-    """Which coordinates only SMA channels move, (nq,) (the ab/ads, the thumb's CMC)."""
-    E = np.asarray(hand.coupling_matrix) != 0.0
-    rows = {name: i for i, name in enumerate(hand.joint_names)}
-    out = np.zeros(hand.nq, dtype=bool)
-    for c in range(hand.nq):
-        kinds = {ch.kind for ch in hand.channels if any(E[rows[j], c] for j in ch.joints)}
-        out[c] = kinds == {"sma"}
-    return out
-
-
 def wrist_rotations(plan: Any, times: NDArray[np.float64]) -> NDArray[np.float64] | None:
     """The wrist's rotation at each time [s], (n, 3, 3), or None without a wrist path.
 

@@ -13,15 +13,13 @@ the same grasp again: on the real set 24 of 63 such candidates were an earlier o
 
 from __future__ import annotations
 
-import inspect
-import math
 from dataclasses import dataclass, replace
 from types import MappingProxyType
-from typing import Any
 
 import numpy as np
 
 from ..deadline import Deadline
+from ..deadline import timeout_argument as bounded
 from ..exceptions import CyjplanError, GraspNotFound, PlanningTimeout
 from ..grasp import Grasp, plan_grasp, problems
 from ..grasp.planner import DISTINCT_SHIFT, DISTINCT_TURN, verified_grasps
@@ -82,13 +80,6 @@ def apart(grasp: Grasp, other: Grasp) -> bool:
     turn = np.clip(0.5 * (np.trace(a[:3, :3].T @ b[:3, :3]) - 1.0), -1.0, 1.0)
     return bool(np.linalg.norm(a[:3, 3] - b[:3, 3]) > DISTINCT_SHIFT
                 or float(np.arccos(turn)) > DISTINCT_TURN)
-
-
-def bounded(function: Any, deadline: Deadline) -> dict[str, Any]:
-    """``{"timeout": deadline}`` when ``function`` takes it and the bound is finite."""
-    if not math.isfinite(deadline.seconds):
-        return {}
-    return {"timeout": deadline} if "timeout" in inspect.signature(function).parameters else {}
 
 
 class CandidateSource:

@@ -33,6 +33,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ..deadline import Deadline
+from ..deadline import timeout_argument as bounded
 from ..exceptions import (
     CyjplanError,
     InvalidInput,
@@ -52,7 +53,6 @@ from ..taxonomy import posture as get_posture
 from .grasp_candidates import (
     Candidate,
     CandidateSource,
-    bounded,
 )
 from .report import SimReport
 from .settings import SimSettings
