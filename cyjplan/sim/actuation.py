@@ -31,7 +31,6 @@ Units: [s], [m], [N], [degC].
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 from collections.abc import Mapping, Sequence
@@ -42,12 +41,12 @@ from typing import Any
 import numpy as np
 
 from ..actuators.motor import MotorParams
-from ..actuators.sma import SmaParams, SmaState, initial_state, max_tension, sma_step, stroke
+from ..actuators.sma import SmaParams, SmaState
 from ..exceptions import InvalidInput, UnknownName
 from ..hand import Hand
+from .open_loop import MOTOR_ACTIONS, OpenLoop
 from .scene import Scene
 
-MOTOR_ACTIONS = {"fwd": 1, "rev": -1, "stop": 0}
 SMA_ACTIONS = ("on", "off")
 SATURATION = 0.999
 """A tension at this fraction of the limit or above counts as at the limit."""
@@ -149,21 +148,64 @@ def schedule_events(hand: Hand, schedule: Any) -> tuple[Event, ...]:
 
 @dataclass
 class _State:
-    """What the player carries from tick to tick (copied for the gravity tests)."""
+    """What the player carries from tick to tick (copied for the gravity tests).
 
+    The open-loop numbers (nut positions, commands, duties, SMA states) are the row ``row``
+    of the player's :class:`~cyjplan.sim.open_loop.OpenLoop`; a burned motor keeps the
+    position and setpoint it had when it burned.
+    """
+
+    loop: OpenLoop
     time: float
-    position: np.ndarray  # motor nut positions x [m] (0 for SMA channels)
-    command: np.ndarray  # motor commands -1 / 0 / +1
+    row: int
     burned: np.ndarray  # bool
-    duty: np.ndarray  # relay duties
-    sma: dict[int, SmaState]  # by channel index
-    cursor: int  # next event index
-    peak_temperature: np.ndarray  # [degC] per channel (nan for motors)
     stopped_at_limit: np.ndarray  # bool: a motor burned (driven at its limit)
+    frozen: np.ndarray  # a burned motor's nut position [m]
+    frozen_target: np.ndarray  # a burned motor's tendon setpoint [m]
+
+    def copy(self) -> _State:
+        return _State(self.loop, self.time, self.row, self.burned.copy(),
+                      self.stopped_at_limit.copy(), self.frozen.copy(), self.frozen_target.copy())
+
+    @property
+    def position(self) -> np.ndarray:
+        """Motor nut positions x [m] (0 for SMA channels)."""
+        return np.where(self.burned, self.frozen, self.loop.arrays["position"][self.row])
+
+    @property
+    def command(self) -> np.ndarray:
+        """Motor commands -1 / 0 / +1."""
+        return self.loop.arrays["command"][self.row].copy()
+
+    @property
+    def duty(self) -> np.ndarray:
+        """Relay duties."""
+        return self.loop.arrays["duty"][self.row].copy()
+
+    @property
+    def cursor(self) -> int:
+        """The next event's index."""
+        return self.loop.cursors[self.row]
+
+    @property
+    def sma(self) -> dict[int, SmaState]:
+        """The SMA modules' thermal states, by channel index."""
+        return {int(c): self.loop.sma_state(self.row, int(c)) for c in self.loop.sma}
+
+    @property
+    def peak_temperature(self) -> np.ndarray:
+        """The highest temperature so far [degC] per channel (nan for motors)."""
+        peak = np.full(len(self.burned), np.nan)
+        peak[self.loop.sma] = self.loop.arrays["peak"][self.row]
+        return peak
 
 
 class Player:
     """Feeds a schedule's events to a scene's actuators (module docstring).
+
+    What the events alone decide is integrated once per tick and kept
+    (:class:`~cyjplan.sim.open_loop.OpenLoop`); a tick replayed (the gravity tests start each
+    direction from the held state) reads it again.
 
     Args:
         scene: The scene.
@@ -190,24 +232,19 @@ class Player:
         self.strokes = np.array([c.stroke for c in scene.hand.channels])
         self.sma_index: list[int] = [int(i) for i in np.flatnonzero(~scene.motor)]
         self.motor_index = np.flatnonzero(scene.motor)
-        self._actadr = np.array(scene.model.actuator_actadr[scene.actuators])
         self._sma = np.array(self.sma_index, dtype=int)
-        count = len(self.sma_index)
-        # the module states the limits were computed for, the limits [N], contractions [m]
-        self._sma_known: tuple[list[SmaState | None], np.ndarray, np.ndarray] = (
-            [None] * count, np.zeros(count), np.zeros(count))
-        cold = initial_state(self.sma_params)
-        self.state = _State(
-            time=0.0,
-            position=np.zeros(n) if initial is None else np.array(initial, dtype=float),
-            command=np.zeros(n, dtype=int),
-            burned=np.zeros(n, dtype=bool),
-            duty=np.zeros(n),
-            sma={int(i): cold for i in np.flatnonzero(~scene.motor)},
-            cursor=0,
-            peak_temperature=np.where(scene.motor, np.nan, cold.temperature),
-            stopped_at_limit=np.zeros(n, dtype=bool),
-        )
+        self._actadr = np.array(scene.model.actuator_actadr[scene.actuators])
+        self._sma_tendons = np.array(scene.tendons[self._sma])
+        self._sma_actuators = np.array(scene.actuators[self._sma])
+        self._sma_zero = np.array(scene.zero_lengths[self._sma])
+        self._sma_stop = -np.array(scene.limits[self._sma])
+        self._actuators = np.array(scene.actuators)
+        loop = OpenLoop(self.events, scene.motor, self.strokes, scene.zero_lengths,
+                        scene.limits, scene.settings.tendon_stiffness,
+                        np.zeros(n) if initial is None else np.array(initial, dtype=float),
+                        self.motor_params, self.sma_params)
+        self.state = _State(loop, 0.0, 0, np.zeros(n, dtype=bool), np.zeros(n, dtype=bool),
+                            np.zeros(n), np.zeros(n))
 
     @property
     def end(self) -> float:
@@ -216,11 +253,11 @@ class Player:
 
     def snapshot(self) -> _State:
         """A copy of the player's state (to rerun from here)."""
-        return copy.deepcopy(self.state)
+        return self.state.copy()
 
     def restore(self, state: _State) -> None:
         """Go back to a :meth:`snapshot`."""
-        self.state = copy.deepcopy(state)
+        self.state = state.copy()
 
     def sma_states(self) -> dict[str, SmaState]:
         """The thermal state of every SMA module, by channel name."""
@@ -230,33 +267,8 @@ class Player:
     def _advance(self, until: float) -> None:
         """Integrate motors and SMA modules exactly from ``state.time`` to ``until`` [s]."""
         state = self.state
-        speed = self.motor_params.speed
-        while True:
-            event = self.events[state.cursor] if state.cursor < len(self.events) else None
-            t_next = until if event is None or event.t > until else max(event.t, state.time)
-            dt = t_next - state.time
-            if dt > 0.0:
-                moving = ~state.burned & (state.command != 0)
-                state.position = np.where(
-                    moving, np.clip(state.position + state.command * speed * dt, 0.0,
-                                    self.strokes), state.position)
-                ambient = self.sma_params.ambient_temperature
-                for i in self.sma_index:
-                    module = state.sma[i]
-                    if state.duty[i] == 0.0 and module.temperature <= ambient:
-                        continue  # cold and unpowered: the step would change nothing
-                    module = sma_step(self.sma_params, module, float(state.duty[i]), dt)
-                    state.sma[i] = module
-                    state.peak_temperature[i] = max(state.peak_temperature[i],
-                                                    module.temperature)
-                state.time = t_next
-            if event is None or event.t > until:
-                return
-            if event.action in MOTOR_ACTIONS:
-                state.command[event.channel] = MOTOR_ACTIONS[event.action]
-            else:
-                state.duty[event.channel] = event.duty if event.action == "on" else 0.0
-            state.cursor += 1
+        state.row = state.loop.advance(state.row, until)
+        state.time = state.loop.times[state.row]
 
     def control(self, data: Any) -> None:
         """Set the controls for the next control period, starting at ``state.time``.
@@ -264,51 +276,32 @@ class Player:
         Reads the tendon lengths in ``data`` (for the SMA stop) and writes ``data.ctrl`` and
         the SMA force ranges of ``scene.model``.
         """
-        scene, model = self.scene, self.scene.model
-        start = self.state.time
-        self._advance(start + self.period)
         state = self.state
-        target = np.array(scene.zero_lengths)
-        target[self.motor_index] -= state.position[self.motor_index]
-        k = scene.settings.tendon_stiffness
-        forces, contractions = self._sma_forces()
-        sma = self._sma
-        zero = scene.zero_lengths[sma]
-        gave = data.ten_length[scene.tendons[sma]] > zero + forces / k
+        self._advance(state.time + self.period)
+        arrays, row = state.loop.arrays, state.row
+        gave = data.ten_length[self._sma_tendons] > arrays["threshold"][row]
         # the wire gave way: its end stop holds; else it pulls to its contraction
-        model.actuator_forcerange[scene.actuators[sma], 0] = np.where(
-            gave, -scene.limits[sma], -forces)
-        target[sma] = np.where(gave, target[sma], zero - contractions)
-        current = data.act[self._actadr]
-        data.ctrl[scene.actuators] = (target - current) / self.period
-
-    def _sma_forces(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per SMA channel (``sma_index`` order), its tension limit [N] and contraction [m].
-
-        Computed again only for the modules whose state changed (an unpowered cold module
-        keeps its state object).
-        """
-        known, forces, contractions = self._sma_known
-        for j, i in enumerate(self.sma_index):
-            module = self.state.sma[i]
-            if known[j] is not module:
-                forces[j] = min(max_tension(self.sma_params, module), self.scene.limits[i])
-                contractions[j] = max(stroke(self.sma_params, module), 0.0)
-                known[j] = module
-        return forces, contractions
+        self.scene.model.actuator_forcerange[self._sma_actuators, 0] = np.where(
+            gave, self._sma_stop, arrays["neg_force"][row])
+        target = arrays["target"][row].copy()
+        target[self._sma] = np.where(gave, self._sma_zero, target[self._sma])
+        if state.burned.any():
+            target[state.burned] = state.frozen_target[state.burned]
+        data.ctrl[self._actuators] = (target - data.act[self._actadr]) / self.period
 
     def check_overload(self, data: Any) -> None:
         """Burn every motor that is driven while its tendon is at the overload limit."""
         if not self.scene.settings.burn_motors:
             return
         state = self.state
-        if not state.command.any():
-            return
-        driven = self.scene.motor & (state.command != 0) & ~state.burned
+        arrays, row = state.loop.arrays, state.row
+        driven = arrays["driven"][row] & ~state.burned
         if not driven.any():
             return
-        tensions = -np.asarray(data.actuator_force[self.scene.actuators])
+        tensions = -np.asarray(data.actuator_force[self._actuators])
         burning = driven & (tensions >= SATURATION * self.scene.limits)
         if np.any(burning):
             state.burned |= burning
             state.stopped_at_limit |= burning
+            state.frozen[burning] = arrays["position"][row][burning]
+            state.frozen_target[burning] = arrays["target"][row][burning]

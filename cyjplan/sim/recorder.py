@@ -65,52 +65,73 @@ class Recorder:
         if scene.table_geom >= 0:
             kind[scene.table_geom] = 3
         self.kind = kind
-        self.depth = {name: 0.0 for name, _ in PAIRS}
+        # the pair kind (index in PAIRS, -1: none) of every two geoms
+        of_kinds = np.full((4, 4), -1)
+        for j, (_, (a, b)) in enumerate(PAIRS):
+            of_kinds[a, b] = of_kinds[b, a] = j
+        self._pair_of = of_kinds[kind[:, None], kind[None, :]]
+        self._deepest = np.zeros(len(PAIRS))
         n = len(scene.hand.channels)
         self.tension_max = np.zeros(n)
         self.saturated = np.zeros(n)
+        self._saturation = SATURATION * scene.limits
+        self._actuators = np.array(scene.actuators)
+        self._object = scene.object_body
         self.sample_times = sample_times
         self.samples = np.full((len(sample_times), len(scene.hand.joint_names)), np.nan)
         self.next_sample = 0
+        self._free_until = _free_until(plan)
         self.peak_height = -math.inf  # the object's highest position [m] (world z)
         self.dropped = False  # the object lay on the floor after the hold
         self.settled = (0.0, 0.0)  # its move in the settle [m], [rad]
         self.pushed = (0.0, 0.0)  # its move from the settle's end to the lift's start
 
+    @property
+    def depth(self) -> dict[str, float]:
+        """The deepest overlap [m] of each pair kind so far (:data:`PAIRS`; 0: none)."""
+        return {name: float(d) for (name, _), d in zip(PAIRS, self._deepest, strict=True)}
+
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""
-        self._record_contacts(data)
-        self.peak_height = max(self.peak_height, float(data.xpos[self.scene.object_body][2]))
-        tensions = self.scene.tensions(data)
-        self.tension_max = np.maximum(self.tension_max, tensions)
-        self.saturated += period * (tensions >= SATURATION * self.scene.limits)
+        if data.ncon:
+            contacts = data.contact
+            geom = contacts.geom
+            pair = self._pair_of[geom[:, 0], geom[:, 1]]
+            kept = pair >= 0
+            np.maximum.at(self._deepest, pair[kept], -contacts.dist[kept])
+        height = float(data.xpos[self._object, 2])
+        if height > self.peak_height:
+            self.peak_height = height
+        tensions = -data.actuator_force[self._actuators]
+        np.maximum(self.tension_max, tensions, out=self.tension_max)
+        self.saturated += period * (tensions >= self._saturation)
+        joints = None
         if self.trace is not None:
+            joints = self.scene.joint_angles(data)
             self.trace["t"].append(t)
             self.trace["object"].append(np.array(data.xpos[self.scene.object_body]))
             self.trace["palm"].append(np.array(data.xpos[self.scene.palm_body]))
-            self.trace["joints"].append(self.scene.joint_angles(data))
+            self.trace["joints"].append(joints)
             self.trace["tensions"].append(tensions)
-        if t <= self.plan.end and self.plan.phase_at(t).phase in FREE_PHASES:
+        if t <= self._free_until and self.plan.phase_at(t).phase in FREE_PHASES:
             reference = self.plan.reference(t)
             if reference is not None:
-                error = np.abs(self.scene.joint_angles(data) - reference)
-                self.free_error = max(self.free_error, float(error.max()))
-        while self.next_sample < len(self.sample_times) and \
-                self.sample_times[self.next_sample] <= t + 1e-9:
-            self.samples[self.next_sample] = self.scene.joint_angles(data)
+                joints = self.scene.joint_angles(data) if joints is None else joints
+                error = float(np.abs(joints - reference).max())
+                if error > self.free_error:
+                    self.free_error = error
+        times, count = self.sample_times, len(self.sample_times)
+        while self.next_sample < count and times[self.next_sample] <= t + 1e-9:
+            joints = self.scene.joint_angles(data) if joints is None else joints
+            self.samples[self.next_sample] = joints
             self.next_sample += 1
 
-    def _record_contacts(self, data: Any) -> None:
-        """The deepest overlap [m] of each pair kind so far."""
-        ncon = data.ncon
-        if not ncon:
-            return
-        contacts = data.contact
-        dist = np.asarray(contacts.dist[:ncon])
-        geoms = np.asarray(contacts.geom[:ncon])
-        a, b = self.kind[geoms[:, 0]], self.kind[geoms[:, 1]]
-        low, high = np.minimum(a, b), np.maximum(a, b)
-        for name, pair in PAIRS:
-            mask = (low == pair[0]) & (high == pair[1])
-            if np.any(mask):
-                self.depth[name] = max(self.depth[name], float(-dist[mask].min()))
+
+def _free_until(plan: PlannedMotion) -> float:
+    """The last time [s] at which the plan is in a free phase (:data:`FREE_PHASES`).
+
+    ``phase_at`` is constant between two sample times and takes, from one to the next, the
+    phase of the later: the free times end at a sample's time.
+    """
+    free = [float(t) for t in plan.times if plan.phase_at(float(t)).phase in FREE_PHASES]
+    return min(max(free), plan.end) if free else -math.inf

@@ -28,7 +28,7 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
 
     Every control period the player sets the actuators (none: they hold), the mount follows
     ``wrist`` (none: it stays), then the recorder and the video take the tick; ``watch(t)``
-    returning True stops early.
+    returning True stops early. The mount's poses of all ticks are computed before the first.
 
     Raises:
         SimulationError: The state is no longer finite (the simulation diverged).
@@ -36,27 +36,32 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
     import mujoco
 
     model = scene.model
-    settings = scene.settings
-    steps = settings.steps_per_control
-    period = steps * settings.timestep
+    steps = scene.settings.steps_per_control
+    period = steps * scene.settings.timestep
+    ticks = _ticks(start, end, period)
+    timestep = scene.settings.timestep
+    mount = None if wrist is None else _Mount(wrist, ticks, period, timestep, steps)
+    mocap_pos, mocap_quat = data.mocap_pos[scene.palm_mocap], data.mocap_quat[scene.palm_mocap]
+    qpos = data.qpos
     t = start
-    while t < end - 1e-9:
+    for k in range(len(ticks) - 1):
         if player is not None:
             player.control(data)
-        if wrist is not None and wrist.moving(t, t + period):
-            positions, quaternions = wrist.at_many(t + settings.timestep * np.arange(1, steps + 1))
-            for k in range(steps):
-                _put_mount(scene, data, positions[k], quaternions[k])
+        if mount is None:
+            mujoco.mj_step(model, data, steps)
+        elif mount.moving[k]:
+            positions, quaternions = mount.poses(k)
+            for j in range(steps):
+                mocap_pos[:] = positions[j]
+                mocap_quat[:] = quaternions[j]
                 mujoco.mj_step(model, data)
-        elif wrist is not None:
-            _put_mount(scene, data, *wrist.at(t + period))
-            mujoco.mj_step(model, data, steps)
         else:
+            mocap_pos[:], mocap_quat[:] = mount.held(k)
             mujoco.mj_step(model, data, steps)
-        t += period
+        t = ticks[k + 1]
         if player is not None:
             player.check_overload(data)
-        if not np.all(np.isfinite(data.qpos)):
+        if not np.isfinite(qpos).all():
             raise SimulationError(
                 f"the simulation diverged at t = {t:.3f} s: try a smaller SimSettings.timestep",
                 t)
@@ -69,6 +74,58 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
     return t
 
 
-def _put_mount(scene: Scene, data: Any, position: np.ndarray, quaternion: np.ndarray) -> None:
-    data.mocap_pos[scene.palm_mocap] = position
-    data.mocap_quat[scene.palm_mocap] = quaternion
+def _ticks(start: float, end: float, period: float) -> list[float]:
+    """The tick times from ``start`` [s], ``period`` [s] apart, up to ``end`` (within 1 ns).
+
+    Made by repeated additions, as the loop's clock always was.
+    """
+    ticks = [start]
+    t = start
+    while t < end - 1e-9:
+        t += period
+        ticks.append(t)
+    return ticks
+
+
+class _Mount:
+    """The mount's poses on ``wrist`` for the control ticks that start at ``ticks[:-1]``.
+
+    Each tick is ``period`` [s] long: ``steps`` physics steps of ``timestep`` [s].
+    A tick during which the path moves sets the mount at every step (the poses of all such
+    ticks from one :meth:`WristPath.at_many` call); any other, once, at the tick's end.
+    """
+
+    def __init__(self, wrist: WristPath, ticks: list[float], period: float, timestep: float,
+                 steps: int):
+        self.wrist, self.ticks, self.period = wrist, ticks, period
+        starts = np.array(ticks[:-1])
+        self.moving = _moving(wrist, starts, starts + period)
+        self._row = np.cumsum(self.moving) - 1
+        times = starts[self.moving][:, None] + timestep * np.arange(1, steps + 1)
+        positions, quaternions = wrist.at_many(times.ravel()) if len(times) else (
+            np.zeros((0, 3)), np.zeros((0, 4)))
+        self._positions = positions.reshape(len(times), steps, 3)
+        self._quaternions = quaternions.reshape(len(times), steps, 4)
+
+    def poses(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Tick ``k``'s mount positions (steps, 3) [m] and quaternions (steps, 4)."""
+        row = self._row[k]
+        return self._positions[row], self._quaternions[row]
+
+    def held(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Tick ``k``'s mount pose: position [m] and quaternion at its end."""
+        return self.wrist.at(self.ticks[k] + self.period)
+
+
+def _moving(wrist: WristPath, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """``wrist.moving(start, end)`` of every tick, asked once per span of samples.
+
+    The answer depends only on the samples the tick spans.
+    """
+    last = len(wrist.times) - 1
+    first = np.maximum(np.searchsorted(wrist.times, starts, side="right") - 1, 0)
+    after = np.minimum(np.searchsorted(wrist.times, ends, side="left"), last)
+    spans, tick, which = np.unique(np.stack([first, after], axis=1), axis=0,
+                                   return_index=True, return_inverse=True)
+    answers = np.array([wrist.moving(float(starts[k]), float(ends[k])) for k in tick], dtype=bool)
+    return answers[which.ravel()] if len(spans) else np.zeros(0, dtype=bool)
