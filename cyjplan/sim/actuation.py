@@ -264,10 +264,13 @@ class Player:
         names = [c.name for c in self.scene.hand.channels]
         return {names[i]: s for i, s in self.state.sma.items()}
 
-    def _advance(self, until: float) -> None:
-        """Integrate motors and SMA modules exactly from ``state.time`` to ``until`` [s]."""
+    def _advance(self, until: float, period: float | None = None) -> None:
+        """Integrate motors and SMA modules exactly from ``state.time`` to ``until`` [s].
+
+        ``period`` [s]: the ticks after ``until`` will be that far apart (integrated ahead).
+        """
         state = self.state
-        state.row = state.loop.advance(state.row, until)
+        state.row = state.loop.advance(state.row, until, period)
         state.time = state.loop.times[state.row]
 
     def control(self, data: Any) -> None:
@@ -277,7 +280,7 @@ class Player:
         the SMA force ranges of ``scene.model``.
         """
         state = self.state
-        self._advance(state.time + self.period)
+        self._advance(state.time + self.period, self.period)
         arrays, row = state.loop.arrays, state.row
         gave = data.ten_length[self._sma_tendons] > arrays["threshold"][row]
         # the wire gave way: its end stop holds; else it pulls to its contraction
@@ -295,6 +298,8 @@ class Player:
             return
         state = self.state
         arrays, row = state.loop.arrays, state.row
+        if not state.loop.any_driven[row]:
+            return
         driven = arrays["driven"][row] & ~state.burned
         if not driven.any():
             return

@@ -38,6 +38,8 @@ from ..actuators.sma import (
 if TYPE_CHECKING:
     from .actuation import Event
 
+BLOCK = 64
+"""Ticks integrated at once when the player's clock needs a new one."""
 MOTOR_ACTIONS = {"fwd": 1, "rev": -1, "stop": 0}
 """A motor event's command: forward (+1: shortens the tendon), reverse (-1), stop (0)."""
 
@@ -81,28 +83,32 @@ class OpenLoop:
         self._tau = sma_params.time_constant
         self._hot: dict[float, float] = {}  # duty -> steady-state temperature [degC]
         self._memo: dict[tuple[int, float], int] = {}
-        self.times: list[float] = []
-        self.cursors: list[int] = []
+        self.times: list[float] = []  # per row [s]
+        self.cursors: list[int] = []  # per row, the next event's index
+        self.any_driven: list[bool] = []  # per row, whether a motor is driven
         self._rows = 0
         # per row, each field of _FIELDS (grown by doubling: index it afresh after advance)
         self.arrays = {name: np.zeros((64, len(self.motor) if width == "n" else len(self.sma)),
                                        dtype=dtype) for name, (width, dtype) in _FIELDS.items()}
-        cold = initial_state(sma_params)
-        self._append(0.0, 0, np.asarray(initial, dtype=float), np.zeros(len(self.motor), int),
-                     np.zeros(len(self.motor)), (np.full(len(self.sma), cold.temperature),
-                     np.full(len(self.sma), cold.martensite_fraction),
-                     np.full(len(self.sma), cold.reversal_temperature),
-                     np.full(len(self.sma), cold.reversal_fraction),
-                     np.full(len(self.sma), cold.heating)),
-                     np.full(len(self.sma), cold.temperature))
+        cold, m = initial_state(sma_params), len(self.sma)
+        start = {"temperature": cold.temperature, "fraction": cold.martensite_fraction,
+                 "reversal_temperature": cold.reversal_temperature,
+                 "reversal_fraction": cold.reversal_fraction, "heating": cold.heating,
+                 "peak": cold.temperature}
+        self._store([(0.0, 0, np.asarray(initial, dtype=float), np.zeros(len(self.motor), int),
+                      np.zeros(len(self.motor)))],
+                    {name: np.full((1, m), value) for name, value in start.items()})
 
-    def advance(self, row: int, until: float) -> int:
-        """The row at ``until`` [s] reached from ``row`` (made once, then looked up)."""
-        key = (row, until)
-        found = self._memo.get(key)
+    def advance(self, row: int, until: float, period: float | None = None) -> int:
+        """The row at ``until`` [s] reached from ``row`` (made once, then looked up).
+
+        With ``period`` [s], a miss also integrates the next :data:`BLOCK` - 1 ticks, each
+        ``period`` after the one before (as the player's clock adds it), and keeps them.
+        """
+        found = self._memo.get((row, until))
         if found is None:
-            found = self._integrate(row, until)
-            self._memo[key] = found
+            self._integrate(row, until, BLOCK if period else 1, period or 0.0)
+            found = self._memo[(row, until)]
         return found
 
     def sma_state(self, row: int, channel: int) -> SmaState:
@@ -112,90 +118,119 @@ class OpenLoop:
                         float(a["reversal_temperature"][row, j]),
                         float(a["reversal_fraction"][row, j]), bool(a["heating"][row, j]))
 
-    def _integrate(self, row: int, until: float) -> int:
-        """Integrate from ``row`` to ``until`` [s] exactly through the events; the new row."""
+    def _integrate(self, row: int, until: float, ticks: int, period: float) -> None:
+        """Integrate ``ticks`` ticks from ``row`` to ``until`` [s], then ``period`` [s] apart.
+
+        Exactly through the events: the motors per segment between events, all at once; the
+        SMA modules then one by one over the segments.
+        """
         a = self.arrays
         t, cursor = self.times[row], self.cursors[row]
         position, command, duty = (a["position"][row].copy(), a["command"][row].copy(),
                                    a["duty"][row].copy())
-        sma = tuple(a[name][row].copy() for name in ("temperature", "fraction",
-                                                      "reversal_temperature",
-                                                      "reversal_fraction", "heating"))
-        peak = a["peak"][row].copy()
-        while True:
-            event = self.events[cursor] if cursor < len(self.events) else None
-            t_next = until if event is None or event.t > until else max(event.t, t)
-            dt = t_next - t
-            if dt > 0.0:
-                moving = command != 0
-                position = np.where(moving, np.clip(position + command * self.speed * dt, 0.0,
-                                                    self.strokes), position)
-                self._step_sma(sma, peak, duty[self.sma], dt)
-                t = t_next
-            if event is None or event.t > until:
-                break
-            if event.action in MOTOR_ACTIONS:
-                command[event.channel] = MOTOR_ACTIONS[event.action]
-            else:
-                duty[event.channel] = event.duty if event.action == "on" else 0.0
-            cursor += 1
-        return self._append(t, cursor, position, command, duty, sma, peak)
+        rows: list[tuple[float, int, np.ndarray, np.ndarray, np.ndarray]] = []
+        segments: list[tuple[float, np.ndarray]] = []  # (dt, the SMA duties)
+        ends = []  # per tick, the number of segments up to its end
+        keys = []  # per tick, (the row it starts from, the time it ends at)
+        for k in range(ticks):
+            keys.append((row if k == 0 else self._rows + k - 1, until))
+            while True:
+                event = self.events[cursor] if cursor < len(self.events) else None
+                t_next = until if event is None or event.t > until else max(event.t, t)
+                dt = t_next - t
+                if dt > 0.0:
+                    moving = command != 0
+                    position = np.where(moving, np.clip(position + command * self.speed * dt,
+                                                        0.0, self.strokes), position)
+                    segments.append((dt, duty[self.sma]))
+                    t = t_next
+                if event is None or event.t > until:
+                    break
+                if event.action in MOTOR_ACTIONS:
+                    command = command.copy()
+                    command[event.channel] = MOTOR_ACTIONS[event.action]
+                else:
+                    duty = duty.copy()
+                    duty[event.channel] = event.duty if event.action == "on" else 0.0
+                cursor += 1
+            rows.append((t, cursor, position, command, duty))
+            ends.append(len(segments))
+            until = t + period
+        first = self._rows
+        self._store(rows, self._step_sma(row, segments, ends))
+        for k, key in enumerate(keys):
+            self._memo[key] = first + k
 
-    def _step_sma(self, sma: tuple[np.ndarray, ...], peak: np.ndarray, duty: np.ndarray,
-                  dt: float) -> None:
-        """:func:`~cyjplan.actuators.sma.sma_step` on the modules, in place.
+    def _step_sma(self, row: int, segments: list[tuple[float, np.ndarray]],
+                  ends: list[int]) -> dict[str, np.ndarray]:
+        """Every SMA module from ``row`` through ``segments`` (``sma_step``'s arithmetic).
 
-        The cold unpowered ones are left as they are; the arithmetic is ``sma_step``'s.
+        A cold unpowered module is left as it is. Returns, per tick (the segment counts
+        ``ends``), each module's temperature, fraction, reversal point, branch and peak.
         """
-        temperature, fraction, reversal_t, reversal_f, heating = sma
-        ambient = self.params.ambient_temperature
-        active = np.flatnonzero((duty != 0.0) | (temperature > ambient))
-        if not len(active):
-            return
-        decay = math.exp(-dt / self._tau)
-        for j in active:
-            u = float(duty[j])
-            hot = self._hot.get(u)
-            if hot is None:
-                hot = self._hot[u] = steady_state_temperature(self.params, u)
-            before = float(temperature[j])
-            after = hot + (before - hot) * decay
-            peak[j] = max(float(peak[j]), after)
-            if after == before:
+        a, params, ambient = self.arrays, self.params, self.params.ambient_temperature
+        names = ("temperature", "fraction", "reversal_temperature", "reversal_fraction",
+                 "heating", "peak")
+        out = {name: np.repeat(a[name][row][None, :], len(ends), axis=0) for name in names}
+        decays = {dt: math.exp(-dt / self._tau) for dt in {dt for dt, _ in segments}}
+        for j in range(len(self.sma)):
+            temperature, fraction = float(a["temperature"][row, j]), float(a["fraction"][row, j])
+            reversal_t = float(a["reversal_temperature"][row, j])
+            reversal_f = float(a["reversal_fraction"][row, j])
+            heating, peak = bool(a["heating"][row, j]), float(a["peak"][row, j])
+            if temperature <= ambient and not any(duty[j] for _, duty in segments):
                 continue
-            warming = after > before
-            if warming != bool(heating[j]):
-                reversal_t[j], reversal_f[j] = before, fraction[j]
-            fraction[j] = martensite_fraction(self.params, after, warming, float(reversal_t[j]),
-                                              float(reversal_f[j]))
-            temperature[j], heating[j] = after, warming
+            segment = 0
+            for tick, end in enumerate(ends):
+                for dt, duty in segments[segment:end]:
+                    u = float(duty[j])
+                    if u == 0.0 and temperature <= ambient:
+                        continue
+                    hot = self._hot.get(u)
+                    if hot is None:
+                        hot = self._hot[u] = steady_state_temperature(params, u)
+                    after = hot + (temperature - hot) * decays[dt]
+                    peak = max(peak, after)
+                    if after == temperature:
+                        continue
+                    warming = after > temperature
+                    if warming != heating:
+                        reversal_t, reversal_f = temperature, fraction
+                    fraction = martensite_fraction(params, after, warming, reversal_t,
+                                                   reversal_f)
+                    temperature, heating = after, warming
+                segment = end
+                for name, value in zip(names, (temperature, fraction, reversal_t, reversal_f,
+                                               heating, peak), strict=True):
+                    out[name][tick, j] = value
+        return out
 
-    def _append(self, t: float, cursor: int, position: np.ndarray, command: np.ndarray,
-                duty: np.ndarray, sma: tuple[np.ndarray, ...], peak: np.ndarray) -> int:
-        """Store a row and what the controls need at it; its index."""
-        if self._rows == len(self.arrays["position"]):
+    def _store(self, rows: list[tuple[float, int, np.ndarray, np.ndarray, np.ndarray]],
+               sma: dict[str, np.ndarray]) -> None:
+        """Append the rows and what the controls need at them."""
+        first, count = self._rows, len(rows)
+        while first + count > len(self.arrays["position"]):
             for name, array in self.arrays.items():
                 self.arrays[name] = np.concatenate([array, np.zeros_like(array)])
-        row, a, p = self._rows, self.arrays, self.params
-        temperature, fraction = sma[0], sma[1]
-        for name, value in zip(("position", "command", "duty", "temperature", "fraction",
-                                "reversal_temperature", "reversal_fraction", "heating", "peak"),
-                               (position, command, duty, *sma, peak), strict=True):
-            a[name][row] = value
+        a, p, block = self.arrays, self.params, slice(first, first + count)
+        for k, name in enumerate(("position", "command", "duty"), start=2):
+            a[name][block] = [r[k] for r in rows]
+        for name, values in sma.items():
+            a[name][block] = values
+        temperature, fraction, position = sma["temperature"], sma["fraction"], a["position"][block]
         expansion = fraction * p.expansion_martensite + (1.0 - fraction) * p.expansion_austenite
         wire = p.recoverable_strain * p.wire_length * (1.0 - fraction) - expansion * (
             p.wire_length * (temperature - p.ambient_temperature))
         contraction = np.maximum(p.amplification * wire, 0.0)
         force = np.minimum(p.max_force * (1.0 - fraction), self.limits[self.sma])
-        target = self.zero.copy()
-        target[self.motor] -= position[self.motor]
-        target[self.sma] = self.zero[self.sma] - contraction
-        a["target"][row] = target
-        a["threshold"][row] = self.zero[self.sma] + force / self.stiffness
-        a["neg_force"][row] = -force
-        a["driven"][row] = self.motor & (command != 0)
-        self.times.append(t)
-        self.cursors.append(cursor)
-        self._rows += 1
-        return row
-
+        target = np.repeat(self.zero[None, :], count, axis=0)
+        target[:, self.motor] -= position[:, self.motor]
+        target[:, self.sma] = self.zero[self.sma] - contraction
+        a["target"][block] = target
+        a["threshold"][block] = self.zero[self.sma] + force / self.stiffness
+        a["neg_force"][block] = -force
+        a["driven"][block] = self.motor & (a["command"][block] != 0)
+        self.times.extend(r[0] for r in rows)
+        self.cursors.extend(r[1] for r in rows)
+        self.any_driven.extend(bool(d) for d in a["driven"][block].any(axis=1))
+        self._rows += count
