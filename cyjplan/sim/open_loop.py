@@ -99,6 +99,11 @@ class OpenLoop:
                       np.zeros(len(self.motor)))],
                     {name: np.full((1, m), value) for name, value in start.items()})
 
+    @property
+    def rows(self) -> int:
+        """How many rows were made."""
+        return self._rows
+
     def advance(self, row: int, until: float, period: float | None = None) -> int:
         """The row at ``until`` [s] reached from ``row`` (made once, then looked up).
 
@@ -232,5 +237,5 @@ class OpenLoop:
         a["driven"][block] = self.motor & (a["command"][block] != 0)
         self.times.extend(r[0] for r in rows)
         self.cursors.extend(r[1] for r in rows)
-        self.any_driven.extend(bool(d) for d in a["driven"][block].any(axis=1))
+        self.any_driven.extend(np.any(a["driven"][block], axis=1).tolist())
         self._rows += count
