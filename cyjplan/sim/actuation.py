@@ -44,29 +44,12 @@ from ..actuators.motor import MotorParams
 from ..actuators.sma import SmaParams, SmaState
 from ..exceptions import InvalidInput, UnknownName
 from ..hand import Hand
-from .open_loop import MOTOR_ACTIONS, OpenLoop
+from .open_loop import MOTOR_ACTIONS, Event, OpenLoop
 from .scene import Scene
 
 SMA_ACTIONS = ("on", "off")
 SATURATION = 0.999
 """A tension at this fraction of the limit or above counts as at the limit."""
-
-
-@dataclass(frozen=True)
-class Event:
-    """One actuator event.
-
-    Attributes:
-        t: Time in [s].
-        channel: Index of the channel in ``hand.channels``.
-        action: ``"fwd"``, ``"rev"``, ``"stop"`` (motors), ``"on"``, ``"off"`` (SMA relays).
-        duty: Relay duty in [0, 1] (``on``; 0 for every other action).
-    """
-
-    t: float
-    channel: int
-    action: str
-    duty: float = 0.0
 
 
 def schedule_document(schedule: Any) -> Mapping[str, Any]:

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -35,13 +35,27 @@ from ..actuators.sma import (
     steady_state_temperature,
 )
 
-if TYPE_CHECKING:
-    from .actuation import Event
-
 BLOCK = 64
 """Ticks integrated at once when the player's clock needs a new one."""
 MOTOR_ACTIONS = {"fwd": 1, "rev": -1, "stop": 0}
 """A motor event's command: forward (+1: shortens the tendon), reverse (-1), stop (0)."""
+
+@dataclass(frozen=True)
+class Event:
+    """One actuator event.
+
+    Attributes:
+        t: Time in [s].
+        channel: Index of the channel in ``hand.channels``.
+        action: ``"fwd"``, ``"rev"``, ``"stop"`` (motors), ``"on"``, ``"off"`` (SMA relays).
+        duty: Relay duty in [0, 1] (``on``; 0 for every other action).
+    """
+
+    t: float
+    channel: int
+    action: str
+    duty: float = 0.0
+
 
 _FIELDS = {  # per row: name -> (width: "n" channels or "s" SMA modules, dtype)
     "position": ("n", float), "command": ("n", np.int64), "duty": ("n", float),
