@@ -159,8 +159,9 @@ class OpenLoop:
                 dt = t_next - t
                 if dt > 0.0:
                     moving = command != 0
-                    position = np.where(moving, np.clip(position + command * self.speed * dt,
-                                                        0.0, self.strokes), position)
+                    if moving.any():
+                        position = np.where(moving, np.clip(
+                            position + command * self.speed * dt, 0.0, self.strokes), position)
                     segments.append((dt, duty[self.sma]))
                     t = t_next
                 if event is None or event.t > until:

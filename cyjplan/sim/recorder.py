@@ -1,5 +1,8 @@
 """What a validation run records every control tick: penetrations, tensions, joint errors.
 
+The report reads the deepest overlap of every pair kind over the whole run, so every tick's
+contacts are read: their pair kinds by one look-up in a geom-by-geom table built once.
+
 Units: [m], [rad], [s], [N].
 """
 
