@@ -40,6 +40,7 @@ BLOCK = 64
 MOTOR_ACTIONS = {"fwd": 1, "rev": -1, "stop": 0}
 """A motor event's command: forward (+1: shortens the tendon), reverse (-1), stop (0)."""
 
+
 @dataclass(frozen=True)
 class Event:
     """One actuator event.
