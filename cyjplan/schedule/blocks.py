@@ -9,21 +9,27 @@ light object is pushed over if one side arrives first). A phase in which several
 close each on its own time (``close:index,middle,thumb``, a wrap) *arrives together*: each
 clock follows its own path as fast as its actuators allow, then its intervals are stretched
 in proportion so that every clock starts with the phase and ends with it; the phase lasts
-as long as its slowest clock. Any other phase starts ``"async"`` (each clock on its own time); an
+as long as its slowest clock. A lockstep closing keeps only the digits that hold the object
+(those that move in the squeeze, :func:`holding_digits`) on one time: the others (a tripod's
+ring and little fingers curling out of the way) run each on its own time, as their paths
+clear the object whatever their timing. Any other phase starts ``"async"`` (each clock on its own time); an
 async phase may have clocks put on one time where they would collide (:func:`merge_clocks`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..motion.phase import Phase, PhaseLabel
 from ..motion.plan import Plan
+from ..tendons.actuation import Actuation
 from .clocks import Clocks
 from .path import PathPoints
+from .targets import Targets
 
 
 @dataclass
@@ -44,6 +50,8 @@ class Block:
         start: Its start [ms] (set by the timing).
         end: Its end [ms] (set by the timing).
         idle_request: Per clock, the waiting an SMA needs at the phase's end [ms].
+        lockstep: The digits kept on one time in an ``"async"`` phase (a pinch's holding
+            digits; empty: none).
     """
 
     phase: PhaseLabel
@@ -58,6 +66,7 @@ class Block:
     start: int = 0
     end: int = 0
     idle_request: dict[str, int] = field(default_factory=dict)
+    lockstep: tuple[str, ...] = ()
 
     def clock_groups(self, clocks: Clocks) -> list[list[str]]:
         """The clocks that share their durations in this phase."""
@@ -66,14 +75,41 @@ class Block:
         return self.groups
 
 
-def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64]) -> list[Block]:
+def holding_digits(trajectory: Plan, names: Sequence[str]) -> set[str]:
+    """The digits that move in the trajectory's squeeze (they hold the object).
+
+    Args:
+        trajectory: The trajectory.
+        names: The names of its coordinates (``"index_mcp"``: digit first).
+    """
+    digits: set[str] = set()
+    for span in trajectory.phase_spans():
+        if span.phase.phase is not Phase.SQUEEZE:
+            continue
+        q = trajectory.q[span.start_sample : span.last + 1]
+        moving = np.abs(np.diff(q, axis=0)).max(axis=0, initial=0.0) > 1e-9
+        digits |= {names[j].split("_")[0] for j in np.flatnonzero(moving)}
+    return digits
+
+
+def _lockstep(label: PhaseLabel, holding: set[str]) -> tuple[str, ...]:
+    """The digits of a lockstep closing that keep to one time, if not all of them."""
+    kept = tuple(d for d in label.digits if d in holding)
+    return kept if 0 < len(kept) < len(label.digits) else ()
+
+
+def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64],
+                 names: Sequence[str] = ()) -> list[Block]:
     """The phases of the trajectory on the path (module docstring), after a *ready* phase.
 
     Args:
         trajectory: The trajectory.
         path: Its path points.
         X: The motors' nut positions at the points [m], (n, 15).
+        names: The names of the coordinates (empty: every lockstep closing keeps all its
+            digits on one time).
     """
+    holding = holding_digits(trajectory, names) if names else set()
     blocks = [Block(PhaseLabel(Phase.READY), 0, 1, True, False, np.zeros(1, dtype=np.int64),
                     "sync")]
     motor_moves = np.abs(np.diff(X, axis=0)).max(axis=1) > 1e-9
@@ -94,9 +130,11 @@ def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64]) -> 
         # object over if one side arrives first)
         together = span.phase.phase is Phase.CLOSE and span.phase.together
         lockstep = together and span.phase.lockstep
-        mode = "sync" if static or wrist or lockstep else "async"
+        kept = _lockstep(span.phase, holding) if lockstep else ()
+        mode = "sync" if static or wrist or (lockstep and not kept) else "async"
         blocks.append(Block(span.phase, first, last, static, wrist, fixed, mode,
-                            together=together and mode == "async"))
+                            together=together and mode == "async" and not kept,
+                            lockstep=kept if mode == "async" else ()))
     return blocks
 
 
@@ -120,3 +158,31 @@ def merge_clocks(block: Block, pair: tuple[str, str], clocks: Clocks) -> None:
     block.groups = [g for g in block.groups if not involved & set(g)] + [merged]
     if len(block.groups) == 1:
         block.mode, block.groups = "sync", []
+
+
+def without_closing_assists(act: Actuation, targets: Targets, blocks: list[Block]) -> Targets:
+    """The targets with no extensor assisting an extension that starts in a closing phase.
+
+    In a closing the flexors drive the digits onto the object; a joint that extends on the
+    way (a QP-IK closing path curls one joint while it straightens another) is flexed again
+    before the phase ends, so an extensor heated for it would have to cool before its flexor
+    may pull, holding up its digit (and, in lockstep, every digit) for seconds, for a motion
+    the return spring makes anyway.
+    """
+    closing = np.zeros(len(targets.desired), dtype=bool)
+    for block in blocks:
+        if block.phase.phase is Phase.CLOSE:
+            closing[block.first + 1 : block.last + 1] = True
+    desired = targets.desired.copy()
+    for k, e in enumerate(act.sma_index):
+        if act.channels[int(e)].role != "extensor":
+            continue
+        on = desired[:, k] > 0.0
+        starts = np.flatnonzero(on & ~np.concatenate([[False], on[:-1]]))
+        for start in starts:
+            if not closing[start]:
+                continue
+            off = np.flatnonzero(~on[start:])
+            end = start + int(off[0]) if len(off) else len(on)
+            desired[start:end, k] = 0.0
+    return replace(targets, desired=desired)

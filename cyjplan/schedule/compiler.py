@@ -62,7 +62,7 @@ from ..hand import Hand
 from ..motion.phase import Phase
 from ..motion.plan import Plan
 from ..tendons.actuation import Actuation
-from .blocks import Block, merge_clocks, phase_blocks, phase_of
+from .blocks import Block, merge_clocks, phase_blocks, phase_of, without_closing_assists
 from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
 from .format import HAND, Event, Schedule, ScheduleChannel
@@ -99,7 +99,10 @@ def _time_clocks(hand: Hand, path: PathPoints, clocks: Clocks, blocks: list[Bloc
             if timing == "sync":
                 block.mode = "sync"
             else:
-                block.groups = [[c] for c in clocks.names]
+                kept = clocks.of_digits(set(block.lockstep))
+                block.groups = [[c] for c in clocks.names if c not in kept]
+                if kept:
+                    block.groups.append(sorted(kept))
     timelines = timer.time()
     if not check_collisions:
         return timelines
@@ -225,7 +228,8 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     weights = feed_forward_weights((labels[0], *labels)) if feed_forward else np.zeros(1)
     targets = actuator_targets(act, path.q, tolerance, extensor_assist, weights)
     check_reachable(hand, act, path.q, targets.needed)
-    blocks = phase_blocks(tr, path, targets.X)
+    blocks = phase_blocks(tr, path, targets.X, hand.q_names)
+    targets = without_closing_assists(act, targets, blocks)
     ends = sorted({b.last for b in blocks if not b.static} | {path.n - 1})
     check_holdable(hand, act, path.q, targets.desired, targets.tensions, ends,
                    lambda point: phase_of(blocks, point))
