@@ -12,8 +12,9 @@ in proportion so that every clock starts with the phase and ends with it; the ph
 as long as its slowest clock. A lockstep closing keeps only the digits that hold the object
 (those that move in the squeeze, :func:`holding_digits`) on one time: the others (a tripod's
 ring and little fingers curling out of the way) run each on its own time, as their paths
-clear the object whatever their timing. Any other phase starts ``"async"`` (each clock on its own time); an
-async phase may have clocks put on one time where they would collide (:func:`merge_clocks`).
+clear the object whatever their timing. Any other phase starts ``"async"`` (each clock on its
+own time); an async phase may have clocks put on one time where they would collide
+(:func:`merge_clocks`).
 """
 
 from __future__ import annotations
@@ -88,7 +89,7 @@ def holding_digits(trajectory: Plan, names: Sequence[str]) -> set[str]:
             continue
         q = trajectory.q[span.start_sample : span.last + 1]
         moving = np.abs(np.diff(q, axis=0)).max(axis=0, initial=0.0) > 1e-9
-        digits |= {names[j].split("_")[0] for j in np.flatnonzero(moving)}
+        digits |= {names[int(j)].split("_")[0] for j in np.flatnonzero(moving)}
     return digits
 
 

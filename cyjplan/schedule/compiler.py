@@ -155,7 +155,8 @@ def _events(act: Actuation, motor: tuple[_Events, int], sma: tuple[_Events, int]
             end: int) -> tuple[tuple[Event, ...], int]:
     """All events in time order, ending with every channel off at the end [ms]."""
     end = max(end, motor[1], sma[1])
-    events = motor[0] + sma[0]
+    # a command at the end itself is overridden by the final stop/off (one event per time)
+    events = [event for event in motor[0] + sma[0] if event[0] < end]
     for c in range(len(act.names)):
         events.append((end, c, "stop" if act.kinds[c] == "motor" else "off", None))
     events.sort(key=lambda item: (item[0], item[1]))
