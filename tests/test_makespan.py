@@ -1,4 +1,4 @@
-"""Makespan: a pinch's holding digits in lockstep, the others on their own time; no extensor
+"""Makespan: a pinch that squeezes arrives together (each digit on its own time); no extensor
 assist in a closing; the global lower bound's maths."""
 
 import numpy as np
@@ -50,21 +50,22 @@ def test_the_holding_digits_are_those_that_squeeze(hand):
     assert holding_digits(_pinch(hand, squeeze=False), hand.q_names) == set()
 
 
-def test_only_the_holding_digits_of_a_pinch_keep_to_one_time(hand):
+def test_a_pinch_that_squeezes_arrives_together(hand):
     split = compile_schedule(hand, _pinch(hand))
-    whole = compile_schedule(hand, _pinch(hand, squeeze=False))  # who holds is unknown
+    whole = compile_schedule(hand, _pinch(hand, squeeze=False))  # where contact starts: unknown
     s, w = _close(split), _close(whole)
     assert w.mode == "sync"
     assert s.mode == "async"
-    assert ("index.motor", "index.sma") in s.clocks
-    assert ("little.motor",) in s.clocks
+    assert ("index.motor",) in s.clocks and ("little.motor",) in s.clocks
     # the index no longer waits for the little finger's first half: the closing lasts the
     # slower digit's own travel, shorter than in lockstep
     assert s.end - s.start < w.end - w.start - 0.05
     plan = split.plan
     closing = [i for i, label in enumerate(plan.phases) if label.phase is Phase.CLOSE]
     index, little = (plan.clock_times[c][closing] for c in ("index.motor", "little.motor"))
+    # both meet the object at the phase's end
     assert index[-1] == pytest.approx(s.end, abs=2e-3)
+    assert little[-1] == pytest.approx(s.end, abs=2e-3)
     # the index gets halfway on its own time, without waiting for the little finger's half
     names = list(hand.q_names)
     done = np.flatnonzero(np.isclose(plan.q[closing, names.index("little_mcp")],

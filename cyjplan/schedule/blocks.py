@@ -9,12 +9,13 @@ light object is pushed over if one side arrives first). A phase in which several
 close each on its own time (``close:index,middle,thumb``, a wrap) *arrives together*: each
 clock follows its own path as fast as its actuators allow, then its intervals are stretched
 in proportion so that every clock starts with the phase and ends with it; the phase lasts
-as long as its slowest clock. A lockstep closing keeps only the digits that hold the object
-(those that move in the squeeze, :func:`holding_digits`) on one time: the others (a tripod's
-ring and little fingers curling out of the way) run each on its own time, as their paths
-clear the object whatever their timing. Any other phase starts ``"async"`` (each clock on its
-own time); an async phase may have clocks put on one time where they would collide
-(:func:`merge_clocks`).
+as long as its slowest clock. A lockstep closing followed by a squeeze (:func:`holding_digits`)
+arrives together too: it ends where the digits meet the object (the squeeze then presses),
+so they meet it at the same time, each having run its own path (a digit's path clears the
+object whatever the others' timing; :mod:`~cyjplan.schedule.clock_check` keeps the digits
+clear of each other) instead of waiting at every step for the slowest one. Any other phase
+starts ``"async"`` (each clock on its own time); an async phase may have clocks put on one
+time where they would collide (:func:`merge_clocks`).
 """
 
 from __future__ import annotations
@@ -51,8 +52,6 @@ class Block:
         start: Its start [ms] (set by the timing).
         end: Its end [ms] (set by the timing).
         idle_request: Per clock, the waiting an SMA needs at the phase's end [ms].
-        lockstep: The digits kept on one time in an ``"async"`` phase (a pinch's holding
-            digits; empty: none).
     """
 
     phase: PhaseLabel
@@ -67,7 +66,6 @@ class Block:
     start: int = 0
     end: int = 0
     idle_request: dict[str, int] = field(default_factory=dict)
-    lockstep: tuple[str, ...] = ()
 
     def clock_groups(self, clocks: Clocks) -> list[list[str]]:
         """The clocks that share their durations in this phase."""
@@ -93,12 +91,6 @@ def holding_digits(trajectory: Plan, names: Sequence[str]) -> set[str]:
     return digits
 
 
-def _lockstep(label: PhaseLabel, holding: set[str]) -> tuple[str, ...]:
-    """The digits of a lockstep closing that keep to one time, if not all of them."""
-    kept = tuple(d for d in label.digits if d in holding)
-    return kept if 0 < len(kept) < len(label.digits) else ()
-
-
 def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64],
                  names: Sequence[str] = ()) -> list[Block]:
     """The phases of the trajectory on the path (module docstring), after a *ready* phase.
@@ -107,7 +99,7 @@ def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64],
         trajectory: The trajectory.
         path: Its path points.
         X: The motors' nut positions at the points [m], (n, 15).
-        names: The names of the coordinates (empty: every lockstep closing keeps all its
+        names: The names of the coordinates (empty: every lockstep closing keeps its
             digits on one time).
     """
     holding = holding_digits(trajectory, names) if names else set()
@@ -131,11 +123,10 @@ def phase_blocks(trajectory: Plan, path: PathPoints, X: NDArray[np.float64],
         # object over if one side arrives first)
         together = span.phase.phase is Phase.CLOSE and span.phase.together
         lockstep = together and span.phase.lockstep
-        kept = _lockstep(span.phase, holding) if lockstep else ()
-        mode = "sync" if static or wrist or (lockstep and not kept) else "async"
+        lockstep = lockstep and not holding & set(span.phase.digits)
+        mode = "sync" if static or wrist or lockstep else "async"
         blocks.append(Block(span.phase, first, last, static, wrist, fixed, mode,
-                            together=together and mode == "async" and not kept,
-                            lockstep=kept if mode == "async" else ()))
+                            together=together and mode == "async"))
     return blocks
 
 

@@ -99,10 +99,7 @@ def _time_clocks(hand: Hand, path: PathPoints, clocks: Clocks, blocks: list[Bloc
             if timing == "sync":
                 block.mode = "sync"
             else:
-                kept = clocks.of_digits(set(block.lockstep))
-                block.groups = [[c] for c in clocks.names if c not in kept]
-                if kept:
-                    block.groups.append(sorted(kept))
+                block.groups = [[c] for c in clocks.names]
     timelines = timer.time()
     if not check_collisions:
         return timelines
