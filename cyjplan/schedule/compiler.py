@@ -36,7 +36,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    the object at the same time, as a pinch must (a light object is pushed over by whichever
    side arrives first). Digits that close each on its own time (``close:index,thumb``, a
    wrap) start together and arrive together: each clock's intervals are stretched to end with
-   the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`).
+   the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`); so
+   does a lockstep closing followed by a squeeze (the closing ends where the digits meet the
+   object). No extensor assists an extension that starts in a closing: the joint flexes
+   again before the phase ends, and the heated wire would have to cool first.
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
