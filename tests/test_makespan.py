@@ -54,6 +54,8 @@ def test_a_pinch_that_squeezes_arrives_together(hand):
     split = compile_schedule(hand, _pinch(hand))
     whole = compile_schedule(hand, _pinch(hand, squeeze=False))  # where contact starts: unknown
     s, w = _close(split), _close(whole)
+    # it ends with a motor stopping at the end: one final stop, not two at one time
+    assert not validate_schedule(hand, whole)
     assert w.mode == "sync"
     assert s.mode == "async"
     assert ("index.motor",) in s.clocks and ("little.motor",) in s.clocks
