@@ -36,7 +36,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    the object at the same time, as a pinch must (a light object is pushed over by whichever
    side arrives first). Digits that close each on its own time (``close:index,thumb``, a
    wrap) start together and arrive together: each clock's intervals are stretched to end with
-   the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`).
+   the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`); so
+   does a lockstep closing followed by a squeeze (the closing ends where the digits meet the
+   object). No extensor assists an extension that starts in a closing: the joint flexes
+   again before the phase ends, and the heated wire would have to cool first.
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
@@ -62,7 +65,7 @@ from ..hand import Hand
 from ..motion.phase import Phase
 from ..motion.plan import Plan
 from ..tendons.actuation import Actuation
-from .blocks import Block, merge_clocks, phase_blocks, phase_of
+from .blocks import Block, merge_clocks, phase_blocks, phase_of, without_closing_assists
 from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
 from .format import HAND, Event, Schedule, ScheduleChannel
@@ -152,7 +155,8 @@ def _events(act: Actuation, motor: tuple[_Events, int], sma: tuple[_Events, int]
             end: int) -> tuple[tuple[Event, ...], int]:
     """All events in time order, ending with every channel off at the end [ms]."""
     end = max(end, motor[1], sma[1])
-    events = motor[0] + sma[0]
+    # a command at the end itself is overridden by the final stop/off (one event per time)
+    events = [event for event in motor[0] + sma[0] if event[0] < end]
     for c in range(len(act.names)):
         events.append((end, c, "stop" if act.kinds[c] == "motor" else "off", None))
     events.sort(key=lambda item: (item[0], item[1]))
@@ -225,7 +229,8 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     weights = feed_forward_weights((labels[0], *labels)) if feed_forward else np.zeros(1)
     targets = actuator_targets(act, path.q, tolerance, extensor_assist, weights)
     check_reachable(hand, act, path.q, targets.needed)
-    blocks = phase_blocks(tr, path, targets.X)
+    blocks = phase_blocks(tr, path, targets.X, hand.q_names)
+    targets = without_closing_assists(act, targets, blocks)
     ends = sorted({b.last for b in blocks if not b.static} | {path.n - 1})
     check_holdable(hand, act, path.q, targets.desired, targets.tensions, ends,
                    lambda point: phase_of(blocks, point))
