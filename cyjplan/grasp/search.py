@@ -30,6 +30,7 @@ from .contact_geometry import HandObjectDistances
 from .evaluation import Scene, grasp_problems, scene
 from .grasp import Grasp
 from .object_parts import convex_parts
+from .opposition import opposed
 from .placement import HANDLES, Handle, nominal_placements, perturbed
 from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
@@ -105,9 +106,13 @@ def margin(grasp: Grasp) -> float:
     return min(grasp.max_object_mass / mass, HOLD_MARGIN) if mass > 0 else HOLD_MARGIN
 
 
-def score(grasp: Grasp, posture: Posture) -> tuple:
-    """Fewest problems, then the mass margin, then epsilon (larger is better)."""
-    return (-len(grasp_problems(grasp, posture)), margin(grasp), grasp.quality.epsilon_l1)
+def score(grasp: Grasp, posture: Posture, friction: float) -> tuple:
+    """Fewest problems, then opposed, then the mass margin, then epsilon (larger is better).
+
+    Opposed: :func:`~cyjplan.grasp.opposition.opposed` at the object's ``friction``.
+    """
+    return (-len(grasp_problems(grasp, posture)), opposed(grasp, posture, friction),
+            margin(grasp), grasp.quality.epsilon_l1)
 
 
 def _near(pose: pin.SE3, kept: list[Grasp]) -> bool:
@@ -173,13 +178,15 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     A start is checked in full only while it can still beat the best so far (fewer problems
     or as few): the others stop at their first surplus problem. ``stop_early``: stop at the
     first grasp that passes and holds :data:`HOLD_MARGIN` times the mass (:func:`plan_grasp`),
-    or at the end of a nominal's run of starts that gave one that passes; otherwise a start
+    and, an opposed precision grasp, squeezes through the object
+    (:func:`~cyjplan.grasp.opposition.opposed`), or at the end of a nominal's run of starts
+    that gave one that passes; otherwise a start
     that lands next to a verified grasp (:func:`_near`) is not checked, as the set would not
     keep it.
     """
     from .evaluation import evaluate
 
-    posture = ctx.scene.posture
+    posture, mu = ctx.scene.posture, ctx.scene.obj.friction
     started = time.perf_counter()
     for synthesis in ctx.syntheses:
         synthesis.distances.reset()
@@ -201,9 +208,10 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
             continue
         if not grasp_problems(grasp, posture):
             verified.append(grasp)
-        if best is None or score(grasp, posture) > score(best, posture):
+        if best is None or score(grasp, posture, mu) > score(best, posture, mu):
             best = grasp
             bar = len(grasp_problems(best, posture))
-        if stop_early and bar == 0 and margin(best) >= HOLD_MARGIN:
+        if (stop_early and bar == 0 and margin(best) >= HOLD_MARGIN
+                and opposed(best, posture, mu)):
             break
     return Outcome(verified, best)

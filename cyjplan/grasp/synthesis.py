@@ -41,10 +41,20 @@ from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
     Proximity,
+    point_jacobian,
     rate_rows,
     self_distance_rows,
 )
 from .lateral import LATERAL_WEIGHT, slide_rows, tilt_errors, tilted
+from .opposition import (
+    ANTIPODAL_WEIGHT,
+    PadFrames,
+    across_rows,
+    antipodal_rows,
+    opposition_rows,
+    pad_frames,
+    pad_link,
+)
 from .placement import ELONGATED
 from .support import TABLE_CLEARANCE
 
@@ -74,6 +84,8 @@ class SynthesisSettings:
         lateral_hold: Weight pulling the ab/ad joints a pre-shape spreads towards it.
         across_weight: Weight of the rows placing the thumb pad across from the other pads
             (precision grasps; errors in [m]).
+        antipodal_weight: Weight of the rows turning the object's normals under a two-pad
+            pinch onto the line between the pads (unitless errors, :mod:`cyjplan.grasp.opposition`).
         axial_weight: Weight of the row bringing an elongated object's centre, along its
             axis, midway between the outermost pads (errors in [m]): the hand then closes
             round its middle, not with the thumb on an end face.
@@ -102,6 +114,7 @@ class SynthesisSettings:
     alignment_weight: float = 2e-5
     lateral_hold: float = 2e-4
     across_weight: float = 0.0
+    antipodal_weight: float = ANTIPODAL_WEIGHT
     axial_weight: float = 0.0
     lateral_weight: float = 0.0
     damping_joint: float = 1e-4
@@ -181,6 +194,7 @@ class GraspSynthesis:
         self.distances = HandObjectDistances(hand, parts, self.pads)
         self.support = HandObjectDistances(hand, support) if support else None
         self._pad_normals = [pad_normal(hand, pad) for pad in self.pads]
+        self._pad_links = [pad_link(hand, pad) for pad in self.pads]
         nv = hand.nv
         self._preshape = hand.q_from_joints(
             {k: v for k, v in posture.preshape.items() if k in hand.q_names}
@@ -299,12 +313,13 @@ class GraspSynthesis:
         return np.asarray(solution.x)
 
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
-        """Weighted least-squares rows: pads, opposition, across, axial, palm (in that order)."""
+        """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
         s = self.settings
         rows, targets, weights = self._pad_rows(pads)
         for more, target, weight in (
             (*self._opposition_rows(), s.alignment_weight),
             (*self._across_rows(), s.across_weight),
+            (*self._antipodal_rows(links), s.antipodal_weight),
             (*self._axial_rows(pose, pads), s.axial_weight),
             (*slide_rows(self.hand, self._tilts(pose, pads + links), s.contact_gain),
              s.lateral_weight),
@@ -428,64 +443,47 @@ class GraspSynthesis:
         errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
         errors.extend(tilt_errors(self._tilts(pose, pads + links),
                                   self.settings.alignment_tolerance))
-        _, opposition = self._opposition_rows()
-        if opposition:
-            errors.append(float(np.linalg.norm(opposition)) / self.settings.contact_gain)
+        for _, error in (self._opposition_rows(), self._antipodal_rows(links)):
+            if error:
+                errors.append(float(np.linalg.norm(error)) / self.settings.contact_gain)
         if self.settings.across_weight > 0.0:
             _, across = self._across_rows()
             if across:  # 5 mm off the line counts as one unit of misalignment
                 errors.append(float(np.linalg.norm(across)) / self.settings.contact_gain / 5e-3)
         return max(errors, default=0.0)
 
+    def _frames(self) -> PadFrames:
+        """The pads' placements and Jacobians at this iteration's ``q``."""
+        return pad_frames(self.hand, self.pads, self._pad_normals, self._frame_jacobian)
+
     def _opposition_rows(self):
         """Precision grasps: the thumb pad faces the mean of the other pads (opposition)."""
         if self.posture.kind != "precision":
             return [], []
-        hand = self.hand
-        normals, blocks = [], []
-        for pad, local in zip(self.pads, self._pad_normals, strict=True):
-            fid = hand.frame_id(pad)
-            normal = hand.data.oMf[fid].rotation @ local
-            J_ang = self._frame_jacobian(fid)[3:]
-            normals.append(normal)
-            blocks.append(-pin.skew(normal) @ J_ang)
-        thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
-        fingers = [i for i in range(len(self.pads)) if i not in thumb]
-        if not thumb or not fingers:
-            return [], []
-        error = normals[thumb[0]] + np.mean([normals[i] for i in fingers], axis=0)
-        block = blocks[thumb[0]] + np.mean([blocks[i] for i in fingers], axis=0)
-        rows = np.hstack([block, np.zeros((3, 6))])
-        return list(rows), list(-self.settings.contact_gain * error)
+        return opposition_rows(self.pads, self._frames(), self.settings.contact_gain)
 
     def _across_rows(self):
-        """Rows placing the thumb pad across from the other pads, along their mean normal.
-
-        Precision grasps only: the contacts then squeeze through the object, not past each
-        other.
-        """
+        """Precision grasps: the thumb pad across from the other pads (:func:`across_rows`)."""
         if self.posture.kind != "precision":
             return [], []
-        hand = self.hand
-        thumb = [i for i, pad in enumerate(self.pads) if pad.startswith("thumb_")]
-        others = [i for i in range(len(self.pads)) if i not in thumb]
-        if not thumb or not others:
+        return across_rows(self.pads, self._frames(), self.settings.contact_gain)
+
+    def _antipodal_rows(self, links: list[Proximity]):
+        """A two-pad pinch: the object's normals under the pads' links along their line.
+
+        The links' witness points, not the pad points: the capsules touch there.
+        """
+        if (self.posture.kind != "precision" or self.settings.antipodal_weight <= 0.0
+                or len(self._pad_links) != 2):
             return [], []
-        positions, jacobians, normals = [], [], []
-        for i in (thumb[0], *others):
-            fid = hand.frame_id(self.pads[i])
-            positions.append(hand.data.oMf[fid].translation)
-            jacobians.append(
-                self._frame_jacobian(fid)[:3]
-            )
-            normals.append(hand.data.oMf[fid].rotation @ self._pad_normals[i])
-        normal = np.mean(normals[1:], axis=0)
-        normal /= max(np.linalg.norm(normal), 1e-9)
-        P = np.eye(3) - np.outer(normal, normal)
-        error = P @ (positions[0] - np.mean(positions[1:], axis=0))
-        block = P @ (jacobians[0] - np.mean(jacobians[1:], axis=0))
-        rows = np.hstack([block, np.zeros((3, 6))])
-        return list(rows), list(-self.settings.contact_gain * error)
+        near = {p.name: p for p in links}
+        pair = [near[name] for name in self._pad_links if name in near]
+        if len(pair) != 2:
+            return [], []
+        linear = np.array([point_jacobian(self.hand, p.joint, p.point_hand) for p in pair])
+        return antipodal_rows(np.array([p.point_hand for p in pair]),
+                              np.array([p.normal for p in pair]), linear,
+                              self.settings.contact_gain)
 
     def _self_rows(self, q):
         """Velocity-damper rows for the hand's own link pairs within 1 cm."""

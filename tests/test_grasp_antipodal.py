@@ -1,0 +1,123 @@
+"""Opposition geometry: pinch angles, the antipodal rows' rates, opposed pinches planned."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cyjplan.exceptions import InvalidInput, UnknownName
+from cyjplan.grasp import plan_grasp
+from cyjplan.grasp.opposition import (
+    PINCH_MARGIN,
+    antipodal_rows,
+    grasp_opposition,
+    opposed,
+    opposition_error,
+    pad_link,
+    pinch_angles,
+)
+from cyjplan.grasp.robustness import pinch_margin
+from cyjplan.objects import load
+from cyjplan.taxonomy import posture
+
+
+def _on_sphere(angle):
+    """Two points of a unit sphere ``angle`` [rad] apart (in the x-y plane), inward normals."""
+    points = np.array([[1.0, 0.0, 0.0], [math.cos(angle), math.sin(angle), 0.0]])
+    return points, -points
+
+
+def test_diametrically_opposite_points_of_a_sphere_are_antipodal():
+    points, inward = _on_sphere(math.pi)
+    assert pinch_angles(points, inward) == pytest.approx((0.0, 0.0), abs=1e-9)
+
+
+@pytest.mark.parametrize("central", [math.radians(a) for a in (90.0, 120.0, 146.0, 170.0)])
+def test_a_chord_meets_each_normal_at_half_the_supplement_of_its_central_angle(central):
+    points, inward = _on_sphere(central)
+    expected = 0.5 * (math.pi - central)
+    assert pinch_angles(points, inward) == pytest.approx((expected, expected), abs=1e-9)
+
+
+def test_parallel_faces_pinched_across_are_antipodal_and_a_shifted_pad_is_not():
+    inward = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]])  # the two faces of a card
+    across = np.array([[0.0, 0.0, 0.01], [0.0, 0.0, -0.01]])
+    assert pinch_angles(across, inward) == pytest.approx((0.0, 0.0), abs=1e-9)
+    shifted = across + np.array([[0.0, 0.0, 0.0], [0.02 * math.tan(0.3), 0.0, 0.0]])
+    assert pinch_angles(shifted, inward) == pytest.approx((0.3, 0.3), abs=1e-9)
+
+
+def test_pinch_angles_reject_coincident_points_and_wrong_shapes():
+    with pytest.raises(InvalidInput, match="coincide"):
+        pinch_angles(np.zeros((2, 3)), np.eye(3)[:2])
+    with pytest.raises(InvalidInput, match="2 points"):
+        pinch_angles(np.zeros((3, 3)), np.eye(3))
+
+
+def test_opposition_error_closed_form():
+    assert opposition_error([0, 1, 0], [[0, -1, 0]]) == pytest.approx(0.0)
+    assert opposition_error([0, -1, 0], [[0, -1, 0]]) == pytest.approx(2.0)
+    # two fingers 60 deg either side of the thumb's antipode: |(0, 1, 0) - cos 60 (0, 1, 0)|
+    fingers = [[math.sin(a), -math.cos(a), 0.0] for a in (math.pi / 3, -math.pi / 3)]
+    assert opposition_error([0, 1, 0], fingers) == pytest.approx(0.5)
+    with pytest.raises(InvalidInput):
+        opposition_error([0, 1, 0], np.zeros((0, 3)))
+
+
+def _errors(points, normals):
+    u = (points[1] - points[0]) / np.linalg.norm(points[1] - points[0])
+    return np.concatenate([normals[0] + u, normals[1] - u])
+
+
+def test_antipodal_rows_match_finite_differences(hand):
+    rng = np.random.default_rng(3)
+    q = pin.randomConfiguration(hand.model) * 0.5
+    sites = ("thumb_distal_pad", "index_tip_pad")
+    normals = rng.normal(size=(2, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+
+    def points(q):
+        fk = hand.fk(q)
+        return np.array([fk[s].translation for s in sites])
+
+    pin.computeJointJacobians(hand.model, hand.data, q)
+    pin.updateFramePlacements(hand.model, hand.data)
+    linear = np.array([pin.getFrameJacobian(hand.model, hand.data, hand.frame_id(s),
+                                            pin.LOCAL_WORLD_ALIGNED)[:3] for s in sites])
+    gain = 0.5
+    rows, targets = antipodal_rows(points(q), normals, linear, gain)
+    A = np.array(rows)
+    assert np.allclose(targets, -gain * _errors(points(q), normals))
+    step = 1e-6
+    dq = rng.normal(size=hand.nv)
+    omega = rng.normal(size=3)
+    moved = pin.integrate(hand.model, q, step * dq)
+    turned = normals @ pin.exp3(step * omega).T
+    numeric = (_errors(points(moved), turned) - _errors(points(q), normals)) / step
+    analytic = A @ np.concatenate([dq, np.zeros(3), omega])
+    assert np.allclose(analytic, numeric, atol=1e-4 * max(1.0, np.abs(numeric).max()))
+
+
+def test_antipodal_rows_need_two_pads():
+    assert antipodal_rows(np.zeros((3, 3)), np.eye(3), np.zeros((3, 3, 4)), 0.5) == ([], [])
+
+
+def test_pad_link_names_the_link_and_rejects_unknown_sites(hand):
+    assert pad_link(hand, "index_tip_pad") == "index_distal"
+    assert pad_link(hand, "thumb_distal_pad") == "thumb_distal"
+    with pytest.raises(UnknownName):
+        pad_link(hand, "nose_pad")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("posture_id", ["schlesinger/two-finger-pinch",
+                                        "cutkosky/9-thumb-index-finger"])
+def test_planned_pinch_is_antipodal_inside_the_friction_cone(hand, posture_id):
+    template = posture(posture_id)
+    obj = load(template.object)
+    grasp = plan_grasp(hand, obj, template, seed=0)
+    margin = pinch_margin(grasp, obj.friction)
+    assert margin is not None and margin >= PINCH_MARGIN, math.degrees(margin or -1)
+    assert opposed(grasp, template, obj.friction)
+    assert grasp_opposition(grasp) is not None
