@@ -85,7 +85,8 @@ class SynthesisSettings:
         across_weight: Weight of the rows placing the thumb pad across from the other pads
             (precision grasps; errors in [m]).
         antipodal_weight: Weight of the rows turning the object's normals under a two-pad
-            pinch onto the line between the pads (unitless errors, :mod:`cyjplan.grasp.opposition`).
+            pinch (thumb opposed) onto the line between the pads (unitless errors,
+            :mod:`cyjplan.grasp.opposition`).
         axial_weight: Weight of the row bringing an elongated object's centre, along its
             axis, midway between the outermost pads (errors in [m]): the hand then closes
             round its middle, not with the thumb on an end face.
@@ -473,8 +474,8 @@ class GraspSynthesis:
 
         The links' witness points, not the pad points: the capsules touch there.
         """
-        if (self.posture.kind != "precision" or self.settings.antipodal_weight <= 0.0
-                or len(self._pad_links) != 2):
+        if (self.posture.kind != "precision" or self.posture.thumb != "opposed"
+                or self.settings.antipodal_weight <= 0.0 or len(self._pad_links) != 2):
             return [], []
         near = {p.name: p for p in links}
         pair = [near[name] for name in self._pad_links if name in near]
