@@ -9,6 +9,7 @@ import pytest
 from cyjplan.exceptions import InvalidInput, UnknownName
 from cyjplan.grasp import plan_grasp
 from cyjplan.grasp.opposition import (
+    OPPOSITION_LIMIT,
     PINCH_MARGIN,
     antipodal_rows,
     grasp_opposition,
@@ -121,3 +122,15 @@ def test_planned_pinch_is_antipodal_inside_the_friction_cone(hand, posture_id):
     assert margin is not None and margin >= PINCH_MARGIN, math.degrees(margin or -1)
     assert opposed(grasp, template, obj.friction)
     assert grasp_opposition(grasp) is not None
+
+
+@pytest.mark.slow
+def test_plan_grasp_keeps_searching_for_a_precision_sphere_whose_thumb_opposes(hand):
+    """The lemon's first verified precision sphere (start 7) has the thumb off the fingers
+    (opposition error 1.24); the search goes on to an opposed one."""
+    from cyjplan.objects.real_set import load_real
+
+    grasp = plan_grasp(hand, load_real("lemon"), "cutkosky/13-precision-sphere", seed=0)
+    error = grasp_opposition(grasp)
+    assert error is not None and error <= OPPOSITION_LIMIT
+    assert opposed(grasp, posture("cutkosky/13-precision-sphere"), load_real("lemon").friction)

@@ -33,7 +33,10 @@ def test_opposition_error_of_opposed_and_side_by_side_normals():
 
 @pytest.mark.xfail(strict=True, reason="every verified precision sphere of the 40 mm ball puts "
                    "the thumb pad beside the middle finger (error 1.47-1.52 over the 10 distinct "
-                   "grasps of 32 starts; none holds in MuJoCo)")
+                   "grasps of 32 starts; none holds in MuJoCo). The thumb ends at its travel's "
+                   "end (CMC abducted and rotated fully, MCP straight); starts from a "
+                   "configuration whose pads oppose on a 40 mm sphere (error 0.32) also end at "
+                   "1.43-1.58")
 def test_precision_sphere_of_the_40mm_ball_opposes_the_thumb():
     hand = cyjplan.load_hand()
     grasp = plan_grasp(hand, "sphere_40mm", "cutkosky/13-precision-sphere", seed=0)

@@ -99,7 +99,7 @@ def test_a_shifted_sphere_slides_its_contacts_on_the_surface():
 @pytest.fixture(scope="module")
 def ball_grasp(hand):
     ball = load("sphere_40mm")
-    return ball, plan_grasp(hand, ball, "schlesinger/three-finger-pinch", seed=0)
+    return ball, plan_grasp(hand, ball, "schlesinger/three-finger-pinch", seed=0, seeds=1)
 
 
 def test_holding_under_perturbations_matches_the_lp(hand, ball_grasp):
