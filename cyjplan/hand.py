@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from functools import cached_property
 from pathlib import Path
@@ -81,6 +82,9 @@ class Hand:
         )
         self._frame_ids = {name: self.model.getFrameId(name) for name in self.frame_names}
         self.collision_model = self._build_collision_model()
+        self._self_data: pin.GeometryData | None = None  # built on the first self query
+        self._self_names: list[tuple[str, str]] | None = None
+        self._self_nearest = 0
         # coal completes some shape data on a shape's first distance query, which moves
         # later GJK answers by ~1e-6 m: query once here so that no result depends on
         # whether anything ran before it in the process
@@ -327,23 +331,44 @@ class Hand:
 
     def self_distances(self, q: np.ndarray) -> dict[tuple[str, str], float]:
         """Signed distance [m] of every checked link pair (negative = penetration)."""
-        q = self.check_q(q)
-        data = self.collision_model.createData()
-        pin.computeDistances(self.model, self.data, self.collision_model, data, q)
-        out = {}
-        for pair, result in zip(
-            self.collision_model.collisionPairs, data.distanceResults, strict=True
-        ):
-            a = self.collision_model.geometryObjects[pair.first].name.removesuffix("_collision")
-            b = self.collision_model.geometryObjects[pair.second].name.removesuffix("_collision")
-            out[(a, b)] = float(result.min_distance)
-        return out
+        data = self._self_query(q)
+        return {pair: float(result.min_distance)
+                for pair, result in zip(self._pair_names(), data.distanceResults, strict=True)}
 
     def min_self_distance(self, q: np.ndarray) -> tuple[float, tuple[str, str]]:
-        """Smallest self distance [m] over the checked pairs, and that pair."""
-        distances = self.self_distances(q)
-        pair = min(distances, key=lambda p: distances[p])
-        return distances[pair], pair
+        """Smallest self distance [m] over the checked pairs, and that pair (the first one)."""
+        data = self._self_query(q)
+        k = self._self_nearest
+        return float(data.distanceResults[k].min_distance), self._pair_names()[k]
+
+    def _self_query(self, q: np.ndarray) -> pin.GeometryData:
+        """Every checked pair's distance at ``q``, in geometry data kept for these queries.
+
+        Its pairs start from GJK's default guess every time (no cached guess), so a result
+        is the one fresh data gives, bit for bit, whatever was asked before.
+        """
+        q = self.check_q(q)
+        geometry = self.collision_model
+        data = self._self_data
+        if data is None or len(data.distanceResults) != len(geometry.collisionPairs):
+            data = geometry.createData()
+            with warnings.catch_warnings():  # coal marks the flag deprecated; it still decides
+                warnings.simplefilter("ignore", DeprecationWarning)
+                for request in data.distanceRequests:
+                    request.enable_cached_gjk_guess = False
+            self._self_data, self._self_names = data, None
+        self._self_nearest = int(pin.computeDistances(self.model, self.data, geometry, data, q))
+        return data
+
+    def _pair_names(self) -> list[tuple[str, str]]:
+        """The checked pairs' link names, ``collision_model``'s order."""
+        if self._self_names is None:
+            objects = self.collision_model.geometryObjects
+            self._self_names = [
+                (objects[p.first].name.removesuffix("_collision"),
+                 objects[p.second].name.removesuffix("_collision"))
+                for p in self.collision_model.collisionPairs]
+        return self._self_names
 
     def __repr__(self) -> str:
         kind = "coupled" if self.coupled else "uncoupled"

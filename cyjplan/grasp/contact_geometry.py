@@ -193,11 +193,7 @@ class HandObjectDistances:
         exact = [i for i in shapes if not screened or screened[i].distance <= limit
                  or self._names[i] == "palm"]
         wanted = set(exact)
-        for i in shapes:
-            disable = i not in wanted
-            if self._disabled[i] != disable:
-                self.model.geometryObjects[i].disableCollision = disable
-                self._disabled[i] = disable
+        self._enable(wanted)
         pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
         pads = range(self._n_shapes, self._n_shapes + len(self.pads))
         measured = self._measure(object_pose, [*exact, *pads])
@@ -209,6 +205,91 @@ class HandObjectDistances:
             point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
             out.append(Proximity(name, d + self.PAD_RADIUS, point, p_object, normal, joint))
         return links, out
+
+    def _enable(self, wanted) -> None:
+        """Measure only the hand shapes in ``wanted`` (indices) at the next distance call."""
+        for i in range(self._n_shapes):
+            disable = i not in wanted
+            if self._disabled[i] != disable:
+                self.model.geometryObjects[i].disableCollision = disable
+                self._disabled[i] = disable
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The hand shapes' names, in the order of :meth:`links` and :meth:`shape_distances`."""
+        return tuple(self._names)
+
+    def _all_pairs(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[list[float], int]:
+        """Every pair's distance [m] at ``q`` (row-major: shape or pad, then part), and the
+        index of the first nearest pair."""
+        self._enable(range(self._n_shapes))
+        data = self.geometry_data
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
+        for k, part in zip(self._part_ids, self.parts, strict=True):
+            data.oMg[k] = object_pose * part.placement
+        nearest = int(pin.computeDistances(self.model, data))
+        return data.distanceResults, nearest
+
+    def _shape_table(self, results) -> np.ndarray:
+        """The hand shapes' pair distances [m], shape (shapes, parts)."""
+        count = self._n_shapes * len(self.parts)
+        values = np.fromiter((r.min_distance for r in results), float, len(results))
+        return values[:count].reshape(self._n_shapes, len(self.parts))
+
+    def shape_distances(self, q: np.ndarray, object_pose: pin.SE3) -> np.ndarray:
+        """Distance [m] of every hand shape to the object, :attr:`names` order, no witnesses.
+
+        The same values as the ``distance`` of :meth:`links`, bit for bit (every pair starts
+        from GJK's default guess), read from the result arrays without witness points.
+        """
+        results, _ = self._all_pairs(q, object_pose)
+        return self._shape_table(results).min(axis=1)
+
+    def nearest(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[float, str]:
+        """The smallest distance [m] of a hand shape to the object, and that shape.
+
+        The shape is the first nearest one in :attr:`names` order (as ``min`` over
+        :meth:`links`); pads are not counted.
+        """
+        results, k = self._all_pairs(q, object_pose)
+        if self.pads:
+            values = self._shape_table(results).min(axis=1)
+            k = int(np.argmin(values)) * len(self.parts)
+        return float(results[k].min_distance), self._names[k // len(self.parts)]
+
+    def first_below(self, q: np.ndarray, object_pose: pin.SE3,
+                    floors: np.ndarray) -> tuple[int, float] | None:
+        """The first hand shape (:attr:`names` index) nearer to the object than its floor.
+
+        Args:
+            q: Configuration [rad].
+            object_pose: The object's placement in the palm frame.
+            floors: One distance [m] per hand shape.
+
+        Returns:
+            The shape's index and its distance [m] (:meth:`links`'s value), or None.
+        """
+        results, k = self._all_pairs(q, object_pose)
+        if not self.pads and results[k].min_distance >= np.max(floors):
+            return None
+        distances = self._shape_table(results).min(axis=1)
+        below = np.flatnonzero(distances < floors)
+        return (int(below[0]), float(distances[below[0]])) if len(below) else None
+
+    def near_links(self, q: np.ndarray, object_pose: pin.SE3, below: float) -> list[Proximity]:
+        """The entries of :meth:`links` whose distance is below ``below`` [m], in order.
+
+        Witness points are computed for these shapes only; the values are :meth:`links`'s.
+        """
+        results, k = self._all_pairs(q, object_pose)
+        if not self.pads and results[k].min_distance >= below:
+            return []
+        table = self._shape_table(results)
+        best = table.argmin(axis=1)
+        count = len(self.parts)
+        return [Proximity(self._names[i], *_witnesses(results[i * count + int(best[i])]),
+                          self._joints[i])
+                for i in map(int, np.flatnonzero(table[np.arange(len(best)), best] < below))]
 
     def _proximity(self, i: int, measured: tuple) -> Proximity:
         d, p_hand, p_object, normal = measured

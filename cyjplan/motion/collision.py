@@ -60,6 +60,11 @@ class MotionChecker:
         at_grasp = self.distances.links(np.array(grasp.q), pin.SE3(np.array(grasp.wrist)).inverse())
         self.touching = set(grasp.contact_links) | {
             link.name for link in at_grasp if link.distance < CLEARANCE}
+        touching = np.array([name in self.touching for name in self.distances.names])
+        # per link (distances.names order): how far it may come into the object [m], and
+        # the distance below which a sample fails [m]
+        self._allowance = np.where(touching, CONTACT_OVERLAP, -CLEARANCE)
+        self._floors = np.where(touching, -CONTACT_OVERLAP, CLEARANCE - 1e-4)
         self._limits: dict[bytes, CollisionLimit] = {}
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
@@ -80,12 +85,12 @@ class MotionChecker:
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
             for wrist in wrists:
-                below = self.support.links(q, wrist.inverse()) if self.support else []
-                for link in [*self.distances.links(q, wrist.inverse()), *below]:
-                    if link.distance < clearance:
-                        J = point_jacobian(hand, link.joint, link.point_hand)
-                        rows.append(link.normal @ J)
-                        gaps.append(clearance + 1e-3 - link.distance)
+                pose = wrist.inverse()
+                below = self.support.near_links(q, pose, clearance) if self.support else []
+                for link in [*self.distances.near_links(q, pose, clearance), *below]:
+                    J = point_jacobian(hand, link.joint, link.point_hand)
+                    rows.append(link.normal @ J)
+                    gaps.append(clearance + 1e-3 - link.distance)
             for row, distance in self_distance_rows(self.distances, q, clearance):
                 rows.append(row)
                 gaps.append(clearance + 1e-3 - distance)
@@ -107,7 +112,7 @@ class MotionChecker:
         """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
         if self.support is None:
             return wrist
-        low = min(p.distance for p in self.support.links(q, wrist.inverse()))
+        low = self.support.nearest(q, wrist.inverse())[0]
         if low >= clearance:
             return wrist
         return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
@@ -168,10 +173,9 @@ class MotionChecker:
         """
         self.deadline.check("motion")
         pose = wrist.inverse()
-        out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
-                                   -CLEARANCE) for link in self.distances.links(q, pose))
+        out = float(np.min(self.distances.shape_distances(q, pose) + self._allowance))
         if self.support is not None:
-            out = min(out, min(p.distance - CLEARANCE for p in self.support.links(q, pose)))
+            out = min(out, self.support.nearest(q, pose)[0] - CLEARANCE)
         return out
 
     def first_collision(self, samples) -> str | None:
@@ -191,18 +195,16 @@ class MotionChecker:
             self_distance, pair = selves[key]
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
+            pose = wrist.inverse()
             if self.support is not None:
-                low = min(self.support.links(physical, wrist.inverse()), key=lambda p: p.distance)
-                if low.distance < CLEARANCE - 1e-4:
-                    return (f"{low.name} hits what the object rests on "
-                            f"({low.distance * 1e3:.1f} mm) in phase {phase}")
+                low, name = self.support.nearest(physical, pose)
+                if low < CLEARANCE - 1e-4:
+                    return (f"{name} hits what the object rests on "
+                            f"({low * 1e3:.1f} mm) in phase {phase}")
             if phase.phase is Phase.LIFT:
                 continue  # the object moves with the hand
-            for link in self.distances.links(physical, wrist.inverse()):
-                floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4
-                if link.distance < floor:
-                    return (
-                        f"{link.name} hits the object ({link.distance * 1e3:.1f} mm) "
-                        f"in phase {phase}"
-                    )
+            hit = self.distances.first_below(physical, pose, self._floors)
+            if hit is not None:
+                return (f"{self.distances.names[hit[0]]} hits the object "
+                        f"({hit[1] * 1e3:.1f} mm) in phase {phase}")
         return None
