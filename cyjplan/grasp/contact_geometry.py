@@ -126,6 +126,8 @@ class HandObjectDistances:
         self.self_data = hand.collision_model.createData()
         self._hull: tuple | None = None  # the screening model, built on first use
         self._disabled = [False] * self._n_shapes
+        self._active: np.ndarray | None = None  # pairs measured by pair_distances
+        self._masked = False  # whether some pairs are inactive in geometry_data
 
     def reset(self) -> None:
         """Start the hand's own pairs afresh (Pinocchio keeps each pair's last GJK guess there).
@@ -156,7 +158,7 @@ class HandObjectDistances:
         data.oMg[hull] = object_pose
         pin.computeDistances(model, data)
         results = data.distanceResults
-        return [Proximity(self._names[i], *_witnesses(results[i]), self._joints[i])
+        return [Proximity(self._names[i], *witnesses(results[i]), self._joints[i])
                 for i in range(self._n_shapes)]
 
     def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
@@ -165,13 +167,15 @@ class HandObjectDistances:
         Values: distance [m], witness points (hand, object), normal (object -> hand).
         """
         data = self.geometry_data
+        if self._masked:
+            self._activate_all()
         for k, part in zip(self._part_ids, self.parts, strict=True):
             data.oMg[k] = object_pose * part.placement
         pin.computeDistances(self.model, data)
         results, count, out = data.distanceResults, len(self.parts), {}
         for row in rows:
             values = [results[row * count + k].min_distance for k in range(count)]
-            out[row] = _witnesses(results[row * count + int(np.argmin(values))])
+            out[row] = witnesses(results[row * count + int(np.argmin(values))])
         return out
 
     def query(self, q: np.ndarray, object_pose: pin.SE3,
@@ -216,80 +220,49 @@ class HandObjectDistances:
 
     @property
     def names(self) -> tuple[str, ...]:
-        """The hand shapes' names, in the order of :meth:`links` and :meth:`shape_distances`."""
+        """The hand shapes' names, in the order of :meth:`links`."""
         return tuple(self._names)
 
-    def _all_pairs(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[list[float], int]:
-        """Every pair's distance [m] at ``q`` (row-major: shape or pad, then part), and the
-        index of the first nearest pair."""
-        self._enable(range(self._n_shapes))
-        data = self.geometry_data
-        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
-        for k, part in zip(self._part_ids, self.parts, strict=True):
-            data.oMg[k] = object_pose * part.placement
-        nearest = int(pin.computeDistances(self.model, data))
-        return data.distanceResults, nearest
+    @property
+    def joints(self) -> tuple[int, ...]:
+        """The Pinocchio joint each hand shape moves with, :attr:`names` order."""
+        return tuple(self._joints)
 
-    def _shape_table(self, results) -> np.ndarray:
-        """The hand shapes' pair distances [m], shape (shapes, parts)."""
-        count = self._n_shapes * len(self.parts)
-        values = np.fromiter((r.min_distance for r in results), float, len(results))
-        return values[:count].reshape(self._n_shapes, len(self.parts))
-
-    def shape_distances(self, q: np.ndarray, object_pose: pin.SE3) -> np.ndarray:
-        """Distance [m] of every hand shape to the object, :attr:`names` order, no witnesses.
-
-        The same values as the ``distance`` of :meth:`links`, bit for bit (every pair starts
-        from GJK's default guess), read from the result arrays without witness points.
-        """
-        results, _ = self._all_pairs(q, object_pose)
-        return self._shape_table(results).min(axis=1)
-
-    def nearest(self, q: np.ndarray, object_pose: pin.SE3) -> tuple[float, str]:
-        """The smallest distance [m] of a hand shape to the object, and that shape.
-
-        The shape is the first nearest one in :attr:`names` order (as ``min`` over
-        :meth:`links`); pads are not counted.
-        """
-        results, k = self._all_pairs(q, object_pose)
-        if self.pads:
-            values = self._shape_table(results).min(axis=1)
-            k = int(np.argmin(values)) * len(self.parts)
-        return float(results[k].min_distance), self._names[k // len(self.parts)]
-
-    def first_below(self, q: np.ndarray, object_pose: pin.SE3,
-                    floors: np.ndarray) -> tuple[int, float] | None:
-        """The first hand shape (:attr:`names` index) nearer to the object than its floor.
+    def pair_distances(self, q: np.ndarray, object_pose: pin.SE3,
+                       pairs: np.ndarray | None = None) -> tuple[list, int]:
+        """Measure the (hand shape, part) pairs at ``q``, without reading the results.
 
         Args:
             q: Configuration [rad].
             object_pose: The object's placement in the palm frame.
-            floors: One distance [m] per hand shape.
+            pairs: Mask (shapes, parts) of the pairs to measure (None: all); the others'
+                results are left as they were. Pads' pairs are always measured.
 
         Returns:
-            The shape's index and its distance [m] (:meth:`links`'s value), or None.
+            Coal's distance results (row-major: shape or pad, then part; each pair from
+            GJK's default guess, so a value does not depend on what was measured before) and
+            the index of the first nearest measured pair.
         """
-        results, k = self._all_pairs(q, object_pose)
-        if not self.pads and results[k].min_distance >= np.max(floors):
-            return None
-        distances = self._shape_table(results).min(axis=1)
-        below = np.flatnonzero(distances < floors)
-        return (int(below[0]), float(distances[below[0]])) if len(below) else None
+        self._enable(range(self._n_shapes))
+        data = self.geometry_data
+        if pairs is not None:
+            if self._active is None:
+                self._active = np.zeros((len(self.model.geometryObjects),) * 2, dtype=bool)
+                self._active[np.ix_(self._pad_ids, self._part_ids)] = True
+            self._active[:self._n_shapes, self._part_ids] = pairs
+            data.setActiveCollisionPairs(self.model, self._active, True)
+            self._masked = True
+        elif self._masked:
+            self._activate_all()
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
+        for k, part in zip(self._part_ids, self.parts, strict=True):
+            data.oMg[k] = object_pose * part.placement
+        return data.distanceResults, int(pin.computeDistances(self.model, data))
 
-    def near_links(self, q: np.ndarray, object_pose: pin.SE3, below: float) -> list[Proximity]:
-        """The entries of :meth:`links` whose distance is below ``below`` [m], in order.
-
-        Witness points are computed for these shapes only; the values are :meth:`links`'s.
-        """
-        results, k = self._all_pairs(q, object_pose)
-        if not self.pads and results[k].min_distance >= below:
-            return []
-        table = self._shape_table(results)
-        best = table.argmin(axis=1)
-        count = len(self.parts)
-        return [Proximity(self._names[i], *_witnesses(results[i * count + int(best[i])]),
-                          self._joints[i])
-                for i in map(int, np.flatnonzero(table[np.arange(len(best)), best] < below))]
+    def _activate_all(self) -> None:
+        self.geometry_data.setActiveCollisionPairs(
+            self.model, np.ones((len(self.model.geometryObjects),) * 2, dtype=bool), True)
+        self._masked = False
 
     def _proximity(self, i: int, measured: tuple) -> Proximity:
         d, p_hand, p_object, normal = measured
@@ -328,7 +301,7 @@ def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
     return data
 
 
-def _witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+def witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
     """Distance [m], witness points (hand, object) and the unit normal object -> hand."""
     normal = -np.array(result.normal)  # coal: from the hand shape to the part
     norm = math.sqrt(normal @ normal)
@@ -389,6 +362,17 @@ def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     ])
 
 
+def bounding_radius(shape: coal.CollisionGeometry) -> float:
+    """Radius [m] of a sphere about the shape's origin holding it (inf: an unknown shape)."""
+    if isinstance(shape, coal.Capsule):
+        return float(shape.halfLength + shape.radius)
+    if isinstance(shape, coal.Box):
+        return float(np.linalg.norm(shape.halfSide))
+    if isinstance(shape, coal.Sphere):
+        return float(shape.radius)
+    return math.inf
+
+
 _SELF_PAIRS: dict[int, tuple] = {}
 
 
@@ -396,15 +380,7 @@ def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np
     """The pairs' geometry indices and each shape's bounding radius [m] (inf if unknown)."""
     cached = _SELF_PAIRS.get(id(geometry))
     if cached is None or cached[0] is not geometry:
-        radii = []
-        for g in geometry.geometryObjects:
-            shape = g.geometry
-            if isinstance(shape, coal.Capsule):
-                radii.append(shape.halfLength + shape.radius)
-            elif isinstance(shape, coal.Box):
-                radii.append(float(np.linalg.norm(shape.halfSide)))
-            else:
-                radii.append(math.inf)
+        radii = [bounding_radius(g.geometry) for g in geometry.geometryObjects]
         first = np.array([p.first for p in geometry.collisionPairs], dtype=int)
         second = np.array([p.second for p in geometry.collisionPairs], dtype=int)
         cached = (geometry, first, second, np.array(radii))

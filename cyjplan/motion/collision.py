@@ -29,6 +29,8 @@ from ..objects import GraspObject
 from ..taxonomy import posture as get_posture
 from ..tendons.reach import reachable_bounds, sma_coordinates
 from .phase import Phase
+from .clearance import Bounds, Clearance
+from .sweep import MARGIN, Sweep
 
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
@@ -66,6 +68,10 @@ class MotionChecker:
         self._allowance = np.where(touching, CONTACT_OVERLAP, -CLEARANCE)
         self._floors = np.where(touching, -CONTACT_OVERLAP, CLEARANCE - 1e-4)
         self._limits: dict[bytes, CollisionLimit] = {}
+        self._sweep = Sweep(hand)
+        self._object = Clearance(self.distances, self._sweep)
+        self._below = (Clearance(self.support, self._sweep) if self.support is not None
+                       else None)
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
                fixed: np.ndarray | None = None):
@@ -80,17 +86,25 @@ class MotionChecker:
         hand = self.hand
         q = q.copy()
         lower, upper = reachable_bounds(hand)
+        poses = [wrist.inverse() for wrist in wrists]
+        models = [m for m in (self._object, self._below) if m is not None]
+        # per model, wrist pose and (link, part) pair: a lower bound [m] of the distance; a
+        # pair bounded at the clearance or farther gives no row and is not measured
+        bounds = [np.full((len(poses), *m.shape), -np.inf) for m in models]
         for _ in range(40):
             self.deadline.check("motion")
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
-            for wrist in wrists:
-                pose = wrist.inverse()
-                below = self.support.near_links(q, pose, clearance) if self.support else []
-                for link in [*self.distances.near_links(q, pose, clearance), *below]:
-                    J = point_jacobian(hand, link.joint, link.point_hand)
-                    rows.append(link.normal @ J)
-                    gaps.append(clearance + 1e-3 - link.distance)
+            unsure = [b < clearance + MARGIN for b in bounds]
+            anything = [u.any(axis=(1, 2)) for u in unsure]
+            for w, pose in enumerate(poses):
+                for m, model in enumerate(models):  # the object's rows, then the support's
+                    if not anything[m][w]:
+                        continue
+                    for link in model.near_links(q, pose, clearance, unsure[m][w], bounds[m][w]):
+                        J = point_jacobian(hand, link.joint, link.point_hand)
+                        rows.append(link.normal @ J)
+                        gaps.append(clearance + 1e-3 - link.distance)
             for row, distance in self_distance_rows(self.distances, q, clearance):
                 rows.append(row)
                 gaps.append(clearance + 1e-3 - distance)
@@ -105,6 +119,9 @@ class MotionChecker:
             moved = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
             if np.max(np.abs(moved - q)) < STALLED:
                 break  # stalled (at the bounds, or only what cannot clear is left)
+            reach = self._sweep.joints(moved - q)[:, None]
+            for b in bounds:
+                b -= reach
             q = moved
         return q
 
@@ -112,7 +129,7 @@ class MotionChecker:
         """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
         if self.support is None:
             return wrist
-        low = self.support.nearest(q, wrist.inverse())[0]
+        low = self._below.nearest(q, wrist.inverse())[0]
         if low >= clearance:
             return wrist
         return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
@@ -173,9 +190,9 @@ class MotionChecker:
         """
         self.deadline.check("motion")
         pose = wrist.inverse()
-        out = float(np.min(self.distances.shape_distances(q, pose) + self._allowance))
-        if self.support is not None:
-            out = min(out, self.support.nearest(q, pose)[0] - CLEARANCE)
+        out = float(np.min(self._object.shape_distances(q, pose) + self._allowance))
+        if self._below is not None:
+            out = min(out, self._below.nearest(q, pose)[0] - CLEARANCE)
         return out
 
     def first_collision(self, samples) -> str | None:
@@ -187,6 +204,10 @@ class MotionChecker:
         self.deadline.check("motion")
         hand = self.hand
         selves: dict[bytes, tuple] = {}  # the approach's samples share one configuration
+        # lower bounds of the distances along the samples: a link bounded above its floor
+        # is not measured
+        below = Bounds(self._below) if self._below is not None else None
+        against = Bounds(self._object)
         for q, wrist, phase, _ in samples:
             physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
             key = np.asarray(physical).tobytes()
@@ -196,14 +217,16 @@ class MotionChecker:
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
             pose = wrist.inverse()
-            if self.support is not None:
-                low, name = self.support.nearest(physical, pose)
+            if self._below is not None and below is not None:
+                below.move(physical, wrist)
+                low, name = self._below.nearest(physical, pose, below, CLEARANCE - 1e-4)
                 if low < CLEARANCE - 1e-4:
                     return (f"{name} hits what the object rests on "
                             f"({low * 1e3:.1f} mm) in phase {phase}")
+            against.move(physical, wrist)
             if phase.phase is Phase.LIFT:
                 continue  # the object moves with the hand
-            hit = self.distances.first_below(physical, pose, self._floors)
+            hit = self._object.first_below(physical, pose, self._floors, against)
             if hit is not None:
                 return (f"{self.distances.names[hit[0]]} hits the object "
                         f"({hit[1] * 1e3:.1f} mm) in phase {phase}")
