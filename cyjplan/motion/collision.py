@@ -28,8 +28,8 @@ from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask,
 from ..objects import GraspObject
 from ..taxonomy import posture as get_posture
 from ..tendons.reach import reachable_bounds, sma_coordinates
-from .phase import Phase
 from .clearance import Bounds, Clearance
+from .phase import Phase
 from .sweep import MARGIN, Sweep
 
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
@@ -96,7 +96,7 @@ class MotionChecker:
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
             unsure = [b < clearance + MARGIN for b in bounds]
-            anything = [u.any(axis=(1, 2)) for u in unsure]
+            anything = [np.any(u, axis=(1, 2)) for u in unsure]
             for w, pose in enumerate(poses):
                 for m, model in enumerate(models):  # the object's rows, then the support's
                     if not anything[m][w]:
@@ -127,7 +127,7 @@ class MotionChecker:
 
     def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
         """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
-        if self.support is None:
+        if self._below is None:
             return wrist
         low = self._below.nearest(q, wrist.inverse())[0]
         if low >= clearance:
