@@ -47,15 +47,16 @@ class Clearance:
         self.names = distances.names
         self.shape = (len(self.names), len(distances.parts))
 
-    def table(self, q: np.ndarray, object_pose: pin.SE3, pairs: np.ndarray | None = None
-              ) -> tuple[np.ndarray, list, int]:
+    def table(self, q: np.ndarray, object_pose: pin.SE3, pairs: np.ndarray | None = None,
+              measured: tuple[list, int] | None = None) -> tuple[np.ndarray, list, int]:
         """Each (link, part) pair's distance [m] (inf where not in the mask ``pairs``).
 
-        Also returns coal's results and the index of the first nearest measured pair.
+        Also returns coal's results and the index of the first nearest measured pair;
+        ``measured``: those of every pair, measured already at this state.
         """
         if pairs is not None and self.shape[1] < SELECT_PARTS:
             pairs = None
-        results, nearest = self.distances.pair_distances(q, object_pose, pairs)
+        results, nearest = measured or self.distances.pair_distances(q, object_pose, pairs)
         count = self.shape[0] * self.shape[1]
         if pairs is None or np.count_nonzero(pairs) > READ_ALL * count:
             values = np.fromiter((r.min_distance for r in results), float, len(results))
@@ -64,6 +65,29 @@ class Clearance:
         table = np.full(self.shape, np.inf)
         index = np.flatnonzero(pairs)
         table.flat[index] = [results[int(k)].min_distance for k in index]
+        return table, results, nearest
+
+    def _measured(self, q: np.ndarray, object_pose: pin.SE3, pairs: np.ndarray | None,
+                  learn: np.ndarray | None, enough: float
+                  ) -> tuple[np.ndarray | None, list, int]:
+        """:meth:`table`, the measured distances [m] copied into ``learn``.
+
+        The table is None where the parts are few (every pair is measured) and the nearest
+        pair is at ``enough`` [m] or farther: its distance then bounds every pair in ``learn``.
+        """
+        measured = None
+        if self.shape[1] < SELECT_PARTS:
+            measured = self.distances.pair_distances(q, object_pose)
+            results, nearest = measured
+            low = results[nearest].min_distance
+            if low >= enough:
+                if learn is not None:
+                    learn[...] = low
+                return None, results, nearest
+        table, results, nearest = self.table(q, object_pose, pairs, measured)
+        if learn is not None:
+            known = np.isfinite(table)
+            learn[known] = table[known]
         return table, results, nearest
 
     def shape_distances(self, q: np.ndarray, object_pose: pin.SE3) -> np.ndarray:
@@ -80,9 +104,8 @@ class Clearance:
         pairs = None if bounds is None else bounds.unsure(floor)
         if pairs is not None and not pairs.any():
             return np.inf, self.names[0]
-        table, results, k = self.table(q, object_pose, pairs)
-        if bounds is not None:
-            bounds.learn(table)
+        _, results, k = self._measured(q, object_pose, pairs,
+                                       None if bounds is None else bounds.values, np.inf)
         return float(results[k].min_distance), self.names[k // self.shape[1]]
 
     def first_below(self, q: np.ndarray, object_pose: pin.SE3, floors: np.ndarray,
@@ -91,10 +114,10 @@ class Clearance:
         pairs = None if bounds is None else bounds.unsure(floors)
         if pairs is not None and not pairs.any():
             return None
-        table, results, k = self.table(q, object_pose, pairs)
-        if bounds is not None:
-            bounds.learn(table)
-        if results[k].min_distance >= np.max(floors):
+        table, results, k = self._measured(q, object_pose, pairs,
+                                           None if bounds is None else bounds.values,
+                                           float(np.max(floors)))
+        if table is None or results[k].min_distance >= np.max(floors):
             return None
         distances = table.min(axis=1)
         below = np.flatnonzero(distances < floors)
@@ -108,12 +131,11 @@ class Clearance:
         The values of :meth:`HandObjectDistances.links`, bit for bit, where every pair not
         in the mask ``pairs`` is known to be at ``below`` or farther (by
         :data:`~cyjplan.motion.sweep.MARGIN`). ``learn`` (an array like :attr:`Bounds.values`)
-        takes the measured distances [m].
+        takes the measured distances [m] (or a lower bound of them).
         """
-        table, results, _ = self.table(q, object_pose, pairs)
-        if learn is not None:
-            measured = np.isfinite(table)
-            learn[measured] = table[measured]
+        table, results, _ = self._measured(q, object_pose, pairs, learn, below)
+        if table is None:
+            return []
         best = table.argmin(axis=1)
         distances = table[np.arange(len(best)), best]
         count, joints = self.shape[1], self.distances.joints
