@@ -253,3 +253,23 @@ def test_clearance_refuses_pads(hand):
                                     pads=("index_middle_pad",))
     with pytest.raises(InvalidInput, match="without pads"):
         Clearance(distances, Sweep(hand))
+
+
+def test_margin_is_exact_unless_below_the_bound_asked(hand, plans):
+    """``margin(q, wrist, above)``: the reference margin where that is at least ``above``,
+    else some value below ``above``; on the mug (several parts, a support) about the hook."""
+    grasp = plans.grasp("mug", "schlesinger/hook")
+    reference = ReferenceChecker(hand, load("mug"), grasp)
+    fast = MotionChecker(hand, load("mug"), grasp)
+    below = 0
+    for q, wrist in _object_states(hand, grasp, 40):
+        exact = reference.margin(q, wrist)
+        assert fast.margin(q, wrist) == exact
+        for above in (exact - 1e-3, exact, exact + 1e-3, 0.0):
+            value = fast.margin(q, wrist, above=above)
+            if exact >= above:
+                assert value == exact
+            else:
+                assert value < above
+                below += 1
+    assert below > 0

@@ -123,6 +123,29 @@ class Clearance:
         below = np.flatnonzero(distances < floors)
         return (int(below[0]), float(distances[below[0]])) if len(below) else None
 
+    def lowest(self, q: np.ndarray, object_pose: pin.SE3, offsets: np.ndarray,
+               above: float, bounds: Bounds) -> float:
+        """The smallest link distance plus its offset [m] (one per link).
+
+        Exact unless it is below ``above`` [m]: then some value below ``above``. The pairs
+        that may be below ``above`` are measured first, then (if none is) those that may be
+        below the smallest value found.
+        """
+        shift = offsets[:, None]
+        low, done = np.inf, np.zeros(self.shape, dtype=bool)
+        for phase in range(2):
+            limit = above if phase == 0 else low
+            pairs = (bounds.values + shift < limit + MARGIN) & ~done
+            if not pairs.any():
+                continue
+            table, _, _ = self.table(q, object_pose, pairs)
+            bounds.learn(table)
+            done |= np.isfinite(table)
+            low = min(low, float(np.min(table + shift)))
+            if low < above:
+                return low
+        return low
+
     def near_links(self, q: np.ndarray, object_pose: pin.SE3, below: float,
                    pairs: np.ndarray | None = None, learn: np.ndarray | None = None
                    ) -> list[Proximity]:

@@ -69,6 +69,8 @@ class MotionChecker:
         self._floors = np.where(touching, -CONTACT_OVERLAP, CLEARANCE - 1e-4)
         self._limits: dict[bytes, CollisionLimit] = {}
         self._sweep = Sweep(hand)
+        # per obstacle: its clearance, bounds along the margin queries, offsets [m]
+        self._margins: list[tuple[Clearance, Bounds, np.ndarray]] | None = None
         self._object = Clearance(self.distances, self._sweep)
         self._below = (Clearance(self.support, self._sweep) if self.support is not None
                        else None)
@@ -180,20 +182,28 @@ class MotionChecker:
         )
         return [*closed.path[1:], target]
 
-    def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
+    def margin(self, q: np.ndarray, wrist: pin.SE3, above: float = -np.inf) -> float:
         """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.
 
         The smallest of: each link's distance to the object beyond what it may overlap
         (:data:`CONTACT_OVERLAP` for the grasp's contact links, :data:`CLEARANCE` for the
         others) and each link's distance to the support; negative where
-        :meth:`first_collision` fails the sample.
+        :meth:`first_collision` fails the sample. Exact unless it is below ``above`` [m]:
+        then some value below ``above`` (the search of a way out compares margins with the
+        best so far, and with 0).
         """
         self.deadline.check("motion")
         pose = wrist.inverse()
-        out = float(np.min(self._object.shape_distances(q, pose) + self._allowance))
-        if self._below is not None:
-            out = min(out, self._below.nearest(q, pose)[0] - CLEARANCE)
-        return out
+        if self._margins is None:
+            self._margins = [(self._object, Bounds(self._object), self._allowance)]
+            if self._below is not None:
+                self._margins.append((self._below, Bounds(self._below),
+                                      np.full(len(self._below.names), -CLEARANCE)))
+        out = np.inf
+        for clearance, bounds, offsets in self._margins:
+            bounds.move(q, wrist)
+            out = min(out, clearance.lowest(q, pose, offsets, min(above, out), bounds))
+        return float(out)
 
     def first_collision(self, samples) -> str | None:
         """Description of the first colliding sample, or None.

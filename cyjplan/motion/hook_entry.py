@@ -37,8 +37,9 @@ def hook_entry(checker, q_grasp: np.ndarray, wrist: pin.SE3, flexion: np.ndarray
     """The hook's way in (module docstring).
 
     Args:
-        checker: The motion's collision checker (``margin(q, wrist)`` [m], non-negative where
-            the sample is collision-free, and ``first_collision(samples)``).
+        checker: The motion's collision checker (``margin(q, wrist, above)`` [m],
+            non-negative where the sample is collision-free, exact unless below ``above``,
+            and ``first_collision(samples)``).
         q_grasp: The grasp [rad].
         wrist: The grasp's wrist pose (world).
         flexion: Mask of the coordinates that open (the hooking digits' flexion).
@@ -62,7 +63,7 @@ def hook_entry(checker, q_grasp: np.ndarray, wrist: pin.SE3, flexion: np.ndarray
             start = offset.copy()
             for move in _MOVES:
                 candidate = start + size * move
-                value = checker.margin(q, _shifted(wrist, candidate))
+                value = checker.margin(q, _shifted(wrist, candidate), above=best)
                 if value > best:
                     best, offset = value, candidate
         if best < 0.0:
@@ -84,7 +85,7 @@ def leaves(checker, q: np.ndarray, wrist: pin.SE3, direction: np.ndarray, distan
            step: float = 2e-3) -> bool:
     """Whether the hand at ``q`` slides ``distance`` [m] along ``direction`` clear of all."""
     for s in np.arange(step, distance + 1e-9, step):
-        if checker.margin(q, _shifted(wrist, s * direction)) < 0.0:
+        if checker.margin(q, _shifted(wrist, s * direction), above=0.0) < 0.0:
             return False
     return True
 
