@@ -17,7 +17,7 @@ from cyjplan.grasp.contact_geometry import HandObjectDistances, point_jacobian, 
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.motion import plan_motion
 from cyjplan.motion.clearance import Bounds, Clearance
-from cyjplan.motion.collision import CLEARANCE, CONTACT_OVERLAP, STALLED, MotionChecker
+from cyjplan.motion.collision import CLEARANCE, CONTACT_OVERLAP, MotionChecker, opening_step
 from cyjplan.motion.sweep import Sweep
 from cyjplan.objects import load
 from cyjplan.objects.real_set import load_real
@@ -50,16 +50,8 @@ class ReferenceChecker(MotionChecker):
             for row, distance in self_distance_rows(self.distances, q, clearance):
                 rows.append(row)
                 gaps.append(clearance + 1e-3 - distance)
-            if not rows:
-                break
-            A, b = np.array(rows), np.array(gaps)
-            if fixed is not None:
-                A[:, fixed] = 0.0
-            if not np.any(A):
-                break
-            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            moved = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
-            if np.max(np.abs(moved - q)) < STALLED:
+            moved = opening_step(q, rows, gaps, fixed, (lower, upper))
+            if moved is None:
                 break
             q = moved
         return q

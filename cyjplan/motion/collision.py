@@ -110,17 +110,9 @@ class MotionChecker:
             for row, distance in self_distance_rows(self.distances, q, clearance):
                 rows.append(row)
                 gaps.append(clearance + 1e-3 - distance)
-            if not rows:
+            moved = opening_step(q, rows, gaps, fixed, (lower, upper))
+            if moved is None:
                 break
-            A, b = np.array(rows), np.array(gaps)
-            if fixed is not None:
-                A[:, fixed] = 0.0
-            if not np.any(A):
-                break  # only links no free joint moves (the palm at the grasp) are close
-            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            moved = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
-            if np.max(np.abs(moved - q)) < STALLED:
-                break  # stalled (at the bounds, or only what cannot clear is left)
             reach = self._sweep.joints(moved - q)[:, None]
             for b in bounds:
                 b -= reach
@@ -241,3 +233,25 @@ class MotionChecker:
                 return (f"{self.distances.names[hit[0]]} hits the object "
                         f"({hit[1] * 1e3:.1f} mm) in phase {phase}")
         return None
+
+
+def opening_step(q: np.ndarray, rows: list, gaps: list, fixed: np.ndarray | None,
+                 bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray | None:
+    """One gradient step of :meth:`MotionChecker.opened` [rad], or None where it stops.
+
+    ``rows`` are distance rates (d distance / d q), ``gaps`` [m] what each distance lacks;
+    the step is regularised least squares, at most 0.1 rad a coordinate, within ``bounds``.
+    It stops with no row, no free joint moving a row, or a step under :data:`STALLED`.
+    """
+    if not rows:
+        return None
+    A, b = np.array(rows), np.array(gaps)
+    if fixed is not None:
+        A[:, fixed] = 0.0
+    if not np.any(A):
+        return None  # only links no free joint moves (the palm at the grasp) are close
+    step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ b, rcond=None)[0]
+    moved = np.clip(q + np.clip(step, -0.1, 0.1), *bounds)
+    if np.max(np.abs(moved - q)) < STALLED:
+        return None  # stalled (at the bounds, or only what cannot clear is left)
+    return moved
