@@ -13,7 +13,7 @@ import pytest
 
 import cyjplan.motion.grasp_motion as grasp_motion
 from cyjplan.exceptions import CyjplanError, InvalidInput
-from cyjplan.grasp.contact_geometry import HandObjectDistances, point_jacobian, self_distance_rows
+from cyjplan.grasp.contact_geometry import HandObjectDistances, point_jacobian
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.motion import plan_motion
 from cyjplan.motion.clearance import Bounds, Clearance
@@ -47,10 +47,8 @@ class ReferenceChecker(MotionChecker):
                         rows.append(link.normal @ point_jacobian(hand, link.joint,
                                                                  link.point_hand))
                         gaps.append(clearance + 1e-3 - link.distance)
-            for row, distance in self_distance_rows(self.distances, q, clearance):
-                rows.append(row)
-                gaps.append(clearance + 1e-3 - distance)
-            moved = opening_step(q, rows, gaps, fixed, (lower, upper))
+            moved = opening_step(self.distances, q, clearance, rows, gaps, fixed,
+                                 (lower, upper))
             if moved is None:
                 break
             q = moved

@@ -107,10 +107,8 @@ class MotionChecker:
                         J = point_jacobian(hand, link.joint, link.point_hand)
                         rows.append(link.normal @ J)
                         gaps.append(clearance + 1e-3 - link.distance)
-            for row, distance in self_distance_rows(self.distances, q, clearance):
-                rows.append(row)
-                gaps.append(clearance + 1e-3 - distance)
-            moved = opening_step(q, rows, gaps, fixed, (lower, upper))
+            moved = opening_step(self.distances, q, clearance, rows, gaps, fixed,
+                                 (lower, upper))
             if moved is None:
                 break
             reach = self._sweep.joints(moved - q)[:, None]
@@ -235,14 +233,20 @@ class MotionChecker:
         return None
 
 
-def opening_step(q: np.ndarray, rows: list, gaps: list, fixed: np.ndarray | None,
+def opening_step(distances: HandObjectDistances, q: np.ndarray, clearance: float,
+                 rows: list, gaps: list, fixed: np.ndarray | None,
                  bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray | None:
     """One gradient step of :meth:`MotionChecker.opened` [rad], or None where it stops.
 
-    ``rows`` are distance rates (d distance / d q), ``gaps`` [m] what each distance lacks;
-    the step is regularised least squares, at most 0.1 rad a coordinate, within ``bounds``.
-    It stops with no row, no free joint moving a row, or a step under :data:`STALLED`.
+    ``rows`` are the links' distance rates (d distance / d q), ``gaps`` [m] what each
+    distance lacks of ``clearance`` + 1 mm; the hand's own pairs nearer than ``clearance``
+    [m] are added (:func:`~cyjplan.grasp.contact_geometry.self_distance_rows`). The step is
+    regularised least squares, at most 0.1 rad a coordinate, within ``bounds``; it stops with
+    no row, no free joint moving a row, or a step under :data:`STALLED`.
     """
+    for row, distance in self_distance_rows(distances, q, clearance):
+        rows.append(row)
+        gaps.append(clearance + 1e-3 - distance)
     if not rows:
         return None
     A, b = np.array(rows), np.array(gaps)
