@@ -9,7 +9,7 @@ and p95 of the wall time and of the CPU time, the ratios, the machine's load ave
 compares the plans: the same outcome (success, or the same failure message) and the largest
 difference of ``q`` [rad] and of the wrist poses [m]. Run:
 ``python benchmarks/bench_motion_baseline.py --baseline 923a6a6 [--postures ID ...]
-[--set real --objects OBJ ...]``.
+[--set real --objects OBJ ...] [--files GRASP.json ...]``.
 """
 
 from __future__ import annotations
@@ -133,13 +133,16 @@ def main() -> None:
     parser.add_argument("--postures", nargs="*", help="only these postures")
     parser.add_argument("--grasps", type=Path, default=Path("/tmp/cyjplan-motion-grasps"),
                         help="where the grasps are saved (planned once)")
+    parser.add_argument("--files", nargs="*", type=Path,
+                        help="these grasp files instead (Grasp.save's), as they are")
     parser.add_argument("--json", type=Path, help="keep every answer in this file")
     version_arguments(parser, "one grasp (the tripod)")
     args = arguments_or_serve(parser, _worker, {"postures": ["cutkosky/14-tripod"]})
     if args is None:
         return
     args.grasps.mkdir(parents=True, exist_ok=True)
-    files = grasp_files(args.grasps, args.object_set, args.objects, args.postures)
+    files = args.files or grasp_files(args.grasps, args.object_set, args.objects,
+                                      args.postures)
     base, this = start_workers(args.baseline, args.home, Path(__file__))
     loads = [os.getloadavg()[0]]
     alternate(base, this, [{"file": str(f)} for f in files])
