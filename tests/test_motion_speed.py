@@ -62,7 +62,7 @@ class ReferenceChecker(MotionChecker):
             return wrist
         return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
 
-    def margin(self, q, wrist):
+    def margin(self, q, wrist, above=-np.inf):  # always exact
         pose = wrist.inverse()
         out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
                                    -CLEARANCE) for link in self.distances.links(q, pose))
