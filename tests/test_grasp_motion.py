@@ -93,7 +93,7 @@ class _Walls:
     def __init__(self, room: float):
         self.room = room
 
-    def margin(self, q, wrist):
+    def margin(self, q, wrist, above=-np.inf):  # always exact
         return self.room - abs(float(wrist.translation[0]))
 
 
