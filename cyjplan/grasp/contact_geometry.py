@@ -126,6 +126,8 @@ class HandObjectDistances:
         self.self_data = hand.collision_model.createData()
         self._hull: tuple | None = None  # the screening model, built on first use
         self._disabled = [False] * self._n_shapes
+        self._active: np.ndarray | None = None  # pairs measured by pair_distances
+        self._masked = False  # whether some pairs are inactive in geometry_data
 
     def reset(self) -> None:
         """Start the hand's own pairs afresh (Pinocchio keeps each pair's last GJK guess there).
@@ -156,7 +158,7 @@ class HandObjectDistances:
         data.oMg[hull] = object_pose
         pin.computeDistances(model, data)
         results = data.distanceResults
-        return [Proximity(self._names[i], *_witnesses(results[i]), self._joints[i])
+        return [Proximity(self._names[i], *witnesses(results[i]), self._joints[i])
                 for i in range(self._n_shapes)]
 
     def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
@@ -165,13 +167,15 @@ class HandObjectDistances:
         Values: distance [m], witness points (hand, object), normal (object -> hand).
         """
         data = self.geometry_data
+        if self._masked:
+            self._activate_all()
         for k, part in zip(self._part_ids, self.parts, strict=True):
             data.oMg[k] = object_pose * part.placement
         pin.computeDistances(self.model, data)
         results, count, out = data.distanceResults, len(self.parts), {}
         for row in rows:
             values = [results[row * count + k].min_distance for k in range(count)]
-            out[row] = _witnesses(results[row * count + int(np.argmin(values))])
+            out[row] = witnesses(results[row * count + int(np.argmin(values))])
         return out
 
     def query(self, q: np.ndarray, object_pose: pin.SE3,
@@ -193,11 +197,7 @@ class HandObjectDistances:
         exact = [i for i in shapes if not screened or screened[i].distance <= limit
                  or self._names[i] == "palm"]
         wanted = set(exact)
-        for i in shapes:
-            disable = i not in wanted
-            if self._disabled[i] != disable:
-                self.model.geometryObjects[i].disableCollision = disable
-                self._disabled[i] = disable
+        self._enable(wanted)
         pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
         pads = range(self._n_shapes, self._n_shapes + len(self.pads))
         measured = self._measure(object_pose, [*exact, *pads])
@@ -209,6 +209,60 @@ class HandObjectDistances:
             point = self.geometry_data.oMg[self._pad_ids[j]].translation.copy()
             out.append(Proximity(name, d + self.PAD_RADIUS, point, p_object, normal, joint))
         return links, out
+
+    def _enable(self, wanted) -> None:
+        """Measure only the hand shapes in ``wanted`` (indices) at the next distance call."""
+        for i in range(self._n_shapes):
+            disable = i not in wanted
+            if self._disabled[i] != disable:
+                self.model.geometryObjects[i].disableCollision = disable
+                self._disabled[i] = disable
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The hand shapes' names, in the order of :meth:`links`."""
+        return tuple(self._names)
+
+    @property
+    def joints(self) -> tuple[int, ...]:
+        """The Pinocchio joint each hand shape moves with, :attr:`names` order."""
+        return tuple(self._joints)
+
+    def pair_distances(self, q: np.ndarray, object_pose: pin.SE3,
+                       pairs: np.ndarray | None = None) -> tuple[list, int]:
+        """Measure the (hand shape, part) pairs at ``q``, without reading the results.
+
+        Args:
+            q: Configuration [rad].
+            object_pose: The object's placement in the palm frame.
+            pairs: Mask (shapes, parts) of the pairs to measure (None: all); the others'
+                results are left as they were. Pads' pairs are always measured.
+
+        Returns:
+            Coal's distance results (row-major: shape or pad, then part; each pair from
+            GJK's default guess, so a value does not depend on what was measured before) and
+            the index of the first nearest measured pair.
+        """
+        self._enable(range(self._n_shapes))
+        data = self.geometry_data
+        if pairs is not None:
+            if self._active is None:
+                self._active = np.zeros((len(self.model.geometryObjects),) * 2, dtype=bool)
+                self._active[np.ix_(self._pad_ids, self._part_ids)] = True
+            self._active[:self._n_shapes, self._part_ids] = pairs
+            data.setActiveCollisionPairs(self.model, self._active, True)
+            self._masked = True
+        elif self._masked:
+            self._activate_all()
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
+        for k, part in zip(self._part_ids, self.parts, strict=True):
+            data.oMg[k] = object_pose * part.placement
+        return data.distanceResults, int(pin.computeDistances(self.model, data))
+
+    def _activate_all(self) -> None:
+        self.geometry_data.setActiveCollisionPairs(
+            self.model, np.ones((len(self.model.geometryObjects),) * 2, dtype=bool), True)
+        self._masked = False
 
     def _proximity(self, i: int, measured: tuple) -> Proximity:
         d, p_hand, p_object, normal = measured
@@ -247,7 +301,7 @@ def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
     return data
 
 
-def _witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+def witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
     """Distance [m], witness points (hand, object) and the unit normal object -> hand."""
     normal = -np.array(result.normal)  # coal: from the hand shape to the part
     norm = math.sqrt(normal @ normal)
@@ -308,6 +362,17 @@ def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     ])
 
 
+def bounding_radius(shape: coal.CollisionGeometry) -> float:
+    """Radius [m] of a sphere about the shape's origin holding it (inf: an unknown shape)."""
+    if isinstance(shape, coal.Capsule):
+        return float(shape.halfLength + shape.radius)
+    if isinstance(shape, coal.Box):
+        return float(np.linalg.norm(shape.halfSide))
+    if isinstance(shape, coal.Sphere):
+        return float(shape.radius)
+    return math.inf
+
+
 _SELF_PAIRS: dict[int, tuple] = {}
 
 
@@ -315,15 +380,7 @@ def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np
     """The pairs' geometry indices and each shape's bounding radius [m] (inf if unknown)."""
     cached = _SELF_PAIRS.get(id(geometry))
     if cached is None or cached[0] is not geometry:
-        radii = []
-        for g in geometry.geometryObjects:
-            shape = g.geometry
-            if isinstance(shape, coal.Capsule):
-                radii.append(shape.halfLength + shape.radius)
-            elif isinstance(shape, coal.Box):
-                radii.append(float(np.linalg.norm(shape.halfSide)))
-            else:
-                radii.append(math.inf)
+        radii = [bounding_radius(g.geometry) for g in geometry.geometryObjects]
         first = np.array([p.first for p in geometry.collisionPairs], dtype=int)
         second = np.array([p.second for p in geometry.collisionPairs], dtype=int)
         cached = (geometry, first, second, np.array(radii))

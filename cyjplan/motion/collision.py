@@ -28,7 +28,9 @@ from ..ik import CollisionLimit, Configuration, ConfigurationLimit, PostureTask,
 from ..objects import GraspObject
 from ..taxonomy import posture as get_posture
 from ..tendons.reach import reachable_bounds, sma_coordinates
+from .clearance import Bounds, Clearance
 from .phase import Phase
+from .sweep import MARGIN, Sweep
 
 CLEARANCE = 0.0  # [m] smallest hand-object distance away from intended contacts
 CONTACT_OVERLAP = 1e-3  # [m] deepest overlap allowed at an intended contact (the grasp's own bound)
@@ -60,7 +62,18 @@ class MotionChecker:
         at_grasp = self.distances.links(np.array(grasp.q), pin.SE3(np.array(grasp.wrist)).inverse())
         self.touching = set(grasp.contact_links) | {
             link.name for link in at_grasp if link.distance < CLEARANCE}
+        touching = np.array([name in self.touching for name in self.distances.names])
+        # per link (distances.names order): how far it may come into the object [m], and
+        # the distance below which a sample fails [m]
+        self._allowance = np.where(touching, CONTACT_OVERLAP, -CLEARANCE)
+        self._floors = np.where(touching, -CONTACT_OVERLAP, CLEARANCE - 1e-4)
         self._limits: dict[bytes, CollisionLimit] = {}
+        self._sweep = Sweep(hand)
+        # per obstacle: its clearance, bounds along the margin queries, offsets [m]
+        self._margins: list[tuple[Clearance, Bounds, np.ndarray]] | None = None
+        self._object = Clearance(self.distances, self._sweep)
+        self._below = (Clearance(self.support, self._sweep) if self.support is not None
+                       else None)
 
     def opened(self, q: np.ndarray, wrists: list[pin.SE3], clearance: float = 3e-3,
                fixed: np.ndarray | None = None):
@@ -75,39 +88,40 @@ class MotionChecker:
         hand = self.hand
         q = q.copy()
         lower, upper = reachable_bounds(hand)
+        poses = [wrist.inverse() for wrist in wrists]
+        models = [m for m in (self._object, self._below) if m is not None]
+        # per model, wrist pose and (link, part) pair: a lower bound [m] of the distance; a
+        # pair bounded at the clearance or farther gives no row and is not measured
+        bounds = [np.full((len(poses), *m.shape), -np.inf) for m in models]
         for _ in range(40):
             self.deadline.check("motion")
             pin.computeJointJacobians(hand.model, hand.data, q)
             rows, gaps = [], []
-            for wrist in wrists:
-                below = self.support.links(q, wrist.inverse()) if self.support else []
-                for link in [*self.distances.links(q, wrist.inverse()), *below]:
-                    if link.distance < clearance:
+            unsure = [b < clearance + MARGIN for b in bounds]
+            anything = [np.any(u, axis=(1, 2)) for u in unsure]
+            for w, pose in enumerate(poses):
+                for m, model in enumerate(models):  # the object's rows, then the support's
+                    if not anything[m][w]:
+                        continue
+                    for link in model.near_links(q, pose, clearance, unsure[m][w], bounds[m][w]):
                         J = point_jacobian(hand, link.joint, link.point_hand)
                         rows.append(link.normal @ J)
                         gaps.append(clearance + 1e-3 - link.distance)
-            for row, distance in self_distance_rows(self.distances, q, clearance):
-                rows.append(row)
-                gaps.append(clearance + 1e-3 - distance)
-            if not rows:
+            moved = opening_step(self.distances, q, clearance, rows, gaps, fixed,
+                                 (lower, upper))
+            if moved is None:
                 break
-            A, b = np.array(rows), np.array(gaps)
-            if fixed is not None:
-                A[:, fixed] = 0.0
-            if not np.any(A):
-                break  # only links no free joint moves (the palm at the grasp) are close
-            step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(hand.nv), A.T @ b, rcond=None)[0]
-            moved = np.clip(q + np.clip(step, -0.1, 0.1), lower, upper)
-            if np.max(np.abs(moved - q)) < STALLED:
-                break  # stalled (at the bounds, or only what cannot clear is left)
+            reach = self._sweep.joints(moved - q)[:, None]
+            for b in bounds:
+                b -= reach
             q = moved
         return q
 
     def raised(self, wrist: pin.SE3, q: np.ndarray, clearance: float = 3e-3) -> pin.SE3:
         """``wrist`` moved up [m, world z] until the hand at ``q`` clears the support."""
-        if self.support is None:
+        if self._below is None:
             return wrist
-        low = min(p.distance for p in self.support.links(q, wrist.inverse()))
+        low = self._below.nearest(q, wrist.inverse())[0]
         if low >= clearance:
             return wrist
         return pin.SE3(wrist.rotation, wrist.translation + [0.0, 0.0, clearance - low])
@@ -158,21 +172,28 @@ class MotionChecker:
         )
         return [*closed.path[1:], target]
 
-    def margin(self, q: np.ndarray, wrist: pin.SE3) -> float:
+    def margin(self, q: np.ndarray, wrist: pin.SE3, above: float = -np.inf) -> float:
         """How far [m] the hand at ``q`` and ``wrist`` is from failing the object checks.
 
         The smallest of: each link's distance to the object beyond what it may overlap
         (:data:`CONTACT_OVERLAP` for the grasp's contact links, :data:`CLEARANCE` for the
         others) and each link's distance to the support; negative where
-        :meth:`first_collision` fails the sample.
+        :meth:`first_collision` fails the sample. Exact unless it is below ``above`` [m]:
+        then some value below ``above`` (the search of a way out compares margins with the
+        best so far, and with 0).
         """
         self.deadline.check("motion")
         pose = wrist.inverse()
-        out = min(link.distance + (CONTACT_OVERLAP if link.name in self.touching else
-                                   -CLEARANCE) for link in self.distances.links(q, pose))
-        if self.support is not None:
-            out = min(out, min(p.distance - CLEARANCE for p in self.support.links(q, pose)))
-        return out
+        if self._margins is None:
+            self._margins = [(self._object, Bounds(self._object), self._allowance)]
+            if self._below is not None:
+                self._margins.append((self._below, Bounds(self._below),
+                                      np.full(len(self._below.names), -CLEARANCE)))
+        out = np.inf
+        for clearance, bounds, offsets in self._margins:
+            bounds.move(q, wrist)
+            out = min(out, clearance.lowest(q, pose, offsets, min(above, out), bounds))
+        return float(out)
 
     def first_collision(self, samples) -> str | None:
         """Description of the first colliding sample, or None.
@@ -183,6 +204,10 @@ class MotionChecker:
         self.deadline.check("motion")
         hand = self.hand
         selves: dict[bytes, tuple] = {}  # the approach's samples share one configuration
+        # lower bounds of the distances along the samples: a link bounded above its floor
+        # is not measured
+        below = Bounds(self._below) if self._below is not None else None
+        against = Bounds(self._object)
         for q, wrist, phase, _ in samples:
             physical = self.grasp.q if phase.phase in (Phase.SQUEEZE, Phase.LIFT) else q
             key = np.asarray(physical).tobytes()
@@ -191,18 +216,46 @@ class MotionChecker:
             self_distance, pair = selves[key]
             if self_distance < -1e-4:
                 return f"self-collision {pair[0]}-{pair[1]} in phase {phase}"
-            if self.support is not None:
-                low = min(self.support.links(physical, wrist.inverse()), key=lambda p: p.distance)
-                if low.distance < CLEARANCE - 1e-4:
-                    return (f"{low.name} hits what the object rests on "
-                            f"({low.distance * 1e3:.1f} mm) in phase {phase}")
+            pose = wrist.inverse()
+            if self._below is not None and below is not None:
+                below.move(physical, wrist)
+                low, name = self._below.nearest(physical, pose, below, CLEARANCE - 1e-4)
+                if low < CLEARANCE - 1e-4:
+                    return (f"{name} hits what the object rests on "
+                            f"({low * 1e3:.1f} mm) in phase {phase}")
+            against.move(physical, wrist)
             if phase.phase is Phase.LIFT:
                 continue  # the object moves with the hand
-            for link in self.distances.links(physical, wrist.inverse()):
-                floor = -CONTACT_OVERLAP if link.name in self.touching else CLEARANCE - 1e-4
-                if link.distance < floor:
-                    return (
-                        f"{link.name} hits the object ({link.distance * 1e3:.1f} mm) "
-                        f"in phase {phase}"
-                    )
+            hit = self._object.first_below(physical, pose, self._floors, against)
+            if hit is not None:
+                return (f"{self.distances.names[hit[0]]} hits the object "
+                        f"({hit[1] * 1e3:.1f} mm) in phase {phase}")
         return None
+
+
+def opening_step(distances: HandObjectDistances, q: np.ndarray, clearance: float,
+                 rows: list, gaps: list, fixed: np.ndarray | None,
+                 bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray | None:
+    """One gradient step of :meth:`MotionChecker.opened` [rad], or None where it stops.
+
+    ``rows`` are the links' distance rates (d distance / d q), ``gaps`` [m] what each
+    distance lacks of ``clearance`` + 1 mm; the hand's own pairs nearer than ``clearance``
+    [m] are added (:func:`~cyjplan.grasp.contact_geometry.self_distance_rows`). The step is
+    regularised least squares, at most 0.1 rad a coordinate, within ``bounds``; it stops with
+    no row, no free joint moving a row, or a step under :data:`STALLED`.
+    """
+    for row, distance in self_distance_rows(distances, q, clearance):
+        rows.append(row)
+        gaps.append(clearance + 1e-3 - distance)
+    if not rows:
+        return None
+    A, b = np.array(rows), np.array(gaps)
+    if fixed is not None:
+        A[:, fixed] = 0.0
+    if not np.any(A):
+        return None  # only links no free joint moves (the palm at the grasp) are close
+    step = np.linalg.lstsq(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ b, rcond=None)[0]
+    moved = np.clip(q + np.clip(step, -0.1, 0.1), *bounds)
+    if np.max(np.abs(moved - q)) < STALLED:
+        return None  # stalled (at the bounds, or only what cannot clear is left)
+    return moved
