@@ -10,7 +10,8 @@ three canonical grasps (bottle, 40 mm sphere, tennis ball) and two of the real s
 bottle's 16-part mesh, the bread roll's).
 
 Run: ``nice python benchmarks/bench_sim_profile.py [--cache DIR] [--grasp SET:OBJ:POSTURE ...]
-[--top N]``
+[--top N] [--quick]``; ``--quick`` profiles the 40 mm sphere's pinch alone, planned in a
+temporary folder.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import cProfile
 import pstats
+import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -69,16 +71,26 @@ def main() -> None:
     parser.add_argument("--cache", default="/tmp/cyjplan-sim-profile")
     parser.add_argument("--grasp", action="append", help="SET:OBJECT:POSTURE (repeatable).")
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--quick", action="store_true",
+                        help="One grasp, planned in a temporary folder, top 10 functions.")
     args = parser.parse_args()
+    if args.quick:
+        with tempfile.TemporaryDirectory() as folder:
+            profile_grasps(Path(folder), [DEFAULT[1]], 10)
+        return
+    profile_grasps(Path(args.cache), args.grasp or DEFAULT, args.top)
+
+
+def profile_grasps(cache: Path, grasps, top: int) -> None:
+    """Plan (or read from ``cache``) each grasp, profile its ``validate``, print the stats."""
     warnings.filterwarnings("ignore")
     import cyjplan
     from cyjplan.sim import validate
 
-    cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
     hand = cyjplan.load_hand()
     profile = cProfile.Profile()
-    for grasp in args.grasp or DEFAULT:
+    for grasp in grasps:
         obj, posture, schedule = planned(hand, cache, grasp)
         validate(hand, obj, schedule, posture=posture)  # the scene compiled, caches warm
         started = time.perf_counter()
@@ -90,8 +102,8 @@ def main() -> None:
               f"{report.simulated_time:.2f} s, wall {wall:.2f} s under cProfile, real-time "
               f"factor {report.real_time_factor:.1f}")
     stats = pstats.Stats(profile)
-    stats.sort_stats("cumulative").print_stats(args.top)
-    stats.sort_stats("tottime").print_stats(args.top)
+    stats.sort_stats("cumulative").print_stats(top)
+    stats.sort_stats("tottime").print_stats(top)
 
 
 if __name__ == "__main__":
