@@ -2,7 +2,8 @@ r"""Can the tendons hold the object? Contact forces and tendon tensions against 
 
 For a gravity direction :math:`d` and mass :math:`m`, the unknowns are the coefficients
 :math:`\lambda \ge 0` of the contacts' primitive wrenches (:mod:`cyjplan.grasp.quality`:
-unit normal force each, inside the friction cones, soft-finger torsion included) and the 32
+unit normal force each, inside the friction cones narrowed by the error a contact normal
+may have, :data:`NORMAL_ERROR`, soft-finger torsion included) and the 32
 tendon tensions :math:`t` within their actuators' limits:
 
 .. math::
@@ -35,6 +36,14 @@ from ..tendons.channels import spring_torques
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
+
+NORMAL_ERROR = math.radians(10.0)
+"""How far [rad] the normal at which the executed hand meets the object may be from the
+planned one. The holding programs count on friction only within a cone narrowed by this
+angle (:func:`holding_friction`): in MuJoCo at the end of the closing, the contacts of real
+meshes sat 1-15 deg (median per grasp) from their planned normals (rounded edges, the
+digits a few degrees short of their plan), and grasps whose weight hung on friction at the
+edge of the full cone did not lift their object at all."""
 
 #: The six test directions of gravity (object frame), as DexGraspNet's simulation test.
 DIRECTIONS = tuple(tuple(float(v) for v in row) for row in np.vstack([np.eye(3), -np.eye(3)]))
@@ -77,13 +86,28 @@ class HoldingAllocation:
         return all(self.feasible)
 
 
+def holding_friction(mu: float, normal_error: float = NORMAL_ERROR) -> float:
+    r"""The friction coefficient the holding programs count on: :math:`\tan(\arctan\mu - \delta)`.
+
+    The friction cone of half-angle :math:`\arctan\mu` narrowed by the normal's error
+    :math:`\delta` [rad] (:data:`NORMAL_ERROR`): a force inside the narrowed cone about the
+    planned normal stays inside the full cone about any normal within :math:`\delta` of it.
+    0 (frictionless) when the error takes the whole cone.
+    """
+    return math.tan(max(math.atan(mu) - normal_error, 0.0))
+
+
 class Statics:
-    """The linear maps shared by the LP and the QP for one grasp (build once, pass to both)."""
+    """The linear maps shared by the LP and the QP for one grasp (build once, pass to both).
+
+    ``mu`` is the Coulomb coefficient; the maps count on :func:`holding_friction` of it.
+    """
 
     def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale):
         self.scale = scale
+        self.mu = holding_friction(float(mu))
         W = contact_wrenches(
-            contacts.positions, contacts.normals, mu, torque_scale=scale, soft=True
+            contacts.positions, contacts.normals, self.mu, torque_scale=scale, soft=True
         )
         per_contact = len(W) // max(len(contacts.links), 1)
         self.W = W.T  # (6, k)
