@@ -74,3 +74,18 @@ def test_weight_on_the_rim_of_the_full_cone_is_not_counted(hand):
     assert inside[0] == pytest.approx(50.0)  # the LP's bound: friction holds any weight
     statics = Statics(hand, q, pose, _wedge(math.radians(15.0)), mu, scale)
     assert statics.mu == pytest.approx(holding_friction(mu))
+
+
+def test_the_collided_normal_error_is_zero_on_a_convex_mesh_and_bounded_on_a_concave_one():
+    import math
+
+    from cyjplan.grasp.object_parts import collided_normal_error
+    from cyjplan.objects import load
+
+    box = load("small_box")  # convex: its own part
+    assert collided_normal_error(box) == 0.0
+    mug = load("mug")  # slab hulls bridge the handle's loop and the inside
+    error = collided_normal_error(mug)
+    assert 0.0 < error <= math.radians(10.0)
+    assert collided_normal_error(mug, cap=math.radians(1.0)) == math.radians(1.0)
+    assert collided_normal_error(mug, cap=math.pi) >= error  # the uncapped angle, kept

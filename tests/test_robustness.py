@@ -9,7 +9,8 @@ import pytest
 
 from cyjplan.exceptions import InvalidInput
 from cyjplan.grasp import Contact, plan_grasp
-from cyjplan.grasp.holding import ContactSet, max_object_mass
+from cyjplan.grasp.holding import ContactSet, Statics, max_object_mass
+from cyjplan.grasp.object_parts import collided_normal_error
 from cyjplan.grasp.robustness import (
     FRICTIONS,
     MASS_FACTOR,
@@ -113,10 +114,15 @@ def test_holding_under_perturbations_matches_the_lp(hand, ball_grasp):
     pose = pin.SE3(grasp.wrist).inverse()
     margins = holding_margins(hand, ball, grasp)
     assert margins.shape == (13, len(FRICTIONS))
+    # the identity row is the LP on the contacts projected onto the surface (they move < 1 mm)
+    projected = perturbed_contacts(ball, contacts, pin.SE3.Identity())
+    assert np.linalg.norm(projected.positions - contacts.positions, axis=1).max() < 1e-3
     for j, mu in enumerate(FRICTIONS):
-        nominal = max_object_mass(hand, grasp.q, pose, contacts, mu, ball.characteristic_length)
-        # the identity row projects the contacts (within 1 mm of it) onto the surface
-        assert margins[0, j] == pytest.approx(nominal / (MASS_FACTOR * ball.mass), rel=1e-2)
+        statics = Statics(hand, grasp.q, pose, projected, mu, ball.characteristic_length,
+                          collided_normal_error(ball))
+        held = max_object_mass(hand, grasp.q, pose, projected, mu, ball.characteristic_length,
+                               statics=statics)
+        assert margins[0, j] == pytest.approx(held / (MASS_FACTOR * ball.mass), rel=1e-9)
     # more friction only widens the cones
     assert np.all(np.diff(margins, axis=1) >= -1e-6)
     assert result.worst_margin == pytest.approx(margins.min())

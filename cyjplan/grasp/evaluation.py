@@ -34,6 +34,7 @@ from .holding import (
     holding_allocation,
     weakest_direction,
 )
+from .object_parts import collided_normal_error
 from .quality import GraspQuality, grasp_quality, gravity_wrench, resists_wrench
 from .support import Support
 from .verify import penetrations
@@ -234,7 +235,7 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     if over(found):
         return None
     contact_set = ContactSet(positions, normals, tuple(c.link for c in contacts))
-    statics = Statics(hand, q, pose, contact_set, mu, scale)
+    statics = Statics(hand, q, pose, contact_set, mu, scale, collided_normal_error(obj))
     masses = direction_masses(hand, q, pose, contact_set, mu, scale, directions, statics)
     # the LP's bounds are looser than the QP's: below the mass (with a margin for the LP's
     # tolerance) no tensions exist; at or above it, or unsolved (NaN), the QP decides

@@ -100,12 +100,15 @@ def holding_friction(mu: float, normal_error: float = NORMAL_ERROR) -> float:
 class Statics:
     """The linear maps shared by the LP and the QP for one grasp (build once, pass to both).
 
-    ``mu`` is the Coulomb coefficient; the maps count on :func:`holding_friction` of it.
+    ``mu`` is the Coulomb coefficient; the maps count on :func:`holding_friction` of it,
+    narrowed by ``normal_error`` [rad] (the object's, :func:`~cyjplan.grasp.object_parts.
+    collided_normal_error`, where the caller knows the object; else :data:`NORMAL_ERROR`).
     """
 
-    def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale):
+    def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale,
+                 normal_error: float = NORMAL_ERROR):
         self.scale = scale
-        self.mu = holding_friction(float(mu))
+        self.mu = holding_friction(float(mu), normal_error)
         W = contact_wrenches(
             contacts.positions, contacts.normals, self.mu, torque_scale=scale, soft=True
         )

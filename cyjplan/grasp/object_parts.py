@@ -10,6 +10,8 @@ open, and are exact for convex slabs. The final check of a grasp does not use th
 
 from __future__ import annotations
 
+import math
+
 import coal
 import numpy as np
 import pinocchio as pin
@@ -113,3 +115,51 @@ def convex_parts(
     parts = tuple(ObjectPart(_convex(p), pin.SE3.Identity()) for p in points)
     _CACHE[(id(obj), axis, method)] = (obj, parts)
     return parts
+
+
+NORMAL_SAMPLES = 1500  # surface faces sampled (by area) to compare the normals
+NORMAL_QUANTILE = 0.9
+
+_ERRORS: dict[int, tuple[GraspObject, float]] = {}
+
+
+def collided_normal_error(obj: GraspObject, cap: float = math.radians(10.0)) -> float:
+    """How far [rad] the convex parts' normals stray from the mesh's, at most ``cap``.
+
+    The parts (:func:`convex_parts`) are what the synthesis's distances and the simulator
+    collide; the mesh is the object itself. At surface points drawn by area (a fixed draw),
+    each mesh face normal is compared with the normal of the nearest part's supporting hull
+    face there (the face plane the point is farthest out of, or least inside);
+    the result is the :data:`NORMAL_QUANTILE` of those angles (0 for a convex mesh, its own
+    hull). A contact force inside the friction cone narrowed by it about the mesh normal is
+    inside the cones of both surfaces at most such points (:func:`~cyjplan.grasp.holding.
+    holding_friction`). Computed once per object.
+    """
+    cached = _ERRORS.get(id(obj))
+    if cached is not None and cached[0] is obj:
+        return min(cached[1], cap)
+    points = part_points(obj)
+    mesh = obj.mesh
+    if len(points) == 1 and not obj.hulls:
+        error = 0.0  # a convex mesh is its own part
+    else:
+        rng = np.random.default_rng(0)
+        area = mesh.area_faces / mesh.area_faces.sum()
+        faces = rng.choice(len(area), size=min(NORMAL_SAMPLES, len(area)), replace=False, p=area)
+        centres, normals = mesh.triangles_center[faces], mesh.face_normals[faces]
+        best = np.full(len(faces), np.inf)
+        part_normals = np.zeros_like(normals)
+        for vertices in points:
+            hull = trimesh.convex.convex_hull(vertices)
+            planes = hull.face_normals
+            offsets = np.einsum("ij,ij->i", planes, hull.triangles[:, 0])
+            signed = centres @ planes.T - offsets  # per face plane, > 0 outside it
+            face = np.argmax(signed, axis=1)  # the supporting face: the hull's normal there
+            distance = np.abs(signed[np.arange(len(face)), face])
+            closer = distance < best
+            best[closer] = distance[closer]
+            part_normals[closer] = planes[face[closer]]
+        cosine = np.clip(np.einsum("ij,ij->i", normals, part_normals), -1.0, 1.0)
+        error = float(np.quantile(np.arccos(cosine), NORMAL_QUANTILE))
+    _ERRORS[id(obj)] = (obj, error)
+    return min(error, cap)

@@ -37,7 +37,8 @@ from ..objects import GraspObject
 from ..taxonomy import Posture
 from ..taxonomy import posture as get_posture
 from .grasp import Grasp
-from .holding import DIRECTIONS, ContactSet, max_object_mass
+from .holding import DIRECTIONS, ContactSet, Statics, max_object_mass
+from .object_parts import collided_normal_error
 
 POSE_SHIFT = 3e-3
 """Object position error tested along each object axis [m]."""
@@ -189,9 +190,15 @@ def pinch_margin(grasp: Grasp, mu: float) -> float | None:
     return max(margins) if margins else None
 
 
-def _directions(posture: Posture, object_pose: pin.SE3) -> Sequence[Sequence[float]]:
+def _directions(posture: Posture, object_pose: pin.SE3,
+                error: pin.SE3) -> Sequence[Sequence[float]]:
+    """Gravity directions in the displaced object's frame (unit).
+
+    A pose error turns the object, not the world: the directions stay those of the planned
+    object frame.
+    """
     if posture.lift is None:
-        return DIRECTIONS
+        return tuple(tuple(error.rotation.T @ np.asarray(d)) for d in DIRECTIONS)
     return (tuple(-object_pose.rotation.T @ np.asarray(posture.lift)),)
 
 
@@ -214,12 +221,15 @@ def holding_margins(hand: Hand, obj: GraspObject, grasp: Grasp,
                           tuple(c.link for c in grasp.contacts))
     required = MASS_FACTOR * obj.mass
     margins = np.zeros((len(pose_perturbations()), len(FRICTIONS)))
+    normal_error = collided_normal_error(obj)
     for i, error in enumerate(pose_perturbations()):
         moved = perturbed_contacts(obj, contacts, error)
         pose = object_pose * error  # the object moved by `error` in its own frame
         for j, mu in enumerate(FRICTIONS):
+            statics = Statics(hand, grasp.q, pose, moved, mu, obj.characteristic_length,
+                              normal_error)
             held = max_object_mass(hand, grasp.q, pose, moved, mu, obj.characteristic_length,
-                                   _directions(posture, pose))
+                                   _directions(posture, pose, error), statics)
             margins[i, j] = max(held, 0.0) / required if required > 0 else MARGIN_CAP
     return margins
 
