@@ -145,7 +145,7 @@ def collided_normal_error(obj: GraspObject, cap: float = math.radians(10.0)) -> 
     else:
         rng = np.random.default_rng(0)
         area = mesh.area_faces / mesh.area_faces.sum()
-        faces = rng.choice(len(area), size=min(NORMAL_SAMPLES, len(area)), replace=False, p=area)
+        faces = rng.choice(len(area), size=NORMAL_SAMPLES, p=area)  # by area, with repeats
         centres, normals = mesh.triangles_center[faces], mesh.face_normals[faces]
         best = np.full(len(faces), np.inf)
         part_normals = np.zeros_like(normals)
