@@ -130,7 +130,10 @@ def test_a_30_ms_pulse_train_is_stopped_before_it_overloads_the_tendon(mega):
         status = _run(controller, events)
         telemetry, off = _check_fault(mega, controller, status, motor, expected,
                                       Flag.MOTOR_ADVANCE, len(events))
-        # at its limit, a new schedule's forward drive faults at once, without moving
+        # at its limit, a new schedule's forward drive faults at once, without moving (a new
+        # handshake first, as the sender makes for every schedule: the checks above take host
+        # time, and 200 ms without a frame disconnect the device)
+        controller.hello(telemetry_period=0.05)
         again = _run(controller, [Event(0, motor, Action.FWD), Event(300, motor, Action.OFF)])
     assert again.outcome is Outcome.FAULT and again.flags & Flag.MOTOR_ADVANCE
     assert again.schedule_time == 0
@@ -221,7 +224,8 @@ def test_an_sma_held_above_its_safe_temperature_exhausts_its_budget(mega):
         _, off = _check_fault(mega, controller, status, channel, fault_ms, Flag.SMA_BUDGET,
                               len(events))
         assert not status.flags & Flag.SMA_LOCKOUT
-        # the forced cool-down: a new schedule's ON is not carried out
+        # the forced cool-down outlasts a new handshake: a new schedule's ON is not carried out
+        controller.hello(telemetry_period=0.05)
         again = _run(controller, [Event(0, channel, Action.ON, 255),
                                   Event(500, channel, Action.OFF)])
     assert again.outcome is Outcome.COMPLETED and again.flags & Flag.REFUSED_EVENT
