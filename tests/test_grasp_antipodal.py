@@ -16,9 +16,8 @@ from cyjplan.grasp.opposition import (
     opposed,
     opposition_error,
     pad_link,
-    pinch_angles,
 )
-from cyjplan.grasp.robustness import pinch_margin
+from cyjplan.grasp.robustness import pinch_angles, pinch_margin
 from cyjplan.objects import load
 from cyjplan.taxonomy import posture
 

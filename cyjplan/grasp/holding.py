@@ -3,7 +3,7 @@ r"""Can the tendons hold the object? Contact forces and tendon tensions against 
 For a gravity direction :math:`d` and mass :math:`m`, the unknowns are the coefficients
 :math:`\lambda \ge 0` of the contacts' primitive wrenches (:mod:`cyjplan.grasp.quality`:
 unit normal force each, inside the friction cones narrowed by the error a contact normal
-may have, :data:`NORMAL_ERROR`, soft-finger torsion included) and the 32
+may have, at most :data:`NORMAL_ERROR`, soft-finger torsion included) and the 32
 tendon tensions :math:`t` within their actuators' limits:
 
 .. math::
@@ -39,8 +39,10 @@ LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its s
 
 NORMAL_ERROR = math.radians(10.0)
 """How far [rad] the normal at which the executed hand meets the object may be from the
-planned one. The holding programs count on friction only within a cone narrowed by this
-angle (:func:`holding_friction`): in MuJoCo at the end of the closing, the contacts of real
+planned one, at most. The holding programs count on friction only within a cone narrowed by
+an object's own error (:func:`~cyjplan.grasp.object_parts.collided_normal_error`, capped at
+this; this angle itself where the object is not known; :func:`holding_friction`): in MuJoCo
+at the end of the closing, the contacts of real
 meshes sat 1-15 deg (median per grasp) from their planned normals (rounded edges, the
 digits a few degrees short of their plan), and grasps whose weight hung on friction at the
 edge of the full cone did not lift their object at all."""

@@ -10,8 +10,6 @@ open, and are exact for convex slabs. The final check of a grasp does not use th
 
 from __future__ import annotations
 
-import math
-
 import coal
 import numpy as np
 import pinocchio as pin
@@ -21,6 +19,7 @@ from ..exceptions import InvalidInput
 from ..objects import GraspObject
 from ..objects.decomposition import coacd_hulls
 from .contact_geometry import ObjectPart
+from .holding import NORMAL_ERROR
 from .placement import HANDLES
 
 CONVEX_TOLERANCE = 1.005  # hull volume / mesh volume under which a mesh counts as convex
@@ -123,7 +122,7 @@ NORMAL_QUANTILE = 0.9
 _ERRORS: dict[int, tuple[GraspObject, float]] = {}
 
 
-def collided_normal_error(obj: GraspObject, cap: float = math.radians(10.0)) -> float:
+def collided_normal_error(obj: GraspObject, cap: float = NORMAL_ERROR) -> float:
     """How far [rad] the convex parts' normals stray from the mesh's, at most ``cap``.
 
     The parts (:func:`convex_parts`) are what the synthesis's distances and the simulator

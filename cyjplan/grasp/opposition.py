@@ -4,9 +4,10 @@ A squeeze holds only where each pad can push along the line to the pad it oppose
 two-pad pinch whose pads sit off the line joining them presses the object sideways out of
 the pinch, and a precision grasp whose thumb lands beside a finger instead of across the
 object from the fingers holds it only by friction. This module has the geometry that says
-how far a grasp is from that (:func:`pinch_angles`, :func:`opposition_error`) and the
-synthesis rows that drive the hand towards it (:func:`antipodal_rows`,
-:func:`opposition_rows`, :func:`across_rows`), all in the palm frame.
+how far a grasp is from that (:func:`opposition_error`; a pinch's angles are
+:func:`~cyjplan.grasp.robustness.pinch_angles`) and the synthesis rows that drive the hand
+towards it (:func:`antipodal_rows`, :func:`opposition_rows`, :func:`across_rows`), all in the
+palm frame.
 
 Rows are least-squares rows in the synthesis step ``x = (dq, xi)`` (``xi`` the object twist,
 which none of them involves) with their targets: ``rows @ x ~ target``, each target the
@@ -86,43 +87,13 @@ def _rows(blocks: list[np.ndarray], errors: list[np.ndarray], gain: float):
             [float(v) for error in errors for v in -gain * error])
 
 
-def pinch_angles(positions: np.ndarray, normals: np.ndarray) -> tuple[float, float]:
-    r"""Each of two pads' angle [rad] between its push and the pinch line.
-
-    .. math::
-
-        u = \frac{p_2 - p_1}{\lVert p_2 - p_1 \rVert}, \quad
-        \alpha_1 = \angle(n_1, u), \quad \alpha_2 = \angle(n_2, -u)
-
-    with ``n`` the direction each pad pushes in (a pad's outward normal, or the object's
-    inward normal at the contact). Both are 0 for an antipodal pinch; the pinch holds
-    without slipping only while both are under the friction cone's half-angle.
-
-    Args:
-        positions: (2, 3) the pads' points [m].
-        normals: (2, 3) their push directions (any length > 0).
-    """
-    positions = np.asarray(positions, dtype=float)
-    normals = np.asarray(normals, dtype=float)
-    if positions.shape != (2, 3) or normals.shape != (2, 3):
-        raise InvalidInput(f"a pinch has 2 points and 2 normals, got {positions.shape} and "
-                           f"{normals.shape}")
-    line = positions[1] - positions[0]
-    length = float(np.linalg.norm(line))
-    if length < 1e-9:
-        raise InvalidInput("the two pinch points coincide: no pinch line")
-    line /= length
-    unit = normals / np.linalg.norm(normals, axis=1, keepdims=True)
-    return (math.acos(float(np.clip(unit[0] @ line, -1.0, 1.0))),
-            math.acos(float(np.clip(-unit[1] @ line, -1.0, 1.0))))
-
-
 def antipodal_rows(points: np.ndarray, normals: np.ndarray, linear: np.ndarray, gain: float):
     r"""Two pads: the object's normals under them along the pinch line, opposed.
 
     With ``u`` the unit vector from pad 1's point to pad 2's and ``n_i`` the object's outward
     normal under pad ``i``, the errors are :math:`e_1 = n_1 + u` and :math:`e_2 = n_2 - u`
-    (each pad pushes along :math:`-n_i`; :func:`pinch_angles`). Their rates:
+    (each pad pushes along :math:`-n_i`; :func:`~cyjplan.grasp.robustness.pinch_angles`).
+    Their rates:
 
     .. math::
 

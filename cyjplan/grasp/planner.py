@@ -158,10 +158,11 @@ def plan_grasps(
         GraspNotFound: No start passes every check (with the reason and the best attempt).
         PlanningTimeout: ``timeout`` passed.
     """
-    run = _run(hand, obj, posture, seed, n, settings, handle, timeout, False)
-    if not run[2].verified:
-        _best(run, True)
-    return GraspSet.from_grasps(run[2].verified, hand.q_names, run[1])
+    template, target, outcome = _run(hand, obj, posture, seed, n, settings, handle, timeout,
+                                     False)
+    if not outcome.verified:
+        _best((template, target, outcome), True)
+    return GraspSet.from_grasps(outcome.verified, hand.q_names, target)
 
 
 def verified_grasps(hand: Hand, obj: GraspObject | str, posture: Posture | str, n: int = 64,

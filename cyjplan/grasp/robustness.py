@@ -129,6 +129,37 @@ def perturbed_contacts(obj: GraspObject, contacts: ContactSet, error: pin.SE3) -
                       np.asarray(surface.normals, dtype=float), contacts.links)
 
 
+def pinch_angles(positions: np.ndarray, normals: np.ndarray) -> tuple[float, float]:
+    r"""Each of two pads' angle [rad] between its push and the pinch line.
+
+    .. math::
+
+        u = \frac{p_2 - p_1}{\lVert p_2 - p_1 \rVert}, \quad
+        \alpha_1 = \angle(n_1, u), \quad \alpha_2 = \angle(n_2, -u)
+
+    with ``n`` the direction each pad pushes in (a pad's outward normal, or the object's
+    inward normal at the contact). Both are 0 for an antipodal pinch; the pinch holds
+    without slipping only while both are under the friction cone's half-angle.
+
+    Args:
+        positions: (2, 3) the pads' points [m].
+        normals: (2, 3) their push directions (any length > 0).
+    """
+    positions = np.asarray(positions, dtype=float)
+    normals = np.asarray(normals, dtype=float)
+    if positions.shape != (2, 3) or normals.shape != (2, 3):
+        raise InvalidInput(f"a pinch has 2 points and 2 normals, got {positions.shape} and "
+                           f"{normals.shape}")
+    line = positions[1] - positions[0]
+    length = float(np.linalg.norm(line))
+    if length < 1e-9:
+        raise InvalidInput("the two pinch points coincide: no pinch line")
+    line /= length
+    unit = normals / np.linalg.norm(normals, axis=1, keepdims=True)
+    return (math.acos(float(np.clip(unit[0] @ line, -1.0, 1.0))),
+            math.acos(float(np.clip(-unit[1] @ line, -1.0, 1.0))))
+
+
 def antipodal_margin(positions: np.ndarray, normals: np.ndarray, mu: float) -> float:
     r"""Friction-cone half-angle minus the worst pad's angle off the pinch line [rad].
 
@@ -147,22 +178,9 @@ def antipodal_margin(positions: np.ndarray, normals: np.ndarray, mu: float) -> f
         The margin [rad]: ``atan(mu)`` for an ideal antipodal pinch, negative when a pad's
         force cannot act along the pinch line.
     """
-    positions = np.asarray(positions, dtype=float)
-    normals = np.asarray(normals, dtype=float)
-    if positions.shape != (2, 3) or normals.shape != (2, 3):
-        raise InvalidInput(f"a pinch has 2 contact points and 2 normals, got "
-                           f"{positions.shape} and {normals.shape}")
     if not mu > 0.0:
         raise InvalidInput(f"friction coefficient must be > 0, got {mu!r}")
-    line = positions[1] - positions[0]
-    length = float(np.linalg.norm(line))
-    if length < 1e-9:
-        raise InvalidInput("the two pinch contacts coincide: no pinch line")
-    line /= length
-    inward = -normals / np.linalg.norm(normals, axis=1, keepdims=True)
-    angles = [math.acos(float(np.clip(line @ inward[0], -1.0, 1.0))),
-              math.acos(float(np.clip(-line @ inward[1], -1.0, 1.0)))]
-    return math.atan(mu) - max(angles)
+    return math.atan(mu) - max(pinch_angles(positions, -np.asarray(normals, dtype=float)))
 
 
 def _digit(link: str) -> str:

@@ -191,6 +191,7 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     for synthesis in ctx.syntheses:
         synthesis.distances.reset()
     best: Grasp | None = None
+    best_score: tuple = ()
     bar: int | None = None
     verified: list[Grasp] = []
 
@@ -208,9 +209,10 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
             continue
         if not grasp_problems(grasp, posture):
             verified.append(grasp)
-        if best is None or score(grasp, posture, mu) > score(best, posture, mu):
-            best = grasp
-            bar = len(grasp_problems(best, posture))
+        grasp_score = score(grasp, posture, mu)
+        if best is None or grasp_score > best_score:
+            best, best_score = grasp, grasp_score
+            bar = -grasp_score[0]
         if (stop_early and bar == 0 and margin(best) >= HOLD_MARGIN
                 and opposed(best, posture, mu)):
             break
