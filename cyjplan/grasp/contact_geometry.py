@@ -122,8 +122,11 @@ class HandObjectDistances:
         self.model = model
         #: Placements (``oMg``) of the hand's shapes after :meth:`links`, hand model's order.
         self.geometry_data = _fresh_data(model)
+        # the pairs' results, read once: each entry stays bound to its pair's result
+        self._results = list(self.geometry_data.distanceResults)
         #: Geometry data of the hand's own collision pairs (:func:`self_distance_rows`).
         self.self_data = hand.collision_model.createData()
+        self.self_results = list(self.self_data.distanceResults)
         self._hull: tuple | None = None  # the screening model, built on first use
         self._disabled = [False] * self._n_shapes
         self._active: np.ndarray | None = None  # pairs measured by pair_distances
@@ -136,6 +139,7 @@ class HandObjectDistances:
         call's.
         """
         self.self_data = self.hand.collision_model.createData()
+        self.self_results = list(self.self_data.distanceResults)
 
     def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
         """Each hand shape against the object's hull (one convex shape), hand model's order."""
@@ -152,12 +156,12 @@ class HandObjectDistances:
                 coal.Convex.convexHull(vertices, False, None)))
             for first in range(self._n_shapes):
                 model.addCollisionPair(pin.CollisionPair(first, hull))
-            self._hull = (model, _fresh_data(model), hull)
-        model, data, hull = self._hull
+            data = _fresh_data(model)
+            self._hull = (model, data, hull, list(data.distanceResults))
+        model, data, hull, results = self._hull
         pin.updateGeometryPlacements(self.hand.model, self.hand.data, model, data, q)
         data.oMg[hull] = object_pose
         pin.computeDistances(model, data)
-        results = data.distanceResults
         return [Proximity(self._names[i], *witnesses(results[i]), self._joints[i])
                 for i in range(self._n_shapes)]
 
@@ -172,10 +176,15 @@ class HandObjectDistances:
         for k, part in zip(self._part_ids, self.parts, strict=True):
             data.oMg[k] = object_pose * part.placement
         pin.computeDistances(self.model, data)
-        results, count, out = data.distanceResults, len(self.parts), {}
+        results, count, out = self._results, len(self.parts), {}
+        if count == 1:
+            for row in rows:
+                out[row] = witnesses(results[row])
+            return out
         for row in rows:
-            values = [results[row * count + k].min_distance for k in range(count)]
-            out[row] = witnesses(results[row * count + int(np.argmin(values))])
+            pairs = results[row * count:(row + 1) * count]
+            values = [result.min_distance for result in pairs]
+            out[row] = witnesses(pairs[values.index(min(values))])  # the first nearest
         return out
 
     def query(self, q: np.ndarray, object_pose: pin.SE3,
@@ -303,11 +312,12 @@ def _fresh_data(model: pin.GeometryModel) -> pin.GeometryData:
 
 def witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
     """Distance [m], witness points (hand, object) and the unit normal object -> hand."""
-    normal = -np.array(result.normal)  # coal: from the hand shape to the part
+    normal = -result.normal  # coal: from the hand shape to the part (a new array)
     norm = math.sqrt(normal @ normal)
     normal = normal / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
-    return (float(result.min_distance), np.array(result.getNearestPoint1()),
-            np.array(result.getNearestPoint2()), normal)
+    # coal's nearest points come as fresh arrays
+    return (float(result.min_distance), result.getNearestPoint1(), result.getNearestPoint2(),
+            normal)
 
 
 def point_jacobian(hand: Hand, joint: int, point: np.ndarray) -> np.ndarray:
@@ -328,38 +338,56 @@ def object_point_jacobian(point: np.ndarray) -> np.ndarray:
     return np.hstack([np.eye(3), -pin.skew(point)])
 
 
-class _Jacobians:
-    """Joint Jacobians (LOCAL_WORLD_ALIGNED) read once each for one set of rows."""
+def skews(vectors: np.ndarray) -> np.ndarray:
+    """``pinocchio.skew`` of each row of ``vectors`` (k, 3): shape (k, 3, 3), the same values."""
+    x, y, z = vectors[:, 0], vectors[:, 1], vectors[:, 2]
+    out = np.zeros((len(vectors), 3, 3))
+    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -z, y, -x
+    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = z, -y, x
+    return out
 
-    def __init__(self, hand: Hand):
-        self.hand = hand
-        self._cache: dict[int, np.ndarray] = {}
 
-    def point(self, joint: int, point: np.ndarray) -> np.ndarray:
-        """:func:`point_jacobian`, the same arithmetic, the joint's Jacobian cached."""
-        J = self._cache.get(joint)
+def _point_jacobians(hand: Hand, joints, points: np.ndarray) -> np.ndarray:
+    """:func:`point_jacobian` of each point (k, 3, nv), stacked: the same arithmetic per point.
+
+    Each joint's Jacobian is read once. Needs ``pinocchio.computeJointJacobians`` for ``q``.
+    """
+    cache: dict[int, np.ndarray] = {}
+    stacked = []
+    for joint in joints:
+        J = cache.get(joint)
         if J is None:
-            J = pin.getJointJacobian(self.hand.model, self.hand.data, joint,
-                                     pin.LOCAL_WORLD_ALIGNED)
-            self._cache[joint] = J
-        return J[:3] - pin.skew(point - self.hand.data.oMi[joint].translation) @ J[3:]
+            J = cache[joint] = pin.getJointJacobian(hand.model, hand.data, joint,
+                                                    pin.LOCAL_WORLD_ALIGNED)
+        stacked.append(J)
+    J = np.array(stacked).reshape(-1, 6, hand.nv)
+    origins = np.array([hand.data.oMi[j].translation for j in joints]).reshape(-1, 3)
+    return J[:, :3] - np.matmul(skews(np.asarray(points).reshape(-1, 3) - origins), J[:, 3:])
+
+
+def point_rows(hand: Hand, joints, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Rows ``u . J_p`` (k, nv): each point's :func:`point_jacobian` along its unit vector."""
+    linear = _point_jacobians(hand, joints, points)
+    return np.matmul(np.asarray(normals).reshape(-1, 1, 3), linear)[:, 0]
 
 
 def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
 
     ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`); the hand
-    point moves with :func:`point_jacobian` (each joint's Jacobian read once). Needs
+    point moves with :func:`point_jacobian` (:func:`point_rows`). Needs
     ``pinocchio.computeJointJacobians`` for the current ``q``.
     """
     if not proximities:
         return np.zeros((0, hand.nv + 6))
-    jacobians = _Jacobians(hand)
-    return np.array([
-        np.concatenate([p.normal @ jacobians.point(p.joint, p.point_hand),
-                        -(p.normal @ object_point_jacobian(p.point_object))])
-        for p in proximities
-    ])
+    normals = np.array([p.normal for p in proximities])
+    hand_rows = point_rows(hand, [p.joint for p in proximities],
+                           np.array([p.point_hand for p in proximities]), normals)
+    # object_point_jacobian's [I, -skew(p)], stacked
+    objects = skews(np.array([p.point_object for p in proximities]))
+    eye = np.broadcast_to(np.eye(3), objects.shape)
+    object_rows = np.matmul(normals[:, None, :], np.concatenate([eye, -objects], axis=2))[:, 0]
+    return np.hstack([hand_rows, -object_rows])
 
 
 def bounding_radius(shape: coal.CollisionGeometry) -> float:
@@ -402,14 +430,20 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     centers = np.array([data.oMg[i].translation for i in range(len(radii))])
     # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
     gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
-    results, pairs = data.distanceResults, geometry.collisionPairs
-    near = [(pairs[k], results[k]) for k in map(int, np.flatnonzero(gaps <= within))
+    results = distances.self_results
+    near = [(k, results[k]) for k in map(int, np.flatnonzero(gaps <= within))
             if results[k].min_distance <= within]
-    jacobians, objects = _Jacobians(hand), geometry.geometryObjects
-    for pair, result in near:
-        p_a = np.array(result.getNearestPoint1())
-        p_b = np.array(result.getNearestPoint2())
-        u = -np.array(result.normal)  # from b towards a
-        row = u @ (jacobians.point(objects[pair.first].parentJoint, p_a)
-                   - jacobians.point(objects[pair.second].parentJoint, p_b))
+    if not near:
+        return
+    objects = geometry.geometryObjects
+    pairs = [geometry.collisionPairs[k] for k, _ in near]
+    joints = [objects[p.first].parentJoint for p in pairs] + [
+        objects[p.second].parentJoint for p in pairs]
+    points = [r.getNearestPoint1() for _, r in near] + [r.getNearestPoint2() for _, r in near]
+    normals = np.array([-r.normal for _, r in near])  # from b towards a
+    count = len(near)
+    # u @ (J_a - J_b): the two points' Jacobians along the pair's normal
+    J = _point_jacobians(hand, joints, np.array(points))
+    rows = np.matmul(normals[:, None, :], J[:count] - J[count:])[:, 0]
+    for row, (_, result) in zip(rows, near, strict=True):
         yield row, float(result.min_distance)
