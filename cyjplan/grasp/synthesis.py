@@ -44,6 +44,7 @@ from .contact_geometry import (
     point_jacobian,
     rate_rows,
     self_distance_rows,
+    skews,
 )
 from .lateral import LATERAL_WEIGHT, slide_rows, tilt_errors, tilted
 from .opposition import (
@@ -219,6 +220,7 @@ class GraspSynthesis:
                 self.upper[j] = min(self.upper[j], held[j])
         self._lateral = np.array([name in spread for name in hand.q_names])
         self._jacobians: dict[int, np.ndarray] = {}  # frame Jacobians of the current q
+        self._memo: dict[str, object] = {}  # this iteration's rows and errors (see _once)
         self._nv = nv
         points = np.vstack([np.asarray(part.shape.points()) for part in parts])
         extents = np.ptp(points, axis=0)
@@ -251,7 +253,7 @@ class GraspSynthesis:
             if deadline is not None:
                 deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
-            self._jacobians.clear()
+            self._fresh()
             pin.updateFramePlacements(hand.model, hand.data)
             # shapes beyond the influence distance are neither constrained nor the deepest:
             # their distance to the object's hull (a lower bound) decides the same
@@ -280,13 +282,25 @@ class GraspSynthesis:
             q = np.clip(q + dq, self.lower, self.upper)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
-        self._jacobians.clear()
+        self._fresh()
         pin.updateFramePlacements(hand.model, hand.data)
         links, pads = self.distances.query(q, pose)
         return SynthesisResult(
             q, pose, {p.name: p.distance for p in pads}, {p.name: p.distance for p in links},
             steps, converged,
         )
+
+    def _fresh(self) -> None:
+        """Forget the last iteration's Jacobians, rows and errors (a new ``q`` and pose)."""
+        self._jacobians.clear()
+        self._memo.clear()
+
+    def _once(self, name: str, make):
+        """``make()`` once per iteration: the rows and errors an iteration asks for twice
+        (objective and misalignment) depend only on its ``q``, pose and distances."""
+        if name not in self._memo:
+            self._memo[name] = make()
+        return self._memo[name]
 
     def _frame_jacobian(self, fid: int) -> np.ndarray:
         """A pad frame's Jacobian (6 x nv, LOCAL_WORLD_ALIGNED) at this iteration's ``q``."""
@@ -335,18 +349,21 @@ class GraspSynthesis:
         """Per pad: its distance to the object [m], then its normal against the object's."""
         s = self.settings
         rows, targets, weights = [], [], []
+        if not pads:
+            return [], [], []
         rates = rate_rows(self.hand, pads)
-        for pad, local_normal, rate in zip(pads, self._pad_normals, rates, strict=True):
+        frames = self._frames()
+        objects = np.array([pad.normal for pad in pads])
+        # d(n_pad + u)/dt = w_link x n_pad + w_object x u
+        blocks = np.concatenate([np.matmul(-skews(frames.normals), frames.angular),
+                                 np.zeros((len(pads), 3, 3)), -skews(objects)], axis=2)
+        errors = -s.contact_gain * (frames.normals + objects)
+        for pad, rate, block, error in zip(pads, rates, blocks, errors, strict=True):
             rows.append(rate)
             targets.append(-s.contact_gain * (pad.distance - s.target_distance))
             weights.append(1.0)
-            fid = self.hand.frame_id(pad.name)
-            normal = self.hand.data.oMf[fid].rotation @ local_normal
-            J_ang = self._frame_jacobian(fid)[3:]
-            # d(n_pad + u)/dt = w_link x n_pad + w_object x u
-            block = np.hstack([-pin.skew(normal) @ J_ang, np.zeros((3, 3)), -pin.skew(pad.normal)])
             rows.extend(block)
-            targets.extend(-s.contact_gain * (normal + pad.normal))
+            targets.extend(error)
             weights.extend([s.alignment_weight] * 3)
         return rows, targets, weights
 
@@ -366,7 +383,7 @@ class GraspSynthesis:
         """:func:`~cyjplan.grasp.lateral.tilted` for a wrap of an elongated object, else []."""
         if not (self.settings.lateral_weight > 0.0 and self._axis is not None):
             return []
-        return tilted(pose.rotation @ self._axis, shapes)
+        return self._once("tilts", lambda: tilted(pose.rotation @ self._axis, shapes))
 
     def _palm_rows(self, links: list[Proximity]):
         """Power grasps with a palm contact: the palm's distance to the object [m]."""
@@ -414,9 +431,11 @@ class GraspSynthesis:
         under = [link for link in below if link.distance <= s.influence]
         G_rows.extend(-rate_rows(self.hand, under))
         h_rows.extend(0.5 * (link.distance - TABLE_CLEARANCE) for link in under)
-        for row, slack in self._self_rows(q):
-            G_rows.append(-np.concatenate([row, np.zeros(6)]))
-            h_rows.append(slack)
+        own = list(self._self_rows(q))
+        if own:
+            rows = np.array([row for row, _ in own])
+            G_rows.extend(-np.hstack([rows, np.zeros((len(own), 6))]))
+            h_rows.extend(slack for _, slack in own)
         if not G_rows:
             return None
         return Constraint(np.array(G_rows).reshape(-1, self._nv + 6), np.array(h_rows))
@@ -436,11 +455,10 @@ class GraspSynthesis:
 
     def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
-        hand = self.hand
-        normals = [
-            hand.data.oMf[hand.frame_id(p.name)].rotation @ local
-            for p, local in zip(pads, self._pad_normals, strict=True)
-        ]
+        return self._once("misalignment", lambda: self._misalign(pose, pads, links))
+
+    def _misalign(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
+        normals = self._frames().normals if pads else []
         errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
         errors.extend(tilt_errors(self._tilts(pose, pads + links),
                                   self.settings.alignment_tolerance))
@@ -455,25 +473,31 @@ class GraspSynthesis:
 
     def _frames(self) -> PadFrames:
         """The pads' placements and Jacobians at this iteration's ``q``."""
-        return pad_frames(self.hand, self.pads, self._pad_normals, self._frame_jacobian)
+        return self._once("frames", lambda: pad_frames(self.hand, self.pads, self._pad_normals,
+                                                       self._frame_jacobian))
 
     def _opposition_rows(self):
         """Precision grasps: the thumb pad faces the mean of the other pads (opposition)."""
         if self.posture.kind != "precision":
             return [], []
-        return opposition_rows(self.pads, self._frames(), self.settings.contact_gain)
+        return self._once("opposition", lambda: opposition_rows(
+            self.pads, self._frames(), self.settings.contact_gain))
 
     def _across_rows(self):
         """Precision grasps: the thumb pad across from the other pads (:func:`across_rows`)."""
         if self.posture.kind != "precision":
             return [], []
-        return across_rows(self.pads, self._frames(), self.settings.contact_gain)
+        return self._once("across", lambda: across_rows(
+            self.pads, self._frames(), self.settings.contact_gain))
 
     def _antipodal_rows(self, links: list[Proximity]):
         """A two-pad pinch: the object's normals under the pads' links along their line.
 
         The links' witness points, not the pad points: the capsules touch there.
         """
+        return self._once("antipodal", lambda: self._antipodal(links))
+
+    def _antipodal(self, links: list[Proximity]):
         if (self.posture.kind != "precision" or self.posture.thumb != "opposed"
                 or self.settings.antipodal_weight <= 0.0 or len(self._pad_links) != 2):
             return [], []
