@@ -243,13 +243,16 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     if over(found + any(hopeless)):
         return None
     holding_mass = float(np.nan_to_num(min(masses))) if contacts else 0.0
+    allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
+                                    directions, statics=statics, hopeless=hopeless)
+    # the hull (the dearest check) can only add a problem: closure there is the LP's or none
+    if over(found + (not allocation.all_feasible)):
+        return None
     if contacts:
         quality = _quality(positions, normals, mu, scale, closure)
     else:
         quality = _quality(np.zeros((1, 3)), np.array([[0.0, 0, 1]]), mu, scale, False)
     resists = holds() if resists is None else resists
-    allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
-                                    directions, statics=statics, hopeless=hopeless)
     if not allocation.all_feasible and contacts:
         allocation = replace(allocation,
                              weakest=weakest_direction(hand, statics, directions, masses))
