@@ -16,7 +16,9 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from ..exceptions import UnknownName
 from ..hand import Hand
+from ..model.spec import Box, Capsule
 
 
 @dataclass(frozen=True)
@@ -388,6 +390,27 @@ def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
     eye = np.broadcast_to(np.eye(3), objects.shape)
     object_rows = np.matmul(normals[:, None, :], np.concatenate([eye, -objects], axis=2))[:, 0]
     return np.hstack([hand_rows, -object_rows])
+
+
+def pad_normal(hand: Hand, site: str) -> np.ndarray:
+    """Outward surface normal of a pad site in its link frame (from the link's shape)."""
+    for link in hand.spec.links:
+        for name, xyz in link.sites:
+            if name != site:
+                continue
+            point = np.array(xyz)
+            if isinstance(link.shape, Capsule):
+                start, end = np.array(link.shape.start), np.array(link.shape.end)
+                axis = end - start
+                s = np.clip((point - start) @ axis / (axis @ axis), 0.0, 1.0)
+                radial = point - (start + s * axis)
+                return radial / np.linalg.norm(radial)
+            if isinstance(link.shape, Box):
+                offset = (point - np.array(link.shape.center)) / np.array(link.shape.size)
+                normal = np.zeros(3)
+                normal[int(np.argmax(np.abs(offset)))] = np.sign(offset[np.argmax(np.abs(offset))])
+                return normal
+    raise UnknownName("pad site", site, hand.spec.site_names)
 
 
 def bounding_radius(shape: coal.CollisionGeometry) -> float:

@@ -31,16 +31,16 @@ import pinocchio as pin
 import qpsolvers
 
 from ..deadline import Deadline
-from ..exceptions import NoSolutionFound, UnknownName
+from ..exceptions import NoSolutionFound
 from ..hand import Hand
 from ..ik.terms import Bounds, Constraint, Objective
-from ..model.spec import Box, Capsule
 from ..taxonomy import Posture
 from ..tendons.reach import held_angles, reachable_bounds, sma_coordinates
 from .contact_geometry import (
     HandObjectDistances,
     ObjectPart,
     Proximity,
+    pad_normal,
     point_jacobian,
     rate_rows,
     self_distance_rows,
@@ -155,27 +155,6 @@ class SynthesisResult:
     link_distances: dict[str, float]
     iterations: int
     converged: bool
-
-
-def pad_normal(hand: Hand, site: str) -> np.ndarray:
-    """Outward surface normal of a pad site in its link frame (from the link's shape)."""
-    for link in hand.spec.links:
-        for name, xyz in link.sites:
-            if name != site:
-                continue
-            point = np.array(xyz)
-            if isinstance(link.shape, Capsule):
-                start, end = np.array(link.shape.start), np.array(link.shape.end)
-                axis = end - start
-                s = np.clip((point - start) @ axis / (axis @ axis), 0.0, 1.0)
-                radial = point - (start + s * axis)
-                return radial / np.linalg.norm(radial)
-            if isinstance(link.shape, Box):
-                offset = (point - np.array(link.shape.center)) / np.array(link.shape.size)
-                normal = np.zeros(3)
-                normal[int(np.argmax(np.abs(offset)))] = np.sign(offset[np.argmax(np.abs(offset))])
-                return normal
-    raise UnknownName("pad site", site, hand.spec.site_names)
 
 
 class GraspSynthesis:
@@ -296,8 +275,11 @@ class GraspSynthesis:
         self._memo.clear()
 
     def _once(self, name: str, make):
-        """``make()`` once per iteration: the rows and errors an iteration asks for twice
-        (objective and misalignment) depend only on its ``q``, pose and distances."""
+        """``make()``, once per iteration.
+
+        The rows and errors an iteration asks for twice (objective and misalignment) depend
+        only on its ``q``, pose and distances.
+        """
         if name not in self._memo:
             self._memo[name] = make()
         return self._memo[name]
@@ -458,7 +440,7 @@ class GraspSynthesis:
         return self._once("misalignment", lambda: self._misalign(pose, pads, links))
 
     def _misalign(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
-        normals = self._frames().normals if pads else []
+        normals = self._frames().normals if pads else np.zeros((0, 3))
         errors = [float(np.linalg.norm(n + p.normal)) for n, p in zip(normals, pads, strict=True)]
         errors.extend(tilt_errors(self._tilts(pose, pads + links),
                                   self.settings.alignment_tolerance))
