@@ -427,16 +427,21 @@ def bounding_radius(shape: coal.CollisionGeometry) -> float:
 _SELF_PAIRS: dict[int, tuple] = {}
 
 
-def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The pairs' geometry indices and each shape's bounding radius [m] (inf if unknown)."""
+def _self_pairs(geometry: pin.GeometryModel) -> tuple[np.ndarray, ...]:
+    """The hand's own pairs, cached per collision model.
+
+    Returns the pairs' shape indices (first, second), every shape's bounding radius [m] (inf
+    if unknown) and the pairs' parent joints (first, second).
+    """
     cached = _SELF_PAIRS.get(id(geometry))
     if cached is None or cached[0] is not geometry:
         radii = [bounding_radius(g.geometry) for g in geometry.geometryObjects]
         first = np.array([p.first for p in geometry.collisionPairs], dtype=int)
         second = np.array([p.second for p in geometry.collisionPairs], dtype=int)
-        cached = (geometry, first, second, np.array(radii))
+        joints = np.array([g.parentJoint for g in geometry.geometryObjects], dtype=int)
+        cached = (geometry, first, second, np.array(radii), joints[first], joints[second])
         _SELF_PAIRS[id(geometry)] = cached
-    return cached[1], cached[2], cached[3]
+    return cached[1:]
 
 
 def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: float):
@@ -449,19 +454,17 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     geometry = hand.collision_model
     data = distances.self_data
     pin.computeDistances(hand.model, hand.data, geometry, data, q)
-    first, second, radii = _self_pairs(geometry)
-    centers = np.array([data.oMg[i].translation for i in range(len(radii))])
+    first, second, radii, first_joints, second_joints = _self_pairs(geometry)
+    centers = np.array([placement.translation for placement in data.oMg])
     # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
     gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
     results = distances.self_results
-    near = [(k, results[k]) for k in map(int, np.flatnonzero(gaps <= within))
+    near = [(k, results[k]) for k in np.flatnonzero(gaps <= within).tolist()
             if results[k].min_distance <= within]
     if not near:
         return
-    objects = geometry.geometryObjects
-    pairs = [geometry.collisionPairs[k] for k, _ in near]
-    joints = [objects[p.first].parentJoint for p in pairs] + [
-        objects[p.second].parentJoint for p in pairs]
+    close = [k for k, _ in near]
+    joints = first_joints[close].tolist() + second_joints[close].tolist()
     points = [r.getNearestPoint1() for _, r in near] + [r.getNearestPoint2() for _, r in near]
     normals = np.array([-r.normal for _, r in near])  # from b towards a
     count = len(near)
