@@ -143,8 +143,11 @@ class HandObjectDistances:
         self.self_data = self.hand.collision_model.createData()
         self.self_results = list(self.self_data.distanceResults)
 
-    def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list[Proximity]:
-        """Each hand shape against the object's hull (one convex shape), hand model's order."""
+    def _screen(self, q: np.ndarray, object_pose: pin.SE3) -> list:
+        """Each hand shape against the object's hull (one convex shape), hand model's order.
+
+        Coal's results, one per shape (:func:`witnesses` reads one).
+        """
         if self._hull is None:
             model = self.model.copy()
             model.removeAllCollisionPairs()
@@ -164,8 +167,7 @@ class HandObjectDistances:
         pin.updateGeometryPlacements(self.hand.model, self.hand.data, model, data, q)
         data.oMg[hull] = object_pose
         pin.computeDistances(model, data)
-        return [Proximity(self._names[i], *witnesses(results[i]), self._joints[i])
-                for i in range(self._n_shapes)]
+        return results
 
     def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
         """Each listed row's (shape or pad) nearest pair over the parts (placements set).
@@ -205,14 +207,14 @@ class HandObjectDistances:
         shapes = range(self._n_shapes)
         limit = math.inf if within is None else within
         screened = self._screen(q, object_pose) if limit < math.inf and len(self.parts) > 1 else []
-        exact = [i for i in shapes if not screened or screened[i].distance <= limit
+        exact = [i for i in shapes if not screened or screened[i].min_distance <= limit
                  or self._names[i] == "palm"]
         wanted = set(exact)
         self._enable(wanted)
         pin.updateGeometryPlacements(hand.model, hand.data, self.model, self.geometry_data, q)
         pads = range(self._n_shapes, self._n_shapes + len(self.pads))
         measured = self._measure(object_pose, [*exact, *pads])
-        links = [self._proximity(i, measured[i]) if i in wanted else screened[i]
+        links = [self._proximity(i, measured[i] if i in wanted else witnesses(screened[i]))
                  for i in shapes]
         out = []
         for j, (name, joint) in enumerate(zip(self.pads, self._pad_joints, strict=True)):
