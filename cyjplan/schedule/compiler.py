@@ -43,7 +43,8 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
-   ``Schedule.duration`` (as the firmware does after the last event).
+   ``Schedule.duration``, but a grasp's: its SMAs that hold a contraction stay on at their
+   steady holding duty (:mod:`~cyjplan.schedule.held`; the firmware keeps them on).
 
 The makespan is reported against a lower bound that no schedule of this trajectory can beat:
 the phases' fixed durations plus the largest, over channels, of a motor's total travel over
@@ -70,6 +71,7 @@ from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
 from .format import HAND, Event, Schedule, ScheduleChannel
 from .friction import feed_forward_weights
+from .held import final_holds, is_grasp
 from .makespan import lower_bounds, makespan
 from .motor_control import track
 from .path import MAX_JOINT_STEP, PathPoints, path_points
@@ -152,13 +154,14 @@ def _sma_events(act: Actuation, plans: dict[int, DutyPlan | None]) -> tuple[_Eve
 
 
 def _events(act: Actuation, motor: tuple[_Events, int], sma: tuple[_Events, int],
-            end: int) -> tuple[tuple[Event, ...], int]:
-    """All events in time order, ending with every channel off at the end [ms]."""
+            end: int, held: dict[int, float]) -> tuple[tuple[Event, ...], int]:
+    """All events in time order, ending with every channel off at the end [ms] but ``held``."""
     end = max(end, motor[1], sma[1])
     # a command at the end itself is overridden by the final stop/off (one event per time)
     events = [event for event in motor[0] + sma[0] if event[0] < end]
     for c in range(len(act.names)):
-        events.append((end, c, "stop" if act.kinds[c] == "motor" else "off", None))
+        events.append((end, c, "stop" if act.kinds[c] == "motor" else "on" if c in held
+                       else "off", held.get(c)))
     events.sort(key=lambda item: (item[0], item[1]))
     return tuple(Event(t / 1000.0, act.names[c], action, duty)
                  for t, c, action, duty in events), end
@@ -237,7 +240,8 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     timer = Timer(act, clocks, blocks, targets)
     timelines = _time_clocks(hand, path, clocks, blocks, timer, timing, check_collisions)
     records, end = _events(act, _motor_events(act, clocks, targets, timelines, tolerance),
-                           _sma_events(act, timer.sma_plans), blocks[-1].end)
+                           _sma_events(act, timer.sma_plans), blocks[-1].end,
+                           final_holds(act.sma, timer.sma_plans) if is_grasp(tr.phases) else {})
     channels = tuple(ScheduleChannel(name, kind, PIN_MAP[name])
                      for name, kind in zip(act.names, act.kinds, strict=True))
     initial = InitialState({act.names[c]: float(targets.X[0, k])

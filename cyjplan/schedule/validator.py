@@ -28,7 +28,8 @@ Physics, on the path reconstructed from the schedule alone (:mod:`~cyjplan.sched
 - ``sma_on_time``: a relay kept on, at a duty whose steady state is above the wire's safe
   temperature, for longer than that duty takes to bring a cold wire to it
   (``heating_time(max_safe_temperature, duty)``: 2.31 s at full power). A rule the firmware can
-  check without a thermal model.
+  check without a thermal model. A relay still on at the schedule's end is held on
+  (:mod:`~cyjplan.schedule.held`): its last duty must be steady-state safe.
 - ``sma_temperature``: the thermal model's wire temperature above the safe limit (130 degC),
   from any sequence of duties (e.g. bursts too close together).
 - ``antagonists``: two channels that pull against each other on a joint (a flexor and its
@@ -200,7 +201,8 @@ def _on_time_violations(act: Actuation, name: str, changes: np.ndarray, values: 
     sma = act.sma
     safe = sma.max_safe_temperature
     out: list[Violation] = []
-    bounds = np.append(changes, max(duration, changes[-1]))
+    # a relay still on at the end stays on (the firmware keeps it: schedule.held): forever
+    bounds = np.append(changes, math.inf if values[-1] > 0 else max(duration, changes[-1]))
     for i in range(len(changes)):
         level = float(values[i])
         if steady_state_temperature(sma, level) <= safe:
@@ -219,7 +221,9 @@ def _on_time_violations(act: Actuation, name: str, changes: np.ndarray, values: 
             out.append(Violation("sma_on_time", name, float(changes[i]),
                                  f"on for {length:.2f} s at duty >= {lowest:.2f}, longer "
                                  f"than the {limit:.2f} s that heats a cold wire to "
-                                 f"{safe:.0f} degC"))
+                                 f"{safe:.0f} degC" + (" (held on after the end: its steady "
+                                 f"state is {steady_state_temperature(sma, lowest):.0f} degC)"
+                                 if math.isinf(length) else "")))
     return out
 
 
