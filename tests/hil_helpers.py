@@ -15,6 +15,8 @@ from pathlib import Path
 import pytest
 
 from cyjplan.hardware.events import Action
+from cyjplan.hardware.held import held_channels
+from cyjplan.hardware.messages import MessageType
 from cyjplan.hardware.pinmap import N_MOTORS
 from cyjplan.hardware.simulator import (
     FREQUENCY,
@@ -140,12 +142,12 @@ def check_against_schedule(log: PinLog, prepared, tolerance_ms: float = 2.0) -> 
     events = prepared.stream.events
     times = [1000.0 * float(e["t"]) for e in prepared.document["events"]]
     expected = expected_pin_changes(events, prepared.pins, round(prepared.pwm_period * 1000),
-                                    times)
+                                    times, release_time(log, start, prepared))
     allowed = channel_pin_set(prepared.pins) | {LED_PIN}
     changes = [c for c in log.changes if c.cycle >= start]
     stray = {c.pin for c in log.changes if c.pin not in allowed}
     assert not stray, f"pins outside the pin map changed: {sorted(stray)}"
-    worst = {"event": 0.0, "pwm": 0.0, "end": 0.0}
+    worst = {"event": 0.0, "pwm": 0.0, "end": 0.0, "release": 0.0}
     for pin in sorted(channel_pin_set(prepared.pins)):
         got = [c for c in changes if c.pin == pin]
         want = [e for e in expected if e.pin == pin]
@@ -158,7 +160,19 @@ def check_against_schedule(log: PinLog, prepared, tolerance_ms: float = 2.0) -> 
             assert abs(error) <= tolerance_ms, (pin, e, error)
             worst[e.source] = max(worst[e.source], abs(error))
     _check_direction_pins(log, prepared)
-    return TimingReport(len(changes), worst["event"], max(worst["pwm"], worst["end"]), start)
+    return TimingReport(len(changes), worst["event"],
+                        max(worst["pwm"], worst["end"], worst["release"]), start)
+
+
+def release_time(log: PinLog, start: int, prepared) -> float | None:
+    """When the host's STOP released a held end, in [ms] of schedule time (None: not held)."""
+    if not held_channels(prepared.stream):
+        return None
+    end = start + prepared.stream.duration * 1000 * CYCLES_PER_MS
+    stops = [cycle for cycle, frame in log.rx_frames()
+             if frame.type == MessageType.STOP and cycle >= end]
+    assert stops, "the schedule ends held, but no STOP released it"
+    return (stops[0] - start) / CYCLES_PER_MS
 
 
 def _check_direction_pins(log: PinLog, prepared) -> None:

@@ -5,7 +5,8 @@ refuses an unsafe schedule before it opens the port (``cyjplan.schedule.validate
 :class:`~cyjplan.exceptions.UnsafeSchedule`), then follows docs/protocol.md, section 7.3:
 HELLO, LOAD_BEGIN, LOAD until the device buffer is full, START, the rest of the stream as
 space frees up, QUERY for progress, heartbeats throughout. Any failure or interruption sends
-STOP before the error propagates.
+STOP before the error propagates. A grasp's schedule ends holding (its SMAs stay on): the link
+stays up for ``hold`` seconds after the run, then STOP releases it (:mod:`.held`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from typing import Any
 from ..exceptions import DeviceRefused, InvalidInput, LinkError, RunFailed
 from .controller import Controller, run_deadline
 from .events import EventStream, encode_events, events_from_document
+from .held import check_hold, held_channels, hold_and_release
 from .link import BAUDRATE, Link, LinkStats, SerialPort
 from .messages import BriefStatus, DeviceState, Flag, HelloAck, LoadBegin, Outcome, Telemetry
 from .pinmap import N_MOTORS, ChannelPins, hand_pin_map, pin_map_hash
@@ -36,7 +38,8 @@ class Progress:
     """Where a send is.
 
     Attributes:
-        stage: ``"connect"``, ``"load"``, ``"run"`` or ``"done"``.
+        stage: ``"connect"``, ``"load"``, ``"run"``, ``"done"`` or ``"hold"`` (a completed
+            grasp held, :mod:`.held`).
         loaded: Stream bytes the device has accepted.
         total_bytes: Stream length, in [bytes].
         executed: Events the device has executed.
@@ -90,6 +93,8 @@ class SendResult:
         hello: The device's HELLO_ACK (None for a dry run).
         stats: Link counters (retransmissions, timeouts, ...).
         telemetry: The last STATUS received, if any.
+        held: The channels (link numbers) the schedule left on at its end, if it was held.
+        held_time: How long the device held them after the run, in [s] (then STOP).
     """
 
     outcome: Outcome
@@ -103,6 +108,8 @@ class SendResult:
     hello: HelloAck | None = None
     stats: LinkStats = field(default_factory=LinkStats)
     telemetry: Telemetry | None = None
+    held: tuple[int, ...] = ()
+    held_time: float = 0.0
 
 
 def validate(schedule: Any, hand: Any = None) -> None:
@@ -196,6 +203,7 @@ def send(
     position_tolerance: float = 0.5e-3,
     hello_timeout: float = 10.0,
     link_options: Mapping[str, Any] | None = None,
+    hold: float = 0.0,
 ) -> SendResult:
     """Validate a schedule and run it on the hand.
 
@@ -215,6 +223,10 @@ def send(
         position_tolerance: Allowed difference, in [m].
         hello_timeout: How long to retry the handshake, in [s].
         link_options: Passed to :class:`~cyjplan.hardware.link.Link`.
+        hold: How long the device holds a grasp after its run, in [s]: a schedule that
+            leaves SMA relays on keeps them on while the link stays up, then STOP releases
+            them (0: at once). Nothing is held past ``send``: the device's watchdog would
+            release a grasp 200 ms after its host went silent anyway.
 
     Returns:
         The :class:`SendResult` of a completed run.
@@ -227,8 +239,11 @@ def send(
         DeviceRefused: The device refused a request.
         RunFailed: The run ended STOPPED, WATCHDOG or UNDERRUN, it reported COMPLETED with
             fewer events executed than sent, or the device's safety limits intervened (a
-            motor at its travel limit, an SMA locked out).
+            motor at its travel limit, an SMA locked out), or the device stopped holding
+            during ``hold``.
+        InvalidInput: ``hold`` is not a finite number >= 0.
     """
+    hold = check_hold(hold)
     prepared = prepare(schedule, hand)
     stream = prepared.stream
     if dry_run:
@@ -238,7 +253,7 @@ def send(
                           on_telemetry=on_telemetry, telemetry_period=telemetry_period,
                           chunk_size=chunk_size, check_positions=check_positions,
                           position_tolerance=position_tolerance, hello_timeout=hello_timeout,
-                          link_options=link_options)
+                          link_options=link_options, hold=hold)
 
 
 def _send_prepared(
@@ -254,6 +269,7 @@ def _send_prepared(
     position_tolerance: float = 0.5e-3,
     hello_timeout: float = 10.0,
     link_options: Mapping[str, Any] | None = None,
+    hold: float = 0.0,
 ) -> SendResult:
     """:func:`send` after validation (the HIL tests use it for synthetic stress schedules)."""
     pin_hash = pin_map_hash(prepared.pins)
@@ -265,7 +281,7 @@ def _send_prepared(
     started = time.monotonic()
     try:
         return _run(controller, prepared, started, on_progress, on_telemetry, telemetry_period,
-                    chunk_size, check_positions, position_tolerance, hello_timeout)
+                    chunk_size, check_positions, position_tolerance, hello_timeout, hold)
     except BaseException:
         controller.stop_quietly()
         raise
@@ -277,7 +293,7 @@ def _run(controller: Controller, prepared: PreparedSchedule, started: float,
          on_progress: Callable[[Progress], None] | None,
          on_telemetry: Callable[[Telemetry], None] | None, telemetry_period: float,
          chunk_size: int, check_positions: bool, position_tolerance: float,
-         hello_timeout: float) -> SendResult:
+         hello_timeout: float, hold: float = 0.0) -> SendResult:
     stream = prepared.stream
     total = len(stream.data)
     seen_telemetry = [0.0]
@@ -336,7 +352,8 @@ def _run(controller: Controller, prepared: PreparedSchedule, started: float,
         executed=status.executed, duration=stream.duration,
         wall_time=time.monotonic() - started, flags=status.flags, hello=hello,
         stats=controller.link.stats, telemetry=controller.link.telemetry)
-    return _checked(result, status)
+    return hold_and_release(controller, _checked(result, status), held_channels(stream), hold,
+                            report)
 
 
 def _stuck(controller: Controller, status: BriefStatus, stream: EventStream) -> None:

@@ -11,6 +11,7 @@ Times here are **simulated**: ``cycle / 16e6`` s.
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import subprocess
@@ -197,7 +198,7 @@ class ExpectedChange(NamedTuple):
         tick: The firmware tick it happens in, in [ms] of schedule time.
         pin: Arduino pin.
         value: 0 or 1.
-        source: ``"event"``, ``"pwm"`` or ``"end"``.
+        source: ``"event"``, ``"pwm"``, ``"end"`` or ``"release"`` (a held end's STOP).
     """
 
     time: float
@@ -208,15 +209,17 @@ class ExpectedChange(NamedTuple):
 
 
 def expected_pin_changes(events: Sequence[Event], pins: Sequence[ChannelPins],
-                         pwm_period: int, times: Sequence[float] | None = None
-                         ) -> list[ExpectedChange]:
+                         pwm_period: int, times: Sequence[float] | None = None,
+                         release: float | None = None) -> list[ExpectedChange]:
     """The pin changes a stream must cause, per docs/protocol.md 6.2 (no limits, no lockout).
 
     Motors: each event sets its direction pins (the other pin low first). SMAs: an ``ON``
     from off starts a PWM period at its tick; each period is high for ``duty x period``
     whole ticks with the remainder carried to the next (dithering), a new duty takes effect
     with the next period, ``OFF`` ends it. Within a tick the PWM comes before the events,
-    and the tick of the last event ends with every output off.
+    and the tick of the last event ends with every motor stopped and every relay off but
+    those the last events leave on: a held grasp keeps their PWM (protocol 6.2) until
+    ``release``, when every output goes off.
 
     Args:
         events: The stream's events (times in [ms]).
@@ -224,13 +227,17 @@ def expected_pin_changes(events: Sequence[Event], pins: Sequence[ChannelPins],
         pwm_period: SMA PWM period, in [ms].
         times: The schedule's own event times in [ms] (unrounded), for the ``time`` field;
             default: the events' times.
+        release: When the host released a held end (its STOP), in [ms] of schedule time:
+            the held relays' PWM is predicted up to it. Default: nothing past the last
+            event (a held relay is then left as it is there).
 
     Returns:
         The changes in firmware order.
     """
     times = list(times) if times is not None else [float(e.time) for e in events]
     end = events[-1].time if events else 0
-    # (tick, order, pin, value, time, source): order 0 PWM edge, 1 event, 2 end of schedule
+    # (tick, order, pin, value, time, source): order 0 PWM edge, 1 event, 2 end of schedule,
+    # 3 the release of a held end
     steps: list[tuple[int, int, int, int, float, str]] = []
     per_sma: dict[int, list[tuple[Event, float]]] = {}
     for event, t in zip(events, times, strict=True):
@@ -246,11 +253,18 @@ def expected_pin_changes(events: Sequence[Event], pins: Sequence[ChannelPins],
             steps.append((event.time, 1, forward, 1, t, "event"))
         elif event.action == Action.REV:
             steps.append((event.time, 1, reverse, 1, t, "event"))
+    held = {number for number, channel_events in per_sma.items()
+            if channel_events[-1][0].action == Action.ON}
+    until = end if release is None else max(end, math.floor(release))
     for number, channel_events in per_sma.items():
-        steps += _sma_steps(channel_events, pins[number].pins[0], pwm_period, end)
-    for record in pins:
+        steps += _sma_steps(channel_events, pins[number].pins[0], pwm_period,
+                            until if number in held else end)
+    for number, record in enumerate(pins):
         for pin in record.pins:
-            steps.append((end, 2, pin, 0, float(end), "end"))
+            if number not in held:
+                steps.append((end, 2, pin, 0, float(end), "end"))
+            elif release is not None:
+                steps.append((until, 3, pin, 0, float(release), "release"))
     steps.sort(key=lambda step: (step[0], step[1]))
     state: dict[int, int] = {}
     out = []

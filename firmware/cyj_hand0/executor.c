@@ -7,6 +7,7 @@
  *   3. advances the SMA software PWM,
  *   4. executes the events that are due (in stream order),
  *   5. runs the host watchdog.
+ * A completed run leaves its SMA relays at their last PWM levels (a held grasp, finish()).
  * The tick re-enables interrupts at once (ISR_NOBLOCK) so that UART reception is never
  * delayed by it. The main loop changes shared state only with interrupts off, so it never
  * sees half a tick and the tick never sees half a command.
@@ -189,9 +190,19 @@ static void fetch_next(void)
     have_next = 1;
 }
 
+/* The run is over. A completed run keeps its SMA relays' last PWM levels (a grasp holds:
+ * the schedule's validator checked that every duty still on is steady-state safe, and the
+ * heat estimate and on-time budget keep running); the motors stop (their screws
+ * self-lock). Any other end switches every output off. The hold ends with every output off
+ * at the next LOAD_BEGIN, STOP or HELLO, a fault, or the host watchdog. */
 static void finish(uint8_t new_outcome)
 {
-    all_off();
+    if (new_outcome == OUTCOME_COMPLETED) {
+        for (uint8_t m = 0; m < CYJ_N_MOTORS; m++)
+            motor_pins(m, ACTION_OFF);
+    } else {
+        all_off();
+    }
     led_write(0);
     outcome = new_outcome;
     state = STATE_IDLE;
