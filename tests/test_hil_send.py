@@ -15,6 +15,7 @@ from hil_helpers import (
 
 from cyjplan.exceptions import LinkError, RunFailed
 from cyjplan.hardware import Outcome, send
+from cyjplan.hardware.held import held_channels
 from cyjplan.hardware.messages import MessageType
 from cyjplan.hardware.relay import FaultyRelay
 from cyjplan.hardware.sender import prepare
@@ -74,7 +75,9 @@ def test_compiled_grasp_runs_at_its_scheduled_times(mega, hand, plans):
     assert result.outcome is Outcome.COMPLETED
     prepared = prepare(schedule, check=False)
     assert result.executed == prepared.stream.n_events == len(schedule.events)
-    report = check_against_schedule(mega.log(), prepared)
+    # the grasp ends holding: its SMAs stay on until send() releases them (hold=0: at once)
+    assert result.held == held_channels(prepared.stream) != ()
+    report = check_against_schedule(mega.log(), prepared)  # the held PWM up to the STOP too
     print(f"\ngrasp 3-medium-wrap: {prepared.stream.n_events} events, max |error| "
           f"{report.max_event_error:.3f} ms (simulated)")
     assert report.max_event_error <= 2.0

@@ -128,8 +128,8 @@ def test_mujoco_plays_the_held_state_through_the_hold_and_the_gravity_test(hand,
 
     from cyjplan.actuators.sma import max_tension
     from cyjplan.motion import Trajectory
-    from cyjplan.schedule import compile_schedule
     from cyjplan.objects import load
+    from cyjplan.schedule import compile_schedule
     from cyjplan.sim import Player, build_scene, schedule_events
 
     _, motion = plans.motion("cylinder_medium", "cutkosky/3-medium-wrap")
