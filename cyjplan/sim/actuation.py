@@ -26,6 +26,10 @@ turns them, every control period :math:`T`, into the MuJoCo controls of
   :math:`L > \ell_0 + F_w / k` (continuous at the switch). A cold wire has :math:`F_w = 0`:
   slack, unless its tendon reaches the end stop.
 
+After the last event every channel keeps its last command, as the firmware does: the motors
+stopped, an SMA off or, at a grasp's held end (:mod:`cyjplan.schedule.held`), on at its held
+duty through the hold and the gravity test.
+
 All of this but the burn and the SMA stop (which read the simulated tendons) is open loop: the
 player integrates it once per tick, ahead of the clock, into a table
 (:class:`cyjplan.sim.open_loop.OpenLoop`) that a replayed tick reads again.

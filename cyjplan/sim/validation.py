@@ -12,7 +12,9 @@ The run (all on one simulated clock, the schedule's):
    clock: the compiler's re-timed trajectory), including its lift (``SimReport.pushed``: how
    far the object moved on its support before the lift; beyond
    :attr:`SimSettings.max_settle_shift` a failure says so last);
-3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`
+3. **hold**: the wrist stays at the end of the path for :attr:`SimSettings.hold_time`, the
+   actuators at the schedule's end (motors stopped; a grasp's held SMAs at their steady held
+   duty, :mod:`cyjplan.schedule.held`, as the firmware keeps them, through the test too)
    (MuJoCo's noslip pass, against the creep of soft contacts, runs in every phase unless
    :attr:`SimSettings.noslip_before_lift` is False);
 4. **test** (DexGraspNet's): from the held state, gravity is turned to each of the six
