@@ -63,8 +63,8 @@ def test_a_held_end_keeps_its_pwm_until_the_host_releases_it(mega, hand, record_
     off = all_off_cycle(log, channel_pin_set(PINS), stop)
     held_ms = (stop - end) / CYCLES_PER_MS
     record_property("held_ms", held_ms)
-    print(f"\nheld {held_ms:.0f} ms after the end, {len(rises)} PWM periods, released "
-          f"{(off - stop) / CYCLES_PER_MS * 1e3:.0f} us after STOP; max |error| "
+    print(f"\nheld {held_ms:.0f} ms after the end, {len(rises)} PWM periods, every output "
+          f"off by {(off - stop) / CYCLES_PER_MS * 1e3:.0f} us after STOP; max |error| "
           f"{report.max_pwm_error:.3f} ms")
     assert held_ms >= 1500
     assert len(rises) >= 2 * 5  # two relays, a 255 ms period: at least 5 periods each
