@@ -93,6 +93,14 @@ def test_an_unsafe_schedule_exits_1(tmp_path):
     assert "motor_stroke" in run.stderr
 
 
+def test_a_negative_hold_exits_1_before_anything_is_sent(tmp_path):
+    path = tmp_path / "missing.json"  # never read: the hold is checked first
+    run = cyjplan("send", str(path), "--hold", "-1")
+    assert run.returncode == 1
+    no_traceback(run)
+    assert "hold must be finite and >= 0 [s]" in run.stderr
+
+
 def test_no_grasp_found_exits_1():
     code = """
 from cyjplan.exceptions import GraspNotFound

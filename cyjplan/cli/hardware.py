@@ -28,18 +28,23 @@ def send_command(
     check_positions: bool = typer.Option(
         True, "--check-positions/--no-check-positions",
         help="Let the device refuse if its motor positions differ from the schedule's start."),
+    hold: float = typer.Option(
+        0.0, "--hold", help="Keep a grasp's held SMA wires on this long after the run \\[s], "
+        "then release them (0: release at once)."),
 ) -> None:
     """Validate SCHEDULE and run it on the hand, with progress and live telemetry."""
     from rich.console import Group
     from rich.live import Live
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from ..hardware.held import check_hold
     from ..hardware.link import BAUDRATE
     from ..hardware.messages import Telemetry
     from ..hardware.sender import Progress as SendProgress
     from ..hardware.sender import _send_prepared as run_prepared
     from ..hardware.sender import dry_run_summary, prepare
 
+    hold = check_hold(hold)
     hand = load_hand()
     prepared = prepare(schedule, hand)  # validates: UnsafeSchedule before anything is sent
     if dry_run:
@@ -62,11 +67,13 @@ def send_command(
         # ``prepare`` validated the schedule as it is sent: run that, not a second validation
         result = run_prepared(prepared, port, baudrate=baud or BAUDRATE,
                               on_progress=on_progress, on_telemetry=on_telemetry,
-                              check_positions=check_positions)
+                              check_positions=check_positions, hold=hold)
     console.print(
         f"{result.outcome.name}: {result.executed}/{result.n_events} events in "
         f"{result.wall_time:.1f} s ({result.stats.retransmits} retransmissions, device flags "
         f"{int(result.flags):#04x})"
+        + (f"; held {len(result.held)} SMA channel(s) for {result.held_time:.1f} s, then "
+           "released" if result.held else "")
     )
 
 
