@@ -10,8 +10,10 @@ Executors (``executor=``):
   process ends the run, and the records may differ from the others' in the last digits, see
   below).
 
-Each task runs in a fresh process (``max_tasks_per_child=1``, Ray's ``max_calls=1``; 2-4 s of
-start-up and imports each, ``docs/bench.md``) with one BLAS/OpenMP thread
+Each task runs in a fresh process (``max_tasks_per_child=1``, Ray's ``max_calls=1``; with the
+default ``"forkserver"`` start a fork of a process that imported everything and loaded the
+hand once, :mod:`~cyjplan.bench.warm`, instead of 2-4 s of start-up and imports each with
+``"spawn"``, ``docs/bench.md``) with one BLAS/OpenMP thread
 (:data:`THREAD_VARIABLES`). The numbers then do not depend on what ran before in the process:
 some state outlives a task in the libraries (after a grasp synthesis, a Kapandji IK in the same
 process ends 1e-12 m elsewhere), and a planner can turn such a difference into another result.
@@ -49,6 +51,9 @@ EXECUTORS = ("process", "ray", "serial")
 RESULTS = "results.json"
 """The results file's name in the output folder."""
 
+WARM = "cyjplan.bench.warm"
+"""The module the forkserver imports once before forking the workers (the imports, the hand)."""
+
 _POLL = 2.0
 """How often [s] the process executor looks for overdue workers."""
 
@@ -59,7 +64,7 @@ def _serial(tasks: Sequence[Task], jobs: int, out: Path, timeout: float | None =
         yield run_task(task, timeout=timeout)
 
 
-def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spawn",
+def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "forkserver",
              timeout: float | None = None, reuse_workers: bool = False,
              **_: Any) -> Iterator[Record]:
     import multiprocessing
@@ -69,6 +74,8 @@ def _process(tasks: Sequence[Task], jobs: int, out: Path, mp_context: str = "spa
     for stale in running.iterdir():
         stale.unlink()
     context = multiprocessing.get_context(mp_context)
+    if mp_context == "forkserver":
+        context.set_forkserver_preload([WARM])
     pending = list(tasks)
     suspects: list[Task] = []  # running when a worker died, with others: each goes again alone
     try:
@@ -215,7 +222,7 @@ def run_suite(
     retry_crashed: bool = False,
     on_start: Callable[[int, int], None] | None = None,
     on_record: Callable[[Record], None] | None = None,
-    mp_context: str = "spawn",
+    mp_context: str = "forkserver",
     timeout: float | None = None,
     reuse_workers: bool = False,
 ) -> list[Record]:
@@ -236,7 +243,9 @@ def run_suite(
         retry_crashed: Run again the tasks whose record is a crash.
         on_start: Called once with (tasks to run, tasks already recorded).
         on_record: Called with each new record, as it arrives.
-        mp_context: Start method of the process executor's workers (``"spawn"``; ``"fork"``
+        mp_context: Start method of the process executor's workers (``"forkserver"``: each
+            a fork of a server that imported the modules and loaded the hand once,
+            :mod:`~cyjplan.bench.warm`; ``"spawn"``: a new interpreter each; ``"fork"``
             shares this process's state, as tests may need, and reuses the workers).
         timeout: Wall-time bound of each task [s] (None: unbounded): a task past it fails
             as a timeout in the stage it was in (:mod:`cyjplan.bench.timeout`).

@@ -183,15 +183,13 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
     weak = sma_coordinates(hand)
     squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
         math.inf, free)
+    same = _unchanged(times, (positions, strokes, forces) if rotations is None else (
+        positions, strokes, forces, rotations))
     for i in range(begin, len(times)):
         blocked = times[i] >= squeeze_start
         bounds = stopped if blocked else free
         first = blocked and (i == 0 or times[i - 1] < squeeze_start)
-        if i > 0 and not first and np.array_equal(positions[i], positions[i - 1]) and (
-            np.array_equal(strokes[i], strokes[i - 1])
-        ) and np.array_equal(forces[i], forces[i - 1]) and (
-            rotations is None or np.array_equal(rotations[i], rotations[i - 1])
-        ):
+        if same[i] and not first:
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
         state = (positions[i], strokes[i], forces[i])
@@ -204,6 +202,18 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
                                                 load)
         previous = q[i]
     return q, tensions
+
+
+def _unchanged(times: NDArray[np.float64], inputs: tuple[NDArray[np.float64], ...]
+               ) -> NDArray[np.bool_]:
+    """Per sample, whether every input equals the sample's before (False at the first)."""
+    same = np.zeros(len(times), dtype=bool)
+    if len(times) > 1:
+        same[1:] = True
+        for values in inputs:
+            flat = values.reshape(len(values), -1)
+            same[1:] &= np.all(flat[1:] == flat[:-1], axis=1)
+    return same
 
 
 def _self_distances(hand: Hand, q: NDArray[np.float64]

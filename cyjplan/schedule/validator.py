@@ -201,17 +201,14 @@ def _on_time_violations(act: Actuation, name: str, changes: np.ndarray, values: 
     safe = sma.max_safe_temperature
     out: list[Violation] = []
     bounds = np.append(changes, max(duration, changes[-1]))
+    unsafe = {v: steady_state_temperature(sma, v) > safe for v in set(values.tolist())}
+    hot = [unsafe[v] for v in values.tolist()]
     for i in range(len(changes)):
-        level = float(values[i])
-        if steady_state_temperature(sma, level) <= safe:
-            continue
+        if not hot[i] or (i > 0 and hot[i - 1]):
+            continue  # safe, or inside a run already checked
         run_end = i
-        while run_end + 1 < len(changes) and steady_state_temperature(
-            sma, float(values[run_end + 1])
-        ) > safe:
+        while run_end + 1 < len(changes) and hot[run_end + 1]:
             run_end += 1
-        if i > 0 and steady_state_temperature(sma, float(values[i - 1])) > safe:
-            continue  # inside a run already checked
         length = float(bounds[run_end + 1] - changes[i])
         lowest = float(min(values[i:run_end + 1]))
         limit = heating_time(sma, safe, lowest)

@@ -153,7 +153,7 @@ class Equilibrium:
                      | ((at >= upper - 1e-12) & (gradient < 0)))
             direction = np.zeros(nq)
             if np.any(free):
-                Hf = H[np.ix_(free, free)]
+                Hf = H[free][:, free]
                 try:
                     direction[free] = -np.linalg.solve(Hf, gradient[free])
                 except np.linalg.LinAlgError:
