@@ -24,8 +24,9 @@ from ..objects import GraspObject
 from .scene import Scene, build_scene
 from .settings import STANDARD_GRAVITY, SimSettings
 
-CACHE_SIZE = 4
-"""Scenes kept (least recently used dropped first)."""
+CACHE_SIZE = 24
+"""Scenes kept (least recently used dropped first): 1-3 MB of model each, so a worker that runs
+a suite keeps the scene of every grasp of the canonical set (22; 16 objects)."""
 
 
 @dataclass(frozen=True, eq=False)
