@@ -342,3 +342,15 @@ def test_reused_workers_give_the_records_fresh_ones_give(tmp_path):
                        reuse_workers=True)
     assert [r.outcome() for r in reused] == [r.outcome() for r in fresh]
     assert all(r.success for r in reused)
+
+
+@pytest.mark.slow
+def test_forkserver_workers_give_the_records_spawned_ones_give(tmp_path):
+    # the default start: each task a fork of a server that imported everything and loaded
+    # the hand once (cyjplan.bench.warm), still one task per worker
+    warm = run_suite(CHEAP, tmp_path / "warm", executor="process", jobs=1)
+    spawned = run_suite(CHEAP, tmp_path / "spawned", executor="process", jobs=1,
+                        mp_context="spawn")
+    assert [r.as_dict() | {"timings": None} for r in warm] == [
+        r.as_dict() | {"timings": None} for r in spawned]
+    assert all(r.success for r in warm)
