@@ -180,7 +180,7 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
         q[:begin], tensions[:begin] = head
         previous = q[begin - 1]
     free = (hand.lower, hand.upper)
-    weak = sma_coordinates(hand)
+    weak = None if rotations is None else sma_coordinates(hand)
     squeeze_start, stopped = (stops.start, (stops.lower, stops.upper)) if stops else (
         math.inf, free)
     same = _unchanged(times, (positions, strokes, forces) if rotations is None else (
@@ -193,7 +193,7 @@ def _poses(hand: Hand, act: Actuation, times: NDArray[np.float64], actuators: Hi
             q[i], tensions[i] = q[i - 1], tensions[i - 1]  # nothing changed
             continue
         state = (positions[i], strokes[i], forces[i])
-        load = 0.0 if rotations is None else np.where(
+        load = 0.0 if rotations is None or weak is None else np.where(
             weak, gravity_torques(hand, previous, rotations[i]), 0.0)
         q[i], tensions[i] = solver.solve(previous, previous - load / solver.friction, *state,
                                          bounds=bounds)
