@@ -4,7 +4,9 @@ For a gravity direction :math:`d` and mass :math:`m`, the unknowns are the coeff
 :math:`\lambda \ge 0` of the contacts' primitive wrenches (:mod:`cyjplan.grasp.quality`:
 unit normal force each, inside the friction cones narrowed by the error a contact normal
 may have, at most :data:`NORMAL_ERROR`, soft-finger torsion included) and the 32
-tendon tensions :math:`t` within their actuators' limits:
+tendon tensions :math:`t` within their actuators' limits in the hold
+(:func:`~cyjplan.tendons.held.held_tension_limits`: a motor's channel limit, an SMA's force
+latched at the contraction the posture takes up):
 
 .. math::
 
@@ -33,6 +35,7 @@ from scipy.optimize import linprog
 
 from ..hand import Hand
 from ..tendons.channels import spring_torques
+from ..tendons.held import held_tension_limits
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
@@ -141,8 +144,9 @@ class Statics:
         columns = [np.eye(nv)[:, i] for i in np.flatnonzero(at_lower)]
         columns += [-np.eye(nv)[:, i] for i in np.flatnonzero(at_upper)]
         self.stops = np.array(columns).T.reshape(nv, -1)
-        self.t_min = np.array([c.min_tension for c in hand.channels])
-        self.t_max = np.array([c.max_tension for c in hand.channels])
+        # The hold's limits: SMAs keep only what their latched contraction at q gives.
+        self.t_max = held_tension_limits(hand.actuation, q)
+        self.t_min = np.minimum([c.min_tension for c in hand.channels], self.t_max)
         # Sizes of the unknowns: primitive coefficients, tensions, stop reactions.
         self.n_lambda, self.n_tensions, self.n_stops = len(W), len(self.t_min), self.stops.shape[1]
 
@@ -306,7 +310,8 @@ def holding_allocation(
         rows.append(x[k : k + n_t] if x is not None else np.full(n_t, np.nan))
     tensions = np.array(rows)
     held = tensions[np.array(feasible)] if any(feasible) else np.zeros((0, n_t))
-    utilization = float(np.max(held / s.t_max)) if len(held) else float("inf")
+    ratio = np.divide(held, s.t_max, out=np.zeros_like(held), where=s.t_max > 0.0)
+    utilization = float(np.max(ratio, initial=0.0)) if len(held) else float("inf")
     tensions.flags.writeable = False
     return HoldingAllocation(
         tuple((float(d[0]), float(d[1]), float(d[2])) for d in directions),

@@ -17,17 +17,11 @@ from collections.abc import Callable
 from typing import NamedTuple, cast
 
 from ..actuators.sma import SmaParams, SmaState, martensite_fraction, stroke
-
-HOLD_MARGIN = 5.0
-"""A latched contraction is held this far above :math:`M_s`, in [K]."""
+from ..actuators.sma_hold import HOLD_MARGIN as HOLD_MARGIN
+from ..actuators.sma_hold import hold_temperature
 
 TEMPERATURE_MARGIN = 10.0
 """A plan never aims the wire above its safe temperature minus this, in [K]."""
-
-
-def hold_temperature(params: SmaParams) -> float:
-    """Temperature a latched contraction is held at: :math:`M_s` + :data:`HOLD_MARGIN`."""
-    return params.martensite_start + HOLD_MARGIN
 
 
 def effective_stroke(params: SmaParams, state: SmaState) -> float:

@@ -1,0 +1,37 @@
+"""Tension limits of a held grasp: motors locked, SMAs latched at their posture's take-up.
+
+While a grasp holds, a flexor motor's self-locking lead screw keeps its tendon at any tension up
+to the channel's limit (``Channel.max_tension``). An SMA does not: held at its hold temperature
+it keeps only the force its latched contraction gives
+(:func:`~cyjplan.actuators.sma_hold.held_tension`), and that contraction is what the posture
+takes up, :math:`l^0 - l(q)` (:meth:`~cyjplan.tendons.actuation.Actuation.slack`), plus the
+tendon's stretch under the tension. Units: [N], [m], [rad].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..actuators.sma_hold import held_tension
+from .actuation import Actuation
+
+
+def held_tension_limits(actuation: Actuation, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Largest tension [N] each of the 32 channels keeps while the grasp at ``q`` [rad] holds.
+
+    Args:
+        actuation: The hand's actuation model (``hand.actuation``).
+        q: The grasp posture [rad], shape (nq,).
+
+    Returns:
+        Per channel, in channel order: a motor's ``max_tension``; an SMA's
+        :func:`~cyjplan.actuators.sma_hold.held_tension` at the posture's take-up, capped at
+        its ``max_tension`` (0 where the posture leaves its tendon slack).
+    """
+    limits = np.array([c.max_tension for c in actuation.hand.channels], dtype=float)
+    take_up = actuation.slack(q)
+    for e in actuation.sma_index:
+        wire = held_tension(actuation.sma, float(take_up[e]), actuation.tendon_stiffness)
+        limits[e] = min(limits[e], wire)
+    return limits
