@@ -1,0 +1,121 @@
+"""A held grasp counts on its SMAs only for the force their latched contraction gives."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cyjplan.actuators.sma import SmaParams, initial_state, max_tension, sma_step, stroke
+from cyjplan.actuators.sma_hold import held_tension, hold_temperature, latched_force
+from cyjplan.grasp.holding import ContactSet, Statics, direction_masses
+from cyjplan.grasp.object_parts import collided_normal_error
+from cyjplan.grasp.planner import plan_grasp
+from cyjplan.hand import load_hand
+from cyjplan.objects import load
+from cyjplan.tendons.held import held_tension_limits
+
+SMA = SmaParams()
+STIFFNESS = 3.5e4  # [N/m] the hand's tendons
+
+
+@pytest.fixture(scope="module")
+def hand():
+    return load_hand()
+
+
+def _wire_force(fraction: float) -> float:
+    """The closed form: n sigma_r pi D^2 / 4 (1 - xi) / a [N]."""
+    return (SMA.wire_count * SMA.recovery_stress * math.pi * SMA.wire_diameter**2 / 4.0
+            * (1.0 - fraction) / SMA.amplification)
+
+
+@pytest.mark.parametrize("heating", [1.0, 1.2, 1.4, 1.6, 2.5])
+def test_a_wire_heated_then_held_gives_the_force_of_its_latched_contraction(heating):
+    # heated at full duty for `heating` s, then at the hold temperature for 60 s
+    state = sma_step(SMA, initial_state(SMA), 1.0, heating)
+    for _ in range(60):
+        state = sma_step(SMA, state, 0.16, 1.0)
+    assert state.temperature > SMA.martensite_start  # the phase stays latched
+    y, fraction = stroke(SMA, state), state.martensite_fraction
+    assert max_tension(SMA, state) == pytest.approx(_wire_force(fraction), rel=1e-12)
+    force = latched_force(SMA, y, state.temperature)
+    assert force == pytest.approx(_wire_force(fraction), rel=1e-9, abs=1e-9)
+    assert force < SMA.max_force or fraction == 0.0
+
+
+def test_the_latched_force_is_the_inverse_of_the_stroke_at_the_hold_temperature():
+    hold = hold_temperature(SMA)
+    assert hold == SMA.martensite_start + 5.0
+    for fraction in np.linspace(0.0, 1.0, 11):
+        y = stroke(SMA, type(initial_state(SMA))(hold, float(fraction)))
+        assert latched_force(SMA, y) == pytest.approx(_wire_force(fraction), abs=1e-9)
+    assert latched_force(SMA, -1e-3) == 0.0
+    assert latched_force(SMA, SMA.stroke + 1e-3) == SMA.max_force
+    # 1 mm of contraction: 1/18 of the transformation plus what the hot wire's expansion
+    # (alpha_M dT of strain, 52 K above ambient) takes back
+    rise = hold - SMA.ambient_temperature
+    strain = 1e-3 / (SMA.amplification * SMA.wire_length) + SMA.expansion_martensite * rise
+    fraction = strain / (SMA.recoverable_strain
+                         - (SMA.expansion_austenite - SMA.expansion_martensite) * rise)
+    assert latched_force(SMA, 1e-3) == pytest.approx(SMA.max_force * fraction, rel=1e-12)
+    assert SMA.max_force / 18.0 < latched_force(SMA, 1e-3) < SMA.max_force / 18.0 + 1.0
+
+
+@pytest.mark.parametrize("take_up", [-2e-3, 0.0, 0.5e-3, 1.3e-3, 4e-3, 12e-3, 17.9e-3])
+def test_the_held_tension_is_the_fixed_point_of_wire_and_tendon(take_up):
+    t = held_tension(SMA, take_up, STIFFNESS)
+    assert 0.0 <= t <= SMA.max_force
+    # the wire contracted by take-up + t/k carries t and holds exactly what it carries
+    if 0.0 < t < SMA.max_force:
+        assert latched_force(SMA, take_up + t / STIFFNESS) == pytest.approx(t, rel=1e-9)
+    # more tension would need more than the wire holds at its (longer) contraction
+    more = t + 0.5
+    assert latched_force(SMA, take_up + more / STIFFNESS) < more or t == SMA.max_force
+    assert t >= latched_force(SMA, take_up) - 1e-12  # the stretch only adds
+
+
+def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
+    act = hand.actuation
+    q = hand.q_from_joints({"index_mcp_abd": math.radians(8.0), "thumb_cmc_abd": 0.3,
+                            "thumb_cmc_rot": 0.6, "index_mcp": 0.8})
+    limits = held_tension_limits(act, q)
+    channels = hand.channels
+    take_up = act.slack(q)
+    for i, channel in enumerate(channels):
+        if channel.kind == "motor":
+            assert limits[i] == channel.max_tension
+        else:
+            wire = held_tension(SMA, float(take_up[i]), act.tendon_stiffness)
+            assert limits[i] == pytest.approx(min(channel.max_tension, wire))
+    radial = [c.name for c in channels].index("index_lat_radial")
+    assert take_up[radial] > 0.0  # the abducted index takes up its radial wire: a few N
+    assert 0.0 < limits[radial] < 0.5 * channels[radial].max_tension
+
+
+def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
+    grasp = plan_grasp(hand, "sphere_40mm", "cutkosky/13-precision-sphere")
+    obj = load("sphere_40mm")
+    limits = held_tension_limits(hand.actuation, grasp.q)
+    sma = np.array([c.kind == "sma" for c in hand.channels])
+    assert np.all(limits[sma] < SMA.max_force)  # no wire of this posture is contracted through
+    feasible = np.array(grasp.allocation.feasible)
+    assert feasible.any()
+    assert np.all(grasp.allocation.tensions[feasible] <= limits + 1e-6)
+    pose = pin.SE3(np.linalg.inv(np.asarray(grasp.wrist)))
+    contacts = ContactSet(np.array([c.position for c in grasp.contacts]),
+                          np.array([c.normal for c in grasp.contacts]),
+                          tuple(c.link for c in grasp.contacts))
+    scale = obj.characteristic_length
+    statics = Statics(hand, grasp.q, pose, contacts, obj.friction, scale,
+                      collided_normal_error(obj))
+    np.testing.assert_array_equal(statics.t_max, limits)
+    held = direction_masses(hand, grasp.q, pose, contacts, obj.friction, scale,
+                            statics=statics)
+    # the SMA bounds of a wire heated through, as before: never less mass
+    statics.t_max = np.array([c.max_tension for c in hand.channels])
+    heated = direction_masses(hand, grasp.q, pose, contacts, obj.friction, scale,
+                              statics=statics)
+    assert np.all(np.asarray(heated) >= np.asarray(held) - 1e-6)
