@@ -67,7 +67,7 @@ def test_the_latched_force_is_the_inverse_of_the_stroke_at_the_hold_temperature(
 @pytest.mark.parametrize("take_up", [-2e-3, 0.0, 0.5e-3, 1.3e-3, 4e-3, 12e-3, 17.9e-3])
 def test_the_held_tension_is_the_fixed_point_of_wire_and_tendon(take_up):
     t = held_tension(SMA, take_up, STIFFNESS)
-    assert 0.0 <= t <= SMA.max_force
+    assert 0.0 <= t <= max(SMA.max_force, -take_up * STIFFNESS)
     # the wire contracted by take-up + t/k carries t and holds exactly what it carries
     if 0.0 < t < SMA.max_force:
         assert latched_force(SMA, take_up + t / STIFFNESS) == pytest.approx(t, rel=1e-9)
@@ -75,6 +75,10 @@ def test_the_held_tension_is_the_fixed_point_of_wire_and_tendon(take_up):
     more = t + 0.5
     assert latched_force(SMA, take_up + more / STIFFNESS) < more or t == SMA.max_force
     assert t >= latched_force(SMA, take_up) - 1e-12  # the stretch only adds
+    # a tendon stretched past the module's zero also loads the slider's end stop
+    assert t >= -take_up * STIFFNESS - 1e-12
+    if take_up < 0.0 and latched_force(SMA, 0.0) < -take_up * STIFFNESS:
+        assert t == pytest.approx(-take_up * STIFFNESS)  # the wire lets go: the stop holds
 
 
 def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
@@ -93,6 +97,12 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     radial = [c.name for c in channels].index("index_lat_radial")
     assert take_up[radial] > 0.0  # the abducted index takes up its radial wire: a few N
     assert 0.0 < limits[radial] < 0.5 * channels[radial].max_tension
+    # at the open hand the lateral wires are 0.057 mm past their zero: the end stops hold
+    # the 2 N spring preload, no more
+    neutral = held_tension_limits(act, hand.neutral())
+    stretched = -act.slack(hand.neutral())[radial]
+    assert neutral[radial] == pytest.approx(stretched * act.tendon_stiffness)
+    assert 1.5 < neutral[radial] < 2.5
 
 
 def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
