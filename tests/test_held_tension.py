@@ -9,7 +9,12 @@ import pinocchio as pin
 import pytest
 
 from cyjplan.actuators.sma import SmaParams, initial_state, max_tension, sma_step, stroke
-from cyjplan.actuators.sma_hold import held_tension, hold_temperature, latched_force
+from cyjplan.actuators.sma_hold import (
+    STOP_TAKE_UP,
+    held_tension,
+    hold_temperature,
+    latched_force,
+)
 from cyjplan.grasp.holding import ContactSet, Statics, direction_masses
 from cyjplan.grasp.object_parts import collided_normal_error
 from cyjplan.grasp.planner import plan_grasp
@@ -64,10 +69,13 @@ def test_the_latched_force_is_the_inverse_of_the_stroke_at_the_hold_temperature(
     assert SMA.max_force / 18.0 < latched_force(SMA, 1e-3) < SMA.max_force / 18.0 + 1.0
 
 
-@pytest.mark.parametrize("take_up", [-2e-3, 0.0, 0.5e-3, 1.3e-3, 4e-3, 12e-3, 17.9e-3])
+@pytest.mark.parametrize("take_up", [-2e-3, 0.0, 2e-6, 0.5e-3, 1.3e-3, 4e-3, 12e-3, 17.9e-3])
 def test_the_held_tension_is_the_fixed_point_of_wire_and_tendon(take_up):
     t = held_tension(SMA, take_up, STIFFNESS)
-    assert 0.0 <= t <= max(SMA.max_force, -take_up * STIFFNESS)
+    if take_up <= STOP_TAKE_UP:  # the module rests on its end stop, which holds any load
+        assert t == math.inf
+        return
+    assert 0.0 <= t <= SMA.max_force
     # the wire contracted by take-up + t/k carries t and holds exactly what it carries
     if 0.0 < t < SMA.max_force:
         assert latched_force(SMA, take_up + t / STIFFNESS) == pytest.approx(t, rel=1e-9)
@@ -75,10 +83,6 @@ def test_the_held_tension_is_the_fixed_point_of_wire_and_tendon(take_up):
     more = t + 0.5
     assert latched_force(SMA, take_up + more / STIFFNESS) < more or t == SMA.max_force
     assert t >= latched_force(SMA, take_up) - 1e-12  # the stretch only adds
-    # a tendon stretched past the module's zero also loads the slider's end stop
-    assert t >= -take_up * STIFFNESS - 1e-12
-    if take_up < 0.0 and latched_force(SMA, 0.0) < -take_up * STIFFNESS:
-        assert t == pytest.approx(-take_up * STIFFNESS)  # the wire lets go: the stop holds
 
 
 def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
@@ -97,12 +101,11 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     radial = [c.name for c in channels].index("index_lat_radial")
     assert take_up[radial] > 0.0  # the abducted index takes up its radial wire: a few N
     assert 0.0 < limits[radial] < 0.5 * channels[radial].max_tension
-    # at the open hand the lateral wires are 0.057 mm past their zero: the end stops hold
-    # the 2 N spring preload, no more
+    # at the open hand the lateral wires are 0.057 mm past their zero: on their end stops,
+    # they hold up to the channel's limit
     neutral = held_tension_limits(act, hand.neutral())
-    stretched = -act.slack(hand.neutral())[radial]
-    assert neutral[radial] == pytest.approx(stretched * act.tendon_stiffness)
-    assert 1.5 < neutral[radial] < 2.5
+    assert act.slack(hand.neutral())[radial] < 0.0
+    assert neutral[radial] == channels[radial].max_tension
 
 
 def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
@@ -110,7 +113,10 @@ def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
     obj = load("sphere_40mm")
     limits = held_tension_limits(hand.actuation, grasp.q)
     sma = np.array([c.kind == "sma" for c in hand.channels])
-    assert np.all(limits[sma] < SMA.max_force)  # no wire of this posture is contracted through
+    heated = sma & (hand.actuation.slack(grasp.q) > STOP_TAKE_UP)
+    assert heated.any()
+    assert np.all(limits[heated] < SMA.max_force)  # no wire here is contracted through
+    assert np.all(limits[sma & ~heated] == SMA.max_force)  # the rest sit on their stops
     feasible = np.array(grasp.allocation.feasible)
     assert feasible.any()
     assert np.all(grasp.allocation.tensions[feasible] <= limits + 1e-6)

@@ -25,10 +25,16 @@ heated through. Units: [m], [N], temperatures in [degC].
 
 from __future__ import annotations
 
+import math
+
 from .sma_params import SmaParams
 
 HOLD_MARGIN = 5.0
 """A latched contraction is held this far above :math:`M_s`, in [K]."""
+
+STOP_TAKE_UP = 1e-6
+"""A posture taking up at most this [m] of an SMA's tendon leaves the module on its end stop
+(the schedules heat no wire for less: :mod:`cyjplan.schedule.targets`)."""
 
 
 def hold_temperature(params: SmaParams) -> float:
@@ -66,9 +72,12 @@ def held_tension(params: SmaParams, take_up: float, tendon_stiffness: float,
                  temperature: float | None = None) -> float:
     r"""Largest tension [N] a held module gives a tendon whose posture takes up ``take_up`` [m].
 
-    The tendon (stiffness :math:`k` [N/m]) carries :math:`t = k (y - s)` with the joint fixed
-    and the wire contracted by :math:`y \ge 0`; the wire holds at most :math:`F(y)`
-    (:func:`latched_force`). The largest :math:`t \le F(s + t / k)` is, with
+    A posture that takes up at most :data:`STOP_TAKE_UP` (:math:`s \le 0`: the tendon is taut
+    or stretched with the module at its zero) leaves the module's slider on its end stop, and
+    the stop holds any tension (``inf``: the channel's own limit bounds it), as a locked motor
+    does. Otherwise the tendon (stiffness :math:`k` [N/m]) carries :math:`t = k (y - s)` with
+    the joint fixed and the wire contracted by :math:`y`, and the wire holds at most
+    :math:`F(y)` (:func:`latched_force`): the largest :math:`t \le F(s + t / k)` is, with
     :math:`F(y) = F_{max}(c_0 + c_1 y)` on its rising part,
 
     .. math::
@@ -76,16 +85,14 @@ def held_tension(params: SmaParams, take_up: float, tendon_stiffness: float,
         t^* = \min\left(F_{max}, \frac{F_{max}(c_0 + c_1 s)}{1 - F_{max} c_1 / k}\right)
 
     (0 if the numerator is not positive). Needs :math:`F_{max} c_1 < k`: a tendon stiffer than
-    the wire's force per contraction (35 kN/m against 3.3 kN/m for the hand's modules). A
-    posture that stretches the tendon past the module's zero (:math:`s < 0`) also loads the
-    module's end stop, on which its slider rests at :math:`y = 0`: that holds :math:`-k s`
-    whatever the wire, so the result is the larger of the two.
+    the wire's force per contraction (35 kN/m against 3.3 kN/m for the hand's modules). A load
+    beyond :math:`t^*` stretches the wire back until its joint has given up the whole take-up.
     """
+    if take_up <= STOP_TAKE_UP:
+        return math.inf
     at = hold_temperature(params) if temperature is None else temperature
     c0, c1 = _austenite_per_metre(params, at)
-    stop = max(-take_up, 0.0) * tendon_stiffness
     gain = params.max_force * c1 / tendon_stiffness
     if not gain < 1.0:
-        return max(params.max_force, stop)  # a soft tendon: the wire contracts through first
-    wire = min(params.max_force, max(params.max_force * (c0 + c1 * take_up), 0.0) / (1.0 - gain))
-    return max(wire, stop)
+        return params.max_force  # a soft tendon: the wire contracts through before it binds
+    return min(params.max_force, max(params.max_force * (c0 + c1 * take_up), 0.0) / (1.0 - gain))

@@ -5,8 +5,9 @@ to the channel's limit (``Channel.max_tension``). An SMA does not: held at its h
 it keeps only the force its latched contraction gives
 (:func:`~cyjplan.actuators.sma_hold.held_tension`), and that contraction is what the posture
 takes up, :math:`l^0 - l(q)` (:meth:`~cyjplan.tendons.actuation.Actuation.slack`), plus the
-tendon's stretch under the tension; a tendon the posture stretches past the module's zero
-also loads the module's end stop. Units: [N], [m], [rad].
+tendon's stretch under the tension. A tendon the posture does not take up (taut or stretched
+with the module at its zero) rests the module's slider on its end stop, which holds it up to
+the channel's limit. Units: [N], [m], [rad].
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ def held_tension_limits(actuation: Actuation, q: NDArray[np.float64]) -> NDArray
     Returns:
         Per channel, in channel order: a motor's ``max_tension``; an SMA's
         :func:`~cyjplan.actuators.sma_hold.held_tension` at the posture's take-up, capped at
-        its ``max_tension`` (about 0 where the posture leaves its tendon slack).
+        its ``max_tension`` (the ``max_tension`` itself where the module rests on its stop).
     """
     limits = np.array([c.max_tension for c in actuation.hand.channels], dtype=float)
     take_up = actuation.slack(q)
