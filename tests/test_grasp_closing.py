@@ -1,0 +1,49 @@
+"""The closing of a planned grasp motion flexes its digits; it does not extend them.
+
+Nothing extends a flexion joint while the digits close: the motors only pay their flexors
+out, the extensor SMA modules stay cold, and the joint's dry friction holds it. In MuJoCo a
+joint the closing asked to extend ended where the approach had left it, as far off its plan
+as the extension asked (canonical set of 2026-12-17: the pen's ring and little MCPs 60 and
+56 deg in the two-finger pinch, the medium wrap's thumb CMC flexion 26 deg; real set: the
+block's little MCP 28 deg, the orange's ring and little MCPs 30 and 28 deg).
+
+Known gap (strict xfail): the way in keeps only the PIPs and the thumb IP at or below the
+grasp's angles (``cyjplan.motion.grasp_motion._flexor_only``). Extending that limit to every
+flexion coordinate made this test pass and took the joint errors above to 2-6 deg, but lost
+real-set pairs (30/48 against 32/48: the approaches it changed), so it is not done here.
+"""
+
+import numpy as np
+import pytest
+
+from cyjplan.grasp import plan_grasp
+from cyjplan.motion import plan_motion
+from cyjplan.motion.phase import Phase
+from cyjplan.objects import load
+
+TOLERANCE = np.radians(1.0)
+"""Largest extension [rad] of a flexion coordinate over the closing (the QP-IK's rounding)."""
+
+
+def _closing_extension(hand, motion) -> dict[str, float]:
+    """Per flexion coordinate, how far [rad] the closing extends it (start minus end, >= 0)."""
+    closing = [i for i, label in enumerate(motion.phases) if label.phase is Phase.CLOSE]
+    start, end = motion.q[closing[0] - 1], motion.q[closing[-1]]
+    return {name: float(start[j] - end[j]) for j, name in enumerate(hand.q_names)
+            if not name.endswith(("_abd", "_rot"))}
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the way in curls MCPs and the thumb CMC past the grasp")
+@pytest.mark.parametrize(("name", "posture"), [
+    ("pen", "schlesinger/two-finger-pinch"),
+    ("cylinder_medium", "cutkosky/3-medium-wrap"),
+])
+def test_the_closing_extends_no_flexion_joint(hand, name, posture):
+    obj = load(name)
+    grasp = plan_grasp(hand, obj, posture, seed=0)
+    motion = plan_motion(hand, obj, grasp)
+    extension = _closing_extension(hand, motion)
+    worst = max(extension, key=extension.get)
+    assert extension[worst] <= TOLERANCE, (
+        f"the closing extends {worst} by {np.degrees(extension[worst]):.1f} deg")
