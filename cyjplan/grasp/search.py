@@ -64,7 +64,7 @@ class Context(NamedTuple):
 def context(hand: Hand, obj: GraspObject, posture: Posture,
             settings: SynthesisSettings | None, handle: Handle | None) -> Context:
     """The (cached) :class:`Context` of a search."""
-    key = (id(hand), id(obj), posture.id, settings, handle)
+    key = (id(hand), id(obj), posture.id, tuple(sorted(posture.preshape.items())), settings, handle)
     cached = _CONTEXTS.get(key)
     if cached is not None and cached.keys[0] is hand and cached.keys[1] is obj:
         _CONTEXTS.move_to_end(key)
