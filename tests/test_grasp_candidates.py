@@ -44,3 +44,19 @@ def test_later_candidates_are_distinct_grasps_that_satisfy_the_template(hand):
             assert apart(a.grasp, b.grasp)
     again = source.plan(3)
     assert isinstance(again, str) or all(apart(again.grasp, c.grasp) for c in kept)
+
+
+def test_a_preshape_variant_starts_from_its_own_preshape(hand):
+    from cyjplan.grasp.search import context
+    from cyjplan.sim.grasp_candidates import preshape_variant
+
+    obj, template = load("tennis_ball"), posture("cutkosky/14-tripod")
+    variant = preshape_variant(hand, template, 1)  # the fingers closed by the offset
+    assert variant.id == template.id and dict(variant.preshape) != dict(template.preshape)
+    base = context(hand, obj, template, None, None)  # cached first, as the search does
+    moved = context(hand, obj, variant, None, None)
+    expected = hand.q_from_joints(
+        {k: v for k, v in variant.preshape.items() if k in hand.q_names})
+    np.testing.assert_allclose(moved.q0, expected)
+    assert not np.allclose(moved.q0, base.q0)
+    assert context(hand, obj, template, None, None) is base
