@@ -68,6 +68,10 @@ class Posture:
     lift: tuple[float, float, float] | None = None
     notes: str = field(default="", compare=False)
 
+    def __hash__(self) -> int:
+        # equal postures (every field but the notes) hash alike; the pre-shape is a mapping
+        return hash((self.id, tuple(sorted(self.preshape.items()))))
+
     @property
     def family(self) -> str:
         """``"schlesinger"`` or ``"cutkosky"``."""

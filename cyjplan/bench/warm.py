@@ -31,6 +31,7 @@ MODULES = (
 )
 """The modules a task imports, on its way or lazily in a stage."""
 
+
 def warm() -> None:
     """Import :data:`MODULES` and load the bench's hand (``cyjplan.bench.pipeline._hand``)."""
     for name in MODULES:

@@ -64,7 +64,7 @@ class Context(NamedTuple):
 def context(hand: Hand, obj: GraspObject, posture: Posture,
             settings: SynthesisSettings | None, handle: Handle | None) -> Context:
     """The (cached) :class:`Context` of a search."""
-    key = (id(hand), id(obj), posture.id, tuple(sorted(posture.preshape.items())), settings, handle)
+    key = (id(hand), id(obj), posture, settings, handle)  # the whole template, by value
     cached = _CONTEXTS.get(key)
     if cached is not None and cached.keys[0] is hand and cached.keys[1] is obj:
         _CONTEXTS.move_to_end(key)
@@ -207,13 +207,12 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
         grasp = evaluate(ctx.scene, result, index, started, bar)
         if grasp is None:
             continue
-        if not grasp_problems(grasp, posture):
+        grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)
+        if grasp_score[0] == 0:
             verified.append(grasp)
-        grasp_score = score(grasp, posture, mu)
         if best is None or grasp_score > best_score:
             best, best_score = grasp, grasp_score
             bar = -grasp_score[0]
-        if (stop_early and bar == 0 and margin(best) >= HOLD_MARGIN
-                and opposed(best, posture, mu)):
+        if stop_early and bar == 0 and best_score[1] and best_score[2] >= HOLD_MARGIN:
             break
     return Outcome(verified, best)
