@@ -19,6 +19,7 @@ import pinocchio as pin
 from ..exceptions import UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
+from .part_culling import PartCulling, bounding_radius
 
 
 @dataclass(frozen=True)
@@ -133,6 +134,7 @@ class HandObjectDistances:
         self._disabled = [False] * self._n_shapes
         self._active: np.ndarray | None = None  # pairs measured by pair_distances
         self._masked = False  # whether some pairs are inactive in geometry_data
+        self._culling = PartCulling(self)
 
     def reset(self) -> None:
         """Start the hand's own pairs afresh (Pinocchio keeps each pair's last GJK guess there).
@@ -172,23 +174,31 @@ class HandObjectDistances:
     def _measure(self, object_pose: pin.SE3, rows) -> dict[int, tuple]:
         """Each listed row's (shape or pad) nearest pair over the parts (placements set).
 
-        Values: distance [m], witness points (hand, object), normal (object -> hand).
+        Values: distance [m], witness points (hand, object), normal (object -> hand). With
+        several parts, a row's pair with its last nearest part is measured first; a part whose
+        bounding sphere is farther from the row's than that distance cannot be the nearest and
+        is not measured (:func:`~cyjplan.grasp.part_culling.culled`): the same nearest pair.
         """
         data = self.geometry_data
-        if self._masked:
-            self._activate_all()
         for k, part in zip(self._part_ids, self.parts, strict=True):
             data.oMg[k] = object_pose * part.placement
-        pin.computeDistances(self.model, data)
         results, count, out = self._results, len(self.parts), {}
         if count == 1:
+            if self._masked:
+                self._activate_all()
+            pin.computeDistances(self.model, data)
             for row in rows:
                 out[row] = witnesses(results[row])
             return out
-        for row in rows:
-            pairs = results[row * count:(row + 1) * count]
+        rows = list(rows)
+        measured = self._culling.measure(self, object_pose, rows)
+        self._masked = True
+        for row, parts in zip(rows, measured, strict=True):
+            pairs = [results[row * count + k] for k in parts]
             values = [result.min_distance for result in pairs]
-            out[row] = witnesses(pairs[values.index(min(values))])  # the first nearest
+            nearest = values.index(min(values))  # the first nearest
+            self._culling.nearest[row] = parts[nearest]
+            out[row] = witnesses(pairs[nearest])
         return out
 
     def query(self, q: np.ndarray, object_pose: pin.SE3,
@@ -413,17 +423,6 @@ def pad_normal(hand: Hand, site: str) -> np.ndarray:
                 normal[int(np.argmax(np.abs(offset)))] = np.sign(offset[np.argmax(np.abs(offset))])
                 return normal
     raise UnknownName("pad site", site, hand.spec.site_names)
-
-
-def bounding_radius(shape: coal.CollisionGeometry) -> float:
-    """Radius [m] of a sphere about the shape's origin holding it (inf: an unknown shape)."""
-    if isinstance(shape, coal.Capsule):
-        return float(shape.halfLength + shape.radius)
-    if isinstance(shape, coal.Box):
-        return float(np.linalg.norm(shape.halfSide))
-    if isinstance(shape, coal.Sphere):
-        return float(shape.radius)
-    return math.inf
 
 
 _SELF_PAIRS: dict[int, tuple] = {}
