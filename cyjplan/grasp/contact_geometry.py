@@ -364,18 +364,18 @@ def skews(vectors: np.ndarray) -> np.ndarray:
 def _point_jacobians(hand: Hand, joints, points: np.ndarray) -> np.ndarray:
     """:func:`point_jacobian` of each point (k, 3, nv), stacked: the same arithmetic per point.
 
-    Each joint's Jacobian is read once. Needs ``pinocchio.computeJointJacobians`` for ``q``.
+    Each joint's Jacobian and origin are read once. Needs ``pinocchio.computeJointJacobians``
+    for ``q``.
     """
-    cache: dict[int, np.ndarray] = {}
-    stacked = []
-    for joint in joints:
-        J = cache.get(joint)
-        if J is None:
-            J = cache[joint] = pin.getJointJacobian(hand.model, hand.data, joint,
-                                                    pin.LOCAL_WORLD_ALIGNED)
-        stacked.append(J)
-    J = np.array(stacked).reshape(-1, 6, hand.nv)
-    origins = np.array([hand.data.oMi[j].translation for j in joints]).reshape(-1, 3)
+    joints = [int(j) for j in joints]
+    if not joints:
+        return np.zeros((0, 3, hand.nv))
+    order: dict[int, int] = {}
+    index = [order.setdefault(j, len(order)) for j in joints]
+    read = np.array([pin.getJointJacobian(hand.model, hand.data, j, pin.LOCAL_WORLD_ALIGNED)
+                     for j in order]).reshape(-1, 6, hand.nv)
+    J = read[index]
+    origins = np.array([hand.data.oMi[j].translation for j in order]).reshape(-1, 3)[index]
     return J[:, :3] - np.matmul(skews(np.asarray(points).reshape(-1, 3) - origins), J[:, 3:])
 
 
