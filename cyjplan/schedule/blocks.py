@@ -49,6 +49,7 @@ class Block:
         groups: The clocks that share their durations (``"async"``).
         together: Whether every clock's intervals are stretched to end with the phase (a
             closing of several digits, ``"async"`` only).
+        moving: The clocks whose coordinates change in it (set by the compiler).
         start: Its start [ms] (set by the timing).
         end: Its end [ms] (set by the timing).
         idle_request: Per clock, the waiting an SMA needs at the phase's end [ms].
@@ -63,6 +64,7 @@ class Block:
     mode: str = "async"
     groups: list[list[str]] = field(default_factory=list)
     together: bool = False
+    moving: frozenset[str] = frozenset()
     start: int = 0
     end: int = 0
     idle_request: dict[str, int] = field(default_factory=dict)

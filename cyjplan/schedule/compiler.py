@@ -168,7 +168,7 @@ def _events(act: Actuation, motor: tuple[_Events, int], sma: tuple[_Events, int]
 
 
 def _compiled_plan(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks,
-                   timelines: dict[str, Timeline]) -> Plan:
+                   timelines: dict[str, Timeline], static_times: dict[int, int]) -> Plan:
     """The plan at every path point (after the ready copy), on the schedule's clocks."""
     points = range(1, path.n)
     point_times: dict[str, list[float]] = {}
@@ -178,13 +178,18 @@ def _compiled_plan(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks,
         for t, p in zip(line.times, line.points, strict=True):
             first.setdefault(int(p), int(t))
         point_times[clock] = [first.get(p, 0) * 1e-3 for p in points]
-    hand_times = [max(times[i] for times in point_times.values()) for i in range(len(points))]
+    hand_times = np.array([static_times[p] * 1e-3 if p in static_times
+                           else max(times[i] for times in point_times.values())
+                           for i, p in enumerate(points)])
+    # a static phase that overlaps the phase before keeps its own times (the wrist's): the
+    # points before it are reached, as the whole hand's, no later than it starts
+    hand_times = np.minimum.accumulate(hand_times[::-1])[::-1]
     nominal = tr.times[0] + np.concatenate([[0.0], np.cumsum(path.nominal[1:])])
     wrist = None
     if tr.wrist is not None:
         wrist = np.array([np.asarray(tr.wrist_at(float(t))) for t in nominal])
     names = hand.q_names
-    return Plan(np.array(hand_times), path.q[1:], path.labels(tr), wrist, names, tr.description,
+    return Plan(hand_times, path.q[1:], path.labels(tr), wrist, names, tr.description,
                 {c: tuple(names[j] for j in columns) for c, columns in clocks.coordinates.items()},
                 {c: np.array(times) for c, times in point_times.items()})
 
@@ -237,6 +242,8 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     ends = sorted({b.last for b in blocks if not b.static} | {path.n - 1})
     check_holdable(hand, act, path.q, targets.desired, targets.tensions, ends,
                    lambda point: phase_of(blocks, point))
+    for block in blocks:
+        block.moving = frozenset(clocks.moving(path.q[block.first:block.last + 1]))
     timer = Timer(act, clocks, blocks, targets)
     timelines = _time_clocks(hand, path, clocks, blocks, timer, timing, check_collisions)
     records, end = _events(act, _motor_events(act, clocks, targets, timelines, tolerance),
@@ -251,7 +258,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                     sma_pwm_period=act.pwm_period, initial=initial,
                     makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                     timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=_compiled_plan(hand, tr, path, clocks, timelines)), bool(np.any(weights))
+                    plan=_compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)), bool(np.any(weights))
 
 
 def compile_schedule(

@@ -22,11 +22,18 @@ from numpy.typing import NDArray
 from ..tendons.actuation import Actuation
 from .blocks import Block
 from .clocks import Clocks
+from .layout import Cut, as_arrays, cut_candidate, lay_out
 from .sma_control import DutyPlan, plan_sma
 from .targets import Targets
 
 ROUNDS = 200
 """Most rounds of timing and SMA planning."""
+
+CUT_GAIN = 5
+"""A cut of the pre-shape is made only if it shortens the schedule by more than this [ms]."""
+
+CUT_STEP = 5
+"""Resolution of the cut's search [ms]."""
 
 
 @dataclass
@@ -59,20 +66,6 @@ def base_durations(act: Actuation, clocks: Clocks, X: NDArray[np.float64]
     return out
 
 
-def _stretched(own: dict[str, list[float]], length: float, idle: dict[str, int]
-               ) -> dict[str, list[float]]:
-    """Each clock's durations [ms] scaled to end at ``length`` (less its idle request).
-
-    A clock that does not move in the phase (all durations 0) keeps them.
-    """
-    out = {}
-    for clock, durations in own.items():
-        total = sum(durations)
-        scale = (length - idle.get(clock, 0)) / total if total > 0.0 else 1.0
-        out[clock] = [d * max(scale, 1.0) for d in durations]
-    return out
-
-
 class Timer:
     """Times the phases' clocks, with the SMA plans' requests (module docstring).
 
@@ -92,6 +85,9 @@ class Timer:
         n = len(targets.X)
         self.requests = {c: np.zeros(n - 1, dtype=np.int64) for c in clocks.coordinates}
         self.sma_plans: dict[int, DutyPlan | None] = {}
+        self.static_times: dict[int, int] = {}  # point -> when a static phase reaches it [ms]
+        self.deferral = True  # whether the pre-shape's tail may be deferred (a Cut)
+        self.cut: Cut | None = None
 
     def reset(self) -> None:
         """Forget the SMAs' requests (they depend on the timing)."""
@@ -113,35 +109,46 @@ class Timer:
                 own[c] = durations
         return own
 
+    def movers(self, block: Block) -> set[str]:
+        """The clocks that move in a phase: coordinates, motors or SMA requests."""
+        span = slice(block.first, block.last)
+        return set(block.moving) | {
+            c for c in self.clocks.coordinates
+            if np.any(self.base[c][span] > 0.0) or np.any(self.requests[c][span] > 0)
+            or block.idle_request.get(c, 0)}
+
     def lay_out(self) -> dict[str, Timeline]:
-        """Every clock's knots with the present requests; sets the phases' starts and ends."""
-        per: dict[str, tuple[list[int], list[int], list[tuple[int, int]]]] = {
-            c: ([0], [0], []) for c in self.clocks.coordinates
-        }
-        now = 0.0  # [ms], not rounded: the knots are rounded to the millisecond one by one
-        for b, block in enumerate(self.blocks):
-            block.start = round(now)
-            own = self._durations(block)
-            length = max(sum(own[c]) + block.idle_request.get(c, 0) for c in self.clocks.names)
-            if block.together and block.mode == "async":
-                own = _stretched(own, length, block.idle_request)
-            for c in self.clocks.coordinates:
-                times, points, owner = per[c]
-                t = now
-                for j, duration in zip(range(block.first, block.last), own[c], strict=True):
-                    t += duration
-                    times.append(round(t))
-                    points.append(j + 1)
-                    owner.append((j, -1))
-                if round(now + sum(own[c])) < round(now + length):
-                    times.append(round(now + length))
-                    points.append(block.last)
-                    owner.append((-1, b))
-            now += length
-            block.end = round(now)
-        return {c: Timeline(np.array(per[c][0], dtype=np.int64),
-                            np.array(per[c][1], dtype=np.int64), per[c][2])
-                for c in self.clocks.coordinates}
+        """Every clock's knots with the present requests and cut; sets the phases' starts and
+        ends, and :attr:`static_times` (:func:`~cyjplan.schedule.layout.lay_out`)."""
+        knots, self.static_times = lay_out(self.blocks, self.clocks, self._durations,
+                                           self.movers, self.cut)
+        return {c: Timeline(*as_arrays(k), k.owner) for c, k in knots.items()}
+
+    def choose_cut(self) -> None:
+        """The latest cut of the pre-shape that makes the schedule no longer than cutting it at
+        its start (:mod:`~cyjplan.schedule.layout`); none if cutting gains nothing."""
+        self.cut = None
+        b = cut_candidate(self.blocks) if self.deferral else None
+        if b is None:
+            return
+        self.lay_out()
+        uncut, length = self.blocks[-1].end, self.blocks[b].end - self.blocks[b].start
+        self.cut = Cut(b, 0.0)
+        self.lay_out()
+        best = self.blocks[-1].end
+        if best >= uncut - CUT_GAIN:
+            self.cut = None
+            return
+        low, high = 0.0, float(length)
+        while high - low > CUT_STEP:
+            middle = 0.5 * (low + high)
+            self.cut = Cut(b, middle)
+            self.lay_out()
+            if self.blocks[-1].end <= best + CUT_STEP:
+                low = middle
+            else:
+                high = middle
+        self.cut = Cut(b, low)
 
     def _request(self, clock: str, line: Timeline, requests: dict[int, int]) -> bool:
         """Record the longer intervals an SMA plan needs; True if it needs any."""
@@ -179,7 +186,9 @@ class Timer:
         return wants
 
     def time(self) -> dict[str, Timeline]:
-        """Lay out and plan the SMAs until they need nothing more (at most :data:`ROUNDS`)."""
+        """Choose the cut, then lay out and plan the SMAs until they need nothing more (at most
+        :data:`ROUNDS`)."""
+        self.choose_cut()
         for _ in range(ROUNDS):
             timelines = self.lay_out()
             if not self.plan_smas(timelines):
