@@ -61,7 +61,7 @@ class ClockCheck:
         self.clocks = clocks
         self.distances: dict[int, float] = {}
         self.sample_points = {int(p) for p in path.sample_point}
-        self.checked: set[tuple[int, tuple[tuple[str, ...], ...]]] = set()
+        self.checked: set[tuple[object, ...]] = set()
 
     def own_distance(self, point: int) -> float:
         """Smallest self distance of the trajectory's own path at a point [m] (cached)."""
@@ -89,19 +89,36 @@ class ClockCheck:
                 return pair
         return None
 
+    def _moving(self, paths: ClockPaths, block: Block) -> list[str]:
+        """The clocks whose planned coordinates change while a phase runs."""
+        out = []
+        for c, columns in self.clocks.coordinates.items():
+            times, values = paths[columns]
+            inside = values[(times >= block.start) & (times <= block.end)]
+            ends = [interpolate(times, values, float(t)) for t in (block.start, block.end)]
+            seen = np.vstack([ends[0], inside, ends[1]])
+            if np.abs(seen - seen[0]).max() > 0.0:
+                out.append(c)
+        return out
+
     def colliding(self, blocks: list[Block], timelines: dict[str, Timeline]
                   ) -> dict[int, tuple[str, str]]:
-        """Phases whose planned path (each clock on its own time) self-collides, and where."""
+        """Phases whose planned path (each clock on its own time) self-collides, and where.
+
+        A phase on one time is checked only when a clock that it does not move moves while it
+        runs (a deferred pre-shape, :mod:`~cyjplan.schedule.layout`).
+        """
         bad: dict[int, tuple[str, str]] = {}
         paths = planned_paths(self.path.q, self.clocks, timelines)
         for b, block in enumerate(blocks):
-            if block.mode == "sync" or block.end <= block.start:
+            if block.static or block.end <= block.start:
                 continue
-            key = (b, tuple(tuple(g) for g in block.groups))
+            moving = self._moving(paths, block)
+            foreign = tuple(sorted(set(moving) - set(block.moving)))
+            if len(moving) < 2 or (block.mode == "sync" and not foreign):
+                continue
+            key = (b, tuple(tuple(g) for g in block.groups), foreign, block.start, block.end)
             if key in self.checked:
-                continue
-            moving = self.clocks.moving(self.path.q[block.first:block.last + 1])
-            if len(moving) < 2:
                 continue
             pair = self._collision(block, moving, paths, timelines)
             if pair is not None:

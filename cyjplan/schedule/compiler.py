@@ -109,12 +109,15 @@ def _time_clocks(hand: Hand, path: PathPoints, clocks: Clocks, blocks: list[Bloc
     if not check_collisions:
         return timelines
     check = ClockCheck(hand, path, clocks)
-    for _ in range(len(blocks) * len(clocks.names)):
+    for _ in range(len(blocks) * len(clocks.names) + 1):
         bad = check.colliding(blocks, timelines)
         if not bad:
             break
-        for b, pair in bad.items():
-            merge_clocks(blocks[b], pair, clocks)
+        if timer.cut is not None:  # the deferred pre-shape collides: defer nothing
+            timer.deferral = False
+        else:
+            for b, pair in bad.items():
+                merge_clocks(blocks[b], pair, clocks)
         timer.reset()  # the SMAs' needs depend on the timing: work them out afresh
         timelines = timer.time()
     return timelines
