@@ -58,6 +58,7 @@ def run_grasp(hand: Hand, task: Task, run: Run) -> str:
         return run_candidates(hand, task, run)
     from ..grasp import plan_grasp
     from ..motion import Trajectory, plan_motion
+    from ..motion.collision import MotionChecker
     from ..taxonomy import posture as get_posture
 
     if task.object is None or task.seed is None:
@@ -76,7 +77,8 @@ def run_grasp(hand: Hand, task: Task, run: Run) -> str:
     run.fields.update(grasp_fields(grasp))
     with run.step("motion"):
         motion = plan_motion(hand, obj, grasp, **bounded(plan_motion, run.deadline))
-    compiled = compile_checked(hand, Trajectory.from_samples(motion), run)
+    checker = MotionChecker(hand, obj, grasp)
+    compiled = compile_checked(hand, Trajectory.from_samples(motion), run, checker)
     if compiled.unsafe:
         return compiled.failure
     from ..sim import validate

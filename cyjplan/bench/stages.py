@@ -104,12 +104,12 @@ def check_schedule(hand: Hand, schedule: Any, run: Run) -> Compiled:
     return Compiled(schedule, "" if report.passed else str(report), False)
 
 
-def compile_checked(hand: Hand, trajectory: Any, run: Run) -> Compiled:
+def compile_checked(hand: Hand, trajectory: Any, run: Run, object_check: Any = None) -> Compiled:
     """Compile, validate on the executed path, verify it (the ``schedule`` stage)."""
     from ..schedule import compile_schedule
 
     with run.step("schedule"):
-        schedule = compile_schedule(hand, trajectory)
+        schedule = compile_schedule(hand, trajectory, object_check=object_check)
         return check_schedule(hand, schedule, run)
 
 

@@ -69,6 +69,8 @@ from ..tendons.actuation import Actuation
 from .blocks import Block, merge_clocks, phase_blocks, phase_of, without_closing_assists
 from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
+from .compiled_plan import compiled_plan
+from .deferral import ObjectCheck, defer
 from .format import HAND, Event, Schedule, ScheduleChannel
 from .friction import feed_forward_weights
 from .held import final_holds, is_grasp
@@ -96,16 +98,21 @@ TIMINGS = ("async", "sync")
 _Events = list[tuple[int, int, str, float | None]]  # (ms, channel, action, duty)
 
 
-def _time_clocks(hand: Hand, path: PathPoints, clocks: Clocks, blocks: list[Block],
-                 timer: Timer, timing: str, check_collisions: bool) -> dict[str, Timeline]:
-    """Every clock's knots: phases timed, clocks that would collide put on one time."""
+def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks: list[Block],
+                 timer: Timer, timing: str, check_collisions: bool,
+                 object_check: ObjectCheck | None) -> dict[str, Timeline]:
+    """Every clock's knots: phases timed, a pre-shape deferred where the object leaves room
+    (:mod:`~cyjplan.schedule.deferral`), clocks that would collide put on one time."""
     for block in blocks:
         if block.mode == "async":
             if timing == "sync":
                 block.mode = "sync"
             else:
                 block.groups = [[c] for c in clocks.names]
-    timelines = timer.time()
+    if object_check is not None and timing == "async":
+        timelines = defer(hand, tr, path, clocks, timer, object_check)
+    else:
+        timelines = timer.time()
     if not check_collisions:
         return timelines
     check = ClockCheck(hand, path, clocks)
@@ -114,7 +121,7 @@ def _time_clocks(hand: Hand, path: PathPoints, clocks: Clocks, blocks: list[Bloc
         if not bad:
             break
         if timer.cut is not None:  # the deferred pre-shape collides: defer nothing
-            timer.deferral = False
+            timer.cut = None
         else:
             for b, pair in bad.items():
                 merge_clocks(blocks[b], pair, clocks)
@@ -170,33 +177,6 @@ def _events(act: Actuation, motor: tuple[_Events, int], sma: tuple[_Events, int]
                  for t, c, action, duty in events), end
 
 
-def _compiled_plan(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks,
-                   timelines: dict[str, Timeline], static_times: dict[int, int]) -> Plan:
-    """The plan at every path point (after the ready copy), on the schedule's clocks."""
-    points = range(1, path.n)
-    point_times: dict[str, list[float]] = {}
-    for clock in clocks.coordinates:  # first knot reaching each point
-        line = timelines[clock]
-        first: dict[int, int] = {}
-        for t, p in zip(line.times, line.points, strict=True):
-            first.setdefault(int(p), int(t))
-        point_times[clock] = [first.get(p, 0) * 1e-3 for p in points]
-    hand_times = np.array([static_times[p] * 1e-3 if p in static_times
-                           else max(times[i] for times in point_times.values())
-                           for i, p in enumerate(points)])
-    # a static phase that overlaps the phase before keeps its own times (the wrist's): the
-    # points before it are reached, as the whole hand's, no later than it starts
-    hand_times = np.minimum.accumulate(hand_times[::-1])[::-1]
-    nominal = tr.times[0] + np.concatenate([[0.0], np.cumsum(path.nominal[1:])])
-    wrist = None
-    if tr.wrist is not None:
-        wrist = np.array([np.asarray(tr.wrist_at(float(t))) for t in nominal])
-    names = hand.q_names
-    return Plan(hand_times, path.q[1:], path.labels(tr), wrist, names, tr.description,
-                {c: tuple(names[j] for j in columns) for c, columns in clocks.coordinates.items()},
-                {c: np.array(times) for c, times in point_times.items()})
-
-
 def _phase_timing(blocks: list[Block], tolerance: float, extensor_assist: bool) -> Timing:
     """The phases' windows (the ready phase only if it takes time) and the options."""
     windows = tuple(
@@ -228,8 +208,8 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
-             check_collisions: bool, timing: str, feed_forward: bool = True
-             ) -> tuple[Schedule, bool]:
+             check_collisions: bool, timing: str, object_check: ObjectCheck | None,
+             feed_forward: bool = True) -> tuple[Schedule, bool]:
     """The steps of :func:`compile_schedule` (module docstring).
 
     Returns the schedule and whether any flexor took up friction (the feed-forward changed it).
@@ -248,7 +228,8 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     for block in blocks:
         block.moving = frozenset(clocks.moving(path.q[block.first:block.last + 1]))
     timer = Timer(act, clocks, blocks, targets)
-    timelines = _time_clocks(hand, path, clocks, blocks, timer, timing, check_collisions)
+    timelines = _time_clocks(hand, tr, path, clocks, blocks, timer, timing, check_collisions,
+                             object_check)
     records, end = _events(act, _motor_events(act, clocks, targets, timelines, tolerance),
                            _sma_events(act, timer.sma_plans), blocks[-1].end,
                            final_holds(act.sma, timer.sma_plans) if is_grasp(tr.phases) else {})
@@ -257,11 +238,12 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
     initial = InitialState({act.names[c]: float(targets.X[0, k])
                             for k, c in enumerate(act.motor_index)}, act.sma.ambient_temperature)
     duration = end * 1e-3
+    plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
     return Schedule(channels, records, _meta(act, tr.description), HAND, duration=duration,
                     sma_pwm_period=act.pwm_period, initial=initial,
                     makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                     timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=_compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)), bool(np.any(weights))
+                    plan=plan), bool(np.any(weights))
 
 
 def compile_schedule(
@@ -272,6 +254,7 @@ def compile_schedule(
     check_collisions: bool = True,
     timing: str = "async",
     actuation: Actuation | None = None,
+    object_check: ObjectCheck | None = None,
 ) -> Schedule:
     """Compile a joint trajectory into a hardware schedule (module docstring).
 
@@ -289,6 +272,11 @@ def compile_schedule(
             runs on its own time within a phase, clocks that would collide being put on one
             time; ``"sync"``: one time for the whole hand (the trajectory's path in time too).
         actuation: The actuation model (default: built from ``hand``).
+        object_check: The grasp's object check (the motion's
+            :class:`~cyjplan.motion.collision.MotionChecker`): with it, an ``"async"`` grasp's
+            pre-shape may end after the approach has started, where the planned path stays
+            clear of the object (:mod:`~cyjplan.schedule.deferral`); without it the phases
+            run one after another.
 
     Returns:
         The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios. When
@@ -308,7 +296,8 @@ def compile_schedule(
     if timing not in TIMINGS:
         raise InvalidInput(f"timing must be one of {TIMINGS}, got {timing!r}")
     act = actuation or hand.actuation
-    options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing)
+    options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing,
+               object_check)
     schedule, took_up = _compile(*options)
     if took_up and validate_schedule(hand, schedule, actuation=act):  # the take-up made it unsafe
         schedule, _ = _compile(*options, feed_forward=False)

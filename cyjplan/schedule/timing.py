@@ -22,18 +22,12 @@ from numpy.typing import NDArray
 from ..tendons.actuation import Actuation
 from .blocks import Block
 from .clocks import Clocks
-from .layout import Cut, as_arrays, cut_candidate, lay_out
+from .layout import Cut, as_arrays, lay_out
 from .sma_control import DutyPlan, plan_sma
 from .targets import Targets
 
 ROUNDS = 200
 """Most rounds of timing and SMA planning."""
-
-CUT_GAIN = 5
-"""A cut of the pre-shape is made only if it shortens the schedule by more than this [ms]."""
-
-CUT_STEP = 5
-"""Resolution of the cut's search [ms]."""
 
 
 @dataclass
@@ -86,8 +80,7 @@ class Timer:
         self.requests = {c: np.zeros(n - 1, dtype=np.int64) for c in clocks.coordinates}
         self.sma_plans: dict[int, DutyPlan | None] = {}
         self.static_times: dict[int, int] = {}  # point -> when a static phase reaches it [ms]
-        self.deferral = True  # whether the pre-shape's tail may be deferred (a Cut)
-        self.cut: Cut | None = None
+        self.cut: Cut | None = None  # the pre-shape's deferred tail (:mod:`.layout`)
 
     def reset(self) -> None:
         """Forget the SMAs' requests (they depend on the timing)."""
@@ -123,32 +116,6 @@ class Timer:
         knots, self.static_times = lay_out(self.blocks, self.clocks, self._durations,
                                            self.movers, self.cut)
         return {c: Timeline(*as_arrays(k), k.owner) for c, k in knots.items()}
-
-    def choose_cut(self) -> None:
-        """The latest cut of the pre-shape that makes the schedule no longer than cutting it at
-        its start (:mod:`~cyjplan.schedule.layout`); none if cutting gains nothing."""
-        self.cut = None
-        b = cut_candidate(self.blocks) if self.deferral else None
-        if b is None:
-            return
-        self.lay_out()
-        uncut, length = self.blocks[-1].end, self.blocks[b].end - self.blocks[b].start
-        self.cut = Cut(b, 0.0)
-        self.lay_out()
-        best = self.blocks[-1].end
-        if best >= uncut - CUT_GAIN:
-            self.cut = None
-            return
-        low, high = 0.0, float(length)
-        while high - low > CUT_STEP:
-            middle = 0.5 * (low + high)
-            self.cut = Cut(b, middle)
-            self.lay_out()
-            if self.blocks[-1].end <= best + CUT_STEP:
-                low = middle
-            else:
-                high = middle
-        self.cut = Cut(b, low)
 
     def _request(self, clock: str, line: Timeline, requests: dict[int, int]) -> bool:
         """Record the longer intervals an SMA plan needs; True if it needs any."""
@@ -186,9 +153,7 @@ class Timer:
         return wants
 
     def time(self) -> dict[str, Timeline]:
-        """Choose the cut, then lay out and plan the SMAs until they need nothing more (at most
-        :data:`ROUNDS`)."""
-        self.choose_cut()
+        """Lay out and plan the SMAs until they need nothing more (at most :data:`ROUNDS`)."""
         for _ in range(ROUNDS):
             timelines = self.lay_out()
             if not self.plan_smas(timelines):
