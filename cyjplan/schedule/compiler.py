@@ -101,8 +101,11 @@ _Events = list[tuple[int, int, str, float | None]]  # (ms, channel, action, duty
 def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks: list[Block],
                  timer: Timer, timing: str, check_collisions: bool,
                  object_check: ObjectCheck | None) -> dict[str, Timeline]:
-    """Every clock's knots: phases timed, a pre-shape deferred where the object leaves room
-    (:mod:`~cyjplan.schedule.deferral`), clocks that would collide put on one time."""
+    """Every clock's knots: phases timed, clocks that would collide put on one time.
+
+    With an object check, a pre-shape is deferred where the object leaves room for it
+    (:mod:`~cyjplan.schedule.deferral`).
+    """
     for block in blocks:
         if block.mode == "async":
             if timing == "sync":

@@ -63,9 +63,11 @@ others close on it moves it away from the grasp."""
 
 
 class ObjectCheck(Protocol):
-    """The grasp's object as the motion checks it (``MotionChecker``): its ``distances`` to the
-    object and to the ``support`` (None when nothing supports it), each with
-    ``links(q, object_pose)`` giving every link's ``name`` and ``distance`` [m]."""
+    """The grasp's object as the motion checks it (``MotionChecker``).
+
+    Its ``distances`` to the object and to the ``support`` (None when nothing supports it),
+    each with ``links(q, object_pose)`` giving every link's ``name`` and ``distance`` [m].
+    """
 
     distances: Any
     support: Any
@@ -79,10 +81,9 @@ def _end(timer: Timer, cut: Cut | None) -> int:
 
 
 def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
-    """The latest cut that costs nothing, the schedule's end without one and the length of the
-    phase cut without one [ms].
+    """The latest cut that costs nothing; the schedule's end and the cut phase's length [ms].
 
-    None when no phase may be cut (:func:`~cyjplan.schedule.layout.cut_candidate`) or cutting
+    The end and the length are without the cut. None when no phase may be cut (:func:`~cyjplan.schedule.layout.cut_candidate`) or cutting
     gains no more than :data:`CUT_GAIN`.
     """
     b = cut_candidate(timer.blocks)
@@ -107,9 +108,11 @@ def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
 
 def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline]
               ) -> tuple[tuple[int, int], dict[str, int]] | None:
-    """From the approach's start to when the last deferred digit is done [ms], and when each
-    digit is [ms]; None when one is not done by the end of the phase after the approach (a
-    squeeze presses past the object, so the plan there does not say where the digits are)."""
+    """From the approach's start to when the last deferred digit is done, and each digit [ms].
+
+    None when one is not done by the end of the phase after the approach (a squeeze presses
+    past the object, so the plan there does not say where the digits are).
+    """
     approach, after = blocks[cut.block + 1], blocks[cut.block + 2]
     done: dict[str, int] = {}
     for c, line in timelines.items():
@@ -132,9 +135,10 @@ def _clear_links(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str]) ->
 
 def object_clear(check: ObjectCheck, plan: Plan, window: tuple[int, int],
                  done: dict[str, int]) -> bool:
-    """Whether the digits still pre-shaping (until ``done`` [ms]) keep :data:`DEFER_CLEARANCE`
-    from the object and its support in a window [ms], every :data:`OBJECT_STEP`.
+    """Whether the digits still pre-shaping keep clear of the object in a window [ms].
 
+    Each link of a digit not ``done`` [ms] keeps :data:`DEFER_CLEARANCE` from the object and
+    its support, every :data:`OBJECT_STEP`.
     The other digits are where they would be without the cut, at the same wrist pose (their
     pre-shape done during the approach, their closing after it): the motion checked them.
     """

@@ -75,17 +75,23 @@ class ClockKnots:
         self.points.append(point)
         self.owner.append(owner)
 
-    def run(self, start: float, items: list[tuple[Owner, float, int]]) -> None:
-        """Do intervals one after another from ``start`` [ms] (or when it is free)."""
+    def run(self, start: float, items: list[tuple[Owner, float, int]], wait: Owner) -> None:
+        """Do intervals one after another from ``start`` [ms] (or when it is free).
+
+        If it is free before ``start``, it waits there (a knot at ``start``, owned by
+        ``wait``) rather than creeping towards its next point.
+        """
+        if round(start) > self.times[-1]:
+            self.add(start, self.points[-1], wait)
         t = max(start, self.free)
         for owner, duration, point in items:
             t += duration
             self.add(t, point, owner)
 
-    def flush(self, start: float) -> float:
+    def flush(self, start: float, wait: Owner) -> float:
         """Do what it still had to do from ``start`` [ms]; when it is done [ms]."""
         if self.pending:
-            self.run(start, self.pending)
+            self.run(start, self.pending, wait)
             self.pending = []
         return max(start, self.free)
 
@@ -102,14 +108,17 @@ def _intervals(block: Block, durations: list[float]) -> list[tuple[Owner, float,
 
 def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, list[float]],
             now: float, length: float, static_times: dict[int, int]) -> float:
-    """Lay out a static phase from ``now`` [ms]; its end [ms]. A clock with a deferred tail
-    goes through it (it does not move there) once the tail is done, taking no time."""
+    """Lay out a static phase from ``now`` [ms]; its end [ms].
+
+    A clock with a deferred tail goes through it (it does not move there) once the tail is
+    done, taking no time.
+    """
     start = max([now] + [k.free for k in knots.values() if not k.pending])
     for c, k in knots.items():
         if k.pending:
             k.pending += [(owner, 0.0, p) for owner, _, p in _intervals(block, own[c])]
             continue
-        k.run(start, _intervals(block, own[c]))
+        k.run(start, _intervals(block, own[c]), (-1, b))
         if k.times[-1] < round(start + length):
             k.add(start + length, block.last, (-1, b))
     t = start
@@ -124,7 +133,8 @@ def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, l
 def _cut_tail(b: int, block: Block, k: ClockKnots, items: list[tuple[Owner, float, int]],
               start: float, limit: float, idle: int) -> None:
     """Lay out a clock's part of a cut phase from ``start`` up to ``limit`` [ms]; defer the rest."""
-    t = start
+    k.run(start, [], (-1, b))
+    t = max(start, k.free)
     for i, (owner, duration, point) in enumerate(items):
         if t + duration > limit + 1e-6:
             k.pending = items[i:] + ([((-1, b), float(idle), block.last)] if idle else [])
@@ -144,7 +154,7 @@ def _moving_phase(b: int, block: Block, knots: dict[str, ClockKnots], groups: li
     taking no time; one that is free keeps its group's durations (its SMAs may use them).
     """
     idle = block.idle_request
-    ready = {c: k.flush(now) for c, k in knots.items()}
+    ready = {c: k.flush(now, (-1, b)) for c, k in knots.items()}
     begin: dict[str, float] = {}
     for group in groups:
         moving = [c for c in group if c in movers]
@@ -167,7 +177,7 @@ def _moving_phase(b: int, block: Block, knots: dict[str, ClockKnots], groups: li
             if block.together and block.mode == "async" and c in movers and sum(durations) > 0:
                 scale = (length - (begin[c] - now) - idle.get(c, 0)) / sum(durations)
                 durations = [d * max(scale, 1.0) for d in durations]
-            k.run(begin[c], _intervals(block, durations))
+            k.run(begin[c], _intervals(block, durations), (-1, b))
     end = now + length
     for k in knots.values():
         if not k.pending and k.times[-1] < round(end):
@@ -200,7 +210,7 @@ def lay_out(blocks: list[Block], clocks: Clocks, durations: Durations,
             now = _moving_phase(b, block, knots, block.clock_groups(clocks), own, movers(block),
                                 now, cut)
     for k in knots.values():  # a tail deferred to the end (no phase after the cut moves)
-        k.flush(now)
+        k.flush(now, (-1, len(blocks) - 1))
     return knots, static_times
 
 

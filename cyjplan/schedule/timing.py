@@ -111,8 +111,11 @@ class Timer:
             or block.idle_request.get(c, 0)}
 
     def lay_out(self) -> dict[str, Timeline]:
-        """Every clock's knots with the present requests and cut; sets the phases' starts and
-        ends, and :attr:`static_times` (:func:`~cyjplan.schedule.layout.lay_out`)."""
+        """Every clock's knots with the present requests and cut.
+
+        Sets the phases' starts and ends, and :attr:`static_times`
+        (:func:`~cyjplan.schedule.layout.lay_out`).
+        """
         knots, self.static_times = lay_out(self.blocks, self.clocks, self._durations,
                                            self.movers, self.cut)
         return {c: Timeline(*as_arrays(k), k.owner) for c, k in knots.items()}

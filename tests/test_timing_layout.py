@@ -1,0 +1,110 @@
+"""The phases' lay-out with a deferred pre-shape: closed-form two-clock cases.
+
+Clock ``a`` curls out of the way in the pre-shape (6 s) and does nothing after; clock ``b``
+pre-shapes for 2 s and closes for 3 s; the approach and the lift take 1 s each, nothing
+moving. One after another: 6 + 1 + 3 + 1 = 11 s. The global bound: the fixed 2 s plus the
+longest travel, a's 6 s: 8 s. Cutting the pre-shape at 3 s (a's remaining 3 s then run
+during b's 3 s closing) reaches it exactly; a cut later than a's next knot (4 s) costs what it
+is late by.
+"""
+
+import numpy as np
+import pytest
+
+from cyjplan.motion.phase import Phase, PhaseLabel
+from cyjplan.schedule.blocks import Block
+from cyjplan.schedule.clocks import Clocks
+from cyjplan.schedule.deferral import CUT_STEP, free_cut
+from cyjplan.schedule.layout import Cut, cut_candidate, lay_out
+
+CLOCKS = Clocks({"a.motor": (0,), "b.motor": (1,)}, {"a.motor": "a", "b.motor": "b"}, {})
+# per phase, each clock's interval durations [ms]
+DURATIONS = {
+    "ready": {"a.motor": [0.0], "b.motor": [0.0]},
+    "preshape": {"a.motor": [1000.0] * 6, "b.motor": [1000.0] * 2 + [0.0] * 4},
+    "approach": {"a.motor": [1000.0], "b.motor": [1000.0]},
+    "close": {"a.motor": [0.0] * 3, "b.motor": [1000.0] * 3},
+    "lift": {"a.motor": [1000.0], "b.motor": [1000.0]},
+}
+
+
+def _blocks(close_mode="async"):
+    def block(phase, first, last, static):
+        fixed = np.full(last - first, 1000 if static and phase != "ready" else 0, dtype=np.int64)
+        label = PhaseLabel(Phase.CLOSE, ("b",)) if phase == "close" else PhaseLabel(Phase(phase))
+        mode = "sync" if static else (close_mode if phase == "close" else "async")
+        groups = [] if mode == "sync" else [["a.motor"], ["b.motor"]]
+        return Block(label, first, last, static, static, fixed, mode, groups)
+
+    return [block("ready", 0, 1, True), block("preshape", 1, 7, False),
+            block("approach", 7, 8, True), block("close", 8, 11, False),
+            block("lift", 11, 12, True)]
+
+
+def _durations(block):
+    return {c: list(d) for c, d in DURATIONS[block.phase.phase.value].items()}
+
+
+def _movers(block):
+    return {c for c, d in _durations(block).items() if sum(d) > 0 and not block.static}
+
+
+class _Layout:
+    """What the cut search needs of a timer: the phases, a cut and a lay-out."""
+
+    def __init__(self, blocks):
+        self.blocks = blocks
+        self.cut = None
+
+    def lay_out(self):
+        return lay_out(self.blocks, CLOCKS, _durations, _movers, self.cut)[0]
+
+
+def _end(blocks, at):
+    lay_out(blocks, CLOCKS, _durations, _movers, None if at is None else Cut(1, at))
+    return blocks[-1].end
+
+
+@pytest.mark.parametrize("close_mode", ["async", "sync"])
+def test_phases_one_after_another_without_a_cut(close_mode):
+    blocks = _blocks(close_mode)
+    assert _end(blocks, None) == 11000
+    assert [(b.start, b.end) for b in blocks[1:]] == [
+        (0, 6000), (6000, 7000), (7000, 10000), (10000, 11000)]
+
+
+@pytest.mark.parametrize("close_mode", ["async", "sync"])
+def test_the_latest_free_cut_reaches_the_global_bound(close_mode):
+    blocks = _blocks(close_mode)
+    assert cut_candidate(blocks) == 1
+    cut, uncut, length = free_cut(_Layout(blocks))
+    assert (uncut, length) == (11000, 6000)
+    # a stops at its last knot before the cut: every cut in [3 s, 4 s) is the 3 s one
+    assert 3000 <= cut.at < 4000 and 4000 - cut.at <= 2 * CUT_STEP
+    assert _end(blocks, cut.at) == _end(blocks, 3000) == 8000  # 1 + 1 + 6 s: the global bound
+    assert _end(blocks, 0) == 8000  # earlier cuts gain nothing more
+    assert _end(blocks, 4000) == 9000  # a later one costs what it is late by
+    assert _end(blocks, 6000) == 11000
+
+
+def test_nothing_moves_during_the_approach():
+    blocks = _blocks()
+    knots, static_times = lay_out(blocks, CLOCKS, _durations, _movers, Cut(1, 3000))
+    approach = blocks[2]
+    assert (approach.start, approach.end) == (3000, 4000)
+    assert static_times[8] == 4000
+    a = knots["a.motor"]
+    moving = [(t0, t1) for t0, t1, p0, p1 in zip(a.times, a.times[1:], a.points, a.points[1:])
+              if p1 != p0 and 1 <= p0 < 7]
+    assert moving[:3] == [(0, 1000), (1000, 2000), (2000, 3000)]
+    assert moving[3:] == [(4000, 5000), (5000, 6000), (6000, 7000)]  # after the approach
+    assert all(t1 <= approach.start or t0 >= approach.end for t0, t1 in moving)
+    b = knots["b.motor"]  # b closes from the approach's end
+    assert b.times[b.points.index(11)] == 7000
+
+
+def test_no_cut_without_a_free_motion_before_a_static_approach():
+    blocks = _blocks()
+    blocks[1].phase = PhaseLabel(Phase.CLOSE, ("a",))  # a closing is not cut
+    assert cut_candidate(blocks) is None
+    assert free_cut(_Layout(blocks)) is None
