@@ -113,10 +113,10 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
     None when one is not done by the end of the phase after the approach (a squeeze presses
     past the object, so the plan there does not say where the digits are).
     """
-    approach, after = blocks[cut.block + 1], blocks[cut.block + 2]
+    cut_phase, approach, after = blocks[cut.block], blocks[cut.block + 1], blocks[cut.block + 2]
     done: dict[str, int] = {}
     for c, line in timelines.items():
-        t = int(line.times[int(np.argmax(line.points >= approach.last))])
+        t = int(line.times[int(np.argmax(line.points >= cut_phase.last))])
         done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), t)
     end = max([approach.end, *done.values()])
     return ((approach.start, end), done) if end <= after.end else None

@@ -1,0 +1,135 @@
+"""The compiler defers a pre-shape past the approach only where the object leaves room for it.
+
+A grasp on the real hand: the ring and little fingers curl out of the way (the long part of
+the pre-shape), the wrist approaches, the index closes, the wrist lifts. The object check is
+a stand-in that puts every link at one distance from the object (the real motion checker is
+used on a planned hook below).
+"""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cyjplan.motion import Plan
+from cyjplan.motion.collision import MotionChecker
+from cyjplan.motion.phase import Phase
+from cyjplan.objects import load
+from cyjplan.schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
+from cyjplan.schedule.deferral import DEFER_CLEARANCE
+
+
+def _q(hand, **degrees):
+    names = list(hand.q_names)
+    q = hand.neutral()
+    for name, value in degrees.items():
+        q[names.index(name)] += np.radians(value)
+    return q
+
+
+def _wrist(z):
+    pose = np.eye(4)
+    pose[2, 3] = z
+    return pose
+
+
+def _grasp(hand):
+    curled = dict(ring_mcp=70, ring_pip=80, little_mcp=70, little_pip=80)
+    pre = _q(hand, index_mcp=10, **curled)
+    closed = _q(hand, index_mcp=60, index_pip=50, **curled)
+    qs = [hand.neutral(), pre, pre, closed, closed]
+    wrist = [_wrist(0.10), _wrist(0.10), _wrist(0.02), _wrist(0.02), _wrist(0.10)]
+    return Plan.from_waypoints(hand, qs, times=np.arange(5.0) * 2.0, wrist=np.array(wrist),
+                               phases=["open", "preshape", "approach", "close:index", "lift"])
+
+
+class _Distances:
+    """Every link at ``distance`` [m] from the object, or ``near`` [m] for ``digits``'."""
+
+    def __init__(self, hand, distance, digits=(), near=0.0):
+        self.names = [g.name.removesuffix("_collision")
+                      for g in hand.collision_model.geometryObjects]
+        self.distance, self.digits, self.near = distance, set(digits), near
+
+    def links(self, q, pose):
+        return [SimpleNamespace(name=n, distance=self.near if n.split("_")[0] in self.digits
+                                else self.distance) for n in self.names]
+
+
+def _check(hand, **kwargs):
+    return SimpleNamespace(distances=_Distances(hand, **kwargs), support=None)
+
+
+def _window(schedule, phase):
+    (window,) = [w for w in schedule.timing.phases if w.phase.phase is phase]
+    return window
+
+
+def _motor_commands(schedule, hand, t):
+    """Each motor's command at ``t`` [s]."""
+    state = {c.name: "stop" for c in schedule.channels if c.kind == "motor"}
+    for event in schedule.events:
+        if event.t > t:
+            break
+        if event.channel in state:
+            state[event.channel] = event.action
+    return state
+
+
+def test_a_deferred_pre_shape_shortens_the_grasp_without_moving_in_the_approach(hand):
+    plan = _grasp(hand)
+    sequential = compile_schedule(hand, plan)
+    deferred = compile_schedule(hand, plan, object_check=_check(hand, distance=0.05))
+    assert deferred.makespan.duration < sequential.makespan.duration - 1.0
+    assert deferred.makespan.lower_bound == pytest.approx(sequential.makespan.lower_bound)
+    assert deferred.makespan.ratio >= 1.0  # nothing moves in the approach: the bound holds
+    approach = _window(deferred, Phase.APPROACH)
+    assert approach.start < _window(sequential, Phase.APPROACH).start
+    for t in np.linspace(approach.start + 1e-3, approach.end - 1e-3, 9):
+        assert set(_motor_commands(deferred, hand, t).values()) == {"stop"}
+    path = reconstruct(hand, deferred)
+    inside = (path.times > approach.start) & (path.times < approach.end)
+    assert np.abs(np.diff(path.q[inside], axis=0)).max() < np.radians(0.1)
+    assert not validate_schedule(hand, deferred)
+    report = verify_executed(hand, deferred, target=plan.q[-1])
+    assert report.passed, report
+
+
+def test_the_object_forbids_a_deferral_near_it(hand):
+    plan = _grasp(hand)
+    sequential = compile_schedule(hand, plan)
+    near = _check(hand, distance=0.05, digits=("ring", "little"), near=0.5 * DEFER_CLEARANCE)
+    blocked = compile_schedule(hand, plan, object_check=near)
+    assert blocked.makespan.duration == sequential.makespan.duration
+    assert blocked.events == sequential.events
+    # digits that do not pre-shape may touch it: only the deferred digits are kept clear
+    still_near = _check(hand, distance=0.05, digits=("thumb", "middle"), near=0.0)
+    assert (compile_schedule(hand, plan, object_check=still_near).makespan.duration
+            < sequential.makespan.duration - 1.0)
+
+
+def test_sync_timing_defers_nothing(hand):
+    plan = _grasp(hand)
+    far = _check(hand, distance=0.05)
+    assert (compile_schedule(hand, plan, timing="sync", object_check=far).events
+            == compile_schedule(hand, plan, timing="sync").events)
+
+
+def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
+    """The mug's hook curls the ring and little fingers for 13 s: finishing that while the hand
+    is at the handle would put them into the mug (MuJoCo: pushed 49 mm, not lifted)."""
+    grasp = plans.grasp("mug", "schlesinger/hook")
+    motion = plans.motion("mug", "schlesinger/hook")
+    checker = MotionChecker(hand, load("mug"), grasp)
+    checked = compile_schedule(hand, motion, object_check=checker)
+    assert checked.makespan.duration == compile_schedule(hand, motion).makespan.duration
+    unchecked = compile_schedule(hand, motion, object_check=_check(hand, distance=0.05))
+    assert unchecked.makespan.duration < checked.makespan.duration - 2.0
+    plan = unchecked.plan
+    approach = _window(unchecked, Phase.APPROACH)
+    deepest = min(link.distance for t in np.linspace(approach.start, approach.end + 5.0, 40)
+                  for link in checker.distances.links(
+                      plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse())
+                  if link.name.split("_")[0] in ("ring", "little"))
+    assert deepest < DEFER_CLEARANCE
