@@ -11,6 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 import pytest
+from test_makespan import _q  # a configuration from joint offsets [deg]
 
 from cyjplan.motion import Plan
 from cyjplan.motion.collision import MotionChecker
@@ -18,14 +19,6 @@ from cyjplan.motion.phase import Phase
 from cyjplan.objects import load
 from cyjplan.schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
 from cyjplan.schedule.deferral import DEFER_CLEARANCE
-
-
-def _q(hand, **degrees):
-    names = list(hand.q_names)
-    q = hand.neutral()
-    for name, value in degrees.items():
-        q[names.index(name)] += np.radians(value)
-    return q
 
 
 def _wrist(z):

@@ -94,8 +94,8 @@ def test_nothing_moves_during_the_approach():
     assert (approach.start, approach.end) == (3000, 4000)
     assert static_times[8] == 4000
     a = knots["a.motor"]
-    moving = [(t0, t1) for t0, t1, p0, p1 in zip(a.times, a.times[1:], a.points, a.points[1:])
-              if p1 != p0 and 1 <= p0 < 7]
+    steps = zip(a.times[:-1], a.times[1:], a.points[:-1], a.points[1:], strict=True)
+    moving = [(t0, t1) for t0, t1, p0, p1 in steps if p1 != p0 and 1 <= p0 < 7]
     assert moving[:3] == [(0, 1000), (1000, 2000), (2000, 3000)]
     assert moving[3:] == [(4000, 5000), (5000, 6000), (6000, 7000)]  # after the approach
     assert all(t1 <= approach.start or t0 >= approach.end for t0, t1 in moving)

@@ -1,8 +1,9 @@
 """Actuator schedules: compile a joint trajectory to motor and SMA events, check, export.
 
 :func:`compile_schedule` (``compiler.py``, its steps in ``path.py``, ``clocks.py``,
-``targets.py``, ``reachability.py``, ``blocks.py``, ``timing.py``, ``clock_check.py``,
-``makespan.py``) turns a :class:`~cyjplan.motion.Plan` into a :class:`Schedule`
+``targets.py``, ``reachability.py``, ``blocks.py``, ``timing.py``, ``layout.py``,
+``deferral.py``, ``clock_check.py``, ``compiled_plan.py``, ``makespan.py``) turns a
+:class:`~cyjplan.motion.Plan` into a :class:`Schedule`
 (``format.py``, the versioned JSON of ``docs/schedule-format.md``; its typed sections in
 ``records.py`` and ``plan_record.py``, version-1 files read by ``legacy.py``) for the Arduino
 Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule` and

@@ -83,8 +83,9 @@ def _end(timer: Timer, cut: Cut | None) -> int:
 def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
     """The latest cut that costs nothing; the schedule's end and the cut phase's length [ms].
 
-    The end and the length are without the cut. None when no phase may be cut (:func:`~cyjplan.schedule.layout.cut_candidate`) or cutting
-    gains no more than :data:`CUT_GAIN`.
+    The end and the length are without the cut. None when no phase may be cut
+    (:func:`~cyjplan.schedule.layout.cut_candidate`) or cutting gains no more than
+    :data:`CUT_GAIN`.
     """
     b = cut_candidate(timer.blocks)
     if b is None:
