@@ -111,9 +111,9 @@ def test_sync_timing_defers_nothing(hand):
 
 def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
     """The mug's hook curls the ring and little fingers for 13 s: finishing that while the hand
-    is at the handle would put them into the mug (MuJoCo: pushed 49 mm, not lifted)."""
-    grasp = plans.grasp("mug", "schlesinger/hook")
-    motion = plans.motion("mug", "schlesinger/hook")
+    is at the handle would bring them to the table the mug stands on (MuJoCo, without the
+    check: the mug pushed 49 mm, not lifted)."""
+    grasp, motion = plans.motion("mug", "schlesinger/hook")
     checker = MotionChecker(hand, load("mug"), grasp)
     checked = compile_schedule(hand, motion, object_check=checker)
     assert checked.makespan.duration == compile_schedule(hand, motion).makespan.duration
@@ -121,8 +121,10 @@ def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
     assert unchecked.makespan.duration < checked.makespan.duration - 2.0
     plan = unchecked.plan
     approach = _window(unchecked, Phase.APPROACH)
+    assert checker.support is not None  # the mug stands on a table
     deepest = min(link.distance for t in np.linspace(approach.start, approach.end + 5.0, 40)
-                  for link in checker.distances.links(
+                  for distances in (checker.distances, checker.support)
+                  for link in distances.links(
                       plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse())
                   if link.name.split("_")[0] in ("ring", "little"))
     assert deepest < DEFER_CLEARANCE
