@@ -14,10 +14,8 @@ clock does not wait for the others more than the phases need:
   stop ``at`` some time after its start; what a clock had still to do of it then, it does
   after the approach, before its own part of the phase after. The approach thus starts before
   the slowest pre-shaping digit is done, which finishes its pre-shape while the others close
-  (or, a digit that closes too, before it closes).
-  :func:`~cyjplan.schedule.timing.Timer.time` chooses the latest ``at`` that does not make
-  the schedule longer than cutting at the start would, so that as much of the pre-shape as
-  costs nothing is done before the hand reaches the object.
+  (or, a digit that closes too, before it closes). Nothing is deferred without the object:
+  :mod:`~cyjplan.schedule.deferral` chooses the cut.
 
 Times in [ms] (exact while laid out, knots rounded to the millisecond one by one).
 """
