@@ -39,7 +39,11 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    the phase, which lasts as long as its slowest clock (:mod:`~cyjplan.schedule.blocks`); so
    does a lockstep closing followed by a squeeze (the closing ends where the digits meet the
    object). No extensor assists an extension that starts in a closing: the joint flexes
-   again before the phase ends, and the heated wire would have to cool first.
+   again before the phase ends, and the heated wire would have to cool first. Nothing moves
+   in a static phase. Given the grasp's object check (``object_check``), a pre-shape may be
+   cut short where the approach starts: a digit still pre-shaping finishes after it, while the
+   others close, if it keeps clear of the object and its support
+   (:mod:`~cyjplan.schedule.layout`, :mod:`~cyjplan.schedule.deferral`).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
