@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from ..tendons.actuation import Actuation
 from .blocks import Block
 from .clocks import Clocks
+from .layout import Cut, as_arrays, lay_out
 from .sma_control import DutyPlan, plan_sma
 from .targets import Targets
 
@@ -59,20 +60,6 @@ def base_durations(act: Actuation, clocks: Clocks, X: NDArray[np.float64]
     return out
 
 
-def _stretched(own: dict[str, list[float]], length: float, idle: dict[str, int]
-               ) -> dict[str, list[float]]:
-    """Each clock's durations [ms] scaled to end at ``length`` (less its idle request).
-
-    A clock that does not move in the phase (all durations 0) keeps them.
-    """
-    out = {}
-    for clock, durations in own.items():
-        total = sum(durations)
-        scale = (length - idle.get(clock, 0)) / total if total > 0.0 else 1.0
-        out[clock] = [d * max(scale, 1.0) for d in durations]
-    return out
-
-
 class Timer:
     """Times the phases' clocks, with the SMA plans' requests (module docstring).
 
@@ -92,6 +79,8 @@ class Timer:
         n = len(targets.X)
         self.requests = {c: np.zeros(n - 1, dtype=np.int64) for c in clocks.coordinates}
         self.sma_plans: dict[int, DutyPlan | None] = {}
+        self.static_times: dict[int, int] = {}  # point -> when a static phase reaches it [ms]
+        self.cut: Cut | None = None  # the pre-shape's deferred tail (:mod:`.layout`)
 
     def reset(self) -> None:
         """Forget the SMAs' requests (they depend on the timing)."""
@@ -113,35 +102,23 @@ class Timer:
                 own[c] = durations
         return own
 
+    def movers(self, block: Block) -> set[str]:
+        """The clocks that move in a phase: coordinates, motors or SMA requests."""
+        span = slice(block.first, block.last)
+        return set(block.moving) | {
+            c for c in self.clocks.coordinates
+            if np.any(self.base[c][span] > 0.0) or np.any(self.requests[c][span] > 0)
+            or block.idle_request.get(c, 0)}
+
     def lay_out(self) -> dict[str, Timeline]:
-        """Every clock's knots with the present requests; sets the phases' starts and ends."""
-        per: dict[str, tuple[list[int], list[int], list[tuple[int, int]]]] = {
-            c: ([0], [0], []) for c in self.clocks.coordinates
-        }
-        now = 0.0  # [ms], not rounded: the knots are rounded to the millisecond one by one
-        for b, block in enumerate(self.blocks):
-            block.start = round(now)
-            own = self._durations(block)
-            length = max(sum(own[c]) + block.idle_request.get(c, 0) for c in self.clocks.names)
-            if block.together and block.mode == "async":
-                own = _stretched(own, length, block.idle_request)
-            for c in self.clocks.coordinates:
-                times, points, owner = per[c]
-                t = now
-                for j, duration in zip(range(block.first, block.last), own[c], strict=True):
-                    t += duration
-                    times.append(round(t))
-                    points.append(j + 1)
-                    owner.append((j, -1))
-                if round(now + sum(own[c])) < round(now + length):
-                    times.append(round(now + length))
-                    points.append(block.last)
-                    owner.append((-1, b))
-            now += length
-            block.end = round(now)
-        return {c: Timeline(np.array(per[c][0], dtype=np.int64),
-                            np.array(per[c][1], dtype=np.int64), per[c][2])
-                for c in self.clocks.coordinates}
+        """Every clock's knots with the present requests and cut.
+
+        Sets the phases' starts and ends, and :attr:`static_times`
+        (:func:`~cyjplan.schedule.layout.lay_out`).
+        """
+        knots, self.static_times = lay_out(self.blocks, self.clocks, self._durations,
+                                           self.movers, self.cut)
+        return {c: Timeline(*as_arrays(k), k.owner) for c, k in knots.items()}
 
     def _request(self, clock: str, line: Timeline, requests: dict[int, int]) -> bool:
         """Record the longer intervals an SMA plan needs; True if it needs any."""
