@@ -182,29 +182,30 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the closing only flexes the joints the flexors alone can move back (a PIP, the thumb
-    # IP): flexed past the grasp on the way in, nothing extends them against their friction
-    # (the thumb IP's spring) or their extensor hardly changes length; the pre-shape's
+    # the closing only flexes: flexed past the grasp on the way in, a joint stays there
+    # (its dry friction holds it, the flexors only pay out, the extensor SMAs are cold), so
+    # every flexion coordinate first comes in at or below the grasp; then only the PIPs and
+    # the thumb IP (whose extensors hardly change length), then none: the pre-shape's
     # flexion is kept only where the approach collides without it
-    curl = _flexor_only(hand)
-    overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
+    limits = [mask for mask in (flexion_coordinates(hand), _flexor_only(hand))
+              if any(np.any(wide[mask] > q_grasp[mask] + 1e-9) for _, wide, _ in blends)]
     tries = [(STANDOFF, o, wide, fixed, a, limit)
-             for limit in ((True, False) if overflexed else (True,))
+             for limit in [*limits, None]
              for a in _approach_directions(direction, down)
              for o, wide, fixed in blends]
     for distance, opening, wide, fixed, approach_direction, limit in tries:
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
         )
-        if limit:
-            wide = np.where(curl, np.minimum(wide, q_grasp), wide)
+        if limit is not None:
+            wide = np.where(limit, np.minimum(wide, q_grasp), wide)
         q_open = _held_lateral(hand, checker.opened(
             (1.0 - opening) * q_grasp + opening * wide,
             [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
             fixed=fixed,
         ), q_grasp)
-        if limit:
-            q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
+        if limit is not None:
+            q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
@@ -235,6 +236,11 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
             f"approaches failed, the last: {failures[-1]})"
         )
     return approach, closing
+
+
+def flexion_coordinates(hand: Hand) -> np.ndarray:
+    """Mask of the flexion coordinates: every one but the ab/ads and the thumb's CMC rotation."""
+    return np.array([not name.endswith(("_abd", "_rot")) for name in hand.q_names])
 
 
 def _flexor_only(hand: Hand) -> np.ndarray:
