@@ -187,12 +187,14 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     # every flexion coordinate first comes in at or below the grasp; then only the PIPs and
     # the thumb IP (whose extensors hardly change length), then none: the pre-shape's
     # flexion is kept only where the approach collides without it
-    limits = [mask for mask in (flexion_coordinates(hand), _flexor_only(hand))
-              if any(np.any(wide[mask] > q_grasp[mask] + 1e-9) for _, wide, _ in blends)]
+    curl = _flexor_only(hand)
+    overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
+    limits = [flexion_coordinates(hand), curl] + ([None] if overflexed else [])
     tries = [(STANDOFF, o, wide, fixed, a, limit)
-             for limit in [*limits, None]
+             for limit in limits
              for a in _approach_directions(direction, down)
              for o, wide, fixed in blends]
+    tried: set[bytes] = set()
     for distance, opening, wide, fixed, approach_direction, limit in tries:
         standoff = checker.raised(
             wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
@@ -206,6 +208,10 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
         ), q_grasp)
         if limit is not None:
             q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
+        key = q_open.tobytes() + standoff.translation.tobytes()
+        if key in tried:  # a looser limit that changed nothing
+            continue
+        tried.add(key)
         approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
         approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
         approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
