@@ -7,10 +7,9 @@ as the extension asked (canonical set of 2026-12-17: the pen's ring and little M
 56 deg in the two-finger pinch, the medium wrap's thumb CMC flexion 26 deg; real set: the
 block's little MCP 28 deg, the orange's ring and little MCPs 30 and 28 deg).
 
-Known gap (strict xfail): the way in keeps only the PIPs and the thumb IP at or below the
-grasp's angles (``cyjplan.motion.grasp_motion._flexor_only``). Extending that limit to every
-flexion coordinate made this test pass and took the joint errors above to 2-6 deg, but lost
-real-set pairs (30/48 against 32/48: the approaches it changed), so it is not done here.
+The way in therefore keeps every flexion coordinate at or below the grasp's angle
+(``cyjplan.motion.grasp_motion``): first all of them, then only the PIPs and the thumb IP,
+then none, where the approach collides otherwise.
 """
 
 import numpy as np
@@ -34,10 +33,11 @@ def _closing_extension(hand, motion) -> dict[str, float]:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the way in curls MCPs and the thumb CMC past the grasp")
 @pytest.mark.parametrize(("name", "posture"), [
     ("pen", "schlesinger/two-finger-pinch"),
     ("cylinder_medium", "cutkosky/3-medium-wrap"),
+    ("tennis_ball", "cutkosky/14-tripod"),
+    ("sphere_65mm", "cutkosky/11-power-sphere"),
 ])
 def test_the_closing_extends_no_flexion_joint(hand, name, posture):
     obj = load(name)
