@@ -50,6 +50,7 @@ JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
 SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
+EXTENSION_TOLERANCE = np.radians(1.0)  # [rad] a closing extending a joint more than this does
 
 
 MotionSamples = Plan
@@ -168,8 +169,6 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
 
 def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
-    failure = "no opening tried"
-    failures: list[str] = []
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
     # SMA-only coordinates first at the grasp's values from the pre-shape on, and kept there
     # while the hand opens to clear the object: the wires then make their whole stroke with
@@ -182,66 +181,91 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the closing only flexes: flexed past the grasp on the way in, a joint stays there
-    # (its dry friction holds it, the flexors only pay out, the extensor SMAs are cold), so
-    # every flexion coordinate first comes in at or below the grasp; then only the PIPs and
-    # the thumb IP (whose extensors hardly change length), then none: the pre-shape's
-    # flexion is kept only where the approach collides without it
-    curl = _flexor_only(hand)
+    # the closing should only flex: flexed past the grasp on the way in, a joint stays there
+    # (its dry friction holds it, the flexors only pay out, the extensor SMAs are cold). The
+    # way in keeps the PIPs and the thumb IP at or below the grasp; where its closing then
+    # extends another flexion coordinate, the same way in with every flexion coordinate
+    # kept there is taken if it is collision-free; after every way in so kept, the one
+    # keeping all of them, then (if the pre-shape flexes a PIP past the grasp) none
+    curl, flexion = _flexor_only(hand), flexion_coordinates(hand)
     overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
-    limits = [flexion_coordinates(hand), curl] + ([None] if overflexed else [])
-    tries = [(STANDOFF, o, wide, fixed, a, limit)
-             for limit in limits
-             for a in _approach_directions(direction, down)
-             for o, wide, fixed in blends]
-    tried: set[bytes] = set()
-    for distance, opening, wide, fixed, approach_direction, limit in tries:
-        standoff = checker.raised(
-            wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
-        )
-        if limit is not None:
-            wide = np.where(limit, np.minimum(wide, q_grasp), wide)
-        q_open = _held_lateral(hand, checker.opened(
-            (1.0 - opening) * q_grasp + opening * wide,
-            [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
-            fixed=fixed,
-        ), q_grasp)
-        if limit is not None:
-            q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
-        key = q_open.tobytes() + standoff.translation.tobytes()
-        if key in tried:  # a looser limit that changed nothing
-            continue
-        tried.add(key)
-        approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
-        approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
-        approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
-        failure = checker.first_collision(approach) or ""
-        if failure:
-            failures.append(failure)
-            continue
-        for order in closing_orders(template.close_order):
-            closing, q = [], q_open.copy()
-            for digits in order:
-                group = (digits,) if isinstance(digits, str) else tuple(digits)
-                mask = np.array([name.split("_")[0] in group for name in hand.q_names])
-                target = np.where(mask, q_grasp, q)
-                # a pinch's digits keep to the path together; a wrap's each to its own time
-                label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
-                for step in checker.closing_path(q, target, wrist_grasp):
-                    closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
-                    q = step
-            failure = checker.first_collision(closing) or ""
-            if not failure:
-                break
-        if not failure:
-            break
-        failures.append(failure)
+    directions = _approach_directions(direction, down)
+    found: dict[tuple[int, int, int], tuple | str] = {}
+
+    def way_in(limit: int, a: int, b: int) -> tuple | str:
+        if (limit, a, b) not in found:
+            found[limit, a, b] = _way_in(hand, checker, template, q_grasp, wrist_grasp,
+                                         directions[a], blends[b],
+                                         (curl, flexion, None)[limit])
+        return found[limit, a, b]
+
+    failures: list[str] = []
+    for limit in (0, 1, 2) if overflexed else (0, 1):
+        for a in range(len(directions)):
+            for b in range(len(blends)):
+                result = way_in(limit, a, b)
+                if isinstance(result, str):
+                    failures.append(result)
+                    continue
+                if limit != 1 and _extends(result[1], flexion):
+                    tighter = way_in(1, a, b)
+                    result = result if isinstance(tighter, str) else tighter
+                return result
+    raise NoSolutionFound(
+        f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
+        f"approaches failed, the last: {failures[-1]})"
+    )
+
+
+def _extends(closing: list, mask: np.ndarray) -> bool:
+    """Whether the closing's samples end with a coordinate in ``mask`` below its start."""
+    if not closing:
+        return False
+    start, end = closing[0][0], closing[-1][0]
+    return bool(np.any(start[mask] - end[mask] > EXTENSION_TOLERANCE))
+
+
+def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, blend, limit):
+    """One approach and its closing (the first collision-free order), or why it collides.
+
+    ``blend`` is ``(opening, wide, fixed)``: the hand comes in ``opening`` of the way from
+    the grasp to ``wide``, the coordinates in ``fixed`` kept; the coordinates in ``limit``
+    never past the grasp (None: no limit).
+    """
+    opening, wide, fixed = blend
+    standoff = checker.raised(
+        wrist_grasp * pin.SE3(np.eye(3), -STANDOFF * approach_direction), hand.neutral()
+    )
+    if limit is not None:
+        wide = np.where(limit, np.minimum(wide, q_grasp), wide)
+    q_open = _held_lateral(hand, checker.opened(
+        (1.0 - opening) * q_grasp + opening * wide,
+        [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
+        fixed=fixed,
+    ), q_grasp)
+    if limit is not None:
+        q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
+    approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
+    approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
+    approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
+    failure = checker.first_collision(approach) or ""
     if failure:
-        raise NoSolutionFound(
-            f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
-            f"approaches failed, the last: {failures[-1]})"
-        )
-    return approach, closing
+        return failure
+    for order in closing_orders(template.close_order):
+        closing, q = [], q_open.copy()
+        for digits in order:
+            group = (digits,) if isinstance(digits, str) else tuple(digits)
+            mask = np.array([name.split("_")[0] in group for name in hand.q_names])
+            target = np.where(mask, q_grasp, q)
+            # a pinch's digits keep to the path together; a wrap's each to its own time
+            label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
+            for step in checker.closing_path(q, target, wrist_grasp):
+                closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
+                q = step
+        failure = checker.first_collision(closing) or ""
+        if not failure:
+            return approach, closing
+    return failure
 
 
 def flexion_coordinates(hand: Hand) -> np.ndarray:
