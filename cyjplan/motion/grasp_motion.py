@@ -50,7 +50,6 @@ JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
 SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
-EXTENSION_TOLERANCE = np.radians(1.0)  # [rad] a closing extending a joint more than this does
 
 
 MotionSamples = Plan
@@ -147,11 +146,14 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
         unchecked = approach + closing
     else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
-                                               wrist_grasp, direction)
+                                               wrist_grasp, direction, grasp.contact_links)
         unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
-    squeezed = squeeze(hand, grasp, template.digits)
-    tail = _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
+    # a digit that takes no part in the grasp ends where the way in left it
+    q_closed = closing[-1][0] if closing else q_grasp
+    squeezed = np.where(grasp_digits(hand, template, grasp.contact_links),
+                        squeeze(hand, grasp, template.digits), q_closed)
+    tail = _segment(q_closed, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
     tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(unchecked + tail) or ""
     if failure:
@@ -167,7 +169,8 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     )
 
 
-def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
+def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction,
+                       contact_links=()):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
     # SMA-only coordinates first at the grasp's values from the pre-shape on, and kept there
@@ -181,35 +184,26 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the closing should only flex: flexed past the grasp on the way in, a joint stays there
-    # (its dry friction holds it, the flexors only pay out, the extensor SMAs are cold). The
-    # way in keeps the PIPs and the thumb IP at or below the grasp; where its closing then
-    # extends another flexion coordinate, the same way in with every flexion coordinate
-    # kept there is taken if it is collision-free; after every way in so kept, the one
-    # keeping all of them, then (if the pre-shape flexes a PIP past the grasp) none
-    curl, flexion = _flexor_only(hand), flexion_coordinates(hand)
+    # the closing only flexes: flexed past the grasp on the way in, a joint stays there (its
+    # dry friction holds it, the flexors only pay out, the extensor SMAs are cold). So every
+    # flexion coordinate of the digits that grasp first comes in at or below the grasp; then
+    # only the PIPs and the thumb IP, then none (where the pre-shape flexes a PIP past the
+    # grasp). A digit that takes no part in the grasp stays as the way in leaves it.
+    grasping = grasp_digits(hand, template, contact_links)
+    curl, flexion = _flexor_only(hand), flexion_coordinates(hand) & grasping
     overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
-    directions = _approach_directions(direction, down)
-    found: dict[tuple[int, int, int], tuple | str] = {}
-
-    def way_in(limit: int, a: int, b: int) -> tuple | str:
-        if (limit, a, b) not in found:
-            found[limit, a, b] = _way_in(hand, checker, template, q_grasp, wrist_grasp,
-                                         directions[a], blends[b],
-                                         (curl, flexion, None)[limit])
-        return found[limit, a, b]
-
+    tried: set[bytes] = set()
     failures: list[str] = []
-    for limit in (0, 1, 2) if overflexed else (0, 1):
-        for a in range(len(directions)):
-            for b in range(len(blends)):
-                result = way_in(limit, a, b)
+    for limit in (flexion, curl, None) if overflexed else (flexion, curl):
+        for approach_direction in _approach_directions(direction, down):
+            for blend in blends:
+                result = _way_in(hand, checker, template, q_grasp, wrist_grasp,
+                                 approach_direction, blend, limit, grasping, tried)
+                if result is None:
+                    continue  # a looser limit that changed nothing
                 if isinstance(result, str):
                     failures.append(result)
                     continue
-                if limit != 1 and _extends(result[1], flexion):
-                    tighter = way_in(1, a, b)
-                    result = result if isinstance(tighter, str) else tighter
                 return result
     raise NoSolutionFound(
         f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
@@ -217,20 +211,14 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     )
 
 
-def _extends(closing: list, mask: np.ndarray) -> bool:
-    """Whether the closing's samples end with a coordinate in ``mask`` below its start."""
-    if not closing:
-        return False
-    start, end = closing[0][0], closing[-1][0]
-    return bool(np.any(start[mask] - end[mask] > EXTENSION_TOLERANCE))
-
-
-def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, blend, limit):
+def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, blend, limit,
+            grasping, tried):
     """One approach and its closing (the first collision-free order), or why it collides.
 
     ``blend`` is ``(opening, wide, fixed)``: the hand comes in ``opening`` of the way from
     the grasp to ``wide``, the coordinates in ``fixed`` kept; the coordinates in ``limit``
-    never past the grasp (None: no limit).
+    never past the grasp (None: no limit). The closing takes the coordinates in ``grasping``
+    to the grasp. None if the way in is one already in ``tried`` (which it joins).
     """
     opening, wide, fixed = blend
     standoff = checker.raised(
@@ -245,6 +233,10 @@ def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, b
     ), q_grasp)
     if limit is not None:
         q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
+    key = q_open.tobytes() + standoff.translation.tobytes()
+    if key in tried:
+        return None
+    tried.add(key)
     approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
     approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
     approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
@@ -256,7 +248,7 @@ def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, b
         for digits in order:
             group = (digits,) if isinstance(digits, str) else tuple(digits)
             mask = np.array([name.split("_")[0] in group for name in hand.q_names])
-            target = np.where(mask, q_grasp, q)
+            target = np.where(mask & grasping, q_grasp, q)
             # a pinch's digits keep to the path together; a wrap's each to its own time
             label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
             for step in checker.closing_path(q, target, wrist_grasp):
@@ -266,6 +258,12 @@ def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, b
         if not failure:
             return approach, closing
     return failure
+
+
+def grasp_digits(hand: Hand, template, contact_links=()) -> np.ndarray:
+    """Mask of the coordinates of the digits that grasp: the template's, and any touching."""
+    digits = set(template.digits) | {link.split("_")[0] for link in contact_links}
+    return np.array([name.split("_")[0] in digits for name in hand.q_names])
 
 
 def flexion_coordinates(hand: Hand) -> np.ndarray:
