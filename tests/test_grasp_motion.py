@@ -8,7 +8,7 @@ from cyjplan.exceptions import NoSolutionFound
 from cyjplan.grasp.contact_geometry import HandObjectDistances
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.motion import plan_motion
-from cyjplan.motion.grasp_motion import closing_orders
+from cyjplan.motion.grasp_motion import closing_orders, grasp_digits
 from cyjplan.objects import load
 
 PHASES = ("open", "preshape", "approach", "close", "squeeze", "lift")
@@ -37,7 +37,12 @@ def test_motion_of_a_grasp(hand, posture, plans):
     closings = {label for label in motion.phases if label.phase.value == "close"}
     if template.kind == "power":
         assert [set(label.digits) for label in closings] == [set(template.close_order)]
-    assert np.allclose(motion.q[last_close], grasp.q)
+    # the grasping digits reach the grasp; a digit taking no part stays as the way in left it
+    grasping = grasp_digits(hand, template, grasp.contact_links)
+    first_close = kinds.index("close")
+    assert np.allclose(motion.q[last_close][grasping], np.array(grasp.q)[grasping])
+    assert np.allclose(motion.q[first_close - 1:last_close + 1][:, ~grasping],
+                       motion.q[first_close - 1][~grasping])
     lift = motion.wrist[-1][:3, 3] - motion.wrist[last_close][:3, 3]
     assert lift == pytest.approx([0.0, 0.0, 0.10], abs=1e-9)
     # Limits (the coupling is built into q) and sampling fine enough to check collisions.

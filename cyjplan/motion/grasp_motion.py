@@ -107,7 +107,11 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), its
     SMA-only coordinates first at their grasp values and kept there, then opened by gradient
     steps until every link clears the object, and the others, by 3 mm along the whole
-    approach; the digits then close by QP-IK with hard collision limits, all together, or
+    approach, no flexion coordinate of a grasping digit past the grasp (else only the PIPs
+    and the thumb IP, else none, where that collides: the closing only flexes, since nothing
+    turns a flexed joint back against its friction while the digits close); the grasping
+    digits then close by QP-IK with hard collision limits (a digit that takes no part in the
+    grasp, neither the template's nor touching, stays as the way in leaves it), all together, or
     the fingers together and then the thumb, or one by one in the template's order or its
     reverse (:func:`closing_orders`), whichever is collision-free first. A hook, whose
     fingers end behind the bar, comes in by the way out found from the grasp
