@@ -47,3 +47,29 @@ def test_the_closing_extends_no_flexion_joint(hand, name, posture):
     worst = max(extension, key=extension.get)
     assert extension[worst] <= TOLERANCE, (
         f"the closing extends {worst} by {np.degrees(extension[worst]):.1f} deg")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "posture"), [
+    ("pen", "schlesinger/two-finger-pinch"),
+    ("tennis_ball", "cutkosky/14-tripod"),
+])
+def test_the_executed_closing_with_friction_ends_no_joint_curled_past_its_plan(hand, name,
+                                                                              posture):
+    """The schedule's executed path with the joints' dry friction (what MuJoCo and the hand
+    do) ends the closing with no flexion coordinate more flexed than the plan: the way in
+    used to curl the pen's and the tripod's ring and little MCPs 56-60 deg past it there."""
+    from cyjplan.schedule import compile_schedule, reconstruct
+
+    obj = load(name)
+    grasp = plan_grasp(hand, obj, posture, seed=0)
+    schedule = compile_schedule(hand, plan_motion(hand, obj, grasp))
+    path = reconstruct(hand, schedule, friction=True, collisions=False)
+    plan = schedule.plan
+    closed = max(i for i, label in enumerate(plan.phases) if label.phase is Phase.CLOSE)
+    at = min(int(np.searchsorted(path.times, plan.times[closed])), len(path.times) - 1)
+    flexion = [j for j, n in enumerate(hand.q_names) if not n.endswith(("_abd", "_rot"))]
+    past = path.q[at][flexion] - plan.q[closed][flexion]
+    worst = int(np.argmax(past))
+    assert past[worst] <= TOLERANCE, (
+        f"{hand.q_names[flexion[worst]]} ends {np.degrees(past[worst]):.1f} deg past its plan")
