@@ -7,9 +7,10 @@ as the extension asked (canonical set of 2026-12-17: the pen's ring and little M
 56 deg in the two-finger pinch, the medium wrap's thumb CMC flexion 26 deg; real set: the
 block's little MCP 28 deg, the orange's ring and little MCPs 30 and 28 deg).
 
-The way in therefore keeps every flexion coordinate at or below the grasp's angle
-(``cyjplan.motion.grasp_motion``): first all of them, then only the PIPs and the thumb IP,
-then none, where the approach collides otherwise.
+The way in therefore keeps every flexion coordinate of the grasping digits at or below the
+grasp's angle (``cyjplan.motion.grasp_motion``): first all of them, then only the PIPs and
+the thumb IP, then none, where the approach collides otherwise; a digit that takes no part in
+the grasp (the pinch's and the tripod's ring and little) stays where the way in left it.
 """
 
 import numpy as np
