@@ -107,7 +107,11 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     the grasp and the template's pre-shape (30, 60 or 100 % of the way, or the open hand), its
     SMA-only coordinates first at their grasp values and kept there, then opened by gradient
     steps until every link clears the object, and the others, by 3 mm along the whole
-    approach; the digits then close by QP-IK with hard collision limits, all together, or
+    approach, no flexion coordinate of a grasping digit past the grasp (else only the PIPs
+    and the thumb IP, else none, where that collides: the closing only flexes, since nothing
+    turns a flexed joint back against its friction while the digits close); the grasping
+    digits then close by QP-IK with hard collision limits (a digit that takes no part in the
+    grasp, neither the template's nor touching, stays as the way in leaves it), all together, or
     the fingers together and then the thumb, or one by one in the template's order or its
     reverse (:func:`closing_orders`), whichever is collision-free first. A hook, whose
     fingers end behind the bar, comes in by the way out found from the grasp
@@ -146,11 +150,14 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
         unchecked = approach + closing
     else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
-                                               wrist_grasp, direction)
+                                               wrist_grasp, direction, grasp.contact_links)
         unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
-    squeezed = squeeze(hand, grasp, template.digits)
-    tail = _segment(q_grasp, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
+    # a digit that takes no part in the grasp ends where the way in left it
+    q_closed = closing[-1][0] if closing else q_grasp
+    squeezed = np.where(grasp_digits(hand, template, grasp.contact_links),
+                        squeeze(hand, grasp, template.digits), q_closed)
+    tail = _segment(q_closed, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
     tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(unchecked + tail) or ""
     if failure:
@@ -166,10 +173,9 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     )
 
 
-def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction):
+def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction,
+                       contact_links=()):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
-    failure = "no opening tried"
-    failures: list[str] = []
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
     # SMA-only coordinates first at the grasp's values from the pre-shape on, and kept there
     # while the hand opens to clear the object: the wires then make their whole stroke with
@@ -182,59 +188,91 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     blends += [(o, wide, None) for o, wide in wides]
     # world up in the palm frame: coming down from above keeps clear of the table
     down = -wrist_grasp.rotation.T @ np.array([0.0, 0.0, 1.0])
-    # the closing only flexes the joints the flexors alone can move back (a PIP, the thumb
-    # IP): flexed past the grasp on the way in, nothing extends them against their friction
-    # (the thumb IP's spring) or their extensor hardly changes length; the pre-shape's
-    # flexion is kept only where the approach collides without it
-    curl = _flexor_only(hand)
+    # the closing only flexes: flexed past the grasp on the way in, a joint stays there (its
+    # dry friction holds it, the flexors only pay out, the extensor SMAs are cold). So every
+    # flexion coordinate of the digits that grasp first comes in at or below the grasp; then
+    # only the PIPs and the thumb IP, then none (where the pre-shape flexes a PIP past the
+    # grasp). A digit that takes no part in the grasp stays as the way in leaves it.
+    grasping = grasp_digits(hand, template, contact_links)
+    curl, flexion = _flexor_only(hand), flexion_coordinates(hand) & grasping
     overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
-    tries = [(STANDOFF, o, wide, fixed, a, limit)
-             for limit in ((True, False) if overflexed else (True,))
-             for a in _approach_directions(direction, down)
-             for o, wide, fixed in blends]
-    for distance, opening, wide, fixed, approach_direction, limit in tries:
-        standoff = checker.raised(
-            wrist_grasp * pin.SE3(np.eye(3), -distance * approach_direction), hand.neutral()
-        )
-        if limit:
-            wide = np.where(curl, np.minimum(wide, q_grasp), wide)
-        q_open = _held_lateral(hand, checker.opened(
-            (1.0 - opening) * q_grasp + opening * wide,
-            [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
-            fixed=fixed,
-        ), q_grasp)
-        if limit:
-            q_open = np.where(curl, np.minimum(q_open, q_grasp), q_open)
-        approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
-        approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
-        approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
-        failure = checker.first_collision(approach) or ""
-        if failure:
-            failures.append(failure)
-            continue
-        for order in closing_orders(template.close_order):
-            closing, q = [], q_open.copy()
-            for digits in order:
-                group = (digits,) if isinstance(digits, str) else tuple(digits)
-                mask = np.array([name.split("_")[0] in group for name in hand.q_names])
-                target = np.where(mask, q_grasp, q)
-                # a pinch's digits keep to the path together; a wrap's each to its own time
-                label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
-                for step in checker.closing_path(q, target, wrist_grasp):
-                    closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
-                    q = step
-            failure = checker.first_collision(closing) or ""
-            if not failure:
-                break
-        if not failure:
-            break
-        failures.append(failure)
+    tried: set[bytes] = set()
+    failures: list[str] = []
+    for limit in (flexion, curl, None) if overflexed else (flexion, curl):
+        for approach_direction in _approach_directions(direction, down):
+            for blend in blends:
+                result = _way_in(hand, checker, template, q_grasp, wrist_grasp,
+                                 approach_direction, blend, limit, grasping, tried)
+                if result is None:
+                    continue  # a looser limit that changed nothing
+                if isinstance(result, str):
+                    failures.append(result)
+                    continue
+                return result
+    raise NoSolutionFound(
+        f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
+        f"approaches failed, the last: {failures[-1]})"
+    )
+
+
+def _way_in(hand, checker, template, q_grasp, wrist_grasp, approach_direction, blend, limit,
+            grasping, tried):
+    """One approach and its closing (the first collision-free order), or why it collides.
+
+    ``blend`` is ``(opening, wide, fixed)``: the hand comes in ``opening`` of the way from
+    the grasp to ``wide``, the coordinates in ``fixed`` kept; the coordinates in ``limit``
+    never past the grasp (None: no limit). The closing takes the coordinates in ``grasping``
+    to the grasp. None if the way in is one already in ``tried`` (which it joins).
+    """
+    opening, wide, fixed = blend
+    standoff = checker.raised(
+        wrist_grasp * pin.SE3(np.eye(3), -STANDOFF * approach_direction), hand.neutral()
+    )
+    if limit is not None:
+        wide = np.where(limit, np.minimum(wide, q_grasp), wide)
+    q_open = _held_lateral(hand, checker.opened(
+        (1.0 - opening) * q_grasp + opening * wide,
+        [pin.SE3.Interpolate(standoff, wrist_grasp, s) for s in np.linspace(0, 1, 12)],
+        fixed=fixed,
+    ), q_grasp)
+    if limit is not None:
+        q_open = np.where(limit, np.minimum(q_open, q_grasp), q_open)
+    key = q_open.tobytes() + standoff.translation.tobytes()
+    if key in tried:
+        return None
+    tried.add(key)
+    approach = [(hand.neutral(), standoff, PhaseLabel(Phase.OPEN), 0.0)]
+    approach += _segment(hand.neutral(), q_open, standoff, standoff, PhaseLabel(Phase.PRESHAPE))
+    approach += _segment(q_open, q_open, standoff, wrist_grasp, PhaseLabel(Phase.APPROACH))
+    failure = checker.first_collision(approach) or ""
     if failure:
-        raise NoSolutionFound(
-            f"{template.id} on {obj.name}: {failures[0]} (and {len(failures) - 1} other "
-            f"approaches failed, the last: {failures[-1]})"
-        )
-    return approach, closing
+        return failure
+    for order in closing_orders(template.close_order):
+        closing, q = [], q_open.copy()
+        for digits in order:
+            group = (digits,) if isinstance(digits, str) else tuple(digits)
+            mask = np.array([name.split("_")[0] in group for name in hand.q_names])
+            target = np.where(mask & grasping, q_grasp, q)
+            # a pinch's digits keep to the path together; a wrap's each to its own time
+            label = PhaseLabel(Phase.CLOSE, group, lockstep=template.kind != "power")
+            for step in checker.closing_path(q, target, wrist_grasp):
+                closing += _segment(q, step, wrist_grasp, wrist_grasp, label)
+                q = step
+        failure = checker.first_collision(closing) or ""
+        if not failure:
+            return approach, closing
+    return failure
+
+
+def grasp_digits(hand: Hand, template, contact_links=()) -> np.ndarray:
+    """Mask of the coordinates of the digits that grasp: the template's, and any touching."""
+    digits = set(template.digits) | {link.split("_")[0] for link in contact_links}
+    return np.array([name.split("_")[0] in digits for name in hand.q_names])
+
+
+def flexion_coordinates(hand: Hand) -> np.ndarray:
+    """Mask of the flexion coordinates: every one but the ab/ads and the thumb's CMC rotation."""
+    return np.array([not name.endswith(("_abd", "_rot")) for name in hand.q_names])
 
 
 def _flexor_only(hand: Hand) -> np.ndarray:
