@@ -231,3 +231,29 @@ def contact_wrenches(
         ``1 (+ 2)`` without friction).
     """
     return primitive_sets(positions, normals, mu, **options).wrenches.reshape(-1, 6)
+
+
+FACE_BAND = 2e-3
+"""A point of a box's surface closer than this [m] to a second face's plane is on an edge
+(:func:`box_face_normal`): the box's normal there is not determined."""
+
+
+def box_face_normal(point: np.ndarray, half_size: np.ndarray,
+                    band: float = FACE_BAND) -> np.ndarray | None:
+    r"""Outward normal (box frame) of the box face ``point`` [m] lies on, or None on an edge.
+
+    The face is the one whose plane the point is nearest (:math:`|h_i - |p_i||` smallest,
+    ``half_size`` :math:`h` [m]); where a second face's plane is within ``band`` [m] too, the
+    point is on an edge or a corner and no single normal is returned. A flat face against an
+    object's edge or corner presses along the *face's* normal, whatever the object's faces
+    there.
+    """
+    p = np.asarray(point, dtype=float)
+    gaps = np.abs(np.asarray(half_size, dtype=float) - np.abs(p))
+    order = np.argsort(gaps)
+    if gaps[order[1]] < band:
+        return None
+    axis = int(order[0])
+    normal = np.zeros(3)
+    normal[axis] = 1.0 if p[axis] >= 0.0 else -1.0
+    return normal

@@ -34,8 +34,10 @@ import qpsolvers
 from scipy.optimize import linprog
 
 from ..hand import Hand
+from ..model.spec import Box
 from ..tendons.channels import spring_torques
 from ..tendons.held import held_tension_limits
+from .contact_model import box_face_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
@@ -102,6 +104,30 @@ def holding_friction(mu: float, normal_error: float = NORMAL_ERROR) -> float:
     return math.tan(max(math.atan(mu) - normal_error, 0.0))
 
 
+def box_link_normals(hand: Hand, object_pose: pin.SE3, contacts: ContactSet) -> np.ndarray:
+    """The contacts' outward object normals, a box link's (the palm's) taken from its face.
+
+    Where a flat link face touches the object, it presses along the face's normal
+    (:func:`~cyjplan.grasp.contact_model.box_face_normal`), which is not the normal of the
+    object's nearest face where the face lies on an edge or a corner of the object (the
+    mesh's nearest face is then either side of the edge). Contacts on an edge of the box, and
+    on other links, keep the object's normal. Needs ``hand.data``'s frame placements at the
+    grasp posture (``pin.updateFramePlacements``). Object frame, unit vectors.
+    """
+    normals = np.array(contacts.normals, dtype=float).reshape(-1, 3)
+    boxes = {link.name: link.shape for link in hand.spec.links if isinstance(link.shape, Box)}
+    for i, name in enumerate(contacts.links):
+        box = boxes.get(name)
+        if box is None:
+            continue
+        placement = hand.data.oMf[hand.frame_id(name)] * pin.SE3(np.eye(3), np.array(box.center))
+        local = placement.actInv(object_pose.act(np.asarray(contacts.positions[i], dtype=float)))
+        face = box_face_normal(local, 0.5 * np.array(box.size))
+        if face is not None:
+            normals[i] = -(object_pose.rotation.T @ (placement.rotation @ face))
+    return normals
+
+
 class Statics:
     """The linear maps shared by the LP and the QP for one grasp (build once, pass to both).
 
@@ -114,14 +140,15 @@ class Statics:
                  normal_error: float = NORMAL_ERROR):
         self.scale = scale
         self.mu = holding_friction(float(mu), normal_error)
-        W = contact_wrenches(
-            contacts.positions, contacts.normals, self.mu, torque_scale=scale, soft=True
-        )
-        per_contact = len(W) // max(len(contacts.links), 1)
-        self.W = W.T  # (6, k)
         R_po = object_pose.rotation
         pin.computeJointJacobians(hand.model, hand.data, q)
         pin.updateFramePlacements(hand.model, hand.data)
+        self.normals = box_link_normals(hand, object_pose, contacts)
+        W = contact_wrenches(
+            contacts.positions, self.normals, self.mu, torque_scale=scale, soft=True
+        )
+        per_contact = len(W) // max(len(contacts.links), 1)
+        self.W = W.T  # (6, k)
         nv = hand.nv
         hand_load = np.zeros((nv, len(W)))
         for i, link in enumerate(contacts.links):
