@@ -50,9 +50,13 @@ def test_a_force_in_the_narrowed_cone_stays_in_every_nearby_full_cone():
 
 
 def _wedge(tilt: float) -> ContactSet:
-    """Two palm contacts on the upper half of an object, normals tilted up by ``tilt``."""
+    """Two palm contacts on the upper half of an object, normals tilted up by ``tilt``.
+
+    The palm because its force loads no tendon; the points off the palm box's surface, where
+    the holding LP keeps the object's normals (on its face, it takes the face's normal).
+    """
     c, s = math.cos(tilt), math.sin(tilt)
-    positions = np.array([[0.03, 0.0, 0.01], [-0.03, 0.0, 0.01]])
+    positions = np.array([[0.03, 0.0, 0.05], [-0.03, 0.0, 0.05]])
     normals = np.array([[c, 0.0, s], [-c, 0.0, s]])
     return ContactSet(positions, normals, ("palm", "palm"))
 

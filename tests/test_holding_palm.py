@@ -30,6 +30,12 @@ def test_a_point_on_an_edge_or_a_corner_has_no_single_normal():
     on_edge = np.array([HALF[0] - 0.5 * FACE_BAND, 0.0, HALF[2]])
     assert box_face_normal(on_edge, HALF) is None
     assert box_face_normal(HALF.copy(), HALF) is None
+
+
+def test_a_point_off_the_surface_has_no_face():
+    assert box_face_normal(np.zeros(3), HALF) is None  # the centre: every face far
+    beside = np.array([HALF[0] + 3 * FACE_BAND, 0.0, HALF[2]])  # in the top's plane, outside
+    assert box_face_normal(beside, HALF) is None
     just_inside = np.array([HALF[0] - 2 * FACE_BAND, 0.0, HALF[2]])
     assert box_face_normal(just_inside, HALF) == pytest.approx([0, 0, 1])
 

@@ -240,18 +240,20 @@ FACE_BAND = 2e-3
 
 def box_face_normal(point: np.ndarray, half_size: np.ndarray,
                     band: float = FACE_BAND) -> np.ndarray | None:
-    r"""Outward normal (box frame) of the box face ``point`` [m] lies on, or None on an edge.
+    r"""Outward normal (box frame) of the box face ``point`` [m] lies on, or None.
 
     The face is the one whose plane the point is nearest (:math:`|h_i - |p_i||` smallest,
-    ``half_size`` :math:`h` [m]); where a second face's plane is within ``band`` [m] too, the
-    point is on an edge or a corner and no single normal is returned. A flat face against an
-    object's edge or corner presses along the *face's* normal, whatever the object's faces
-    there.
+    ``half_size`` :math:`h` [m]). None where the point is not on the box's surface (no face
+    plane within ``band`` [m], or beyond a face by more) or where a second face's plane is
+    within ``band`` too: the point is on an edge or a corner, no single normal. A flat face
+    against an object's edge or corner presses along the *face's* normal, whatever the
+    object's faces there.
     """
     p = np.asarray(point, dtype=float)
-    gaps = np.abs(np.asarray(half_size, dtype=float) - np.abs(p))
+    half = np.asarray(half_size, dtype=float)
+    gaps = np.abs(half - np.abs(p))
     order = np.argsort(gaps)
-    if gaps[order[1]] < band:
+    if gaps[order[0]] > band or np.any(np.abs(p) - half > band) or gaps[order[1]] < band:
         return None
     axis = int(order[0])
     normal = np.zeros(3)
