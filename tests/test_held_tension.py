@@ -95,9 +95,13 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     for i, channel in enumerate(channels):
         if channel.kind == "motor":
             assert limits[i] == channel.max_tension
+        elif act.channels[i].role == "extensor" and take_up[i] > STOP_TAKE_UP:
+            assert limits[i] == 0.0  # cold in the hold, its tendon slack
         else:
             wire = held_tension(SMA, float(take_up[i]), act.tendon_stiffness)
             assert limits[i] == pytest.approx(min(channel.max_tension, wire))
+    extensor = [c.name for c in channels].index("index_ext_proximal")
+    assert take_up[extensor] > 1e-3 and limits[extensor] == 0.0  # the flexed index's
     radial = [c.name for c in channels].index("index_lat_radial")
     assert take_up[radial] > 0.0  # the abducted index takes up its radial wire: a few N
     assert 0.0 < limits[radial] < 0.5 * channels[radial].max_tension
@@ -106,6 +110,20 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     neutral = held_tension_limits(act, hand.neutral())
     assert act.slack(hand.neutral())[radial] < 0.0
     assert neutral[radial] == channels[radial].max_tension
+
+
+def test_an_extensor_holds_only_where_its_tendon_rests_on_the_stop(hand):
+    # an extensor's zero is its longest length: the fully flexed finger stretches it onto
+    # the module's stop (which holds up to the channel's limit); any less flexion leaves it
+    # slack, and the hold keeps it cold
+    act, names = hand.actuation, [c.name for c in hand.channels]
+    e = names.index("index_ext_proximal")
+    index = [j for j, n in enumerate(hand.q_names) if n.startswith("index_") and "abd" not in n]
+    for bound, expected in ((hand.upper, hand.channels[e].max_tension), (hand.lower, 0.0)):
+        q = hand.neutral().copy()
+        q[index] = bound[index]
+        assert held_tension_limits(act, q)[e] == expected
+    assert act.slack(q)[e] > 1e-3  # extended: 6.6 mm of slack
 
 
 def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):

@@ -8,6 +8,12 @@ takes up, :math:`l^0 - l(q)` (:meth:`~cyjplan.tendons.actuation.Actuation.slack`
 tendon's stretch under the tension. A tendon the posture does not take up (taut or stretched
 with the module at its zero) rests the module's slider on its end stop, which holds it up to
 the channel's limit. Units: [N], [m], [rad].
+
+An *extensor* SMA (a motor flexor is its antagonist) holds nothing in a grasp unless its tendon
+rests on the stop: a schedule heats an extensor only while its joint extends and switches it
+off after (:mod:`cyjplan.schedule.targets`), so at the end of a closing it is cold and its
+tendon slack by the posture's take-up (in MuJoCo: 0 N, 25 degC, on every grasp of the real
+set).
 """
 
 from __future__ import annotations
@@ -15,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma_hold import held_tension
+from ..actuators.sma_hold import STOP_TAKE_UP, held_tension
 from .actuation import Actuation
 
 
@@ -29,11 +35,15 @@ def held_tension_limits(actuation: Actuation, q: NDArray[np.float64]) -> NDArray
     Returns:
         Per channel, in channel order: a motor's ``max_tension``; an SMA's
         :func:`~cyjplan.actuators.sma_hold.held_tension` at the posture's take-up, capped at
-        its ``max_tension`` (the ``max_tension`` itself where the module rests on its stop).
+        its ``max_tension`` (the ``max_tension`` itself where the module rests on its stop);
+        0 for an extensor whose tendon the posture leaves slack (module docstring).
     """
     limits = np.array([c.max_tension for c in actuation.hand.channels], dtype=float)
     take_up = actuation.slack(q)
     for e in actuation.sma_index:
+        if actuation.channels[e].role == "extensor" and take_up[e] > STOP_TAKE_UP:
+            limits[e] = 0.0  # cold in the hold: slack
+            continue
         wire = held_tension(actuation.sma, float(take_up[e]), actuation.tendon_stiffness)
         limits[e] = min(limits[e], wire)
     return limits
