@@ -153,3 +153,32 @@ def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
     heated = direction_masses(hand, grasp.q, pose, contacts, obj.friction, scale,
                               statics=statics)
     assert np.all(np.asarray(heated) >= np.asarray(held) - 1e-6)
+
+
+def test_a_too_weak_grasp_names_only_channels_that_hold_something(hand):
+    from cyjplan.exceptions import GraspNotFound
+    from cyjplan.grasp.evaluation import lift_directions
+    from cyjplan.grasp.holding import weakest_direction
+    from cyjplan.objects.real_set import load_real
+    from cyjplan.taxonomy import posture
+
+    obj, template = load_real("block_toy_cube"), posture("cutkosky/7-thumb-3-finger")
+    with pytest.raises(GraspNotFound) as caught:
+        plan_grasp(hand, obj, template, seed=0)
+    grasp = caught.value.best
+    assert grasp is not None and not grasp.feasible
+    pose = pin.SE3(np.linalg.inv(np.asarray(grasp.wrist)))
+    contacts = ContactSet(np.array([c.position for c in grasp.contacts]),
+                          np.array([c.normal for c in grasp.contacts]),
+                          tuple(c.link for c in grasp.contacts))
+    statics = Statics(hand, grasp.q, pose, contacts, obj.friction, obj.characteristic_length,
+                      collided_normal_error(obj))
+    directions = lift_directions(template, pose)
+    masses = direction_masses(hand, grasp.q, pose, contacts, obj.friction,
+                              obj.characteristic_length, directions, statics)
+    assert min(masses) < obj.mass
+    words = weakest_direction(hand, statics, directions, masses)
+    named = words.split(": ")[-1].removesuffix(" at the tension limit").split(", ")
+    limits = dict(zip([c.name for c in hand.channels], statics.t_max, strict=True))
+    assert named and all(limits[name] > 0.0 for name in named), words
+    assert grasp.allocation.weakest == words  # the message the search gave

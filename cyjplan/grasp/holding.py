@@ -254,8 +254,9 @@ def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
         return f"{where}: no tensions within limits balance the contacts and the springs"
     k, n_t = statics.n_lambda, statics.n_tensions
     tensions = result.x[k : k + n_t]
+    # a channel that holds nothing in the hold (a slack extensor) is not a limit reached
     names = [channel.name for channel, t, top in zip(hand.channels, tensions, statics.t_max,
-                                                     strict=True) if t >= top * (1 - 1e-6)]
+                                                     strict=True) if 0 < top <= t * (1 + 1e-6)]
     if not names:
         return f"{where}: the contact forces, not a tension limit (friction cones, stops)"
     return f"{where}: {', '.join(names)} at the tension limit"
