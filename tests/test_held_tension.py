@@ -95,9 +95,13 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     for i, channel in enumerate(channels):
         if channel.kind == "motor":
             assert limits[i] == channel.max_tension
+        elif act.channels[i].role == "extensor" and take_up[i] > STOP_TAKE_UP:
+            assert limits[i] == 0.0  # cold in the hold, its tendon slack
         else:
             wire = held_tension(SMA, float(take_up[i]), act.tendon_stiffness)
             assert limits[i] == pytest.approx(min(channel.max_tension, wire))
+    extensor = [c.name for c in channels].index("index_ext_proximal")
+    assert take_up[extensor] > 1e-3 and limits[extensor] == 0.0  # the flexed index's
     radial = [c.name for c in channels].index("index_lat_radial")
     assert take_up[radial] > 0.0  # the abducted index takes up its radial wire: a few N
     assert 0.0 < limits[radial] < 0.5 * channels[radial].max_tension
@@ -106,6 +110,20 @@ def test_held_limits_keep_the_motors_and_bound_the_smas_by_the_posture(hand):
     neutral = held_tension_limits(act, hand.neutral())
     assert act.slack(hand.neutral())[radial] < 0.0
     assert neutral[radial] == channels[radial].max_tension
+
+
+def test_an_extensor_holds_only_where_its_tendon_rests_on_the_stop(hand):
+    # an extensor's zero is its longest length: the fully flexed finger stretches it onto
+    # the module's stop (which holds up to the channel's limit); any less flexion leaves it
+    # slack, and the hold keeps it cold
+    act, names = hand.actuation, [c.name for c in hand.channels]
+    e = names.index("index_ext_proximal")
+    index = [j for j, n in enumerate(hand.q_names) if n.startswith("index_") and "abd" not in n]
+    for bound, expected in ((hand.upper, hand.channels[e].max_tension), (hand.lower, 0.0)):
+        q = hand.neutral().copy()
+        q[index] = bound[index]
+        assert held_tension_limits(act, q)[e] == expected
+    assert act.slack(q)[e] > 1e-3  # extended: 6.6 mm of slack
 
 
 def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
@@ -135,3 +153,32 @@ def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
     heated = direction_masses(hand, grasp.q, pose, contacts, obj.friction, scale,
                               statics=statics)
     assert np.all(np.asarray(heated) >= np.asarray(held) - 1e-6)
+
+
+def test_a_too_weak_grasp_names_only_channels_that_hold_something(hand):
+    from cyjplan.exceptions import GraspNotFound
+    from cyjplan.grasp.evaluation import lift_directions
+    from cyjplan.grasp.holding import weakest_direction
+    from cyjplan.objects.real_set import load_real
+    from cyjplan.taxonomy import posture
+
+    obj, template = load_real("block_toy_cube"), posture("cutkosky/7-thumb-3-finger")
+    with pytest.raises(GraspNotFound) as caught:
+        plan_grasp(hand, obj, template, seed=0)
+    grasp = caught.value.best
+    assert grasp is not None and not grasp.feasible
+    pose = pin.SE3(np.linalg.inv(np.asarray(grasp.wrist)))
+    contacts = ContactSet(np.array([c.position for c in grasp.contacts]),
+                          np.array([c.normal for c in grasp.contacts]),
+                          tuple(c.link for c in grasp.contacts))
+    statics = Statics(hand, grasp.q, pose, contacts, obj.friction, obj.characteristic_length,
+                      collided_normal_error(obj))
+    directions = lift_directions(template, pose)
+    masses = direction_masses(hand, grasp.q, pose, contacts, obj.friction,
+                              obj.characteristic_length, directions, statics)
+    assert min(masses) < obj.mass
+    words = weakest_direction(hand, statics, directions, masses)
+    named = words.split(": ")[-1].removesuffix(" at the tension limit").split(", ")
+    limits = dict(zip([c.name for c in hand.channels], statics.t_max, strict=True))
+    assert named and all(limits[name] > 0.0 for name in named), words
+    assert grasp.allocation.weakest == words  # the message the search gave
