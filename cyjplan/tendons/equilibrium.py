@@ -36,7 +36,10 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 import numpy as np
+from numpy.linalg import _umath_linalg
 from numpy.typing import NDArray
+
+_solve1 = _umath_linalg.solve1
 
 
 class Actuated(Protocol):
@@ -98,6 +101,13 @@ class Equilibrium:
         self.coordinate_digit = np.array([digits.index(n.split("_")[0])
                                           for n in self.hand.q_names])
         self.n_digits = len(digits)
+        self._eye = np.eye(self.hand.nq)
+        # per digit, its coordinates' indices, padded with one past the last (a zero)
+        members = [np.flatnonzero(self.coordinate_digit == d) for d in range(self.n_digits)]
+        self._digit_table = np.full((self.n_digits, max(len(m) for m in members)),
+                                    self.hand.nq)
+        for d, m in enumerate(members):
+            self._digit_table[d, :len(m)] = m
 
     # Every actuated tendon contributes two one-sided elastic terms, a *stop* (the motor's
     # nut, or the SMA module's end stop) and a *wire* (an SMA wire, whose pull is capped at
@@ -132,49 +142,55 @@ class Equilibrium:
         The tendon and spring lengths are linearized at ``q``. The model is convex and
         piecewise quadratic in the step (each term slack, elastic or yielded); an active-set
         walk finds it: Newton's step for the present pieces, taken only up to the first point
-        where a term changes piece, until no term changes.
+        where a term changes piece, until no term changes. (The model's Hessian and gradient
+        are rebuilt only when the pieces change; a term that cannot reach an edge is not
+        tested for crossing it.)
         """
         n = self.act.table.channels
         R = np.vstack([jacobian[:n], jacobian[:n]])
         S = jacobian[n:]
         nq = len(q)
-        base_H = (S.T * self.spring_k) @ S + self.friction * np.eye(nq)
+        base_H = (S.T * self.spring_k) @ S + self.friction * self._eye
         base_g = S.T @ (self.spring_k * springs) + self.friction * (q - previous)
+        k_stretch = self.k * stretch
+        capped = np.flatnonzero(cap < np.inf)
+        low, high = lower + 1e-12, upper - 1e-12
         step = np.zeros(nq)
+        pieces = None
+        H = g = base_H
         for _ in range(60):
             s = stretch + R @ step
             taut = (s > 0.0) & (s < cap)
             yielded = s >= cap
-            H = base_H + (R[taut].T * self.k) @ R[taut]
-            g = base_g + R[taut].T @ (self.k * stretch[taut]) + R[yielded].T @ force[yielded]
+            key = (taut.tobytes(), yielded.tobytes())
+            if key != pieces:
+                pieces = key
+                H, g = self._model(R, taut, yielded, base_H, base_g, k_stretch, force)
             gradient = g + H @ step  # the model's gradient at the present step
             at = q + step
-            free = ~(((at <= lower + 1e-12) & (gradient > 0))
-                     | ((at >= upper - 1e-12) & (gradient < 0)))
-            direction = np.zeros(nq)
-            if np.any(free):
-                Hf = H[free][:, free]
-                try:
-                    direction[free] = -np.linalg.solve(Hf, gradient[free])
-                except np.linalg.LinAlgError:
-                    direction[free] = -np.linalg.lstsq(Hf, gradient[free], rcond=None)[0]
+            free = ~(((at <= low) & (gradient > 0)) | ((at >= high) & (gradient < 0)))
+            direction = _newton(H, gradient, free, nq)
             if np.abs(direction).max() < 1e-13:
                 break
             rate = R @ direction
-            limits = [1.0]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                for edge in (0.0, cap):
-                    t = (edge - s) / rate
-                    crossing = np.isfinite(t) & (t > 1e-12) & (t < 1.0) & (
-                        np.sign(edge - s) == np.sign(rate))
-                    if np.any(crossing):
-                        limits.append(float(t[crossing].min()))
-            t = min(limits)
+            t = _first_crossing(s, rate, cap, capped)
             new = np.clip(q + step + t * direction, lower, upper) - q
             if np.abs(new - step).max() < 1e-13:
                 break
             step = new
         return step
+
+    def _model(self, R, taut, yielded, base_H, base_g, k_stretch, force):
+        """The linearized model's Hessian and gradient at zero step for these pieces."""
+        if taut.any():
+            Rt = R[taut]
+            H = base_H + (Rt.T * self.k) @ Rt
+            g = base_g + Rt.T @ k_stretch[taut]
+        else:
+            H, g = base_H, base_g
+        if yielded.any():
+            g = g + R[yielded].T @ force[yielded]
+        return H, g
 
     def solve(
         self,
@@ -221,8 +237,7 @@ class Equilibrium:
         active = np.ones(self.n_digits, dtype=bool)  # digits still converging
         for _ in range(iterations):
             step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper)
-            size = np.zeros(self.n_digits)
-            np.maximum.at(size, self.coordinate_digit, np.abs(step))
+            size = np.append(np.abs(step), 0.0)[self._digit_table].max(axis=1)
             active &= size >= STEP_TOLERANCE
             if not np.any(active):
                 break
@@ -251,3 +266,46 @@ class Equilibrium:
         s = np.maximum(stretch, 0.0)
         tension = self.k * np.minimum(s, cap)
         return q, tension[:n] + tension[n:]
+
+
+def _newton(H: NDArray[np.float64], gradient: NDArray[np.float64], free: NDArray[np.bool_],
+            nq: int) -> NDArray[np.float64]:
+    """Newton's direction [rad] of the model on the ``free`` coordinates (0 on the others)."""
+    direction = np.zeros(nq)
+    if free.all():
+        Hf, gf = H, gradient
+    elif free.any():
+        Hf, gf = H[free][:, free], gradient[free]
+    else:
+        return direction
+    with np.errstate(invalid="ignore"):  # a singular model: NaN, then numpy's own solve
+        solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
+    if not np.isfinite(solved).all():
+        try:
+            solved = np.linalg.solve(Hf, gf)
+        except np.linalg.LinAlgError:
+            solved = np.linalg.lstsq(Hf, gf, rcond=None)[0]
+    direction[free] = -solved
+    return direction
+
+
+def _first_crossing(s: NDArray[np.float64], rate: NDArray[np.float64],
+                    cap: NDArray[np.float64], capped: NDArray[np.intp]) -> float:
+    """The fraction in (0, 1] of the direction where the first term changes piece.
+
+    ``s`` are the terms' stretches [m], ``rate`` their change along the direction [m], ``cap``
+    where each yields [m] (inf: never) and ``capped`` the indices of the finite caps.
+    """
+    first = 1.0
+    moving = rate != 0.0
+    t = (0.0 - s[moving]) / rate[moving]
+    crossing = (t > 1e-12) & (t < 1.0)
+    if crossing.any():
+        first = min(first, float(t[crossing].min()))
+    edge = capped[rate[capped] != 0.0]
+    if len(edge):
+        t = (cap[edge] - s[edge]) / rate[edge]
+        crossing = (t > 1e-12) & (t < 1.0)
+        if crossing.any():
+            first = min(first, float(t[crossing].min()))
+    return first
