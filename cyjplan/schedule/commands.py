@@ -17,9 +17,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, initial_state, max_tension, sma_step
+from ..actuators.sma import SmaState, initial_state, max_tension
 from ..tendons.actuation import Actuation
 from .format import Schedule
+from .memo import sma_step
 from .sma_control import effective_stroke
 
 

@@ -11,6 +11,12 @@ are one computation, and the path without the object shares the samples before t
 with the path with it. A schedule read again from its JSON (what the hardware sender checks)
 is a new object and is checked afresh.
 
+:func:`sma_step` is :func:`cyjplan.actuators.sma.sma_step` with the module's thermal constants
+(its steady temperature per duty, its time constant) computed once per parameters: the same
+arithmetic, so the same states bit for bit, at a third of the cost of a step that works its
+constants out from the wire's geometry every time (the checks step every SMA module to every
+event time of a schedule).
+
 :func:`schedule_memo` holds the values of one (schedule, hand, actuation) while the schedule
 lives; :func:`min_self_distance` remembers the hand's self distances by configuration (each
 query builds its own collision data, so a distance does not depend on the queries before it).
@@ -21,6 +27,7 @@ Units: [m], [rad].
 from __future__ import annotations
 
 import functools
+import math
 import weakref
 from collections import OrderedDict
 from collections.abc import Hashable
@@ -29,6 +36,10 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from ..actuators.sma import SmaState, martensite_fraction
+from ..actuators.sma_params import SmaParams
+from ..exceptions import InvalidInput
 
 DISTANCES_KEPT = 50_000
 """Most self distances remembered per hand (the oldest are forgotten first)."""
@@ -84,6 +95,38 @@ def min_self_distance(hand: Any, q: NDArray[np.float64]) -> tuple[float, tuple[s
         if len(known) > DISTANCES_KEPT:
             known.popitem(last=False)
     return value
+
+
+@functools.lru_cache(maxsize=16)
+def _thermal(params: SmaParams) -> tuple[float, float, float, float]:
+    """Ambient [degC], heating power [W], conductance [W/K] and time constant [s]."""
+    return (params.ambient_temperature, params.heating_power, params.conductance,
+            params.time_constant)
+
+
+def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaState:
+    """:func:`cyjplan.actuators.sma.sma_step` (module docstring): one exact step of ``dt`` [s]
+    at relay ``duty`` in [0, 1] from ``state``.
+
+    Raises:
+        InvalidInput: ``dt`` not finite and >= 0, or ``duty`` outside [0, 1].
+    """
+    if not math.isfinite(dt) or dt < 0.0:
+        raise InvalidInput(f"dt must be finite and >= 0 [s], got {dt!r}")
+    if not math.isfinite(duty) or not 0.0 <= duty <= 1.0:
+        raise InvalidInput(f"relay duty must be in [0, 1], got {duty!r}")
+    ambient, power, conductance, tau = _thermal(params)
+    t_inf = ambient + float(duty) * power / conductance
+    temperature = t_inf + (state.temperature - t_inf) * math.exp(-dt / tau)
+    if temperature == state.temperature:
+        return state
+    heating = temperature > state.temperature
+    if heating != state.heating:
+        reversal = (state.temperature, state.martensite_fraction)
+    else:
+        reversal = (state.reversal_temperature, state.reversal_fraction)
+    xi = martensite_fraction(params, temperature, heating, *reversal)
+    return SmaState(temperature, xi, *reversal, heating)
 
 
 def clear() -> None:
