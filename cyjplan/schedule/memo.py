@@ -105,8 +105,9 @@ def _thermal(params: SmaParams) -> tuple[float, float, float, float]:
 
 
 def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaState:
-    """:func:`cyjplan.actuators.sma.sma_step` (module docstring): one exact step of ``dt`` [s]
-    at relay ``duty`` in [0, 1] from ``state``.
+    """:func:`cyjplan.actuators.sma.sma_step`, bit for bit (module docstring).
+
+    One exact step of ``dt`` [s] at relay ``duty`` in [0, 1] from ``state``.
 
     Raises:
         InvalidInput: ``dt`` not finite and >= 0, or ``duty`` outside [0, 1].
