@@ -97,11 +97,20 @@ def min_self_distance(hand: Any, q: NDArray[np.float64]) -> tuple[float, tuple[s
     return value
 
 
-@functools.lru_cache(maxsize=16)
+_THERMAL: dict[int, tuple[SmaParams, tuple[float, float, float, float]]] = {}
+"""By the parameters' identity (hashing a parameter set costs more than a step)."""
+
+
 def _thermal(params: SmaParams) -> tuple[float, float, float, float]:
     """Ambient [degC], heating power [W], conductance [W/K] and time constant [s]."""
-    return (params.ambient_temperature, params.heating_power, params.conductance,
-            params.time_constant)
+    found = _THERMAL.get(id(params))
+    if found is None or found[0] is not params:
+        if len(_THERMAL) > 64:
+            _THERMAL.clear()
+        found = _THERMAL[id(params)] = (params, (
+            params.ambient_temperature, params.heating_power, params.conductance,
+            params.time_constant))
+    return found[1]
 
 
 def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaState:
@@ -118,6 +127,8 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
         raise InvalidInput(f"relay duty must be in [0, 1], got {duty!r}")
     ambient, power, conductance, tau = _thermal(params)
     t_inf = ambient + float(duty) * power / conductance
+    if state.temperature == t_inf:  # at its steady state (a cold idle wire): it stays
+        return state
     temperature = t_inf + (state.temperature - t_inf) * math.exp(-dt / tau)
     if temperature == state.temperature:
         return state
