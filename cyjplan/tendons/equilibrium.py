@@ -40,6 +40,8 @@ from numpy.linalg import _umath_linalg
 from numpy.typing import NDArray
 
 _solve1 = _umath_linalg.solve1
+"""The LAPACK kernel ``np.linalg.solve`` calls for one right-hand side (same answers, without
+its per-call checks, a third of a small solve's time)."""
 
 
 class Actuated(Protocol):
@@ -157,7 +159,7 @@ class Equilibrium:
         low, high = lower + 1e-12, upper - 1e-12
         step = np.zeros(nq)
         pieces = None
-        H = g = base_H
+        H, g = base_H, base_g
         for _ in range(60):
             s = stretch + R @ step
             taut = (s > 0.0) & (s < cap)
@@ -278,7 +280,7 @@ def _newton(H: NDArray[np.float64], gradient: NDArray[np.float64], free: NDArray
         Hf, gf = H[free][:, free], gradient[free]
     else:
         return direction
-    with np.errstate(invalid="ignore"):  # a singular model: NaN, then numpy's own solve
+    with np.errstate(all="ignore"):  # a singular model: NaN, then numpy's own solve
         solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
     if not np.isfinite(solved).all():
         try:
