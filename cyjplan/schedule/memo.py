@@ -13,9 +13,9 @@ is a new object and is checked afresh.
 
 :func:`sma_step` is :func:`cyjplan.actuators.sma.sma_step` with the module's thermal constants
 (its steady temperature per duty, its time constant) computed once per parameters: the same
-arithmetic, so the same states bit for bit, at a third of the cost of a step that works its
-constants out from the wire's geometry every time (the checks step every SMA module to every
-event time of a schedule).
+arithmetic, so the same states bit for bit, without working the constants out from the
+wire's geometry at every step (the checks step every SMA module to every event time of a
+schedule).
 
 :func:`schedule_memo` holds the values of one (schedule, hand, actuation) while the schedule
 lives; :func:`min_self_distance` remembers the hand's self distances by configuration (each
