@@ -123,45 +123,83 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
     return ((approach.start, end), done) if end <= after.end else None
 
 
-def _clear_links(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str]) -> bool:
-    """Whether the links of ``digits`` keep :data:`DEFER_CLEARANCE` from object and support."""
+def _near_digits(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str]) -> set[str]:
+    """The ``digits`` with a link nearer than :data:`DEFER_CLEARANCE` to object or support."""
+    near: set[str] = set()
     for distances in (check.distances, check.support):
         if distances is None:
             continue
         for link in distances.links(q, pose):
-            if link.name.split("_")[0] in digits and link.distance < DEFER_CLEARANCE:
-                return False
-    return True
+            digit = link.name.split("_")[0]
+            if digit in digits and link.distance < DEFER_CLEARANCE:
+                near.add(digit)
+    return near
 
 
-def object_clear(check: ObjectCheck, plan: Plan, window: tuple[int, int],
-                 done: dict[str, int]) -> bool:
-    """Whether the digits still pre-shaping keep clear of the object in a window [ms].
+def colliding_digits(check: ObjectCheck, plan: Plan, window: tuple[int, int],
+                     done: dict[str, int]) -> set[str]:
+    """The digits that come near the object while still pre-shaping in a window [ms].
 
-    Each link of a digit not ``done`` [ms] keeps :data:`DEFER_CLEARANCE` from the object and
-    its support, every :data:`OBJECT_STEP`.
+    A digit not yet ``done`` [ms] comes near if one of its links is nearer than
+    :data:`DEFER_CLEARANCE` to the object or its support, checked every :data:`OBJECT_STEP`.
     The other digits are where they would be without the cut, at the same wrist pose (their
     pre-shape done during the approach, their closing after it): the motion checked them.
     """
     start, end = window[0] * 1e-3, window[1] * 1e-3
+    near: set[str] = set()
     for t in np.append(np.arange(start, end, OBJECT_STEP), end):
-        digits = {d for d, until in done.items() if until > t * 1e3}
+        digits = {d for d, until in done.items() if until > t * 1e3} - near
         if not digits:
             continue
         pose = pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse()
-        if not _clear_links(check, plan.at(float(t)), pose, digits):
-            return False
-    return True
+        near |= _near_digits(check, plan.at(float(t)), pose, digits)
+    return near
 
 
-def _clear(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-           timelines: dict[str, Timeline], check: ObjectCheck) -> bool:
-    """Whether the timer's cut keeps the deferred digits clear of the object."""
+def object_clear(check: ObjectCheck, plan: Plan, window: tuple[int, int],
+                 done: dict[str, int]) -> bool:
+    """Whether no digit still pre-shaping comes near the object (:func:`colliding_digits`)."""
+    return not colliding_digits(check, plan, window, done)
+
+
+def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+               timelines: dict[str, Timeline], check: ObjectCheck) -> set[str] | None:
+    """The deferred digits that the timer's cut brings near the object.
+
+    None when the cut may not be checked (:func:`_deferred`).
+    """
     if timer.cut is None:
-        return True
+        return set()
     deferred = _deferred(timer.blocks, timer.cut, clocks, timelines)
-    return deferred is not None and object_clear(
-        check, compiled_plan(hand, tr, path, clocks, timelines, timer.static_times), *deferred)
+    if deferred is None:
+        return None
+    plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
+    return colliding_digits(check, plan, *deferred)
+
+
+def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+            check: ObjectCheck) -> tuple[Cut | None, int]:
+    """The timer's cut, keeping the digits it brings near the object; the schedule's end [ms].
+
+    The digits near the object do their whole pre-shape before the approach, and the rest is
+    checked again (their times change), until the digits still deferred stay clear. None when
+    none does (or the cut may not be checked).
+    """
+    cut = timer.cut
+    assert cut is not None
+    deferring = set(clocks.names) if cut.clocks is None else set(cut.clocks)
+    for _ in range(len(clocks.names) + 1):
+        timelines = timer.lay_out()
+        near = _colliding(hand, tr, path, clocks, timer, timelines, check)
+        if near is None:
+            return None, 0
+        if not near:
+            return timer.cut, timer.blocks[-1].end
+        deferring -= clocks.of_digits(near)
+        if not deferring:
+            break
+        timer.cut = Cut(cut.block, cut.at, frozenset(deferring))
+    return None, 0
 
 
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
@@ -185,24 +223,29 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         return timer.time()
     cut, uncut, length = choice
     low, high = cut.at, float(length)
-    best: Cut | None = None
+    best: tuple[int, Cut] | None = None
     at = low
     for step in range(SEARCH_STEPS + 1):
-        timer.cut = Cut(cut.block, at)
-        timelines = timer.lay_out()
-        if timer.blocks[-1].end >= uncut - CUT_GAIN:
-            high = at
-        elif _clear(hand, tr, path, clocks, timer, timelines, check):
-            best, high = timer.cut, at
-            if step == 0:
-                break
+        if _end(timer, Cut(cut.block, at)) >= uncut - CUT_GAIN:
+            high = at  # too late to gain even with every digit deferred
         else:
-            low = at
+            timer.cut = Cut(cut.block, at)
+            settled, end = _settle(hand, tr, path, clocks, timer, check)
+            if settled is not None and end < uncut - CUT_GAIN and (
+                    best is None or end < best[0]):
+                best = (end, settled)
+            if settled is not None and settled.clocks is None:  # all clear: try earlier
+                high = at
+                if step == 0:
+                    break
+            else:  # a digit near the object: later, more of its pre-shape is done before
+                low = at
         at = 0.5 * (low + high)
-    timer.cut = best
+    timer.cut = None if best is None else best[1]
     timelines = timer.time()
-    if best is not None and (timer.blocks[-1].end >= uncut - CUT_GAIN
-                             or not _clear(hand, tr, path, clocks, timer, timelines, check)):
+    if timer.cut is not None and (
+            timer.blocks[-1].end >= uncut - CUT_GAIN
+            or _colliding(hand, tr, path, clocks, timer, timelines, check) != set()):
         timer.cut = None
         timer.reset()
         timelines = timer.time()

@@ -11,7 +11,8 @@ clock does not wait for the others more than the phases need:
   them may; a phase whose digits arrive together, ``together``, has each clock's intervals
   stretched to end with it). The next static phase waits for every clock.
 - **A deferred tail** (:class:`Cut`): the free motion before an approach (a pre-shape) may
-  stop ``at`` some time after its start; what a clock had still to do of it then, it does
+  stop ``at`` some time after its start, for all clocks or for some (the others finish it
+  before the approach, as without a cut); what a clock had still to do of it then, it does
   after the approach, before its own part of the phase after. The approach thus starts before
   the slowest pre-shaping digit is done, which finishes its pre-shape while the others close
   (or, a digit that closes too, before it closes). Nothing is deferred without the object:
@@ -42,10 +43,17 @@ class Cut:
     Attributes:
         block: The index of the phase whose tail is deferred.
         at: How long after its start it stops [ms] (>= 0).
+        clocks: The clocks whose tails are deferred (None: every clock); the others do the
+            whole phase before the approach, as without a cut.
     """
 
     block: int
     at: float
+    clocks: frozenset[str] | None = None
+
+    def defers(self, clock: str) -> bool:
+        """Whether ``clock``'s tail is deferred."""
+        return self.clocks is None or clock in self.clocks
 
 
 @dataclass
@@ -162,8 +170,8 @@ def _moving_phase(b: int, block: Block, knots: dict[str, ClockKnots], groups: li
     work = {c: sum(own[c]) + idle.get(c, 0) for c in knots}
     if cut is not None and cut.block == b:
         for c, k in knots.items():
-            _cut_tail(b, block, k, _intervals(block, own[c]), begin[c], now + cut.at,
-                      idle.get(c, 0))
+            limit = now + cut.at if cut.defers(c) else np.inf
+            _cut_tail(b, block, k, _intervals(block, own[c]), begin[c], limit, idle.get(c, 0))
         ends = [k.free for c, k in knots.items() if c in movers] or [now]
         length = max(ends) - now
     else:
