@@ -177,6 +177,24 @@ def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Ti
     return colliding_digits(check, plan, *deferred)
 
 
+def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
+              timelines: dict[str, Timeline]) -> Cut | None:
+    """The cut keeping, of each digit ``near`` the object, a clock on the sequential lay-out.
+
+    A digit with two clocks still pre-shaping after the approach starts keeps the one done
+    first (the other may be what saves time, and may be clear on its own); a digit with one
+    keeps all its clocks. None when no clock is left to defer.
+    """
+    deferring = set(clocks.names if cut.clocks is None else cut.clocks)
+    start, last = blocks[cut.block + 1].start, blocks[cut.block].last
+    for digit in near:
+        done = {c: int(timelines[c].times[int(np.argmax(timelines[c].points >= last))])
+                for c in clocks.of_digits({digit}) & deferring}
+        tails = sorted((t, c) for c, t in done.items() if t > start)
+        deferring -= {tails[0][1]} if len(tails) > 1 else set(done)
+    return Cut(cut.block, cut.at, frozenset(deferring)) if deferring else None
+
+
 def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
             check: ObjectCheck) -> tuple[Cut | None, int]:
     """The timer's cut, keeping the digits it brings near the object; the schedule's end [ms].
@@ -185,20 +203,17 @@ def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer
     checked again (their times change), until the digits still deferred stay clear. None when
     none does (or the cut may not be checked).
     """
-    cut = timer.cut
-    assert cut is not None
-    deferring = set(clocks.names) if cut.clocks is None else set(cut.clocks)
     for _ in range(len(clocks.names) + 1):
+        cut = timer.cut
+        if cut is None:
+            break
         timelines = timer.lay_out()
         near = _colliding(hand, tr, path, clocks, timer, timelines, check)
         if near is None:
             return None, 0
         if not near:
-            return timer.cut, timer.blocks[-1].end
-        deferring -= clocks.of_digits(near)
-        if not deferring:
-            break
-        timer.cut = Cut(cut.block, cut.at, frozenset(deferring))
+            return cut, timer.blocks[-1].end
+        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines)
     return None, 0
 
 
@@ -242,11 +257,26 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 low = at
         at = 0.5 * (low + high)
     timer.cut = None if best is None else best[1]
+    return _timed(hand, tr, path, clocks, timer, check, uncut)
+
+
+def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+           check: ObjectCheck, uncut: int) -> dict[str, Timeline]:
+    """Time the phases with the SMAs' requests and the timer's cut.
+
+    The SMAs' requests move the clocks: a deferred digit the cut now brings near the object
+    is kept on the sequential lay-out (and the rest timed again); the cut is dropped when no
+    digit is left to defer or it no longer gains more than :data:`CUT_GAIN` on ``uncut`` [ms].
+    """
     timelines = timer.time()
-    if timer.cut is not None and (
-            timer.blocks[-1].end >= uncut - CUT_GAIN
-            or _colliding(hand, tr, path, clocks, timer, timelines, check) != set()):
-        timer.cut = None
+    for _ in range(len(clocks.names) + 1):
+        cut = timer.cut
+        if cut is None:
+            return timelines
+        near = _colliding(hand, tr, path, clocks, timer, timelines, check)
+        if near == set() and timer.blocks[-1].end < uncut - CUT_GAIN:
+            return timelines
+        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines) if near else None
         timer.reset()
         timelines = timer.time()
     return timelines
