@@ -18,7 +18,7 @@ from cyjplan.motion.collision import MotionChecker
 from cyjplan.motion.phase import Phase
 from cyjplan.objects import load
 from cyjplan.schedule import compile_schedule, reconstruct, validate_schedule, verify_executed
-from cyjplan.schedule.deferral import DEFER_CLEARANCE
+from cyjplan.schedule.deferred_path import DEFER_CLEARANCE
 
 
 def _wrist(z):

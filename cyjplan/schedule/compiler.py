@@ -74,7 +74,8 @@ from .blocks import Block, merge_clocks, phase_blocks, phase_of, without_closing
 from .clock_check import CLOCK_CLEARANCE, ClockCheck
 from .clocks import Clocks, digit_clocks
 from .compiled_plan import compiled_plan
-from .deferral import ObjectCheck, defer
+from .deferral import defer
+from .deferred_path import ObjectCheck
 from .format import HAND, Event, Schedule, ScheduleChannel
 from .friction import feed_forward_weights
 from .held import final_holds, is_grasp

@@ -28,16 +28,15 @@ Times in [ms] (``OBJECT_STEP`` in [s]).
 
 from __future__ import annotations
 
-from typing import Any, Protocol
-
 import numpy as np
-import pinocchio as pin
+from numpy.typing import NDArray
 
 from ..hand import Hand
 from ..motion.plan import Plan
 from .blocks import Block
 from .clocks import Clocks
 from .compiled_plan import compiled_plan
+from .deferred_path import Deferred, ObjectCheck, colliding_digits
 from .layout import Cut, cut_candidate
 from .path import PathPoints
 from .timing import Timeline, Timer
@@ -50,28 +49,6 @@ CUT_STEP = 5
 
 SEARCH_STEPS = 4
 """Bisection steps towards a cut that the object leaves room for."""
-
-OBJECT_STEP = 0.05
-"""Time between object checks of the planned path while a deferred digit moves [s]."""
-
-
-DEFER_CLEARANCE = 3e-3
-"""Each link of a digit still doing its deferred pre-shape keeps this far from the object and
-its support [m]: the hardware (and MuJoCo) follow the planned path only within a few degrees
-(3 deg at the 60 mm of a finger is 3 mm), and a digit that pushes a light object while the
-others close on it moves it away from the grasp."""
-
-
-class ObjectCheck(Protocol):
-    """The grasp's object as the motion checks it (``MotionChecker``).
-
-    Its ``distances`` to the object and to the ``support`` (None when nothing supports it),
-    each with ``links(q, object_pose)`` giving every link's ``name`` and ``distance`` [m].
-    """
-
-    distances: Any
-    support: Any
-
 
 def _end(timer: Timer, cut: Cut | None) -> int:
     """The schedule's end with a cut [ms] (one lay-out with the present requests)."""
@@ -107,59 +84,23 @@ def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
     return Cut(b, low), uncut, length
 
 
-def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline]
-              ) -> tuple[tuple[int, int], dict[str, int]] | None:
-    """From the approach's start to when the last deferred digit is done, and each digit [ms].
+def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
+              q_done: NDArray[np.float64]) -> Deferred | None:
+    """What the cut defers, from the approach's start to when the last deferred digit is done.
 
-    None when one is not done by the end of the phase after the approach (a squeeze presses
-    past the object, so the plan there does not say where the digits are).
+    None when one is not done by the next static phase (a lift waits for it: nothing there
+    says where the object is).
     """
-    cut_phase, approach, after = blocks[cut.block], blocks[cut.block + 1], blocks[cut.block + 2]
+    cut_phase, approach = blocks[cut.block], blocks[cut.block + 1]
     done: dict[str, int] = {}
+    columns: dict[str, list[int]] = {}
     for c, line in timelines.items():
         t = int(line.times[int(np.argmax(line.points >= cut_phase.last))])
         done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), t)
+        columns.setdefault(clocks.digit[c], []).extend(clocks.coordinates[c])
     end = max([approach.end, *done.values()])
-    return ((approach.start, end), done) if end <= after.end else None
-
-
-def _near_digits(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str]) -> set[str]:
-    """The ``digits`` with a link nearer than :data:`DEFER_CLEARANCE` to object or support."""
-    near: set[str] = set()
-    for distances in (check.distances, check.support):
-        if distances is None:
-            continue
-        for link in distances.links(q, pose):
-            digit = link.name.split("_")[0]
-            if digit in digits and link.distance < DEFER_CLEARANCE:
-                near.add(digit)
-    return near
-
-
-def colliding_digits(check: ObjectCheck, plan: Plan, window: tuple[int, int],
-                     done: dict[str, int]) -> set[str]:
-    """The digits that come near the object while still pre-shaping in a window [ms].
-
-    A digit not yet ``done`` [ms] comes near if one of its links is nearer than
-    :data:`DEFER_CLEARANCE` to the object or its support, checked every :data:`OBJECT_STEP`.
-    The other digits are where they would be without the cut, at the same wrist pose (their
-    pre-shape done during the approach, their closing after it): the motion checked them.
-    """
-    start, end = window[0] * 1e-3, window[1] * 1e-3
-    near: set[str] = set()
-    for t in np.append(np.arange(start, end, OBJECT_STEP), end):
-        digits = {d for d, until in done.items() if until > t * 1e3} - near
-        if not digits:
-            continue
-        pose = pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse()
-        near |= _near_digits(check, plan.at(float(t)), pose, digits)
-    return near
-
-
-def object_clear(check: ObjectCheck, plan: Plan, window: tuple[int, int],
-                 done: dict[str, int]) -> bool:
-    """Whether no digit still pre-shaping comes near the object (:func:`colliding_digits`)."""
-    return not colliding_digits(check, plan, window, done)
+    limit = next((b.start for b in blocks[cut.block + 2:] if b.static), blocks[-1].end)
+    return Deferred((approach.start, end), done, q_done, columns) if end <= limit else None
 
 
 def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
@@ -170,11 +111,12 @@ def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Ti
     """
     if timer.cut is None:
         return set()
-    deferred = _deferred(timer.blocks, timer.cut, clocks, timelines)
+    q_done = path.q[timer.blocks[timer.cut.block].last]
+    deferred = _deferred(timer.blocks, timer.cut, clocks, timelines, q_done)
     if deferred is None:
         return None
     plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
-    return colliding_digits(check, plan, *deferred)
+    return colliding_digits(check, plan, deferred)
 
 
 def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
