@@ -163,8 +163,8 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
           check: ObjectCheck) -> dict[str, Timeline]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
-    The search lays the phases out without the SMAs' requests; the cut found is checked again
-    once they are timed with them (and dropped if it no longer clears the object or gains).
+    The search lays the phases out with the SMAs' requests of the sequential lay-out; the cut
+    found is timed with its own (:func:`_timed`).
 
     Args:
         hand: The hand.
@@ -174,7 +174,11 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         timer: The timer (its ``cut`` is set here).
         check: The object check.
     """
-    choice = free_cut(timer) if tr.wrist is not None else None
+    timer.cut = None
+    if tr.wrist is None:
+        return timer.time()
+    timer.time()  # the SMAs' requests of the sequential lay-out: the search lays out with them
+    choice = free_cut(timer)
     timer.cut = None
     if choice is None:
         return timer.time()
@@ -210,6 +214,7 @@ def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     is kept on the sequential lay-out (and the rest timed again); the cut is dropped when no
     digit is left to defer or it no longer gains more than :data:`CUT_GAIN` on ``uncut`` [ms].
     """
+    timer.reset()
     timelines = timer.time()
     for _ in range(len(clocks.names) + 1):
         cut = timer.cut
