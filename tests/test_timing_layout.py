@@ -108,3 +108,27 @@ def test_no_cut_without_a_free_motion_before_a_static_approach():
     blocks[1].phase = PhaseLabel(Phase.CLOSE, ("a",))  # a closing is not cut
     assert cut_candidate(blocks) is None
     assert free_cut(_Layout(blocks)) is None
+
+
+def _end_cut(blocks, cut):
+    lay_out(blocks, CLOCKS, _durations, _movers, cut)
+    return blocks[-1].end
+
+
+def test_a_cut_of_some_clocks_defers_only_theirs():
+    blocks = _blocks()
+    # a, the long pre-shape, deferred alone: what deferring both gains (b is done by 3 s)
+    assert _end_cut(blocks, Cut(1, 3000, frozenset({"a.motor"}))) == 8000
+    # b deferred alone: a's 6 s hold the approach back, b finishes after it: 6+1+1+3+1 s
+    assert _end_cut(blocks, Cut(1, 1000, frozenset({"b.motor"}))) == 12000
+    assert (blocks[2].start, blocks[2].end) == (6000, 7000)
+    # nothing deferred: one phase after another
+    assert _end_cut(blocks, Cut(1, 3000, frozenset())) == _end(blocks, None) == 11000
+
+
+def test_a_clock_kept_on_the_sequential_lay_out_does_its_whole_pre_shape_first():
+    blocks = _blocks()
+    knots, _ = lay_out(blocks, CLOCKS, _durations, _movers, Cut(1, 1000, frozenset({"b.motor"})))
+    a, b = knots["a.motor"], knots["b.motor"]
+    assert a.times[a.points.index(7)] == 6000  # a's pre-shape whole, before the approach
+    assert b.times[b.points.index(2)] == 1000 and b.times[b.points.index(3)] == 8000
