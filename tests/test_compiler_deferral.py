@@ -38,15 +38,27 @@ def _grasp(hand):
 
 
 class _Distances:
-    """Every link at ``distance`` [m] from the object, or ``near`` [m] for ``digits``'."""
+    """Every link at ``distance`` [m] from the object, or ``near`` [m] for ``digits``'.
 
-    def __init__(self, hand, distance, digits=(), near=0.0):
+    With ``at``, a configuration, a digit of ``digits`` is ``near`` only while its
+    coordinates are not where they are in ``at`` (on its way there).
+    """
+
+    def __init__(self, hand, distance, digits=(), near=0.0, at=None):
         self.names = [g.name.removesuffix("_collision")
                       for g in hand.collision_model.geometryObjects]
-        self.distance, self.digits, self.near = distance, set(digits), near
+        self.distance, self.digits, self.near, self.at = distance, set(digits), near, at
+        self.columns = {d: [j for j, n in enumerate(hand.q_names) if n.startswith(f"{d}_")]
+                        for d in self.digits}
+
+    def _near(self, digit, q):
+        if digit not in self.digits:
+            return False
+        return self.at is None or not np.allclose(q[self.columns[digit]],
+                                                  self.at[self.columns[digit]], atol=1e-6)
 
     def links(self, q, pose):
-        return [SimpleNamespace(name=n, distance=self.near if n.split("_")[0] in self.digits
+        return [SimpleNamespace(name=n, distance=self.near if self._near(n.split("_")[0], q)
                                 else self.distance) for n in self.names]
 
 
@@ -92,10 +104,15 @@ def test_a_deferred_pre_shape_shortens_the_grasp_without_moving_in_the_approach(
 def test_the_object_forbids_a_deferral_near_it(hand):
     plan = _grasp(hand)
     sequential = compile_schedule(hand, plan)
-    near = _check(hand, distance=0.05, digits=("ring", "little"), near=0.5 * DEFER_CLEARANCE)
+    near = _check(hand, distance=0.05, digits=("ring", "little"), near=0.5 * DEFER_CLEARANCE,
+                  at=plan.q[1])
     blocked = compile_schedule(hand, plan, object_check=near)
     assert blocked.makespan.duration == sequential.makespan.duration
     assert blocked.events == sequential.events
+    # held as near at the pre-shape's end, they come no nearer on the way: deferred
+    held = _check(hand, distance=0.05, digits=("ring", "little"), near=0.5 * DEFER_CLEARANCE)
+    assert (compile_schedule(hand, plan, object_check=held).makespan.duration
+            < sequential.makespan.duration - 1.0)
     # digits that do not pre-shape may touch it: only the deferred digits are kept clear
     still_near = _check(hand, distance=0.05, digits=("thumb", "middle"), near=0.0)
     assert (compile_schedule(hand, plan, object_check=still_near).makespan.duration
@@ -128,3 +145,34 @@ def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
                       plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse())
                   if link.name.split("_")[0] in ("ring", "little"))
     assert deepest < DEFER_CLEARANCE
+
+
+def test_a_digit_that_would_come_near_keeps_its_pre_shape_and_the_other_is_deferred(hand):
+    """The ring curls further than the little finger; the little would pass near the object
+    on its way: it pre-shapes whole before the approach, the ring finishes after it."""
+    curled = dict(ring_mcp=70, ring_pip=80, little_mcp=50, little_pip=60)
+    pre = _q(hand, index_mcp=10, **curled)
+    closed = _q(hand, index_mcp=60, index_pip=50, **curled)
+    wrist = [_wrist(0.10), _wrist(0.10), _wrist(0.02), _wrist(0.02), _wrist(0.10)]
+    plan = Plan.from_waypoints(hand, [hand.neutral(), pre, pre, closed, closed],
+                               times=np.arange(5.0) * 2.0, wrist=np.array(wrist),
+                               phases=["open", "preshape", "approach", "close:index", "lift"])
+    sequential = compile_schedule(hand, plan).makespan.duration
+    every = compile_schedule(hand, plan, object_check=_check(hand, distance=0.05))
+    near = _check(hand, distance=0.05, digits=("little",), near=0.5 * DEFER_CLEARANCE, at=pre)
+    kept = compile_schedule(hand, plan, object_check=near)
+    assert every.makespan.duration < kept.makespan.duration - 1.0
+    assert kept.makespan.duration < sequential - 1.0
+    approach = _window(kept, Phase.APPROACH)
+    path = reconstruct(hand, kept)
+    inside = (path.times > approach.start) & (path.times < approach.end)
+    assert np.abs(np.diff(path.q[inside], axis=0)).max() < np.radians(0.1)
+    at_start = path.q[int(np.searchsorted(path.times, approach.start))]
+    names = hand.q_names
+    for joint in ("little_mcp", "little_pip"):  # the little's pre-shape done
+        assert abs(at_start[names.index(joint)] - pre[names.index(joint)]) < np.radians(2.0)
+    for joint in ("ring_mcp", "ring_pip"):  # the ring's deferred
+        assert at_start[names.index(joint)] < pre[names.index(joint)] - np.radians(10.0)
+    assert not validate_schedule(hand, kept)
+    report = verify_executed(hand, kept, target=plan.q[-1])
+    assert report.passed, report
