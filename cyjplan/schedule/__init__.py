@@ -2,8 +2,8 @@
 
 :func:`compile_schedule` (``compiler.py``, its steps in ``path.py``, ``clocks.py``,
 ``targets.py``, ``reachability.py``, ``blocks.py``, ``timing.py``, ``layout.py``,
-``deferral.py``, ``clock_check.py``, ``compiled_plan.py``, ``makespan.py``) turns a
-:class:`~cyjplan.motion.Plan` into a :class:`Schedule`
+``deferral.py``, ``deferred_path.py``, ``clock_check.py``, ``compiled_plan.py``,
+``makespan.py``) turns a :class:`~cyjplan.motion.Plan` into a :class:`Schedule`
 (``format.py``, the versioned JSON of ``docs/schedule-format.md``; its typed sections in
 ``records.py`` and ``plan_record.py``, version-1 files read by ``legacy.py``) for the Arduino
 Mega pin map :data:`PIN_MAP` (``pins.py``); :func:`validate_schedule` and

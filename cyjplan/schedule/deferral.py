@@ -10,20 +10,26 @@ lower bound (:func:`~cyjplan.schedule.makespan.lower_bounds`) still holds.
 
 A digit that finishes its pre-shape at the object may hit it (a finger that curls towards the
 palm is straighter while the hand arrives), and the compiler does not know the object. So a
-cut is made only with an :class:`ObjectCheck` of the grasp's object (the motion's
-:class:`~cyjplan.motion.collision.MotionChecker`), and only where, on the planned path (each
-clock on its times, the wrist on its own: :func:`~cyjplan.schedule.compiled_plan.compiled_plan`),
-every link of a digit still doing its deferred pre-shape keeps :data:`DEFER_CLEARANCE` from the
-object and its support (:func:`object_clear`, sampled every :data:`OBJECT_STEP`):
+cut is made only with an :class:`~cyjplan.schedule.deferred_path.ObjectCheck` of the grasp's
+object (the motion's :class:`~cyjplan.motion.collision.MotionChecker`), and defers only the
+digits that, on the planned path (each clock on its times, the wrist on its own:
+:func:`~cyjplan.schedule.compiled_plan.compiled_plan`), keep clear of the object and its
+support (:func:`~cyjplan.schedule.deferred_path.colliding_digits`). A digit that comes near
+is kept on the sequential lay-out (its whole pre-shape before the approach; of a digit with
+two clocks still pre-shaping, first the one done first), and the others are checked again,
+their times changed, until those still deferred keep clear (:func:`_settle`). The cut is:
 
-1. the cut with the most pre-shape before the approach that costs nothing (the schedule is
-   no longer than with the pre-shape cut at its start; bisection to :data:`CUT_STEP`);
-2. if the object is in its way, the earliest cut after it (bisection,
-   :data:`SEARCH_STEPS` steps: the more of the pre-shape is done before the approach, the
-   less there is to hit), kept only if it still shortens the schedule by more than
-   :data:`CUT_GAIN`.
+1. the one with the most pre-shape before the approach that costs nothing (the schedule is
+   no longer than with the pre-shape cut at its start; bisection to :data:`CUT_STEP`), laid
+   out with the SMAs' requests of the sequential schedule;
+2. if a digit is in the object's way there, the best of a bisection towards later cuts
+   (:data:`SEARCH_STEPS` steps: the more of the pre-shape is done before the approach, the
+   less there is to hit), each with the digits near the object kept;
 
-Times in [ms] (``OBJECT_STEP`` in [s]).
+kept only if it still shortens the schedule by more than :data:`CUT_GAIN`, once the SMAs
+are timed with it (:func:`_timed`: digits it then brings near are kept too).
+
+Times in [ms].
 """
 
 from __future__ import annotations
