@@ -2,8 +2,9 @@
 
 A grasp on the real hand: the ring and little fingers curl out of the way (the long part of
 the pre-shape), the wrist approaches, the index closes, the wrist lifts. The object check is
-a stand-in that puts every link at one distance from the object (the real motion checker is
-used on a planned hook below).
+a stand-in that puts every link at one distance from the object, some digits' nearer (while
+they are on their way to the pre-shape, or all the time); the real motion checker is used on
+a planned hook below.
 """
 
 from types import SimpleNamespace
