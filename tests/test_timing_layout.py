@@ -14,8 +14,9 @@ import pytest
 from cyjplan.motion.phase import Phase, PhaseLabel
 from cyjplan.schedule.blocks import Block
 from cyjplan.schedule.clocks import Clocks
-from cyjplan.schedule.deferral import CUT_STEP, free_cut
+from cyjplan.schedule.deferral import CUT_STEP, _narrowed, free_cut
 from cyjplan.schedule.layout import Cut, cut_candidate, lay_out
+from cyjplan.schedule.timing import Timeline
 
 CLOCKS = Clocks({"a.motor": (0,), "b.motor": (1,)}, {"a.motor": "a", "b.motor": "b"}, {})
 # per phase, each clock's interval durations [ms]
@@ -132,3 +133,22 @@ def test_a_clock_kept_on_the_sequential_lay_out_does_its_whole_pre_shape_first()
     a, b = knots["a.motor"], knots["b.motor"]
     assert a.times[a.points.index(7)] == 6000  # a's pre-shape whole, before the approach
     assert b.times[b.points.index(2)] == 1000 and b.times[b.points.index(3)] == 8000
+
+
+def test_a_digit_near_the_object_keeps_first_the_clock_done_first():
+    clocks = Clocks({"a.motor": (0,), "a.sma": (1,), "b.motor": (2,)},
+                    {"a.motor": "a", "a.sma": "a", "b.motor": "b"}, {})
+    blocks = _blocks()
+    blocks[2].start = 3000  # the approach; the pre-shape ends at point 7
+
+    def line(done):  # reaches the pre-shape's end (point 7) at ``done`` [ms]
+        return Timeline(np.array([0, done, done + 10]), np.array([0, 7, 8]), [])
+
+    lines = {"a.motor": line(5000), "a.sma": line(4000), "b.motor": line(6000)}
+    cut = _narrowed(blocks, Cut(1, 3000), {"a"}, clocks, lines)
+    assert cut.clocks == {"a.motor", "b.motor"}  # a's SMA tail is done first: kept
+    cut = _narrowed(blocks, cut, {"a"}, clocks, lines)
+    assert cut.clocks == {"b.motor"}  # one tail left: the whole digit kept
+    assert _narrowed(blocks, cut, {"b"}, clocks, lines) is None  # nothing left to defer
+    lines["a.sma"] = line(2000)  # done before the approach: a has one tail, kept whole
+    assert _narrowed(blocks, Cut(1, 3000), {"a"}, clocks, lines).clocks == {"b.motor"}
