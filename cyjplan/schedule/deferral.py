@@ -191,8 +191,11 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     cut, uncut, length = choice
     low, high = cut.at, float(length)
     best: tuple[int, Cut] | None = None
+    floor = _end(timer, cut)  # every digit deferred from the free cut: no cut ends sooner
     at = low
-    for step in range(SEARCH_STEPS + 1):
+    for _ in range(SEARCH_STEPS + 1):
+        if best is not None and best[0] <= floor + CUT_STEP:
+            break
         if _end(timer, Cut(cut.block, at)) >= uncut - CUT_GAIN:
             high = at  # too late to gain even with every digit deferred
         else:
@@ -203,8 +206,6 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 best = (end, settled)
             if settled is not None and settled.clocks is None:  # all clear: try earlier
                 high = at
-                if step == 0:
-                    break
             else:  # a digit near the object: later, more of its pre-shape is done before
                 low = at
         at = 0.5 * (low + high)
