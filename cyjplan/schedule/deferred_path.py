@@ -80,11 +80,13 @@ def _near_digits(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str],
                  deferred: Deferred) -> set[str]:
     """The ``digits`` with a link nearer to the object than it may come (module docstring)."""
     near: set[str] = set()
+    ends: dict[str, dict[str, float]] = {}  # each digit's links with its pre-shape done [m]
     for name, distance in link_distances(check, q, pose).items():
         digit = name.split("_")[0]
         if digit in digits and digit not in near and distance < DEFER_CLEARANCE:
-            end = link_distances(check, deferred.as_done(q, digit), pose)[name]
-            if distance < min(DEFER_CLEARANCE, end):
+            if digit not in ends:
+                ends[digit] = link_distances(check, deferred.as_done(q, digit), pose)
+            if distance < min(DEFER_CLEARANCE, ends[digit][name]):
                 near.add(digit)
     return near
 
