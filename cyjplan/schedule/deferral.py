@@ -10,34 +10,39 @@ lower bound (:func:`~cyjplan.schedule.makespan.lower_bounds`) still holds.
 
 A digit that finishes its pre-shape at the object may hit it (a finger that curls towards the
 palm is straighter while the hand arrives), and the compiler does not know the object. So a
-cut is made only with an :class:`ObjectCheck` of the grasp's object (the motion's
-:class:`~cyjplan.motion.collision.MotionChecker`), and only where, on the planned path (each
-clock on its times, the wrist on its own: :func:`~cyjplan.schedule.compiled_plan.compiled_plan`),
-every link of a digit still doing its deferred pre-shape keeps :data:`DEFER_CLEARANCE` from the
-object and its support (:func:`object_clear`, sampled every :data:`OBJECT_STEP`):
+cut is made only with an :class:`~cyjplan.schedule.deferred_path.ObjectCheck` of the grasp's
+object (the motion's :class:`~cyjplan.motion.collision.MotionChecker`), and defers only the
+digits that, on the planned path (each clock on its times, the wrist on its own:
+:func:`~cyjplan.schedule.compiled_plan.compiled_plan`), keep clear of the object and its
+support (:func:`~cyjplan.schedule.deferred_path.colliding_digits`). A digit that comes near
+is kept on the sequential lay-out (its whole pre-shape before the approach; of a digit with
+two clocks still pre-shaping, first the one done first), and the others are checked again,
+their times changed, until those still deferred keep clear (:func:`_settle`). The cut is:
 
-1. the cut with the most pre-shape before the approach that costs nothing (the schedule is
-   no longer than with the pre-shape cut at its start; bisection to :data:`CUT_STEP`);
-2. if the object is in its way, the earliest cut after it (bisection,
-   :data:`SEARCH_STEPS` steps: the more of the pre-shape is done before the approach, the
-   less there is to hit), kept only if it still shortens the schedule by more than
-   :data:`CUT_GAIN`.
+1. the one with the most pre-shape before the approach that costs nothing (the schedule is
+   no longer than with the pre-shape cut at its start; bisection to :data:`CUT_STEP`), laid
+   out with the SMAs' requests of the sequential schedule;
+2. if a digit is in the object's way there, the best of a bisection towards later cuts
+   (:data:`SEARCH_STEPS` steps: the more of the pre-shape is done before the approach, the
+   less there is to hit), each with the digits near the object kept;
 
-Times in [ms] (``OBJECT_STEP`` in [s]).
+kept only if it still shortens the schedule by more than :data:`CUT_GAIN`, once the SMAs
+are timed with it (:func:`_timed`: digits it then brings near are kept too).
+
+Times in [ms].
 """
 
 from __future__ import annotations
 
-from typing import Any, Protocol
-
 import numpy as np
-import pinocchio as pin
+from numpy.typing import NDArray
 
 from ..hand import Hand
 from ..motion.plan import Plan
 from .blocks import Block
 from .clocks import Clocks
 from .compiled_plan import compiled_plan
+from .deferred_path import Deferred, ObjectCheck, colliding_digits
 from .layout import Cut, cut_candidate
 from .path import PathPoints
 from .timing import Timeline, Timer
@@ -50,28 +55,6 @@ CUT_STEP = 5
 
 SEARCH_STEPS = 4
 """Bisection steps towards a cut that the object leaves room for."""
-
-OBJECT_STEP = 0.05
-"""Time between object checks of the planned path while a deferred digit moves [s]."""
-
-
-DEFER_CLEARANCE = 3e-3
-"""Each link of a digit still doing its deferred pre-shape keeps this far from the object and
-its support [m]: the hardware (and MuJoCo) follow the planned path only within a few degrees
-(3 deg at the 60 mm of a finger is 3 mm), and a digit that pushes a light object while the
-others close on it moves it away from the grasp."""
-
-
-class ObjectCheck(Protocol):
-    """The grasp's object as the motion checks it (``MotionChecker``).
-
-    Its ``distances`` to the object and to the ``support`` (None when nothing supports it),
-    each with ``links(q, object_pose)`` giving every link's ``name`` and ``distance`` [m].
-    """
-
-    distances: Any
-    support: Any
-
 
 def _end(timer: Timer, cut: Cut | None) -> int:
     """The schedule's end with a cut [ms] (one lay-out with the present requests)."""
@@ -107,69 +90,87 @@ def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
     return Cut(b, low), uncut, length
 
 
-def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline]
-              ) -> tuple[tuple[int, int], dict[str, int]] | None:
-    """From the approach's start to when the last deferred digit is done, and each digit [ms].
+def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
+              q_done: NDArray[np.float64]) -> Deferred | None:
+    """What the cut defers, from the approach's start to when the last deferred digit is done.
 
-    None when one is not done by the end of the phase after the approach (a squeeze presses
-    past the object, so the plan there does not say where the digits are).
+    None when one is not done by the next static phase (a lift waits for it: nothing there
+    says where the object is).
     """
-    cut_phase, approach, after = blocks[cut.block], blocks[cut.block + 1], blocks[cut.block + 2]
+    cut_phase, approach = blocks[cut.block], blocks[cut.block + 1]
     done: dict[str, int] = {}
+    columns: dict[str, list[int]] = {}
     for c, line in timelines.items():
         t = int(line.times[int(np.argmax(line.points >= cut_phase.last))])
         done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), t)
+        columns.setdefault(clocks.digit[c], []).extend(clocks.coordinates[c])
     end = max([approach.end, *done.values()])
-    return ((approach.start, end), done) if end <= after.end else None
+    limit = next((b.start for b in blocks[cut.block + 2:] if b.static), blocks[-1].end)
+    return Deferred((approach.start, end), done, q_done, columns) if end <= limit else None
 
 
-def _clear_links(check: ObjectCheck, q: Any, pose: pin.SE3, digits: set[str]) -> bool:
-    """Whether the links of ``digits`` keep :data:`DEFER_CLEARANCE` from object and support."""
-    for distances in (check.distances, check.support):
-        if distances is None:
-            continue
-        for link in distances.links(q, pose):
-            if link.name.split("_")[0] in digits and link.distance < DEFER_CLEARANCE:
-                return False
-    return True
+def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+               timelines: dict[str, Timeline], check: ObjectCheck) -> set[str] | None:
+    """The deferred digits that the timer's cut brings near the object.
 
-
-def object_clear(check: ObjectCheck, plan: Plan, window: tuple[int, int],
-                 done: dict[str, int]) -> bool:
-    """Whether the digits still pre-shaping keep clear of the object in a window [ms].
-
-    Each link of a digit not ``done`` [ms] keeps :data:`DEFER_CLEARANCE` from the object and
-    its support, every :data:`OBJECT_STEP`.
-    The other digits are where they would be without the cut, at the same wrist pose (their
-    pre-shape done during the approach, their closing after it): the motion checked them.
+    None when the cut may not be checked (:func:`_deferred`).
     """
-    start, end = window[0] * 1e-3, window[1] * 1e-3
-    for t in np.append(np.arange(start, end, OBJECT_STEP), end):
-        digits = {d for d, until in done.items() if until > t * 1e3}
-        if not digits:
-            continue
-        pose = pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse()
-        if not _clear_links(check, plan.at(float(t)), pose, digits):
-            return False
-    return True
-
-
-def _clear(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-           timelines: dict[str, Timeline], check: ObjectCheck) -> bool:
-    """Whether the timer's cut keeps the deferred digits clear of the object."""
     if timer.cut is None:
-        return True
-    deferred = _deferred(timer.blocks, timer.cut, clocks, timelines)
-    return deferred is not None and object_clear(
-        check, compiled_plan(hand, tr, path, clocks, timelines, timer.static_times), *deferred)
+        return set()
+    q_done = path.q[timer.blocks[timer.cut.block].last]
+    deferred = _deferred(timer.blocks, timer.cut, clocks, timelines, q_done)
+    if deferred is None:
+        return None
+    plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
+    return colliding_digits(check, plan, deferred)
+
+
+def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
+              timelines: dict[str, Timeline]) -> Cut | None:
+    """The cut keeping, of each digit ``near`` the object, a clock on the sequential lay-out.
+
+    A digit with two clocks still pre-shaping after the approach starts keeps the one done
+    first (the other may be what saves time, and may be clear on its own); a digit with one
+    keeps all its clocks. None when no clock is left to defer.
+    """
+    deferring = set(clocks.names if cut.clocks is None else cut.clocks)
+    start, last = blocks[cut.block + 1].start, blocks[cut.block].last
+    for digit in near:
+        done = {c: int(timelines[c].times[int(np.argmax(timelines[c].points >= last))])
+                for c in clocks.of_digits({digit}) & deferring}
+        tails = sorted((t, c) for c, t in done.items() if t > start)
+        deferring -= {tails[0][1]} if len(tails) > 1 else set(done)
+    return Cut(cut.block, cut.at, frozenset(deferring)) if deferring else None
+
+
+def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+            check: ObjectCheck) -> tuple[Cut | None, int]:
+    """The timer's cut, keeping the digits it brings near the object; the schedule's end [ms].
+
+    The digits near the object do their whole pre-shape before the approach, and the rest is
+    checked again (their times change), until the digits still deferred stay clear. None when
+    none does (or the cut may not be checked).
+    """
+    for _ in range(len(clocks.names) + 1):
+        cut = timer.cut
+        if cut is None:
+            break
+        timelines = timer.lay_out()
+        near = _colliding(hand, tr, path, clocks, timer, timelines, check)
+        if near is None:
+            return None, 0
+        if not near:
+            return cut, timer.blocks[-1].end
+        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines)
+    return None, 0
 
 
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
           check: ObjectCheck) -> dict[str, Timeline]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
-    The search lays the phases out without the SMAs' requests; the cut found is checked again
-    once they are timed with them (and dropped if it no longer clears the object or gains).
+    The search lays the phases out with the SMAs' requests of the sequential lay-out; the cut
+    found is timed with its own (:func:`_timed`).
 
     Args:
         hand: The hand.
@@ -179,31 +180,57 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         timer: The timer (its ``cut`` is set here).
         check: The object check.
     """
-    choice = free_cut(timer) if tr.wrist is not None else None
+    timer.cut = None
+    if tr.wrist is None:
+        return timer.time()
+    timer.time()  # the SMAs' requests of the sequential lay-out: the search lays out with them
+    choice = free_cut(timer)
     timer.cut = None
     if choice is None:
         return timer.time()
     cut, uncut, length = choice
     low, high = cut.at, float(length)
-    best: Cut | None = None
+    best: tuple[int, Cut] | None = None
+    floor = _end(timer, cut)  # every digit deferred from the free cut: no cut ends sooner
     at = low
-    for step in range(SEARCH_STEPS + 1):
-        timer.cut = Cut(cut.block, at)
-        timelines = timer.lay_out()
-        if timer.blocks[-1].end >= uncut - CUT_GAIN:
-            high = at
-        elif _clear(hand, tr, path, clocks, timer, timelines, check):
-            best, high = timer.cut, at
-            if step == 0:
-                break
+    for _ in range(SEARCH_STEPS + 1):
+        if best is not None and best[0] <= floor + CUT_STEP:
+            break
+        if _end(timer, Cut(cut.block, at)) >= uncut - CUT_GAIN:
+            high = at  # too late to gain even with every digit deferred
         else:
-            low = at
+            timer.cut = Cut(cut.block, at)
+            settled, end = _settle(hand, tr, path, clocks, timer, check)
+            if settled is not None and end < uncut - CUT_GAIN and (
+                    best is None or end < best[0]):
+                best = (end, settled)
+            if settled is not None and settled.clocks is None:  # all clear: try earlier
+                high = at
+            else:  # a digit near the object: later, more of its pre-shape is done before
+                low = at
         at = 0.5 * (low + high)
-    timer.cut = best
+    timer.cut = None if best is None else best[1]
+    return _timed(hand, tr, path, clocks, timer, check, uncut)
+
+
+def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
+           check: ObjectCheck, uncut: int) -> dict[str, Timeline]:
+    """Time the phases with the SMAs' requests and the timer's cut.
+
+    The SMAs' requests move the clocks: a deferred digit the cut now brings near the object
+    is kept on the sequential lay-out (and the rest timed again); the cut is dropped when no
+    digit is left to defer or it no longer gains more than :data:`CUT_GAIN` on ``uncut`` [ms].
+    """
+    timer.reset()
     timelines = timer.time()
-    if best is not None and (timer.blocks[-1].end >= uncut - CUT_GAIN
-                             or not _clear(hand, tr, path, clocks, timer, timelines, check)):
-        timer.cut = None
+    for _ in range(len(clocks.names) + 1):
+        cut = timer.cut
+        if cut is None:
+            return timelines
+        near = _colliding(hand, tr, path, clocks, timer, timelines, check)
+        if near == set() and timer.blocks[-1].end < uncut - CUT_GAIN:
+            return timelines
+        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines) if near else None
         timer.reset()
         timelines = timer.time()
     return timelines
