@@ -42,7 +42,7 @@ from ..motion.plan import Plan
 from .blocks import Block
 from .clocks import Clocks
 from .compiled_plan import compiled_plan
-from .deferred_path import Deferred, ObjectCheck, colliding_digits
+from .deferred_path import Deferred, ObjectCheck, PathCheck, colliding_digits
 from .layout import Cut, cut_candidate
 from .path import PathPoints
 from .timing import Timeline, Timer
@@ -110,7 +110,7 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
 
 
 def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-               timelines: dict[str, Timeline], check: ObjectCheck) -> set[str] | None:
+               timelines: dict[str, Timeline], check: PathCheck) -> set[str] | None:
     """The deferred digits that the timer's cut brings near the object.
 
     None when the cut may not be checked (:func:`_deferred`).
@@ -144,7 +144,7 @@ def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
 
 
 def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-            check: ObjectCheck) -> tuple[Cut | None, int]:
+            check: PathCheck) -> tuple[Cut | None, int]:
     """The timer's cut, keeping the digits it brings near the object; the schedule's end [ms].
 
     The digits near the object do their whole pre-shape before the approach, and the rest is
@@ -183,6 +183,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     timer.cut = None
     if tr.wrist is None:
         return timer.time()
+    measured = PathCheck(check, hand)  # the distances measured, kept through the search
     timer.time()  # the SMAs' requests of the sequential lay-out: the search lays out with them
     choice = free_cut(timer)
     timer.cut = None
@@ -200,7 +201,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
             high = at  # too late to gain even with every digit deferred
         else:
             timer.cut = Cut(cut.block, at)
-            settled, end = _settle(hand, tr, path, clocks, timer, check)
+            settled, end = _settle(hand, tr, path, clocks, timer, measured)
             if settled is not None and end < uncut - CUT_GAIN and (
                     best is None or end < best[0]):
                 best = (end, settled)
@@ -210,11 +211,11 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 low = at
         at = 0.5 * (low + high)
     timer.cut = None if best is None else best[1]
-    return _timed(hand, tr, path, clocks, timer, check, uncut)
+    return _timed(hand, tr, path, clocks, timer, measured, uncut)
 
 
 def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-           check: ObjectCheck, uncut: int) -> dict[str, Timeline]:
+           check: PathCheck, uncut: int) -> dict[str, Timeline]:
     """Time the phases with the SMAs' requests and the timer's cut.
 
     The SMAs' requests move the clocks: a deferred digit the cut now brings near the object
