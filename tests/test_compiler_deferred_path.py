@@ -71,3 +71,41 @@ def test_the_support_counts_and_the_nearer_is_taken():
     assert _near(a=lambda x: 10e-3, b=lambda x: 10e-3, support=table) == set()
     table_dip = _Distances(a=lambda x: 10e-3, b=lambda x: 2e-3 * (1.0 - np.sin(np.pi * x) / 2))
     assert _near(a=lambda x: 10e-3, b=lambda x: 10e-3, support=table_dip) == {"b"}
+
+
+class _Counted:
+    """Every link of the real hand at ``10 mm - 8 mm x index_mcp`` [m] (a slope far below
+    any link's lever arm about the MCP), counting the measurements."""
+
+    def __init__(self, hand):
+        self.names = [g.name.removesuffix("_collision")
+                      for g in hand.collision_model.geometryObjects]
+        self.mcp = hand.q_names.index("index_mcp")
+        self.calls = 0
+
+    def links(self, q, pose):
+        self.calls += 1
+        far = 10e-3 - 8e-3 * q[self.mcp]
+        return [SimpleNamespace(name=n, distance=far if n.startswith("index") else 20e-3)
+                for n in self.names]
+
+
+@pytest.mark.parametrize("turn", [0.5, 1.2])  # index comes to 6 mm (clear), to 0.4 mm (near)
+def test_the_lever_bound_skips_samples_but_finds_the_same_digits(turn):
+    from cyjplan.hand import load_hand
+    from cyjplan.schedule.deferred_path import PathCheck
+
+    hand = load_hand()
+    n = len(hand.q_names)
+    mcp = np.eye(n)[hand.q_names.index("index_mcp")]
+    plan = SimpleNamespace(at=lambda t: turn * t * mcp, wrist_at=lambda t: np.eye(4))
+    columns = {d: [i for i, name in enumerate(hand.q_names) if name.startswith(d)]
+               for d in ("index", "middle")}
+    # the pre-shape ends at 0.6 rad, 5.2 mm away
+    deferred = Deferred((0, 1000), {"index": 1000, "middle": 1000}, 0.6 * mcp, columns)
+    plain, bounded = _Counted(hand), _Counted(hand)
+    expected = colliding_digits(SimpleNamespace(distances=plain, support=None), plan, deferred)
+    found = colliding_digits(PathCheck(SimpleNamespace(distances=bounded, support=None), hand),
+                             plan, deferred)
+    assert found == expected == ({"index"} if turn > 7 / 8 else set())
+    assert bounded.calls < plain.calls, (bounded.calls, plain.calls)

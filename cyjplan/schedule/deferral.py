@@ -184,11 +184,12 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     if tr.wrist is None:
         return timer.time()
     measured = PathCheck(check, hand)  # the distances measured, kept through the search
-    timer.time()  # the SMAs' requests of the sequential lay-out: the search lays out with them
+    sequential = timer.time()  # its SMAs' requests: the search lays out with them
+    steady = _same(sequential, timer.lay_out())
     choice = free_cut(timer)
     timer.cut = None
     if choice is None:
-        return timer.time()
+        return timer.lay_out() if steady else timer.time()
     cut, uncut, length = choice
     low, high = cut.at, float(length)
     best: tuple[int, Cut] | None = None
@@ -211,7 +212,21 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 low = at
         at = 0.5 * (low + high)
     timer.cut = None if best is None else best[1]
+    if best is None and steady:
+        return timer.lay_out()
     return _timed(hand, tr, path, clocks, timer, measured, uncut)
+
+
+def _same(a: dict[str, Timeline], b: dict[str, Timeline]) -> bool:
+    """Whether two timings have the same knots.
+
+    The sequential timing laid out again with the requests its SMA plans left is the same
+    when those plans asked for nothing more: timing it again (afresh, or from there) gives
+    the same knots and plans, so a lay-out stands for it.
+    """
+    return a.keys() == b.keys() and all(
+        np.array_equal(a[c].times, b[c].times) and np.array_equal(a[c].points, b[c].points)
+        and a[c].owner == b[c].owner for c in a)
 
 
 def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
