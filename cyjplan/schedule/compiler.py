@@ -117,8 +117,9 @@ def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks:
                 block.mode = "sync"
             else:
                 block.groups = [[c] for c in clocks.names]
+    sequential = None
     if object_check is not None and timing == "async":
-        timelines = defer(hand, tr, path, clocks, timer, object_check)
+        timelines, sequential = defer(hand, tr, path, clocks, timer, object_check)
     else:
         timelines = timer.time()
     if not check_collisions:
@@ -130,6 +131,9 @@ def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks:
             break
         if timer.cut is not None:  # the deferred pre-shape collides: defer nothing
             timer.cut = None
+            if sequential is not None:  # timed afresh, it is the sequential timing again
+                timelines = sequential.restore(timer)
+                continue
         else:
             for b, pair in bad.items():
                 merge_clocks(blocks[b], pair, clocks)

@@ -34,6 +34,9 @@ Times in [ms].
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -165,8 +168,38 @@ def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer
     return None, 0
 
 
+@dataclass(frozen=True)
+class Sequential:
+    """The sequential timing (no cut) and the SMA requests and plans it left.
+
+    Timing the phases afresh without a cut gives it again; when its SMA plans asked for
+    nothing more (:func:`_same`), restoring it stands for that.
+    """
+
+    requests: dict[str, NDArray[np.int64]]
+    idle: list[dict[str, int]]
+    sma_plans: dict[int, Any]
+
+    @classmethod
+    def of(cls, timer: Timer) -> Sequential:
+        """The timer's present requests and plans."""
+        return cls({c: r.copy() for c, r in timer.requests.items()},
+                   [dict(b.idle_request) for b in timer.blocks], dict(timer.sma_plans))
+
+    def restore(self, timer: Timer) -> dict[str, Timeline]:
+        """Set the timer back to the sequential timing; its knots."""
+        timer.cut = None
+        for c, r in self.requests.items():
+            timer.requests[c][:] = r
+        for block, idle in zip(timer.blocks, self.idle, strict=True):
+            block.idle_request.clear()
+            block.idle_request.update(idle)
+        timer.sma_plans = dict(self.sma_plans)
+        return timer.lay_out()
+
+
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-          check: ObjectCheck) -> dict[str, Timeline]:
+          check: ObjectCheck) -> tuple[dict[str, Timeline], Sequential | None]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
     The search lays the phases out with the SMAs' requests of the sequential lay-out; the cut
@@ -179,17 +212,21 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         clocks: The hand's clocks.
         timer: The timer (its ``cut`` is set here).
         check: The object check.
+
+    Returns:
+        Every clock's knots, and the :class:`Sequential` timing when restoring it stands for
+        timing afresh without a cut (else None).
     """
     timer.cut = None
     if tr.wrist is None:
-        return timer.time()
+        return timer.time(), None
     measured = PathCheck(check, hand)  # the distances measured, kept through the search
-    sequential = timer.time()  # its SMAs' requests: the search lays out with them
-    steady = _same(sequential, timer.lay_out())
+    timelines = timer.time()  # its SMAs' requests: the search lays out with them
+    sequential = Sequential.of(timer) if _same(timelines, timer.lay_out()) else None
     choice = free_cut(timer)
     timer.cut = None
     if choice is None:
-        return timer.lay_out() if steady else timer.time()
+        return (timer.time() if sequential is None else timer.lay_out()), sequential
     cut, uncut, length = choice
     low, high = cut.at, float(length)
     best: tuple[int, Cut] | None = None
@@ -212,9 +249,9 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 low = at
         at = 0.5 * (low + high)
     timer.cut = None if best is None else best[1]
-    if best is None and steady:
-        return timer.lay_out()
-    return _timed(hand, tr, path, clocks, timer, measured, uncut)
+    if best is None and sequential is not None:
+        return timer.lay_out(), sequential
+    return _timed(hand, tr, path, clocks, timer, measured, uncut), sequential
 
 
 def _same(a: dict[str, Timeline], b: dict[str, Timeline]) -> bool:
