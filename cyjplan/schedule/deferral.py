@@ -34,6 +34,9 @@ Times in [ms].
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -42,7 +45,7 @@ from ..motion.plan import Plan
 from .blocks import Block
 from .clocks import Clocks
 from .compiled_plan import compiled_plan
-from .deferred_path import Deferred, ObjectCheck, colliding_digits
+from .deferred_path import Deferred, ObjectCheck, PathCheck, colliding_digits
 from .layout import Cut, cut_candidate
 from .path import PathPoints
 from .timing import Timeline, Timer
@@ -110,7 +113,7 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
 
 
 def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-               timelines: dict[str, Timeline], check: ObjectCheck) -> set[str] | None:
+               timelines: dict[str, Timeline], check: PathCheck) -> set[str] | None:
     """The deferred digits that the timer's cut brings near the object.
 
     None when the cut may not be checked (:func:`_deferred`).
@@ -144,7 +147,7 @@ def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
 
 
 def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-            check: ObjectCheck) -> tuple[Cut | None, int]:
+            check: PathCheck) -> tuple[Cut | None, int]:
     """The timer's cut, keeping the digits it brings near the object; the schedule's end [ms].
 
     The digits near the object do their whole pre-shape before the approach, and the rest is
@@ -165,8 +168,38 @@ def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer
     return None, 0
 
 
+@dataclass(frozen=True)
+class Sequential:
+    """The sequential timing (no cut) and the SMA requests and plans it left.
+
+    Timing the phases afresh without a cut gives it again; when its SMA plans asked for
+    nothing more (:func:`_same`), restoring it stands for that.
+    """
+
+    requests: dict[str, NDArray[np.int64]]
+    idle: list[dict[str, int]]
+    sma_plans: dict[int, Any]
+
+    @classmethod
+    def of(cls, timer: Timer) -> Sequential:
+        """The timer's present requests and plans."""
+        return cls({c: r.copy() for c, r in timer.requests.items()},
+                   [dict(b.idle_request) for b in timer.blocks], dict(timer.sma_plans))
+
+    def restore(self, timer: Timer) -> dict[str, Timeline]:
+        """Set the timer back to the sequential timing; its knots."""
+        timer.cut = None
+        for c, r in self.requests.items():
+            timer.requests[c][:] = r
+        for block, idle in zip(timer.blocks, self.idle, strict=True):
+            block.idle_request.clear()
+            block.idle_request.update(idle)
+        timer.sma_plans = dict(self.sma_plans)
+        return timer.lay_out()
+
+
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-          check: ObjectCheck) -> dict[str, Timeline]:
+          check: ObjectCheck) -> tuple[dict[str, Timeline], Sequential | None]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
     The search lays the phases out with the SMAs' requests of the sequential lay-out; the cut
@@ -179,15 +212,21 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         clocks: The hand's clocks.
         timer: The timer (its ``cut`` is set here).
         check: The object check.
+
+    Returns:
+        Every clock's knots, and the :class:`Sequential` timing when restoring it stands for
+        timing afresh without a cut (else None).
     """
     timer.cut = None
     if tr.wrist is None:
-        return timer.time()
-    timer.time()  # the SMAs' requests of the sequential lay-out: the search lays out with them
+        return timer.time(), None
+    measured = PathCheck(check, hand)  # the distances measured, kept through the search
+    timelines = timer.time()  # its SMAs' requests: the search lays out with them
+    sequential = Sequential.of(timer) if _same(timelines, timer.lay_out()) else None
     choice = free_cut(timer)
     timer.cut = None
     if choice is None:
-        return timer.time()
+        return (timer.time() if sequential is None else timer.lay_out()), sequential
     cut, uncut, length = choice
     low, high = cut.at, float(length)
     best: tuple[int, Cut] | None = None
@@ -200,7 +239,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
             high = at  # too late to gain even with every digit deferred
         else:
             timer.cut = Cut(cut.block, at)
-            settled, end = _settle(hand, tr, path, clocks, timer, check)
+            settled, end = _settle(hand, tr, path, clocks, timer, measured)
             if settled is not None and end < uncut - CUT_GAIN and (
                     best is None or end < best[0]):
                 best = (end, settled)
@@ -210,11 +249,25 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
                 low = at
         at = 0.5 * (low + high)
     timer.cut = None if best is None else best[1]
-    return _timed(hand, tr, path, clocks, timer, check, uncut)
+    if best is None and sequential is not None:
+        return timer.lay_out(), sequential
+    return _timed(hand, tr, path, clocks, timer, measured, uncut), sequential
+
+
+def _same(a: dict[str, Timeline], b: dict[str, Timeline]) -> bool:
+    """Whether two timings have the same knots.
+
+    The sequential timing laid out again with the requests its SMA plans left is the same
+    when those plans asked for nothing more: timing it again (afresh, or from there) gives
+    the same knots and plans, so a lay-out stands for it.
+    """
+    return a.keys() == b.keys() and all(
+        np.array_equal(a[c].times, b[c].times) and np.array_equal(a[c].points, b[c].points)
+        and a[c].owner == b[c].owner for c in a)
 
 
 def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-           check: ObjectCheck, uncut: int) -> dict[str, Timeline]:
+           check: PathCheck, uncut: int) -> dict[str, Timeline]:
     """Time the phases with the SMAs' requests and the timer's cut.
 
     The SMAs' requests move the clocks: a deferred digit the cut now brings near the object
