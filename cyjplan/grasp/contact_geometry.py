@@ -177,7 +177,8 @@ class HandObjectDistances:
         Values: distance [m], witness points (hand, object), normal (object -> hand). With
         several parts, a row's pair with its last nearest part is measured first; a part whose
         bounding sphere is farther from the row's than that distance cannot be the nearest and
-        is not measured (:func:`~cyjplan.grasp.part_culling.culled`): the same nearest pair.
+        is not measured (:meth:`~cyjplan.grasp.part_culling.PartCulling.measure`): the same
+        nearest pair.
         """
         data = self.geometry_data
         for k, part in zip(self._part_ids, self.parts, strict=True):

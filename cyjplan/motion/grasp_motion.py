@@ -140,6 +140,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
     q_pre = hand.q_from_joints({k: v for k, v in template.preshape.items() if k in hand.q_names})
     wrist_grasp = pin.SE3(np.array(grasp.wrist))
     _, direction = nominal_placement(hand, obj, template, q_pre)
+    grasping = grasp_digits(hand, template, grasp.contact_links)
     checker = MotionChecker(hand, obj, grasp, deadline)
     failure = checker.first_collision([(q_grasp, wrist_grasp, PhaseLabel(Phase.CLOSE), 0.0)])
     if failure:
@@ -150,13 +151,12 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
         unchecked = approach + closing
     else:  # the straight approach and its closing are checked as they are found
         approach, closing = _straight_approach(hand, obj, checker, template, q_grasp, q_pre,
-                                               wrist_grasp, direction, grasp.contact_links)
+                                               wrist_grasp, direction, grasping)
         unchecked = []
     lifted = pin.SE3(wrist_grasp.rotation, wrist_grasp.translation + [0.0, 0.0, LIFT])
     # a digit that takes no part in the grasp ends where the way in left it
     q_closed = closing[-1][0] if closing else q_grasp
-    squeezed = np.where(grasp_digits(hand, template, grasp.contact_links),
-                        squeeze(hand, grasp, template.digits), q_closed)
+    squeezed = np.where(grasping, squeeze(hand, grasp, template.digits), q_closed)
     tail = _segment(q_closed, squeezed, wrist_grasp, wrist_grasp, PhaseLabel(Phase.SQUEEZE))
     tail += _segment(squeezed, squeezed, wrist_grasp, lifted, PhaseLabel(Phase.LIFT))
     failure = checker.first_collision(unchecked + tail) or ""
@@ -174,7 +174,7 @@ def plan_motion(hand: Hand, obj: GraspObject | str, grasp: Grasp,
 
 
 def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp, direction,
-                       contact_links=()):
+                       grasping):
     """The approach along the family's directions and the closing (see :func:`plan_motion`)."""
     wides = [(o, q_pre) for o in (0.3, 0.6, 1.0)] + [(1.0, hand.neutral())]
     # SMA-only coordinates first at the grasp's values from the pre-shape on, and kept there
@@ -193,7 +193,6 @@ def _straight_approach(hand, obj, checker, template, q_grasp, q_pre, wrist_grasp
     # flexion coordinate of the digits that grasp first comes in at or below the grasp; then
     # only the PIPs and the thumb IP, then none (where the pre-shape flexes a PIP past the
     # grasp). A digit that takes no part in the grasp stays as the way in leaves it.
-    grasping = grasp_digits(hand, template, contact_links)
     curl, flexion = _flexor_only(hand), flexion_coordinates(hand) & grasping
     overflexed = any(np.any(wide[curl] > q_grasp[curl] + 1e-9) for _, wide, _ in blends)
     tried: set[bytes] = set()

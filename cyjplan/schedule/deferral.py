@@ -59,6 +59,12 @@ CUT_STEP = 5
 SEARCH_STEPS = 4
 """Bisection steps towards a cut that the object leaves room for."""
 
+
+def _done_at(line: Timeline, last: int) -> int:
+    """When a clock first reaches path point ``last`` (the cut phase's end) [ms]."""
+    return int(line.times[int(np.argmax(line.points >= last))])
+
+
 def _end(timer: Timer, cut: Cut | None) -> int:
     """The schedule's end with a cut [ms] (one lay-out with the present requests)."""
     timer.cut = cut
@@ -104,8 +110,7 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
     done: dict[str, int] = {}
     columns: dict[str, list[int]] = {}
     for c, line in timelines.items():
-        t = int(line.times[int(np.argmax(line.points >= cut_phase.last))])
-        done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), t)
+        done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), _done_at(line, cut_phase.last))
         columns.setdefault(clocks.digit[c], []).extend(clocks.coordinates[c])
     end = max([approach.end, *done.values()])
     limit = next((b.start for b in blocks[cut.block + 2:] if b.static), blocks[-1].end)
@@ -139,8 +144,7 @@ def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
     deferring = set(clocks.names if cut.clocks is None else cut.clocks)
     start, last = blocks[cut.block + 1].start, blocks[cut.block].last
     for digit in near:
-        done = {c: int(timelines[c].times[int(np.argmax(timelines[c].points >= last))])
-                for c in clocks.of_digits({digit}) & deferring}
+        done = {c: _done_at(timelines[c], last) for c in clocks.of_digits({digit}) & deferring}
         tails = sorted((t, c) for c, t in done.items() if t > start)
         deferring -= {tails[0][1]} if len(tails) > 1 else set(done)
     return Cut(cut.block, cut.at, frozenset(deferring)) if deferring else None

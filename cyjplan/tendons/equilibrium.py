@@ -36,12 +36,16 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.linalg import _umath_linalg
 from numpy.typing import NDArray
 
-_solve1 = _umath_linalg.solve1
+try:  # a private numpy module: without it, np.linalg.solve (the same answers, slower)
+    from numpy.linalg import _umath_linalg
+
+    _solve1 = _umath_linalg.solve1
+except (ImportError, AttributeError):  # pragma: no cover
+    _solve1 = None  # type: ignore[assignment]
 """The LAPACK kernel ``np.linalg.solve`` calls for one right-hand side (same answers, without
-its per-call checks, a third of a small solve's time)."""
+its per-call checks, a third of a small solve's time), or None."""
 
 
 class Actuated(Protocol):
@@ -280,8 +284,10 @@ def _newton(H: NDArray[np.float64], gradient: NDArray[np.float64], free: NDArray
         Hf, gf = H[free][:, free], gradient[free]
     else:
         return direction
-    with np.errstate(all="ignore"):  # a singular model: NaN, then numpy's own solve
-        solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
+    solved = np.full(len(gf), np.nan)
+    if _solve1 is not None:
+        with np.errstate(all="ignore"):  # a singular model: NaN, then numpy's own solve
+            solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
     if not np.isfinite(solved).all():
         try:
             solved = np.linalg.solve(Hf, gf)
