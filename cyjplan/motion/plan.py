@@ -73,6 +73,7 @@ class Plan:
     description: str = field(default="")
     clocks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     clock_times: Mapping[str, NDArray[np.float64]] = field(default_factory=dict)
+    _clock_pieces: tuple[Any, ...] = field(default=(), init=False, repr=False)
 
     def __post_init__(self) -> None:
         try:
@@ -141,6 +142,12 @@ class Plan:
             times[str(clock)] = _read_only(values)
         object.__setattr__(self, "clocks", MappingProxyType(clocks))
         object.__setattr__(self, "clock_times", MappingProxyType(times))
+        pieces = []  # per clock: its times, its columns' samples and the columns (for ``at``)
+        for clock, names in clocks.items():
+            columns = [self.q_names.index(name) for name in names]
+            if columns:
+                pieces.append((times[clock], self.q[:, columns], columns))
+        object.__setattr__(self, "_clock_pieces", tuple(pieces))
 
     # ---- construction -----------------------------------------------------------------------
     @classmethod
@@ -246,10 +253,8 @@ class Plan:
         if not self.clocks:
             return interpolate(self.times, self.q, float(t))
         out = self.q[-1].copy()
-        for clock, names in self.clocks.items():
-            columns = [self.q_names.index(name) for name in names]
-            if columns:
-                out[columns] = interpolate(self.clock_times[clock], self.q[:, columns], float(t))
+        for times, values, columns in self._clock_pieces:
+            out[columns] = interpolate(times, values, float(t))
         return out
 
     def wrist_at(self, t: float) -> NDArray[np.float64] | None:

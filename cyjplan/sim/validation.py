@@ -125,7 +125,8 @@ def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
     if plan is not None and plan.wrist is not None:
         if plan.nq != hand.nq or plan.q_names != hand.q_names:
             raise InvalidInput("the schedule's plan is for other coordinates than the hand's")
-        return _Plan(plan.times, plan.q, plan.wrist, plan.phases, _planned_angles(plan, E))
+        return _Plan(plan.times, plan.q, plan.wrist, plan.phases,
+                     lambda t: E @ plan.at(t))
     if trajectory is None:
         raise InvalidInput(
             "the schedule carries no wrist path (Schedule.plan): pass the trajectory on its clock"
@@ -133,26 +134,6 @@ def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
     times, q, wrist, phases = _trajectory_arrays(hand, trajectory)
     return _Plan(times, q, wrist, phases,
                  lambda t: E @ interpolate(times, q, t))
-
-
-def _planned_angles(plan: Any, E: np.ndarray) -> Any:
-    """``t -> E @ plan.at(t)`` [rad], with each clock's columns picked once, not every tick."""
-    if not plan.clocks:
-        return lambda t: E @ plan.at(t)
-    clocks = []
-    for clock, names in plan.clocks.items():
-        columns = [plan.q_names.index(name) for name in names]
-        if columns:
-            clocks.append((plan.clock_times[clock], plan.q[:, columns], columns))
-    last = plan.q[-1]
-
-    def angles(t: float) -> np.ndarray:
-        out = last.copy()
-        for times, values, columns in clocks:
-            out[columns] = interpolate(times, values, float(t))
-        return E @ out
-
-    return angles
 
 
 def _schedule(schedule: Any) -> Schedule:
