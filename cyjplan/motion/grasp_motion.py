@@ -32,7 +32,6 @@ from ..grasp.placement import HANDLES, nominal_placement
 from ..hand import Hand
 from ..objects import GraspObject, load
 from ..taxonomy import posture as get_posture
-from ..tendons.channels import spring_torques
 from ..tendons.reach import (
     held_angles,
     reachable_bounds,
@@ -73,53 +72,18 @@ def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: PhaseLabel):
     return out
 
 
-def squeeze_tensions(hand: Hand, grasp: Grasp) -> np.ndarray:
-    """The extra tension [N] each channel's squeeze asks for, (channels,): a balanced press.
-
-    The mean of the grasp's holding allocations over its feasible gravity directions
-    (:class:`~cyjplan.grasp.holding.HoldingAllocation`: six opposite pairs, whose weights
-    cancel) loads the contacts with forces whose net wrench on the object is zero: an
-    internal force, which needs nothing under the object. Less the share that only holds the
-    springs at the grasp (non-negative least squares per digit on the moment arms), it is
-    scaled so that its largest motor tension is 1.5 times the allocation's largest plus 5 N,
-    within :data:`SQUEEZE_TENSION`. A flexor whose links the balanced press does not load
-    takes up no more than the closing gave it: pressing such links on a face of the object
-    that the others do not oppose would push the object out of the hand, or into its support.
-    """
-    rows = np.array(grasp.allocation.tensions, dtype=float).reshape(-1, len(hand.channels))
-    rows = rows[np.all(np.isfinite(rows), axis=1)]
-    motors = np.array([c.kind == "motor" for c in hand.channels])
-    if not len(rows):
-        return np.where(motors, SQUEEZE_TENSION[0], 0.0)
-    q = np.array(grasp.q)
-    R = hand.moment_arms(q)
-    spring = hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q))
-    share = rows.mean(axis=0)
-    for digit in {c.name.split("_")[0] for c in hand.channels}:
-        idx = [i for i, c in enumerate(hand.channels)
-               if motors[i] and c.name.startswith(f"{digit}_")]
-        cols = [j for j, name in enumerate(hand.q_names) if name.startswith(f"{digit}_")]
-        if idx and cols:
-            held, _ = nnls(-R[np.ix_(idx, cols)].T, -spring[cols])
-            share[idx] = np.maximum(share[idx] - held, 0.0)
-    share = np.where(motors, share, 0.0)
-    peak = float(share.max())
-    if peak <= 1e-9:
-        return np.where(motors, SQUEEZE_TENSION[0], 0.0)
-    top = np.clip(1.5 * float(np.max(rows[:, motors])) + 5.0, *SQUEEZE_TENSION)
-    return share * (top / peak)
-
-
 def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact, the
-    tensions of :func:`squeeze_tensions` (below the 60 N motor overload).
+    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
+    tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
+    within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
-    wanted = squeeze_tensions(hand, grasp) / hand.actuation.tendon_stiffness
+    held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
+    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)
