@@ -259,3 +259,40 @@ def box_face_normal(point: np.ndarray, half_size: np.ndarray,
     normal = np.zeros(3)
     normal[axis] = 1.0 if p[axis] >= 0.0 else -1.0
     return normal
+
+
+def box_contact_normal(point: np.ndarray, half_size: np.ndarray, implied: np.ndarray,
+                       band: float = FACE_BAND) -> np.ndarray | None:
+    r"""Outward normal (box frame) along which a box presses at ``point`` [m], or None.
+
+    On a face, the face's normal (:func:`box_face_normal`). On an edge or a corner (the
+    planes of the faces :math:`A` within ``band`` [m]), a rigid box can push only along its
+    normal cone there, the non-negative combinations of those faces' outward normals
+    :math:`s_i e_i` (:math:`s_i = \operatorname{sign} p_i`): the normal is the unit
+    projection of ``implied`` (the box's outward normal the object's surface implies, box
+    frame: minus the object's outward normal) onto that cone,
+    :math:`\sum_{i \in A} \max(s_i m_i, 0)\, s_i e_i`; where it points away from the whole
+    cone, the face of the cone it leans towards most. The object's own normal is kept
+    inside the cone (a box edge on a smooth surface); outside it (the object's rim meeting
+    the box's edge), the box's face over the rim does the pressing: in MuJoCo the palm's
+    edge at a bread roll's top rim pushed 22 deg from its front face's normal, 55 deg from
+    the rim's. None where the point is not on the box's surface.
+    """
+    p = np.asarray(point, dtype=float)
+    half = np.asarray(half_size, dtype=float)
+    gaps = np.abs(half - np.abs(p))
+    active = np.flatnonzero(gaps < band)
+    if len(active) == 0 or np.any(np.abs(p) - half > band):
+        return None
+    if len(active) == 1:
+        return box_face_normal(p, half, band)
+    m = np.asarray(implied, dtype=float)
+    signs = np.where(p >= 0.0, 1.0, -1.0)
+    normal = np.zeros(3)
+    normal[active] = np.maximum(signs[active] * m[active], 0.0) * signs[active]
+    length = float(np.linalg.norm(normal))
+    if length < 1e-9:
+        axis = active[int(np.argmax(signs[active] * m[active]))]
+        normal[axis] = signs[axis]
+        return normal
+    return normal / length

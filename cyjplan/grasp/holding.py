@@ -37,7 +37,7 @@ from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
 from ..tendons.held import held_tension_limits
-from .contact_model import box_face_normal
+from .contact_model import box_contact_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
@@ -110,8 +110,8 @@ def box_link_normals(hand: Hand, object_pose: pin.SE3, contacts: ContactSet) -> 
     Where a flat link face touches the object, it presses along the face's normal
     (:func:`~cyjplan.grasp.contact_model.box_face_normal`), which is not the normal of the
     object's nearest face where the face lies on an edge or a corner of the object (the
-    mesh's nearest face is then either side of the edge). Contacts on an edge of the box, and
-    on other links, keep the object's normal. Needs ``hand.data``'s frame placements at the
+    mesh's nearest face is then either side of the edge). On an edge of the box, the object's
+    normal projected onto the box's normal cone there; other links keep the object's. Needs ``hand.data``'s frame placements at the
     grasp posture (``pin.updateFramePlacements``). Object frame, unit vectors.
     """
     normals = np.array(contacts.normals, dtype=float).reshape(-1, 3)
@@ -122,7 +122,8 @@ def box_link_normals(hand: Hand, object_pose: pin.SE3, contacts: ContactSet) -> 
             continue
         placement = hand.data.oMf[hand.frame_id(name)] * pin.SE3(np.eye(3), np.array(box.center))
         local = placement.actInv(object_pose.act(np.asarray(contacts.positions[i], dtype=float)))
-        face = box_face_normal(local, 0.5 * np.array(box.size))
+        implied = -(placement.rotation.T @ (object_pose.rotation @ normals[i]))
+        face = box_contact_normal(local, 0.5 * np.array(box.size), implied)
         if face is not None:
             normals[i] = -(object_pose.rotation.T @ (placement.rotation @ face))
     return normals
