@@ -110,8 +110,8 @@ def box_link_normals(hand: Hand, object_pose: pin.SE3, contacts: ContactSet) -> 
     Where a flat link face touches the object, it presses along the face's normal
     (:func:`~cyjplan.grasp.contact_model.box_face_normal`), which is not the normal of the
     object's nearest face where the face lies on an edge or a corner of the object (the
-    mesh's nearest face is then either side of the edge). On an edge of the box, the object's
-    normal projected onto the box's normal cone there; other links keep the object's. Needs ``hand.data``'s frame placements at the
+    mesh's nearest face is then either side of the edge). On the box's edges, the object's
+    normal projected onto the box's cone; others keep it. Needs ``hand.data``'s frames at the
     grasp posture (``pin.updateFramePlacements``). Object frame, unit vectors.
     """
     normals = np.array(contacts.normals, dtype=float).reshape(-1, 3)
