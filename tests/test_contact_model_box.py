@@ -89,3 +89,40 @@ def test_the_real_palms_edge_on_a_rim_presses_along_its_front_face(hand):
     normals = box_link_normals(hand, pose, contacts)
     assert normals[0] == pytest.approx(object_normal([0.0, 0.0, -1.0]), abs=1e-9)
     assert normals[1] == pytest.approx(inside, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_a_real_grasps_palm_normals_lie_in_the_palms_normal_cone(hand):
+    """On a real object (the bread roll's spherical grasp, whose first grasp had the palm's
+    edge on the rim): every normal the holding programs give a palm contact is one the palm
+    box can push along there, and the grasp still holds its weight in the lift."""
+    from cyjplan.grasp import plan_grasp
+    from cyjplan.grasp.holding import Statics
+    from cyjplan.grasp.object_parts import collided_normal_error
+    from cyjplan.objects.real_set import load_real
+    from cyjplan.taxonomy import posture
+
+    obj = load_real("bread_roll")
+    grasp = plan_grasp(hand, obj, posture("schlesinger/spherical"), seed=0)
+    q, pose = np.array(grasp.q), pin.SE3(np.linalg.inv(np.asarray(grasp.wrist)))
+    contacts = ContactSet(np.array([c.position for c in grasp.contacts]),
+                          np.array([c.normal for c in grasp.contacts]),
+                          tuple(c.link for c in grasp.contacts))
+    statics = Statics(hand, q, pose, contacts, obj.friction, obj.characteristic_length,
+                      collided_normal_error(obj))
+    box = next(link.shape for link in hand.spec.links
+               if link.name == "palm" and isinstance(link.shape, Box))
+    placement = hand.data.oMf[hand.frame_id("palm")] * pin.SE3(np.eye(3), np.array(box.center))
+    half = 0.5 * np.array(box.size)
+    assert "palm" in contacts.links
+    for i, link in enumerate(contacts.links):
+        if link != "palm":
+            continue
+        local = placement.actInv(pose.act(contacts.positions[i]))
+        active = np.abs(half - np.abs(local)) < FACE_BAND
+        outward = -(placement.rotation.T @ (pose.rotation @ statics.normals[i]))
+        signs = np.where(local >= 0.0, 1.0, -1.0)
+        assert np.all(np.abs(outward[~active]) < 1e-9)  # no component off the cone
+        assert np.all(signs[active] * outward[active] >= -1e-9)
+    lift = grasp.allocation.directions.index((0.0, 0.0, -1.0))
+    assert grasp.allocation.feasible[lift]
