@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import coal
 import numpy as np
@@ -362,42 +363,70 @@ def skews(vectors: np.ndarray) -> np.ndarray:
     return out
 
 
-def _point_jacobians(hand: Hand, joints, points: np.ndarray) -> np.ndarray:
+class JointJacobians(NamedTuple):
+    """Every joint's Jacobian and origin at one configuration, read once.
+
+    ``J`` (njoints, 6, nv), LOCAL_WORLD_ALIGNED; ``origins`` (njoints, 3) [m], palm frame.
+    """
+
+    J: np.ndarray
+    origins: np.ndarray
+
+
+def joint_jacobians(hand: Hand) -> JointJacobians:
+    """:class:`JointJacobians` of ``hand.data`` (after ``pinocchio.computeJointJacobians``)."""
+    model, data = hand.model, hand.data
+    joints = range(model.njoints)
+    J = np.array([pin.getJointJacobian(model, data, j, pin.LOCAL_WORLD_ALIGNED) for j in joints])
+    return JointJacobians(J, np.array([data.oMi[j].translation for j in joints]))
+
+
+def _point_jacobians(hand: Hand, joints, points: np.ndarray,
+                     jacobians: JointJacobians | None = None) -> np.ndarray:
     """:func:`point_jacobian` of each point (k, 3, nv), stacked: the same arithmetic per point.
 
-    Each joint's Jacobian and origin are read once. Needs ``pinocchio.computeJointJacobians``
-    for ``q``.
+    Each joint's Jacobian and origin are read once (or taken from ``jacobians``, read at the
+    same ``q``). Needs ``pinocchio.computeJointJacobians`` for ``q``.
     """
     joints = [int(j) for j in joints]
     if not joints:
         return np.zeros((0, 3, hand.nv))
-    order: dict[int, int] = {}
-    index = [order.setdefault(j, len(order)) for j in joints]
-    read = np.array([pin.getJointJacobian(hand.model, hand.data, j, pin.LOCAL_WORLD_ALIGNED)
-                     for j in order]).reshape(-1, 6, hand.nv)
-    J = read[index]
-    origins = np.array([hand.data.oMi[j].translation for j in order]).reshape(-1, 3)[index]
+    if jacobians is not None:
+        J, origins = jacobians.J[joints], jacobians.origins[joints]
+    else:
+        order: dict[int, int] = {}
+        index = [order.setdefault(j, len(order)) for j in joints]
+        read = np.array([pin.getJointJacobian(hand.model, hand.data, j,
+                                              pin.LOCAL_WORLD_ALIGNED)
+                         for j in order]).reshape(-1, 6, hand.nv)
+        J = read[index]
+        origins = np.array([hand.data.oMi[j].translation for j in order]).reshape(-1, 3)[index]
     return J[:, :3] - np.matmul(skews(np.asarray(points).reshape(-1, 3) - origins), J[:, 3:])
 
 
-def point_rows(hand: Hand, joints, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """Rows ``u . J_p`` (k, nv): each point's :func:`point_jacobian` along its unit vector."""
-    linear = _point_jacobians(hand, joints, points)
+def point_rows(hand: Hand, joints, points: np.ndarray, normals: np.ndarray,
+               jacobians: JointJacobians | None = None) -> np.ndarray:
+    """Rows ``u . J_p`` (k, nv): each point's :func:`point_jacobian` along its unit vector.
+
+    ``jacobians``: the joints' Jacobians at the current ``q``, if already read.
+    """
+    linear = _point_jacobians(hand, joints, points, jacobians)
     return np.matmul(np.asarray(normals).reshape(-1, 1, 3), linear)[:, 0]
 
 
-def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
+def rate_rows(hand: Hand, proximities: list[Proximity],
+              jacobians: JointJacobians | None = None) -> np.ndarray:
     """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
 
     ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`); the hand
     point moves with :func:`point_jacobian` (:func:`point_rows`). Needs
-    ``pinocchio.computeJointJacobians`` for the current ``q``.
+    ``pinocchio.computeJointJacobians`` for the current ``q`` (``jacobians``: read from it).
     """
     if not proximities:
         return np.zeros((0, hand.nv + 6))
     normals = np.array([p.normal for p in proximities])
     hand_rows = point_rows(hand, [p.joint for p in proximities],
-                           np.array([p.point_hand for p in proximities]), normals)
+                           np.array([p.point_hand for p in proximities]), normals, jacobians)
     # object_point_jacobian's [I, -skew(p)], stacked
     objects = skews(np.array([p.point_object for p in proximities]))
     eye = np.broadcast_to(np.eye(3), objects.shape)
@@ -452,6 +481,17 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     Yields ``(row (nv,), distance [m])`` per pair (``hand.collision_model``'s pairs); needs
     ``pinocchio.computeJointJacobians`` to have run for ``q``.
     """
+    rows, values = self_distance_arrays(distances, q, within)
+    yield from zip(rows, values.tolist(), strict=True)
+
+
+def self_distance_arrays(distances: HandObjectDistances, q: np.ndarray, within: float,
+                         jacobians: JointJacobians | None = None,
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`self_distance_rows` stacked: rows (k, nv) and distances (k,) [m].
+
+    ``jacobians``: the joints' Jacobians at ``q``, if already read.
+    """
     hand = distances.hand
     geometry = hand.collision_model
     data = distances.self_data
@@ -461,17 +501,16 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
     gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
     results = distances.self_results
-    near = [(k, results[k]) for k in np.flatnonzero(gaps <= within).tolist()
-            if results[k].min_distance <= within]
-    if not near:
-        return
-    close = [k for k, _ in near]
+    close = [k for k in np.flatnonzero(gaps <= within).tolist()
+             if results[k].min_distance <= within]
+    if not close:
+        return np.zeros((0, hand.nv)), np.zeros(0)
+    near = [results[k] for k in close]
     joints = first_joints[close].tolist() + second_joints[close].tolist()
-    points = [r.getNearestPoint1() for _, r in near] + [r.getNearestPoint2() for _, r in near]
-    normals = np.array([-r.normal for _, r in near])  # from b towards a
+    points = [r.getNearestPoint1() for r in near] + [r.getNearestPoint2() for r in near]
+    normals = np.array([-r.normal for r in near])  # from b towards a
     count = len(near)
     # u @ (J_a - J_b): the two points' Jacobians along the pair's normal
-    J = _point_jacobians(hand, joints, np.array(points))
+    J = _point_jacobians(hand, joints, np.array(points), jacobians)
     rows = np.matmul(normals[:, None, :], J[:count] - J[count:])[:, 0]
-    for row, (_, result) in zip(rows, near, strict=True):
-        yield row, float(result.min_distance)
+    return rows, np.array([r.min_distance for r in near])

@@ -38,12 +38,14 @@ from ..taxonomy import Posture
 from ..tendons.reach import held_angles, reachable_bounds, sma_coordinates
 from .contact_geometry import (
     HandObjectDistances,
+    JointJacobians,
     ObjectPart,
     Proximity,
+    joint_jacobians,
     pad_normal,
     point_jacobian,
     rate_rows,
-    self_distance_rows,
+    self_distance_arrays,
     skews,
 )
 from .lateral import LATERAL_WEIGHT, slide_rows, tilt_errors, tilted
@@ -62,8 +64,9 @@ from .support import TABLE_CLEARANCE
 AXIAL_WEIGHT = 0.3
 """Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
 
-#: Least-squares rows of the synthesis objective: rows (each n = nv + 6), targets, weights.
-_Rows = tuple[list[np.ndarray], list[float], list[float]]
+#: Least-squares rows of the synthesis objective: blocks of rows (each (k, nv + 6)), their
+#: targets (k,) and weights (k,).
+_Rows = tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]
 
 
 @dataclass(frozen=True)
@@ -312,6 +315,7 @@ class GraspSynthesis:
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
         """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
         s = self.settings
+        n = self._nv + 6
         rows, targets, weights = self._pad_rows(pads)
         for more, target, weight in (
             (*self._opposition_rows(), s.alignment_weight),
@@ -322,32 +326,31 @@ class GraspSynthesis:
              s.lateral_weight),
             (*self._palm_rows(links), 1.0),
         ):
-            rows.extend(more)
-            targets.extend(target)
-            weights.extend([weight] * len(target))
+            if len(target):
+                rows.append(np.asarray(more).reshape(-1, n))
+                targets.append(np.asarray(target, dtype=float))
+                weights.append(np.full(len(target), float(weight)))
         return rows, targets, weights
 
     def _pad_rows(self, pads: list[Proximity]) -> _Rows:
         """Per pad: its distance to the object [m], then its normal against the object's."""
         s = self.settings
-        rows, targets, weights = [], [], []
         if not pads:
             return [], [], []
-        rates = rate_rows(self.hand, pads)
+        rates = rate_rows(self.hand, pads, self._joint_jacobians())
         frames = self._frames()
         objects = np.array([pad.normal for pad in pads])
         # d(n_pad + u)/dt = w_link x n_pad + w_object x u
         blocks = np.concatenate([np.matmul(-skews(frames.normals), frames.angular),
                                  np.zeros((len(pads), 3, 3)), -skews(objects)], axis=2)
         errors = -s.contact_gain * (frames.normals + objects)
-        for pad, rate, block, error in zip(pads, rates, blocks, errors, strict=True):
-            rows.append(rate)
-            targets.append(-s.contact_gain * (pad.distance - s.target_distance))
-            weights.append(1.0)
-            rows.extend(block)
-            targets.extend(error)
-            weights.extend([s.alignment_weight] * 3)
-        return rows, targets, weights
+        distances = np.array([pad.distance for pad in pads])
+        # per pad: its distance row, then its three alignment rows
+        rows = np.concatenate([rates[:, None, :], blocks], axis=1).reshape(-1, self._nv + 6)
+        targets = np.column_stack([-s.contact_gain * (distances - s.target_distance), errors])
+        weights = np.tile([1.0, s.alignment_weight, s.alignment_weight, s.alignment_weight],
+                          len(pads))
+        return [rows], [targets.ravel()], [weights]
 
     def _axial_rows(self, pose, pads: list[Proximity]):
         """A wrap: the object's centre, along its axis, midway between the end pads [m]."""
@@ -374,15 +377,15 @@ class GraspSynthesis:
         s = self.settings
         palm = next(p for p in links if p.name == "palm")
         target = -s.contact_gain * (palm.distance - s.target_distance)
-        return [rate_rows(self.hand, [palm])[0]], [target]
+        return [rate_rows(self.hand, [palm], self._joint_jacobians())[0]], [target]
 
     def _objective(self, q, rows, targets, weights) -> Objective:
         """``H, c`` of the rows, the step damping and the holds on idle and spread joints."""
         s = self.settings
         nv, n = self._nv, self._nv + 6
-        A = np.array(rows).reshape(-1, n)
-        b = np.array(targets)
-        W = np.array(weights)
+        A = np.vstack(rows) if rows else np.zeros((0, n))
+        b = np.concatenate(targets) if targets else np.zeros(0)
+        W = np.concatenate(weights) if weights else np.zeros(0)
         H = A.T @ (W[:, None] * A)
         c = -A.T @ (W * b)
         damping = np.concatenate([np.full(nv, s.damping_joint), np.full(6, s.damping_object)])
@@ -401,26 +404,24 @@ class GraspSynthesis:
     ) -> Constraint | None:
         """Velocity dampers: hand-object, hand-support and hand-hand distances [m]."""
         s = self.settings
-        G_rows: list[np.ndarray] = []
-        h_rows: list[float] = []
+        jacobians = self._joint_jacobians()
         near = [link for link in links if link.distance <= s.influence]
-        G_rows.extend(-rate_rows(self.hand, near))
-        for link in near:
-            clearance = -s.penetration_slack
-            if link.name == "palm" and self.posture.kind == "precision":
-                clearance = s.palm_clearance
-            h_rows.append(0.5 * (link.distance - clearance))
         under = [link for link in below if link.distance <= s.influence]
-        G_rows.extend(-rate_rows(self.hand, under))
-        h_rows.extend(0.5 * (link.distance - TABLE_CLEARANCE) for link in under)
-        own = list(self._self_rows(q))
-        if own:
-            rows = np.array([row for row, _ in own])
-            G_rows.extend(-np.hstack([rows, np.zeros((len(own), 6))]))
-            h_rows.extend(slack for _, slack in own)
-        if not G_rows:
+        clearances = [s.palm_clearance if link.name == "palm" and self.posture.kind == "precision"
+                      else -s.penetration_slack for link in near]
+        own, own_distances = self_distance_arrays(self.distances, q, 0.01, jacobians)
+        if not (near or under or len(own)):
             return None
-        return Constraint(np.array(G_rows).reshape(-1, self._nv + 6), np.array(h_rows))
+        G = np.vstack([
+            -rate_rows(self.hand, near, jacobians), -rate_rows(self.hand, under, jacobians),
+            -np.hstack([own, np.zeros((len(own), 6))]),
+        ])
+        h = np.concatenate([
+            0.5 * (np.array([link.distance for link in near]) - np.array(clearances)),
+            0.5 * (np.array([link.distance for link in under]) - TABLE_CLEARANCE),
+            0.5 * (own_distances - s.self_margin),
+        ])
+        return Constraint(G, h)
 
     def _step_bounds(self, q) -> Bounds:
         """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
@@ -492,7 +493,6 @@ class GraspSynthesis:
                               np.array([p.normal for p in pair]), linear,
                               self.settings.contact_gain)
 
-    def _self_rows(self, q):
-        """Velocity-damper rows for the hand's own link pairs within 1 cm."""
-        for row, distance in self_distance_rows(self.distances, q, 0.01):
-            yield row, 0.5 * (distance - self.settings.self_margin)
+    def _joint_jacobians(self) -> JointJacobians:
+        """Every joint's Jacobian at this iteration's ``q`` (read once)."""
+        return self._once("joints", lambda: joint_jacobians(self.hand))
