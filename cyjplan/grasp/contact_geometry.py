@@ -297,6 +297,28 @@ class HandObjectDistances:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""
         return self.query(q, object_pose)[0]
 
+    def within(self, q: np.ndarray, object_pose: pin.SE3,
+               limit: float) -> tuple[float, list[Proximity]]:
+        """The hand shapes' smallest distance to the object [m] and those within ``limit`` [m].
+
+        The same values as :meth:`links` (one distance call); only the shapes within
+        ``limit`` get witness points.
+        """
+        if len(self.parts) != 1 or self.pads:
+            shapes = self.links(q, object_pose)
+            return min(p.distance for p in shapes), [p for p in shapes if p.distance <= limit]
+        self._enable(range(self._n_shapes))
+        if self._masked:
+            self._activate_all()
+        data = self.geometry_data
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
+        data.oMg[self._part_ids[0]] = object_pose * self.parts[0].placement
+        pin.computeDistances(self.model, data)
+        values = [float(result.min_distance) for result in self._results[:self._n_shapes]]
+        near = [self._proximity(i, witnesses(self._results[i]))
+                for i, value in enumerate(values) if value <= limit]
+        return min(values), near
+
     def pad_proximities(self, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every pad point to the object; needs frame placements up to date."""
         data = self.geometry_data

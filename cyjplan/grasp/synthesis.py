@@ -240,10 +240,11 @@ class GraspSynthesis:
             # shapes beyond the influence distance are neither constrained nor the deepest:
             # their distance to the object's hull (a lower bound) decides the same
             links, pads = self.distances.query(q, pose, within=s.influence)
-            below = self.support.links(q, pose) if self.support is not None else []
+            lowest, below = (self.support.within(q, pose, s.influence)
+                             if self.support is not None else (np.inf, []))
             residual = max(abs(p.distance - s.target_distance) for p in pads) if pads else 0.0
             deepest = min(p.distance for p in links)
-            clear = not below or min(p.distance for p in below) > TABLE_CLEARANCE - 1e-4
+            clear = lowest > TABLE_CLEARANCE - 1e-4
             if (
                 residual < s.tolerance
                 and deepest > -s.penetration_slack - 1e-4
