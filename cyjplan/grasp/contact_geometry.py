@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import coal
 import numpy as np
@@ -21,6 +20,12 @@ from ..exceptions import UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
 from .part_culling import PartCulling, bounding_radius
+from .point_jacobians import JointJacobians as JointJacobians
+from .point_jacobians import joint_jacobians as joint_jacobians
+from .point_jacobians import object_point_jacobian as object_point_jacobian
+from .point_jacobians import point_jacobian as point_jacobian
+from .point_jacobians import point_rows, stacked_point_jacobians
+from .point_jacobians import skews as skews
 
 
 @dataclass(frozen=True)
@@ -358,84 +363,6 @@ def witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
             normal)
 
 
-def point_jacobian(hand: Hand, joint: int, point: np.ndarray) -> np.ndarray:
-    """Linear Jacobian (3 x nv) of a point [m, palm frame] fixed to ``joint``'s body.
-
-    Needs ``pinocchio.computeJointJacobians`` to have run for the current ``q``.
-    """
-    J = pin.getJointJacobian(hand.model, hand.data, joint, pin.LOCAL_WORLD_ALIGNED)
-    origin = hand.data.oMi[joint].translation
-    return J[:3] - pin.skew(point - origin) @ J[3:]
-
-
-def object_point_jacobian(point: np.ndarray) -> np.ndarray:
-    """Velocity (3 x 6) of an object point [m, palm frame] under the object twist (v, w).
-
-    The twist is expressed in the palm frame at the palm origin: ``v(p) = v + w x p``.
-    """
-    return np.hstack([np.eye(3), -pin.skew(point)])
-
-
-def skews(vectors: np.ndarray) -> np.ndarray:
-    """``pinocchio.skew`` of each row of ``vectors`` (k, 3): shape (k, 3, 3), the same values."""
-    x, y, z = vectors[:, 0], vectors[:, 1], vectors[:, 2]
-    out = np.zeros((len(vectors), 3, 3))
-    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -z, y, -x
-    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = z, -y, x
-    return out
-
-
-class JointJacobians(NamedTuple):
-    """Every joint's Jacobian and origin at one configuration, read once.
-
-    ``J`` (njoints, 6, nv), LOCAL_WORLD_ALIGNED; ``origins`` (njoints, 3) [m], palm frame.
-    """
-
-    J: np.ndarray
-    origins: np.ndarray
-
-
-def joint_jacobians(hand: Hand) -> JointJacobians:
-    """:class:`JointJacobians` of ``hand.data`` (after ``pinocchio.computeJointJacobians``)."""
-    model, data = hand.model, hand.data
-    joints = range(model.njoints)
-    J = np.array([pin.getJointJacobian(model, data, j, pin.LOCAL_WORLD_ALIGNED) for j in joints])
-    return JointJacobians(J, np.array([data.oMi[j].translation for j in joints]))
-
-
-def _point_jacobians(hand: Hand, joints, points: np.ndarray,
-                     jacobians: JointJacobians | None = None) -> np.ndarray:
-    """:func:`point_jacobian` of each point (k, 3, nv), stacked: the same arithmetic per point.
-
-    Each joint's Jacobian and origin are read once (or taken from ``jacobians``, read at the
-    same ``q``). Needs ``pinocchio.computeJointJacobians`` for ``q``.
-    """
-    joints = [int(j) for j in joints]
-    if not joints:
-        return np.zeros((0, 3, hand.nv))
-    if jacobians is not None:
-        J, origins = jacobians.J[joints], jacobians.origins[joints]
-    else:
-        order: dict[int, int] = {}
-        index = [order.setdefault(j, len(order)) for j in joints]
-        read = np.array([pin.getJointJacobian(hand.model, hand.data, j,
-                                              pin.LOCAL_WORLD_ALIGNED)
-                         for j in order]).reshape(-1, 6, hand.nv)
-        J = read[index]
-        origins = np.array([hand.data.oMi[j].translation for j in order]).reshape(-1, 3)[index]
-    return J[:, :3] - np.matmul(skews(np.asarray(points).reshape(-1, 3) - origins), J[:, 3:])
-
-
-def point_rows(hand: Hand, joints, points: np.ndarray, normals: np.ndarray,
-               jacobians: JointJacobians | None = None) -> np.ndarray:
-    """Rows ``u . J_p`` (k, nv): each point's :func:`point_jacobian` along its unit vector.
-
-    ``jacobians``: the joints' Jacobians at the current ``q``, if already read.
-    """
-    linear = _point_jacobians(hand, joints, points, jacobians)
-    return np.matmul(np.asarray(normals).reshape(-1, 1, 3), linear)[:, 0]
-
-
 def rate_rows(hand: Hand, proximities: list[Proximity],
               jacobians: JointJacobians | None = None) -> np.ndarray:
     """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
@@ -533,6 +460,6 @@ def self_distance_arrays(distances: HandObjectDistances, q: np.ndarray, within: 
     normals = np.array([-r.normal for r in near])  # from b towards a
     count = len(near)
     # u @ (J_a - J_b): the two points' Jacobians along the pair's normal
-    J = _point_jacobians(hand, joints, np.array(points), jacobians)
+    J = stacked_point_jacobians(hand, joints, np.array(points), jacobians)
     rows = np.matmul(normals[:, None, :], J[:count] - J[count:])[:, 0]
     return rows, np.array([r.min_distance for r in near])
