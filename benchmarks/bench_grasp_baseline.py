@@ -7,7 +7,8 @@ alternating which goes first, so that both see the same machine load. Tasks: for
 posture (its canonical object) and seed, ``plan_grasp(hand, obj, posture, seed=s,
 raise_on_failure=False)``; a grasp is verified when ``problems`` is empty (force closure or
 load resistance, tendon feasibility, no collision). With ``--batch N`` this version also runs
-``plan_grasps(..., n=N, seed=s)`` per task and counts its distinct verified grasps.
+``plan_grasps(..., n=N, seed=s)`` per task and counts its distinct verified grasps; with
+``--batch-baseline`` the baseline too (a revision that has ``plan_grasps``), alternating.
 
 Prints per version the median and p95 time per call, verified grasps per second, and the
 ratios. Run: ``python benchmarks/bench_grasp_baseline.py --baseline a9664fd
@@ -171,6 +172,8 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--batch", type=int, default=0,
                         help="also time plan_grasps(n=BATCH) on this version")
+    parser.add_argument("--batch-baseline", action="store_true",
+                        help="time plan_grasps(n=BATCH) on the baseline too (it must have it)")
     version_arguments(parser, "one posture, one seed")
     args = arguments_or_serve(parser, _worker,
                               {"postures": ["schlesinger/three-finger-pinch"], "seeds": 1})
@@ -183,25 +186,34 @@ def main() -> None:
         for worker in order:
             worker.run({"posture": p, "seed": seed})
         if args.batch:
-            this.run({"posture": p, "seed": seed, "batch": args.batch})
+            for worker in order if args.batch_baseline else (this,):
+                worker.run({"posture": p, "seed": seed, "batch": args.batch})
     for worker in (base, this):
         worker.close()
     single = [r for r in this.results if not r.get("batch")]
     batch = [r for r in this.results if r.get("batch")]
-    rows = [(args.baseline, base.results), ("this: plan_grasp", single)]
+    base_single = [r for r in base.results if not r.get("batch")]
+    base_batch = [r for r in base.results if r.get("batch")]
+    rows = [(args.baseline, base_single), ("this: plan_grasp", single)]
     if batch:
         rows.append((f"this: plan_grasps(n={args.batch})", batch))
     print(f"load average {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end "
           f"({os.cpu_count()} cores)")
     print(f"{'version':28s} {'median [s]':>10s} {'p95 [s]':>8s} {'verified':>8s} "
           f"{'time [s]':>8s} {'verified/s':>10s}")
+    if base_batch:
+        rows.append((f"{args.baseline}: plan_grasps(n={args.batch})", base_batch))
     for name, results in rows:
         median, p95, rate, verified, total = _summary(results)
         print(f"{name:28s} {median:10.3f} {p95:8.3f} {verified:8d} {total:8.1f} {rate:10.3f}")
-    reference = _summary(base.results)
-    for name, results in rows[1:]:
+    pairs = [(name, results, base_single) for name, results in rows[1:3]]
+    if base_batch:
+        pairs.append((rows[2][0], batch, base_batch))
+    for name, results, against in pairs:
+        reference = _summary(against)
         median, p95, rate, _, _ = _summary(results)
-        print(f"{name} / {args.baseline}: median {reference[0] / median:.2f}x faster, p95 "
+        label = args.baseline + (" plan_grasps" if against is base_batch else "")
+        print(f"{name} / {label}: median {reference[0] / median:.2f}x faster, p95 "
               f"{reference[1] / p95:.2f}x, verified grasps/s {rate / reference[2]:.2f}x")
 
 
