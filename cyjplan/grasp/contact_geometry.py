@@ -20,6 +20,12 @@ from ..exceptions import UnknownName
 from ..hand import Hand
 from ..model.spec import Box, Capsule
 from .part_culling import PartCulling, bounding_radius
+from .point_jacobians import JointJacobians as JointJacobians
+from .point_jacobians import joint_jacobians as joint_jacobians
+from .point_jacobians import object_point_jacobian as object_point_jacobian
+from .point_jacobians import point_jacobian as point_jacobian
+from .point_jacobians import point_rows, stacked_point_jacobians
+from .point_jacobians import skews as skews
 
 
 @dataclass(frozen=True)
@@ -296,6 +302,28 @@ class HandObjectDistances:
         """Distance of every hand collision shape to the object (after FK at ``q``)."""
         return self.query(q, object_pose)[0]
 
+    def within(self, q: np.ndarray, object_pose: pin.SE3,
+               limit: float) -> tuple[float, list[Proximity]]:
+        """The hand shapes' smallest distance to the object [m] and those within ``limit`` [m].
+
+        The same values as :meth:`links` (one distance call); only the shapes within
+        ``limit`` get witness points.
+        """
+        if len(self.parts) != 1 or self.pads:
+            shapes = self.links(q, object_pose)
+            return min(p.distance for p in shapes), [p for p in shapes if p.distance <= limit]
+        self._enable(range(self._n_shapes))
+        if self._masked:
+            self._activate_all()
+        data = self.geometry_data
+        pin.updateGeometryPlacements(self.hand.model, self.hand.data, self.model, data, q)
+        data.oMg[self._part_ids[0]] = object_pose * self.parts[0].placement
+        pin.computeDistances(self.model, data)
+        values = [float(result.min_distance) for result in self._results[:self._n_shapes]]
+        near = [self._proximity(i, witnesses(self._results[i]))
+                for i, value in enumerate(values) if value <= limit]
+        return min(values), near
+
     def pad_proximities(self, object_pose: pin.SE3) -> list[Proximity]:
         """Distance of every pad point to the object; needs frame placements up to date."""
         data = self.geometry_data
@@ -335,69 +363,19 @@ def witnesses(result) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
             normal)
 
 
-def point_jacobian(hand: Hand, joint: int, point: np.ndarray) -> np.ndarray:
-    """Linear Jacobian (3 x nv) of a point [m, palm frame] fixed to ``joint``'s body.
-
-    Needs ``pinocchio.computeJointJacobians`` to have run for the current ``q``.
-    """
-    J = pin.getJointJacobian(hand.model, hand.data, joint, pin.LOCAL_WORLD_ALIGNED)
-    origin = hand.data.oMi[joint].translation
-    return J[:3] - pin.skew(point - origin) @ J[3:]
-
-
-def object_point_jacobian(point: np.ndarray) -> np.ndarray:
-    """Velocity (3 x 6) of an object point [m, palm frame] under the object twist (v, w).
-
-    The twist is expressed in the palm frame at the palm origin: ``v(p) = v + w x p``.
-    """
-    return np.hstack([np.eye(3), -pin.skew(point)])
-
-
-def skews(vectors: np.ndarray) -> np.ndarray:
-    """``pinocchio.skew`` of each row of ``vectors`` (k, 3): shape (k, 3, 3), the same values."""
-    x, y, z = vectors[:, 0], vectors[:, 1], vectors[:, 2]
-    out = np.zeros((len(vectors), 3, 3))
-    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -z, y, -x
-    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = z, -y, x
-    return out
-
-
-def _point_jacobians(hand: Hand, joints, points: np.ndarray) -> np.ndarray:
-    """:func:`point_jacobian` of each point (k, 3, nv), stacked: the same arithmetic per point.
-
-    Each joint's Jacobian and origin are read once. Needs ``pinocchio.computeJointJacobians``
-    for ``q``.
-    """
-    joints = [int(j) for j in joints]
-    if not joints:
-        return np.zeros((0, 3, hand.nv))
-    order: dict[int, int] = {}
-    index = [order.setdefault(j, len(order)) for j in joints]
-    read = np.array([pin.getJointJacobian(hand.model, hand.data, j, pin.LOCAL_WORLD_ALIGNED)
-                     for j in order]).reshape(-1, 6, hand.nv)
-    J = read[index]
-    origins = np.array([hand.data.oMi[j].translation for j in order]).reshape(-1, 3)[index]
-    return J[:, :3] - np.matmul(skews(np.asarray(points).reshape(-1, 3) - origins), J[:, 3:])
-
-
-def point_rows(hand: Hand, joints, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """Rows ``u . J_p`` (k, nv): each point's :func:`point_jacobian` along its unit vector."""
-    linear = _point_jacobians(hand, joints, points)
-    return np.matmul(np.asarray(normals).reshape(-1, 1, 3), linear)[:, 0]
-
-
-def rate_rows(hand: Hand, proximities: list[Proximity]) -> np.ndarray:
+def rate_rows(hand: Hand, proximities: list[Proximity],
+              jacobians: JointJacobians | None = None) -> np.ndarray:
     """Rows ``r`` with d(distance)/dt = r . (dq, xi), one per proximity, shape (k, nv + 6).
 
     ``xi`` is the object twist at the palm origin (:func:`object_point_jacobian`); the hand
     point moves with :func:`point_jacobian` (:func:`point_rows`). Needs
-    ``pinocchio.computeJointJacobians`` for the current ``q``.
+    ``pinocchio.computeJointJacobians`` for the current ``q`` (``jacobians``: read from it).
     """
     if not proximities:
         return np.zeros((0, hand.nv + 6))
     normals = np.array([p.normal for p in proximities])
     hand_rows = point_rows(hand, [p.joint for p in proximities],
-                           np.array([p.point_hand for p in proximities]), normals)
+                           np.array([p.point_hand for p in proximities]), normals, jacobians)
     # object_point_jacobian's [I, -skew(p)], stacked
     objects = skews(np.array([p.point_object for p in proximities]))
     eye = np.broadcast_to(np.eye(3), objects.shape)
@@ -452,6 +430,17 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     Yields ``(row (nv,), distance [m])`` per pair (``hand.collision_model``'s pairs); needs
     ``pinocchio.computeJointJacobians`` to have run for ``q``.
     """
+    rows, values = self_distance_arrays(distances, q, within)
+    yield from zip(rows, values.tolist(), strict=True)
+
+
+def self_distance_arrays(distances: HandObjectDistances, q: np.ndarray, within: float,
+                         jacobians: JointJacobians | None = None,
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`self_distance_rows` stacked: rows (k, nv) and distances (k,) [m].
+
+    ``jacobians``: the joints' Jacobians at ``q``, if already read.
+    """
     hand = distances.hand
     geometry = hand.collision_model
     data = distances.self_data
@@ -461,17 +450,16 @@ def self_distance_rows(distances: HandObjectDistances, q: np.ndarray, within: fl
     # bounding spheres: a pair whose spheres are farther apart than ``within`` is farther too
     gaps = np.linalg.norm(centers[first] - centers[second], axis=1) - radii[first] - radii[second]
     results = distances.self_results
-    near = [(k, results[k]) for k in np.flatnonzero(gaps <= within).tolist()
-            if results[k].min_distance <= within]
-    if not near:
-        return
-    close = [k for k, _ in near]
+    close = [k for k in np.flatnonzero(gaps <= within).tolist()
+             if results[k].min_distance <= within]
+    if not close:
+        return np.zeros((0, hand.nv)), np.zeros(0)
+    near = [results[k] for k in close]
     joints = first_joints[close].tolist() + second_joints[close].tolist()
-    points = [r.getNearestPoint1() for _, r in near] + [r.getNearestPoint2() for _, r in near]
-    normals = np.array([-r.normal for _, r in near])  # from b towards a
+    points = [r.getNearestPoint1() for r in near] + [r.getNearestPoint2() for r in near]
+    normals = np.array([-r.normal for r in near])  # from b towards a
     count = len(near)
     # u @ (J_a - J_b): the two points' Jacobians along the pair's normal
-    J = _point_jacobians(hand, joints, np.array(points))
+    J = stacked_point_jacobians(hand, joints, np.array(points), jacobians)
     rows = np.matmul(normals[:, None, :], J[:count] - J[count:])[:, 0]
-    for row, (_, result) in zip(rows, near, strict=True):
-        yield row, float(result.min_distance)
+    return rows, np.array([r.min_distance for r in near])
