@@ -36,7 +36,7 @@ from scipy.optimize import linprog
 from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
-from ..tendons.held import held_tension_limits
+from ..tendons.held import held_friction, held_tension_limits
 from .contact_model import box_face_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
@@ -139,6 +139,7 @@ class Statics:
     def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale,
                  normal_error: float = NORMAL_ERROR):
         self.scale = scale
+        self.q = np.array(q, dtype=float)
         self.mu = holding_friction(float(mu), normal_error)
         R_po = object_pose.rotation
         pin.computeJointJacobians(hand.model, hand.data, q)
@@ -171,6 +172,8 @@ class Statics:
         columns = [np.eye(nv)[:, i] for i in np.flatnonzero(at_lower)]
         columns += [-np.eye(nv)[:, i] for i in np.flatnonzero(at_upper)]
         self.stops = np.array(columns).T.reshape(nv, -1)
+        # [N m] the joints' dry friction, either way: counted only where tendons cannot hold
+        self.friction = held_friction(hand.actuation)
         # The hold's limits: SMAs keep only what their latched contraction at q gives.
         self.t_max = held_tension_limits(hand.actuation, q)
         self.t_min = np.minimum([c.min_tension for c in hand.channels], self.t_max)
@@ -214,17 +217,18 @@ def direction_masses(
 def _mass_program(hand: Hand, s: Statics, direction):
     """The LP of :func:`direction_masses` for one direction, solved (scipy's result)."""
     k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
-    # x = (lambda, t, stop reactions, m); maximise m
-    cost = np.zeros(k + n_t + n_s + 1)
-    cost[-1] = -1.0
+    # x = (lambda, t, stop reactions, joint friction, m); maximise m
+    slips = np.flatnonzero(s.friction > 0.0)
     A_eq = np.block([
-        [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
-        [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
+        [s.W, np.zeros((6, n_t + n_s + len(slips))), s.gravity(direction)[:, None]],
+        [s.hand_load, s.R.T, -s.stops, np.eye(hand.nv)[:, slips], np.zeros((hand.nv, 1))],
     ])
+    cost = np.zeros(A_eq.shape[1])
+    cost[-1] = -1.0
     b_eq = np.concatenate([np.zeros(6), s.spring])
     bounds = (
         [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
-        + [(0.0, None)] * n_s + [(0.0, 50.0)]
+        + [(0.0, None)] * n_s + [(-f, f) for f in s.friction[slips]] + [(0.0, 50.0)]
     )
     return linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
 
@@ -238,13 +242,16 @@ def _axis_name(direction) -> str:
 
 
 def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
-    """Where a grasp is weakest, in words: direction and the channels at their limit.
+    r"""Where a grasp is weakest, in words: the direction, the joints and the limits that bind.
 
-    The gravity direction holding the least mass, and the channels at their tension limit
-    when it holds the most it can there.
+    The gravity direction holding the least mass; there, from the duals of its LP
+    (:func:`direction_masses`): the coordinates whose torque balance limits the mass most,
+    with the way a torque would have to turn them to hold more and how much more mass
+    [kg] a 1 N m torque that way would hold (:math:`\partial m / \partial \tau`), and the
+    channels whose tension limit binds (raising it would hold more), each with its limit
+    [N] and, for an SMA, what sets it (a cold extensor, a latched take-up [mm]).
 
-    ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``). The channels
-    named are those of one optimum of that LP (others may share the load differently).
+    ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``).
     """
     held = np.nan_to_num(np.asarray(masses, dtype=float), nan=np.inf)
     i = int(np.argmin(held))
@@ -252,14 +259,46 @@ def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
     result = _mass_program(hand, statics, directions[i])
     if result.status != 0:
         return f"{where}: no tensions within limits balance the contacts and the springs"
-    k, n_t = statics.n_lambda, statics.n_tensions
-    tensions = result.x[k : k + n_t]
-    # a channel that holds nothing in the hold (a slack extensor) is not a limit reached
-    names = [channel.name for channel, t, top in zip(hand.channels, tensions, statics.t_max,
-                                                     strict=True) if 0 < top <= t * (1 + 1e-6)]
-    if not names:
+    parts = [part for part in (_binding_joints(hand, result), _binding_channels(
+        hand, statics, result)) if part]
+    if not parts:
         return f"{where}: the contact forces, not a tension limit (friction cones, stops)"
-    return f"{where}: {', '.join(names)} at the tension limit"
+    return f"{where}: " + "; ".join(parts)
+
+
+BINDING = 0.25
+"""A coordinate or a channel is named when its dual is at least this fraction of the largest."""
+
+
+def _binding_joints(hand: Hand, result) -> str:
+    """The coordinates of :func:`weakest_direction`, from the LP's joint-row duals."""
+    gain = -np.asarray(result.eqlin.marginals[6:], dtype=float)  # dm/dtau [kg / N m]
+    top = float(np.max(np.abs(gain), initial=0.0))
+    if top <= 1e-9:
+        return ""
+    order = [j for j in np.argsort(-np.abs(gain)) if abs(gain[j]) >= BINDING * top][:3]
+    words = [f"{hand.q_names[j]} (a torque toward {'larger' if gain[j] > 0 else 'smaller'} "
+             f"angles: {abs(gain[j]):.2g} kg per N m)" for j in order]
+    return "limited at " + ", ".join(words)
+
+
+def _binding_channels(hand: Hand, statics: Statics, result) -> str:
+    """The channels of :func:`weakest_direction` whose upper bound's dual is not zero."""
+    k, n_t = statics.n_lambda, statics.n_tensions
+    gain = -np.asarray(result.upper.marginals[k : k + n_t], dtype=float)  # dm/dt_max [kg/N]
+    top = float(np.max(gain, initial=0.0))
+    if top <= 1e-12:
+        return ""
+    take_up = hand.actuation.slack(np.asarray(statics.q))
+    words = []
+    for c in np.flatnonzero(gain >= BINDING * top):
+        channel, limit = hand.channels[c], float(statics.t_max[c])
+        why = ""
+        if channel.kind != "motor":
+            why = (", a cold extensor" if limit == 0.0 else
+                   f", SMA latched at {take_up[c] * 1e3:.2f} mm take-up")
+        words.append(f"{channel.name} ({limit:.1f} N{why})")
+    return "tension limits binding: " + ", ".join(words)
 
 
 def max_object_mass(
@@ -292,6 +331,32 @@ def _checked(x, A, b, lb, ub) -> np.ndarray | None:
     return x if ok else None
 
 
+def _least_tensions(s: Statics, mass: float, direction, solver: str, friction: np.ndarray
+                    ) -> np.ndarray | None:
+    """``(lambda, t, stops, friction)`` of least squared tensions holding ``mass`` [kg], or None.
+
+    ``friction``: the dry friction [N m] each coordinate may take either way (its bounds).
+    """
+    slips = np.flatnonzero(friction > 0.0)  # only coordinates with friction get a column
+    friction, nv = friction[slips], len(slips)
+    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s + nv, 1e-4)]))
+    A = np.block([[s.W, np.zeros((6, n_t + n_s + nv))],
+                  [s.hand_load, s.R.T, -s.stops, np.eye(len(s.spring))[:, slips]]])
+    b = np.concatenate([-mass * s.gravity(direction), s.spring])
+    lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s), -friction])
+    ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3), friction])
+    problem = qpsolvers.Problem(P, np.zeros(len(lb)), A=A, b=b, lb=lb, ub=ub)
+    x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
+    if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
+        result = linprog(
+            np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s + nv)]), A_eq=A, b_eq=b,
+            bounds=list(zip(lb, ub, strict=True)), method="highs",
+        )
+        x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
+    return x
+
+
 def holding_allocation(
     hand: Hand,
     q: np.ndarray,
@@ -314,26 +379,15 @@ def holding_allocation(
     looser bounds, so no tensions exist); those directions are not solved.
     """
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    k, n_t = s.n_lambda, s.n_tensions
     feasible, rows = [], []
-    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
     for i, direction in enumerate(directions):
-        if hopeless is not None and hopeless[i]:
-            feasible.append(False)
-            rows.append(np.full(n_t, np.nan))
-            continue
-        A = np.block([[s.W, np.zeros((6, n_t + n_s))], [s.hand_load, s.R.T, -s.stops]])
-        b = np.concatenate([-mass * s.gravity(direction), s.spring])
-        lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])
-        ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3)])
-        problem = qpsolvers.Problem(P, np.zeros(k + n_t + n_s), A=A, b=b, lb=lb, ub=ub)
-        x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
-        if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
-            result = linprog(
-                np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s)]), A_eq=A, b_eq=b,
-                bounds=list(zip(lb, ub, strict=True)), method="highs",
-            )
-            x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
+        x = None
+        if hopeless is None or not hopeless[i]:
+            # the tendons alone where they can; the joints' dry friction only where they cannot
+            x = _least_tensions(s, mass, direction, solver, np.zeros(hand.nv))
+            if x is None and np.any(s.friction > 0.0):
+                x = _least_tensions(s, mass, direction, solver, s.friction)
         feasible.append(x is not None)
         rows.append(x[k : k + n_t] if x is not None else np.full(n_t, np.nan))
     tensions = np.array(rows)

@@ -47,3 +47,26 @@ def held_tension_limits(actuation: Actuation, q: NDArray[np.float64]) -> NDArray
         wire = held_tension(actuation.sma, float(take_up[e]), actuation.tendon_stiffness)
         limits[e] = min(limits[e], wire)
     return limits
+
+
+JOINT_FRICTION = 0.03
+"""Dry friction [N m] of a flexion joint and of the thumb's CMC ab/ad (the routing friction
+of greased holes and tubes; MuJoCo's ``SimSettings.joint_friction``)."""
+
+LATERAL_FRICTION = 0.005
+"""Dry friction [N m] of the joints a return spring holds against an SMA (the fingers' ab/ad,
+the thumb's CMC rotation; MuJoCo's ``SimSettings.lateral_friction``)."""
+
+
+def held_friction(actuation: Actuation) -> NDArray[np.float64]:
+    r"""Dry friction [N m] each coordinate resists with, either way, while a grasp holds.
+
+    A held joint does not move, so its dry friction takes up to :math:`\tau_i = \sum_j
+    |E_{ji}| \tau_j` of any torque on coordinate :math:`q_i` (the DIP's share with its PIP,
+    :math:`E` the coupling matrix), :data:`JOINT_FRICTION` or :data:`LATERAL_FRICTION` per
+    joint. Shape (nq,).
+    """
+    hand = actuation.hand
+    per_joint = np.array([LATERAL_FRICTION if name.endswith("_mcp_abd") or name == "thumb_cmc_rot"
+                          else JOINT_FRICTION for name in hand.joint_names])
+    return np.abs(np.asarray(hand.coupling_matrix)).T @ per_joint
