@@ -42,6 +42,15 @@ from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
 
+STOP_REACH = math.radians(1.0)
+"""A joint planned this close [rad] to a range limit reaches its stop under a load that pushes
+it there. 1 deg is the worst plan-vs-MuJoCo final joint error over the canonical set: a plan
+cannot tell a joint this close from one on its stop, and a load pushing it that way moves it
+there, a change smaller than the execution's own error (on the real set, a thumb MCP planned
+0.34 deg off its stop held a 100 g cube in MuJoCo whose holding LP, without the stop, gave
+0.08 kg). 2 deg would be too far: ab/ad joints 2 deg off their stops made a ring's power disk
+hold 0.94 kg in the LP, and it fell in MuJoCo."""
+
 NORMAL_ERROR = math.radians(10.0)
 """How far [rad] the normal at which the executed hand meets the object may be from the
 planned one, at most. The holding programs count on friction only within a cone narrowed by
@@ -166,13 +175,14 @@ class Statics:
         self.hand_load = hand_load  # tau per unit lambda (the hand pushes the object)
         self.R = hand.moment_arms(q)  # (32, nv)
         self.spring = hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q))  # (nv,)
-        # Joints resting on a range limit: the stop pushes back (one column each, >= 0).
-        at_lower = q <= hand.lower + LIMIT_CONTACT
-        at_upper = q >= hand.upper - LIMIT_CONTACT
-        columns = [np.eye(nv)[:, i] for i in np.flatnonzero(at_lower)]
-        columns += [-np.eye(nv)[:, i] for i in np.flatnonzero(at_upper)]
-        self.stops = np.array(columns).T.reshape(nv, -1)
-        # [N m] the joints' dry friction, either way: counted only where tendons cannot hold
+        # Joints resting on (or within STOP_REACH of) a range limit: the stop pushes back
+        # (one column each, >= 0); ``on_stop`` marks those within LIMIT_CONTACT
+        lower, upper = q - hand.lower, hand.upper - q
+        near = [(i, 1.0, lower[i]) for i in np.flatnonzero(lower <= STOP_REACH)]
+        near += [(i, -1.0, upper[i]) for i in np.flatnonzero(upper <= STOP_REACH)]
+        self.stops = np.array([sign * np.eye(nv)[:, i] for i, sign, _ in near]).T.reshape(nv, -1)
+        self.on_stop = np.array([gap <= LIMIT_CONTACT for _, _, gap in near], dtype=bool)
+        # [N m] the joints' dry friction, either way
         self.friction = held_friction(hand.actuation)
         # The hold's limits: SMAs keep only what their latched contraction at q gives.
         self.t_max = held_tension_limits(hand.actuation, q)
@@ -331,18 +341,20 @@ def _checked(x, A, b, lb, ub) -> np.ndarray | None:
     return x if ok else None
 
 
-def _least_tensions(s: Statics, mass: float, direction, solver: str, friction: np.ndarray
+def _least_tensions(s: Statics, mass: float, direction, solver: str, reserves: bool
                     ) -> np.ndarray | None:
     """``(lambda, t, stops, friction)`` of least squared tensions holding ``mass`` [kg], or None.
 
-    ``friction``: the dry friction [N m] each coordinate may take either way (its bounds).
+    ``reserves``: count the joints' dry friction and the stops a joint only reaches under load
+    (:data:`STOP_REACH`); without, only the stops joints rest on.
     """
-    slips = np.flatnonzero(friction > 0.0)  # only coordinates with friction get a column
-    friction, nv = friction[slips], len(slips)
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
-    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s + nv, 1e-4)]))
-    A = np.block([[s.W, np.zeros((6, n_t + n_s + nv))],
-                  [s.hand_load, s.R.T, -s.stops, np.eye(len(s.spring))[:, slips]]])
+    slips = np.flatnonzero(s.friction > 0.0) if reserves else np.zeros(0, dtype=int)
+    stops = s.stops if reserves else s.stops[:, s.on_stop]
+    friction, nf = s.friction[slips], len(slips)
+    k, n_t, n_s = s.n_lambda, s.n_tensions, stops.shape[1]
+    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s + nf, 1e-4)]))
+    A = np.block([[s.W, np.zeros((6, n_t + n_s + nf))],
+                  [s.hand_load, s.R.T, -stops, np.eye(len(s.spring))[:, slips]]])
     b = np.concatenate([-mass * s.gravity(direction), s.spring])
     lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s), -friction])
     ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3), friction])
@@ -350,7 +362,7 @@ def _least_tensions(s: Statics, mass: float, direction, solver: str, friction: n
     x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
     if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
         result = linprog(
-            np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s + nv)]), A_eq=A, b_eq=b,
+            np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s + nf)]), A_eq=A, b_eq=b,
             bounds=list(zip(lb, ub, strict=True)), method="highs",
         )
         x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
@@ -384,10 +396,11 @@ def holding_allocation(
     for i, direction in enumerate(directions):
         x = None
         if hopeless is None or not hopeless[i]:
-            # the tendons alone where they can; the joints' dry friction only where they cannot
-            x = _least_tensions(s, mass, direction, solver, np.zeros(hand.nv))
-            if x is None and np.any(s.friction > 0.0):
-                x = _least_tensions(s, mass, direction, solver, s.friction)
+            # the tendons and the stops joints rest on where they can; the reserves (dry
+            # friction, stops reached under load) only where they cannot
+            x = _least_tensions(s, mass, direction, solver, reserves=False)
+            if x is None:
+                x = _least_tensions(s, mass, direction, solver, reserves=True)
         feasible.append(x is not None)
         rows.append(x[k : k + n_t] if x is not None else np.full(n_t, np.nan))
     tensions = np.array(rows)
