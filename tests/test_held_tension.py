@@ -155,14 +155,17 @@ def test_the_holding_programs_count_on_no_more_than_the_held_wires(hand):
     assert np.all(np.asarray(heated) >= np.asarray(held) - 1e-6)
 
 
-def test_a_too_weak_grasp_names_only_channels_that_hold_something(hand):
+def test_a_too_weak_grasp_names_its_binding_joints_and_what_sets_each_channels_limit(hand):
     from cyjplan.exceptions import GraspNotFound
     from cyjplan.grasp.evaluation import lift_directions
     from cyjplan.grasp.holding import weakest_direction
     from cyjplan.objects.real_set import load_real
     from cyjplan.taxonomy import posture
 
-    obj, template = load_real("block_toy_cube"), posture("cutkosky/7-thumb-3-finger")
+    # the bunny's spherical grasp is refused (its ring finger's ab/ad, held by a spring only
+    # the way the load pushes, limits it); block_toy_cube's 7-thumb-3-finger, once refused
+    # here, holds since a joint within STOP_REACH of its stop counts on it (it holds in MuJoCo)
+    obj, template = load_real("bunny"), posture("schlesinger/spherical")
     with pytest.raises(GraspNotFound) as caught:
         plan_grasp(hand, obj, template, seed=0)
     grasp = caught.value.best
@@ -178,7 +181,20 @@ def test_a_too_weak_grasp_names_only_channels_that_hold_something(hand):
                               obj.characteristic_length, directions, statics)
     assert min(masses) < obj.mass
     words = weakest_direction(hand, statics, directions, masses)
-    named = words.split(": ")[-1].removesuffix(" at the tension limit").split(", ")
-    limits = dict(zip([c.name for c in hand.channels], statics.t_max, strict=True))
-    assert named and all(limits[name] > 0.0 for name in named), words
+    assert "limited at " in words, words
+    joints = words.split("limited at ")[1].split("; ")[0]
+    named = [part.split(" (a torque toward ")[0] for part in joints.split("), ")]
+    assert named and all(name in hand.q_names for name in named), words
+    # a channel is named with its limit, and an SMA's with what sets it: 0 N only where it is
+    # a cold extensor, else the latched take-up that gives its (positive) limit
+    if "tension limits binding: " in words:
+        limits = dict(zip([c.name for c in hand.channels], statics.t_max, strict=True))
+        roles = {c.name: c.role for c in hand.actuation.channels}
+        for part in words.split("tension limits binding: ")[1].split("), "):
+            name, detail = part.split(" (")
+            assert float(detail.split(" N")[0]) == pytest.approx(limits[name], abs=0.05)
+            if "cold extensor" in detail:
+                assert roles[name] == "extensor" and limits[name] == 0.0, words
+            elif "SMA latched" in detail:
+                assert limits[name] > 0.0, words
     assert grasp.allocation.weakest == words  # the message the search gave
