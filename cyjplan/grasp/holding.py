@@ -11,15 +11,20 @@ latched at the contraction the posture takes up):
 .. math::
 
     W \lambda + m\, w_g(d) = 0, \qquad
-    R^T t = \tau_s - \sum_k \lambda_k J_{c(k)}^T \phi_k
+    R^T t = \tau_s - \sum_k \lambda_k J_{c(k)}^T \phi_k - \tau_f, \quad |\tau_f| \le f
 
 (object equilibrium; hand equilibrium with the object pushing back on the links,
 :mod:`cyjplan.tendons.allocation`'s convention :math:`-R^T t + \tau + \tau_s = 0`; a joint
-resting on a range limit adds the limit's reaction, which only pushes away from it), where
+resting on a range limit, or within :data:`STOP_REACH` of it, adds the limit's reaction,
+which only pushes away from it; :math:`\tau_f` is the held joints' dry friction,
+:func:`~cyjplan.tendons.held.held_friction`), where
 :math:`\phi_k` is primitive :math:`k`'s force and torsional moment on the object in the palm
 frame and :math:`J_{c(k)}` the Jacobian of the link touching there. Palm contacts load the
 wrist, not the tendons. :func:`max_object_mass` maximises :math:`m` (a linear program per
-direction); :func:`holding_allocation` finds least-squares tensions for a given mass (a QP).
+direction); :func:`holding_allocation` finds least-squares tensions for a given mass (a QP),
+counting on the friction and on the stops a joint only reaches under load where the tendons
+cannot hold without them (so the tensions a grasp squeezes with do not lean on them).
+:func:`weakest_direction` says, from the LP's duals, which joints and limits bind.
 """
 
 from __future__ import annotations
