@@ -210,18 +210,21 @@ def direction_masses(
     torque_scale: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     statics: Statics | None = None,
+    reserves: bool = True,
 ) -> list[float]:
     """Largest mass [kg] the grasp holds in each gravity direction (an LP each, <= 50 kg).
 
     0 where no mass can be held (the LP is infeasible), NaN where the LP did not finish.
     ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    ``reserves``: count the joints' dry friction and the stops within :data:`STOP_REACH`
+    (else only the tendons, the springs and the stops joints rest on).
     """
     if len(contacts.links) == 0:
         return [0.0] * len(directions)
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
     out = []
     for direction in directions:
-        result = _mass_program(hand, s, direction)
+        result = _mass_program(hand, s, direction, reserves)
         if result.status == 0:
             out.append(float(result.x[-1]))
         else:  # 2: proven infeasible; anything else is not proven
@@ -229,21 +232,54 @@ def direction_masses(
     return out
 
 
-def _mass_program(hand: Hand, s: Statics, direction):
+def holding_masses(
+    hand: Hand,
+    q: np.ndarray,
+    object_pose: pin.SE3,
+    contacts: ContactSet,
+    mu: float,
+    torque_scale: float,
+    needed: float,
+    directions: Sequence[Sequence[float]] = DIRECTIONS,
+    statics: Statics | None = None,
+) -> list[float]:
+    """:func:`direction_masses` [kg] with the reserves counted only where they are needed.
+
+    Per direction, what the tendons hold on their own where that reaches ``needed`` [kg] (the
+    object's mass), else what they hold with the reserves (dry friction, stops within
+    reach): a grasp the tendons hold is ranked by what they hold, as
+    :func:`holding_allocation` gives its tensions without the reserves.
+    """
+    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    own = direction_masses(hand, q, object_pose, contacts, mu, torque_scale, directions, s,
+                           reserves=False)
+    return [m if m >= needed else direction_masses(
+        hand, q, object_pose, contacts, mu, torque_scale, [d], s)[0]
+        for m, d in zip(own, directions, strict=True)]
+
+
+def _held_columns(s: Statics, reserves: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The stop columns and the indices of the coordinates with friction the programs count."""
+    if reserves:
+        return s.stops, np.flatnonzero(s.friction > 0.0)
+    return s.stops[:, s.on_stop], np.zeros(0, dtype=int)
+
+
+def _mass_program(hand: Hand, s: Statics, direction, reserves: bool = True):
     """The LP of :func:`direction_masses` for one direction, solved (scipy's result)."""
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    k, n_t = s.n_lambda, s.n_tensions
+    stops, slips = _held_columns(s, reserves)
     # x = (lambda, t, stop reactions, joint friction, m); maximise m
-    slips = np.flatnonzero(s.friction > 0.0)
     A_eq = np.block([
-        [s.W, np.zeros((6, n_t + n_s + len(slips))), s.gravity(direction)[:, None]],
-        [s.hand_load, s.R.T, -s.stops, np.eye(hand.nv)[:, slips], np.zeros((hand.nv, 1))],
+        [s.W, np.zeros((6, n_t + stops.shape[1] + len(slips))), s.gravity(direction)[:, None]],
+        [s.hand_load, s.R.T, -stops, np.eye(hand.nv)[:, slips], np.zeros((hand.nv, 1))],
     ])
     cost = np.zeros(A_eq.shape[1])
     cost[-1] = -1.0
     b_eq = np.concatenate([np.zeros(6), s.spring])
     bounds = (
         [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
-        + [(0.0, None)] * n_s + [(-f, f) for f in s.friction[slips]] + [(0.0, 50.0)]
+        + [(0.0, None)] * stops.shape[1] + [(-f, f) for f in s.friction[slips]] + [(0.0, 50.0)]
     )
     return linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
 
@@ -353,8 +389,7 @@ def _least_tensions(s: Statics, mass: float, direction, solver: str, reserves: b
     ``reserves``: count the joints' dry friction and the stops a joint only reaches under load
     (:data:`STOP_REACH`); without, only the stops joints rest on.
     """
-    slips = np.flatnonzero(s.friction > 0.0) if reserves else np.zeros(0, dtype=int)
-    stops = s.stops if reserves else s.stops[:, s.on_stop]
+    stops, slips = _held_columns(s, reserves)
     friction, nf = s.friction[slips], len(slips)
     k, n_t, n_s = s.n_lambda, s.n_tensions, stops.shape[1]
     P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s + nf, 1e-4)]))
