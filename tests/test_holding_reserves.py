@@ -18,6 +18,7 @@ from cyjplan.grasp.holding import (
     Statics,
     direction_masses,
     holding_allocation,
+    holding_masses,
 )
 from cyjplan.grasp.quality import STANDARD_GRAVITY, contact_wrenches
 from cyjplan.hand import load_hand
@@ -103,6 +104,19 @@ def test_the_tensions_count_on_the_reserves_only_where_the_tendon_cannot_hold():
     allocation = holding_allocation(ONE_JOINT, np.zeros(1), pin.SE3.Identity(), contacts, MU,
                                     SCALE, 1.01 * beyond, DOWN, statics=s)
     assert not allocation.all_feasible
+
+
+def test_the_reserves_count_in_a_grasps_masses_only_where_the_tendons_fall_short():
+    friction = 0.03
+    s, contacts = _pinch(friction)
+    own = 2.0 * MU * LIMIT * ARM / LEVER / STANDARD_GRAVITY
+    with_reserves = 2.0 * MU * (LIMIT * ARM + friction) / LEVER / STANDARD_GRAVITY
+    assert direction_masses(ONE_JOINT, np.zeros(1), pin.SE3.Identity(), contacts, MU, SCALE,
+                            DOWN, s, reserves=False)[0] == pytest.approx(own, rel=1e-6)
+    for needed, expected in ((0.9 * own, own), (1.1 * own, with_reserves)):
+        held = holding_masses(ONE_JOINT, np.zeros(1), pin.SE3.Identity(), contacts, MU, SCALE,
+                              needed, DOWN, s)
+        assert held[0] == pytest.approx(expected, rel=1e-6)
 
 
 def test_palm_contacts_load_no_tendon_and_finger_contacts_do(hand):
