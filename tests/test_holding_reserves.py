@@ -114,8 +114,7 @@ def test_the_reserves_count_in_a_grasps_masses_only_where_the_tendons_fall_short
     assert direction_masses(ONE_JOINT, np.zeros(1), pin.SE3.Identity(), contacts, MU, SCALE,
                             DOWN, s, reserves=False)[0] == pytest.approx(own, rel=1e-6)
     for needed, expected in ((0.9 * own, own), (1.1 * own, with_reserves)):
-        held = holding_masses(ONE_JOINT, np.zeros(1), pin.SE3.Identity(), contacts, MU, SCALE,
-                              needed, DOWN, s)
+        held = holding_masses(ONE_JOINT, s, needed, DOWN)
         assert held[0] == pytest.approx(expected, rel=1e-6)
 
 

@@ -236,7 +236,7 @@ def evaluate(sc: Scene, result, seed: int, started: float,
         return None
     contact_set = ContactSet(positions, normals, tuple(c.link for c in contacts))
     statics = Statics(hand, q, pose, contact_set, mu, scale, collided_normal_error(obj))
-    masses = holding_masses(hand, q, pose, contact_set, mu, scale, obj.mass, directions, statics)
+    masses = holding_masses(hand, statics, obj.mass, directions)
     # the LP's bounds are looser than the QP's: below the mass (with a margin for the LP's
     # tolerance) no tensions exist; at or above it, or unsolved (NaN), the QP decides
     hopeless = [m < HOPELESS * obj.mass for m in masses]

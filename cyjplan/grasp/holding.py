@@ -222,40 +222,34 @@ def direction_masses(
     if len(contacts.links) == 0:
         return [0.0] * len(directions)
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    out = []
-    for direction in directions:
-        result = _mass_program(hand, s, direction, reserves)
-        if result.status == 0:
-            out.append(float(result.x[-1]))
-        else:  # 2: proven infeasible; anything else is not proven
-            out.append(0.0 if result.status == 2 else math.nan)
-    return out
+    return [_held_mass(hand, s, direction, reserves) for direction in directions]
 
 
-def holding_masses(
-    hand: Hand,
-    q: np.ndarray,
-    object_pose: pin.SE3,
-    contacts: ContactSet,
-    mu: float,
-    torque_scale: float,
-    needed: float,
-    directions: Sequence[Sequence[float]] = DIRECTIONS,
-    statics: Statics | None = None,
-) -> list[float]:
+def holding_masses(hand: Hand, statics: Statics, needed: float,
+                   directions: Sequence[Sequence[float]] = DIRECTIONS) -> list[float]:
     """:func:`direction_masses` [kg] with the reserves counted only where they are needed.
 
     Per direction, what the tendons hold on their own where that reaches ``needed`` [kg] (the
     object's mass), else what they hold with the reserves (dry friction, stops within
     reach): a grasp the tendons hold is ranked by what they hold, as
-    :func:`holding_allocation` gives its tensions without the reserves.
+    :func:`holding_allocation` gives its tensions without the reserves. ``statics``: the
+    grasp's :class:`Statics`; 0 in every direction without contacts.
     """
-    s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    own = direction_masses(hand, q, object_pose, contacts, mu, torque_scale, directions, s,
-                           reserves=False)
-    return [m if m >= needed else direction_masses(
-        hand, q, object_pose, contacts, mu, torque_scale, [d], s)[0]
-        for m, d in zip(own, directions, strict=True)]
+    if statics.n_lambda == 0:
+        return [0.0] * len(directions)
+    out = []
+    for direction in directions:
+        own = _held_mass(hand, statics, direction, reserves=False)
+        out.append(own if own >= needed else _held_mass(hand, statics, direction, True))
+    return out
+
+
+def _held_mass(hand: Hand, s: Statics, direction, reserves: bool) -> float:
+    """The optimum of :func:`_mass_program` [kg]: 0 if proven infeasible, NaN if unsolved."""
+    result = _mass_program(hand, s, direction, reserves)
+    if result.status == 0:
+        return float(result.x[-1])
+    return 0.0 if result.status == 2 else math.nan  # 2: proven infeasible
 
 
 def _held_columns(s: Statics, reserves: bool) -> tuple[np.ndarray, np.ndarray]:
