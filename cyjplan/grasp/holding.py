@@ -11,15 +11,20 @@ latched at the contraction the posture takes up):
 .. math::
 
     W \lambda + m\, w_g(d) = 0, \qquad
-    R^T t = \tau_s - \sum_k \lambda_k J_{c(k)}^T \phi_k
+    R^T t = \tau_s - \sum_k \lambda_k J_{c(k)}^T \phi_k - \tau_f, \quad |\tau_f| \le f
 
 (object equilibrium; hand equilibrium with the object pushing back on the links,
 :mod:`cyjplan.tendons.allocation`'s convention :math:`-R^T t + \tau + \tau_s = 0`; a joint
-resting on a range limit adds the limit's reaction, which only pushes away from it), where
+resting on a range limit, or within :data:`STOP_REACH` of it, adds the limit's reaction,
+which only pushes away from it; :math:`\tau_f` is the held joints' dry friction,
+:func:`~cyjplan.tendons.held.held_friction`), where
 :math:`\phi_k` is primitive :math:`k`'s force and torsional moment on the object in the palm
 frame and :math:`J_{c(k)}` the Jacobian of the link touching there. Palm contacts load the
 wrist, not the tendons. :func:`max_object_mass` maximises :math:`m` (a linear program per
-direction); :func:`holding_allocation` finds least-squares tensions for a given mass (a QP).
+direction); :func:`holding_allocation` finds least-squares tensions for a given mass (a QP),
+counting on the friction and on the stops a joint only reaches under load where the tendons
+cannot hold without them (so the tensions a grasp squeezes with do not lean on them).
+:func:`weakest_direction` says, from the LP's duals, which joints and limits bind.
 """
 
 from __future__ import annotations
@@ -36,11 +41,20 @@ from scipy.optimize import linprog
 from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
-from ..tendons.held import held_tension_limits
+from ..tendons.held import held_friction, held_tension_limits
 from .contact_model import box_contact_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
+
+STOP_REACH = math.radians(1.0)
+"""A joint planned this close [rad] to a range limit reaches its stop under a load that pushes
+it there. 1 deg is the worst plan-vs-MuJoCo final joint error over the canonical set: a plan
+cannot tell a joint this close from one on its stop, and a load pushing it that way moves it
+there, a change smaller than the execution's own error (on the real set, a thumb MCP planned
+0.34 deg off its stop held a 100 g cube in MuJoCo whose holding LP, without the stop, gave
+0.08 kg). 2 deg would be too far: ab/ad joints 2 deg off their stops made a ring's power disk
+hold 0.94 kg in the LP, and it fell in MuJoCo."""
 
 NORMAL_ERROR = math.radians(10.0)
 """How far [rad] the normal at which the executed hand meets the object may be from the
@@ -140,6 +154,7 @@ class Statics:
     def __init__(self, hand: Hand, q, object_pose: pin.SE3, contacts: ContactSet, mu, scale,
                  normal_error: float = NORMAL_ERROR):
         self.scale = scale
+        self.q = np.array(q, dtype=float)
         self.mu = holding_friction(float(mu), normal_error)
         R_po = object_pose.rotation
         pin.computeJointJacobians(hand.model, hand.data, q)
@@ -166,12 +181,15 @@ class Statics:
         self.hand_load = hand_load  # tau per unit lambda (the hand pushes the object)
         self.R = hand.moment_arms(q)  # (32, nv)
         self.spring = hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q))  # (nv,)
-        # Joints resting on a range limit: the stop pushes back (one column each, >= 0).
-        at_lower = q <= hand.lower + LIMIT_CONTACT
-        at_upper = q >= hand.upper - LIMIT_CONTACT
-        columns = [np.eye(nv)[:, i] for i in np.flatnonzero(at_lower)]
-        columns += [-np.eye(nv)[:, i] for i in np.flatnonzero(at_upper)]
-        self.stops = np.array(columns).T.reshape(nv, -1)
+        # Joints resting on (or within STOP_REACH of) a range limit: the stop pushes back
+        # (one column each, >= 0); ``on_stop`` marks those within LIMIT_CONTACT
+        lower, upper = q - hand.lower, hand.upper - q
+        near = [(i, 1.0, lower[i]) for i in np.flatnonzero(lower <= STOP_REACH)]
+        near += [(i, -1.0, upper[i]) for i in np.flatnonzero(upper <= STOP_REACH)]
+        self.stops = np.array([sign * np.eye(nv)[:, i] for i, sign, _ in near]).T.reshape(nv, -1)
+        self.on_stop = np.array([gap <= LIMIT_CONTACT for _, _, gap in near], dtype=bool)
+        # [N m] the joints' dry friction, either way
+        self.friction = held_friction(hand.actuation)
         # The hold's limits: SMAs keep only what their latched contraction at q gives.
         self.t_max = held_tension_limits(hand.actuation, q)
         self.t_min = np.minimum([c.min_tension for c in hand.channels], self.t_max)
@@ -193,39 +211,70 @@ def direction_masses(
     torque_scale: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     statics: Statics | None = None,
+    reserves: bool = True,
 ) -> list[float]:
     """Largest mass [kg] the grasp holds in each gravity direction (an LP each, <= 50 kg).
 
     0 where no mass can be held (the LP is infeasible), NaN where the LP did not finish.
     ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    ``reserves``: count the joints' dry friction and the stops within :data:`STOP_REACH`
+    (else only the tendons, the springs and the stops joints rest on).
     """
     if len(contacts.links) == 0:
         return [0.0] * len(directions)
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
+    return [_held_mass(hand, s, direction, reserves) for direction in directions]
+
+
+def holding_masses(hand: Hand, statics: Statics, needed: float,
+                   directions: Sequence[Sequence[float]] = DIRECTIONS) -> list[float]:
+    """:func:`direction_masses` [kg] with the reserves counted only where they are needed.
+
+    Per direction, what the tendons hold on their own where that reaches ``needed`` [kg] (the
+    object's mass), else what they hold with the reserves (dry friction, stops within
+    reach): a grasp the tendons hold is ranked by what they hold, as
+    :func:`holding_allocation` gives its tensions without the reserves. ``statics``: the
+    grasp's :class:`Statics`; 0 in every direction without contacts.
+    """
+    if statics.n_lambda == 0:
+        return [0.0] * len(directions)
     out = []
     for direction in directions:
-        result = _mass_program(hand, s, direction)
-        if result.status == 0:
-            out.append(float(result.x[-1]))
-        else:  # 2: proven infeasible; anything else is not proven
-            out.append(0.0 if result.status == 2 else math.nan)
+        own = _held_mass(hand, statics, direction, reserves=False)
+        out.append(own if own >= needed else _held_mass(hand, statics, direction, True))
     return out
 
 
-def _mass_program(hand: Hand, s: Statics, direction):
+def _held_mass(hand: Hand, s: Statics, direction, reserves: bool) -> float:
+    """The optimum of :func:`_mass_program` [kg]: 0 if proven infeasible, NaN if unsolved."""
+    result = _mass_program(hand, s, direction, reserves)
+    if result.status == 0:
+        return float(result.x[-1])
+    return 0.0 if result.status == 2 else math.nan  # 2: proven infeasible
+
+
+def _held_columns(s: Statics, reserves: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The stop columns and the indices of the coordinates with friction the programs count."""
+    if reserves:
+        return s.stops, np.flatnonzero(s.friction > 0.0)
+    return s.stops[:, s.on_stop], np.zeros(0, dtype=int)
+
+
+def _mass_program(hand: Hand, s: Statics, direction, reserves: bool = True):
     """The LP of :func:`direction_masses` for one direction, solved (scipy's result)."""
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
-    # x = (lambda, t, stop reactions, m); maximise m
-    cost = np.zeros(k + n_t + n_s + 1)
-    cost[-1] = -1.0
+    k, n_t = s.n_lambda, s.n_tensions
+    stops, slips = _held_columns(s, reserves)
+    # x = (lambda, t, stop reactions, joint friction, m); maximise m
     A_eq = np.block([
-        [s.W, np.zeros((6, n_t + n_s)), s.gravity(direction)[:, None]],
-        [s.hand_load, s.R.T, -s.stops, np.zeros((hand.nv, 1))],
+        [s.W, np.zeros((6, n_t + stops.shape[1] + len(slips))), s.gravity(direction)[:, None]],
+        [s.hand_load, s.R.T, -stops, np.eye(hand.nv)[:, slips], np.zeros((hand.nv, 1))],
     ])
+    cost = np.zeros(A_eq.shape[1])
+    cost[-1] = -1.0
     b_eq = np.concatenate([np.zeros(6), s.spring])
     bounds = (
         [(0.0, None)] * k + list(zip(s.t_min, s.t_max, strict=True))
-        + [(0.0, None)] * n_s + [(0.0, 50.0)]
+        + [(0.0, None)] * stops.shape[1] + [(-f, f) for f in s.friction[slips]] + [(0.0, 50.0)]
     )
     return linprog(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
 
@@ -239,13 +288,16 @@ def _axis_name(direction) -> str:
 
 
 def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
-    """Where a grasp is weakest, in words: direction and the channels at their limit.
+    r"""Where a grasp is weakest, in words: the direction, the joints and the limits that bind.
 
-    The gravity direction holding the least mass, and the channels at their tension limit
-    when it holds the most it can there.
+    The gravity direction holding the least mass; there, from the duals of its LP
+    (:func:`direction_masses`): the coordinates whose torque balance limits the mass most,
+    with the way a torque would have to turn them to hold more and how much more mass
+    [kg] a 1 N m torque that way would hold (:math:`\partial m / \partial \tau`), and the
+    channels whose tension limit binds (raising it would hold more), each with its limit
+    [N] and, for an SMA, what sets it (a cold extensor, a latched take-up [mm]).
 
-    ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``). The channels
-    named are those of one optimum of that LP (others may share the load differently).
+    ``masses``: :func:`direction_masses` of ``directions`` (same ``statics``).
     """
     held = np.nan_to_num(np.asarray(masses, dtype=float), nan=np.inf)
     i = int(np.argmin(held))
@@ -253,14 +305,46 @@ def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
     result = _mass_program(hand, statics, directions[i])
     if result.status != 0:
         return f"{where}: no tensions within limits balance the contacts and the springs"
-    k, n_t = statics.n_lambda, statics.n_tensions
-    tensions = result.x[k : k + n_t]
-    # a channel that holds nothing in the hold (a slack extensor) is not a limit reached
-    names = [channel.name for channel, t, top in zip(hand.channels, tensions, statics.t_max,
-                                                     strict=True) if 0 < top <= t * (1 + 1e-6)]
-    if not names:
+    parts = [part for part in (_binding_joints(hand, result), _binding_channels(
+        hand, statics, result)) if part]
+    if not parts:
         return f"{where}: the contact forces, not a tension limit (friction cones, stops)"
-    return f"{where}: {', '.join(names)} at the tension limit"
+    return f"{where}: " + "; ".join(parts)
+
+
+BINDING = 0.25
+"""A coordinate or a channel is named when its dual is at least this fraction of the largest."""
+
+
+def _binding_joints(hand: Hand, result) -> str:
+    """The coordinates of :func:`weakest_direction`, from the LP's joint-row duals."""
+    gain = -np.asarray(result.eqlin.marginals[6:], dtype=float)  # dm/dtau [kg / N m]
+    top = float(np.max(np.abs(gain), initial=0.0))
+    if top <= 1e-9:
+        return ""
+    order = [j for j in np.argsort(-np.abs(gain)) if abs(gain[j]) >= BINDING * top][:3]
+    words = [f"{hand.q_names[j]} (a torque toward {'larger' if gain[j] > 0 else 'smaller'} "
+             f"angles: {abs(gain[j]):.2g} kg per N m)" for j in order]
+    return "limited at " + ", ".join(words)
+
+
+def _binding_channels(hand: Hand, statics: Statics, result) -> str:
+    """The channels of :func:`weakest_direction` whose upper bound's dual is not zero."""
+    k, n_t = statics.n_lambda, statics.n_tensions
+    gain = -np.asarray(result.upper.marginals[k : k + n_t], dtype=float)  # dm/dt_max [kg/N]
+    top = float(np.max(gain, initial=0.0))
+    if top <= 1e-12:
+        return ""
+    take_up = hand.actuation.slack(np.asarray(statics.q))
+    words = []
+    for c in np.flatnonzero(gain >= BINDING * top):
+        channel, limit = hand.channels[c], float(statics.t_max[c])
+        why = ""
+        if channel.kind != "motor":
+            why = (", a cold extensor" if limit == 0.0 else
+                   f", SMA latched at {take_up[c] * 1e3:.2f} mm take-up")
+        words.append(f"{channel.name} ({limit:.1f} N{why})")
+    return "tension limits binding: " + ", ".join(words)
 
 
 def max_object_mass(
@@ -293,6 +377,33 @@ def _checked(x, A, b, lb, ub) -> np.ndarray | None:
     return x if ok else None
 
 
+def _least_tensions(s: Statics, mass: float, direction, solver: str, reserves: bool
+                    ) -> np.ndarray | None:
+    """``(lambda, t, stops, friction)`` of least squared tensions holding ``mass`` [kg], or None.
+
+    ``reserves``: count the joints' dry friction and the stops a joint only reaches under load
+    (:data:`STOP_REACH`); without, only the stops joints rest on.
+    """
+    stops, slips = _held_columns(s, reserves)
+    friction, nf = s.friction[slips], len(slips)
+    k, n_t, n_s = s.n_lambda, s.n_tensions, stops.shape[1]
+    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s + nf, 1e-4)]))
+    A = np.block([[s.W, np.zeros((6, n_t + n_s + nf))],
+                  [s.hand_load, s.R.T, -stops, np.eye(len(s.spring))[:, slips]]])
+    b = np.concatenate([-mass * s.gravity(direction), s.spring])
+    lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s), -friction])
+    ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3), friction])
+    problem = qpsolvers.Problem(P, np.zeros(len(lb)), A=A, b=b, lb=lb, ub=ub)
+    x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
+    if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
+        result = linprog(
+            np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s + nf)]), A_eq=A, b_eq=b,
+            bounds=list(zip(lb, ub, strict=True)), method="highs",
+        )
+        x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
+    return x
+
+
 def holding_allocation(
     hand: Hand,
     q: np.ndarray,
@@ -315,26 +426,16 @@ def holding_allocation(
     looser bounds, so no tensions exist); those directions are not solved.
     """
     s = statics or Statics(hand, q, object_pose, contacts, mu, torque_scale)
-    k, n_t, n_s = s.n_lambda, s.n_tensions, s.n_stops
+    k, n_t = s.n_lambda, s.n_tensions
     feasible, rows = [], []
-    P = np.diag(np.concatenate([np.full(k, 1e-4), np.full(n_t, 1.0), np.full(n_s, 1e-4)]))
     for i, direction in enumerate(directions):
-        if hopeless is not None and hopeless[i]:
-            feasible.append(False)
-            rows.append(np.full(n_t, np.nan))
-            continue
-        A = np.block([[s.W, np.zeros((6, n_t + n_s))], [s.hand_load, s.R.T, -s.stops]])
-        b = np.concatenate([-mass * s.gravity(direction), s.spring])
-        lb = np.concatenate([np.zeros(k), s.t_min, np.zeros(n_s)])
-        ub = np.concatenate([np.full(k, 1e3), s.t_max, np.full(n_s, 1e3)])
-        problem = qpsolvers.Problem(P, np.zeros(k + n_t + n_s), A=A, b=b, lb=lb, ub=ub)
-        x = _checked(qpsolvers.solve_problem(problem, solver=solver).x, A, b, lb, ub)
-        if x is None:  # the active-set QP can stall on this degenerate a problem: an LP
-            result = linprog(
-                np.concatenate([np.zeros(k), np.ones(n_t), np.zeros(n_s)]), A_eq=A, b_eq=b,
-                bounds=list(zip(lb, ub, strict=True)), method="highs",
-            )
-            x = _checked(result.x if result.status == 0 else None, A, b, lb, ub)
+        x = None
+        if hopeless is None or not hopeless[i]:
+            # the tendons and the stops joints rest on where they can; the reserves (dry
+            # friction, stops reached under load) only where they cannot
+            x = _least_tensions(s, mass, direction, solver, reserves=False)
+            if x is None:
+                x = _least_tensions(s, mass, direction, solver, reserves=True)
         feasible.append(x is not None)
         rows.append(x[k : k + n_t] if x is not None else np.full(n_t, np.nan))
     tensions = np.array(rows)
