@@ -133,3 +133,21 @@ def test_plan_grasp_keeps_searching_for_a_precision_sphere_whose_thumb_opposes(h
     error = grasp_opposition(grasp)
     assert error is not None and error <= OPPOSITION_LIMIT
     assert opposed(grasp, posture("cutkosky/13-precision-sphere"), load_real("lemon").friction)
+
+
+@pytest.mark.slow
+def test_the_marbles_planned_pinch_is_antipodal_well_inside_its_cone(hand):
+    """A 15 mm marble pinched 13-14 deg off the pinch line (8.5 deg inside its 21.8 deg
+    cone) was pushed 21 deg round on its stand and dropped; both pads within 8 deg of the
+    line leave it no sideways squeeze to roll out on."""
+    template = posture("cutkosky/9-thumb-index-finger")
+    obj = load(template.object)
+    grasp = plan_grasp(hand, obj, template, seed=0)
+    thumb = [c for c in grasp.contacts if c.link == "thumb_distal"]
+    index = [c for c in grasp.contacts if c.link == "index_distal"]
+    assert len(thumb) == 1 and len(index) == 1
+    points = np.array([thumb[0].position, index[0].position])
+    angles = pinch_angles(points, -np.array([thumb[0].normal, index[0].normal]))
+    assert max(angles) <= math.radians(8.0), [math.degrees(a) for a in angles]
+    margin = pinch_margin(grasp, obj.friction)
+    assert margin is not None and margin >= math.atan(obj.friction) - math.radians(8.0)

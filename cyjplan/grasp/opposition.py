@@ -29,8 +29,12 @@ from ..taxonomy import Posture
 from .grasp import Grasp
 from .robustness import pinch_margin
 
-ANTIPODAL_WEIGHT = 1e-3
-"""Weight of a two-pad pinch's antipodal rows (unitless errors, ``|n_pad -+ u|``)."""
+ANTIPODAL_WEIGHT = 1e-2
+"""Weight of a two-pad pinch's antipodal rows (unitless errors, ``|n_pad -+ u|``).
+
+At 1e-3 the 15 mm marble's pinch ended 13-14 deg off the pinch line (8.5 deg inside its
+21.8 deg cone), was pushed 21 deg round on its stand by the closing and dropped; at 1e-2
+its pads end 4-5 deg off the line and it holds in MuJoCo."""
 
 PINCH_MARGIN = math.radians(8.0)
 """Margin [rad] inside the friction cone a pinch is asked for: each pad's normal within
