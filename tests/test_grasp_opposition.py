@@ -36,7 +36,8 @@ def test_opposition_error_of_opposed_and_side_by_side_normals():
                    "grasps of 32 starts; none holds in MuJoCo). The thumb ends at its travel's "
                    "end (CMC abducted and rotated fully, MCP straight); starts from a "
                    "configuration whose pads oppose on a 40 mm sphere (error 0.32) also end at "
-                   "1.43-1.58")
+                   "1.43-1.58. In MuJoCo the thumb then has no contact at the lift's start: "
+                   "index (+x) and little (-x) pinch the ball alone, so it slips along x")
 def test_precision_sphere_of_the_40mm_ball_opposes_the_thumb():
     hand = cyjplan.load_hand()
     grasp = plan_grasp(hand, "sphere_40mm", "cutkosky/13-precision-sphere", seed=0)
