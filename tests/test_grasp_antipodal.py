@@ -1,13 +1,14 @@
 """Opposition geometry: pinch angles, the antipodal rows' rates, opposed pinches planned."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from cyjplan.exceptions import InvalidInput, UnknownName
-from cyjplan.grasp import plan_grasp
+from cyjplan.grasp import Contact, plan_grasp
 from cyjplan.grasp.opposition import (
     OPPOSITION_LIMIT,
     PINCH_MARGIN,
@@ -16,6 +17,7 @@ from cyjplan.grasp.opposition import (
     opposed,
     opposition_error,
     pad_link,
+    pads_touch,
 )
 from cyjplan.grasp.robustness import pinch_angles, pinch_margin
 from cyjplan.objects import load
@@ -99,6 +101,19 @@ def test_antipodal_rows_match_finite_differences(hand):
     assert np.allclose(analytic, numeric, atol=1e-4 * max(1.0, np.abs(numeric).max()))
 
 
+def test_pads_touch_needs_a_contact_of_each_digit_at_or_inside_the_surface():
+    def grasp(distances):  # pads_touch reads only the contacts
+        return SimpleNamespace(contacts=tuple(
+            Contact(link, np.zeros(3), np.array([1.0, 0.0, 0.0]), d) for link, d in distances))
+
+    digits = ("thumb", "index")
+    assert pads_touch(grasp([("thumb_distal", -1e-4), ("index_distal", 0.0)]), digits)
+    assert pads_touch(grasp([("thumb_distal", 3e-4), ("thumb_distal", -1e-4),
+                             ("index_distal", -2e-4)]), digits)
+    assert not pads_touch(grasp([("thumb_distal", 3e-4), ("index_distal", -2e-4)]), digits)
+    assert not pads_touch(grasp([("thumb_distal", -3e-4), ("middle_distal", -2e-4)]), digits)
+
+
 def test_antipodal_rows_need_two_pads():
     assert antipodal_rows(np.zeros((3, 3)), np.eye(3), np.zeros((3, 3, 4)), 0.5) == ([], [])
 
@@ -119,8 +134,21 @@ def test_planned_pinch_is_antipodal_inside_the_friction_cone(hand, posture_id):
     grasp = plan_grasp(hand, obj, template, seed=0)
     margin = pinch_margin(grasp, obj.friction)
     assert margin is not None and margin >= PINCH_MARGIN, math.degrees(margin or -1)
-    assert opposed(grasp, template, obj.friction)
+    # inside the cone by the margin, the pinch is opposed exactly when both pads touch
+    assert opposed(grasp, template, obj.friction) == pads_touch(grasp, template.digits)
     assert grasp_opposition(grasp) is not None
+
+
+@pytest.mark.slow
+def test_the_pens_planned_pinch_touches_with_both_pads(hand):
+    """The pen's first verified pinch (start 0) had its thumb pad 0.3 mm clear of the pen:
+    the index pushed the pen 5 mm on its holder onto the thumb and it was lost in the lift;
+    the search goes on to a pinch whose two pads touch."""
+    template = posture("schlesinger/two-finger-pinch")
+    obj = load(template.object)
+    grasp = plan_grasp(hand, obj, template, seed=0)
+    assert pads_touch(grasp, template.digits)
+    assert opposed(grasp, template, obj.friction)
 
 
 @pytest.mark.slow

@@ -197,17 +197,29 @@ def grasp_opposition(grasp: Grasp) -> float | None:
     return opposition_error(np.mean(thumb, axis=0), np.array(fingers))
 
 
+def pads_touch(grasp: Grasp, digits: Sequence[str]) -> bool:
+    """Whether each digit has a contact that touches the object (signed distance <= 0).
+
+    The grasp's contacts include links up to a millimetre clear of the object; a pinch pad
+    that clear squeezes nothing until the closing has pushed the object onto it.
+    """
+    return all(any(c.distance <= 0.0 for c in grasp.contacts if c.link.startswith(f"{d}_"))
+               for d in digits)
+
+
 def opposed(grasp: Grasp, posture: Posture, friction: float) -> bool:
     """Whether an opposed precision grasp squeezes through its object.
 
-    A two-digit pinch: its antipodal margin (:func:`~cyjplan.grasp.robustness.pinch_margin`
-    at ``friction``) at least :data:`PINCH_MARGIN`; three or more digits: the thumb's
-    opposition error at most :data:`OPPOSITION_LIMIT`. Other grasps: True.
+    A two-digit pinch: both pads touch (:func:`pads_touch`) and its antipodal margin
+    (:func:`~cyjplan.grasp.robustness.pinch_margin` at ``friction``) is at least
+    :data:`PINCH_MARGIN`; three or more digits: the thumb's opposition error at most
+    :data:`OPPOSITION_LIMIT`. Other grasps: True.
     """
     if posture.kind != "precision" or posture.thumb != "opposed":
         return True
     if len(posture.digits) == 2:
         margin = pinch_margin(grasp, friction)
-        return margin is not None and margin >= PINCH_MARGIN
+        return (margin is not None and margin >= PINCH_MARGIN
+                and pads_touch(grasp, posture.digits))
     error = grasp_opposition(grasp)
     return error is not None and error <= OPPOSITION_LIMIT
