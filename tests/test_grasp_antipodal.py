@@ -141,9 +141,10 @@ def test_planned_pinch_is_antipodal_inside_the_friction_cone(hand, posture_id):
 
 @pytest.mark.slow
 def test_the_pens_planned_pinch_touches_with_both_pads(hand):
-    """The pen's first verified pinch (start 0) had its thumb pad 0.3 mm clear of the pen:
-    the index pushed the pen 5 mm on its holder onto the thumb and it was lost in the lift;
-    the search goes on to a pinch whose two pads touch."""
+    """The pen's first verified pinch (start 0) had its thumb pad 0.3 mm clear of the pen
+    and was lost in MuJoCo's lift. Over 21 verified pen pinches (seeds 0 and 1) the 4 whose
+    pads both touch all held, 7 of the 17 with a pad clear did; the search goes on to one
+    whose pads touch."""
     template = posture("schlesinger/two-finger-pinch")
     obj = load(template.object)
     grasp = plan_grasp(hand, obj, template, seed=0)

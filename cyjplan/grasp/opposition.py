@@ -201,7 +201,12 @@ def pads_touch(grasp: Grasp, digits: Sequence[str]) -> bool:
     """Whether each digit has a contact that touches the object (signed distance <= 0).
 
     The grasp's contacts include links up to a millimetre clear of the object; a pinch pad
-    that clear squeezes nothing until the closing has pushed the object onto it.
+    that clear squeezes nothing until the closing has pushed the object onto it (of 21
+    verified pen pinches the 4 whose pads both touch held in MuJoCo, 7 of the other 17 did).
+
+    Args:
+        grasp: The grasp (its contacts' signed distances [m]).
+        digits: The digits that must touch (``"thumb"``, ``"index"``, ...).
     """
     return all(any(c.distance <= 0.0 for c in grasp.contacts if c.link.startswith(f"{d}_"))
                for d in digits)
