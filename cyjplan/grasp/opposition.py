@@ -29,8 +29,12 @@ from ..taxonomy import Posture
 from .grasp import Grasp
 from .robustness import pinch_margin
 
-ANTIPODAL_WEIGHT = 1e-3
-"""Weight of a two-pad pinch's antipodal rows (unitless errors, ``|n_pad -+ u|``)."""
+ANTIPODAL_WEIGHT = 1e-2
+"""Weight of a two-pad pinch's antipodal rows (unitless errors, ``|n_pad -+ u|``).
+
+At 1e-3 the 15 mm marble's pinch ended 13-14 deg off the pinch line (8.5 deg inside its
+21.8 deg cone), was pushed 21 deg round on its stand by the closing and dropped; at 1e-2
+its pads end 4-5 deg off the line and it holds in MuJoCo."""
 
 PINCH_MARGIN = math.radians(8.0)
 """Margin [rad] inside the friction cone a pinch is asked for: each pad's normal within
@@ -193,17 +197,34 @@ def grasp_opposition(grasp: Grasp) -> float | None:
     return opposition_error(np.mean(thumb, axis=0), np.array(fingers))
 
 
+def pads_touch(grasp: Grasp, digits: Sequence[str]) -> bool:
+    """Whether each digit has a contact that touches the object (signed distance <= 0).
+
+    The grasp's contacts include links up to a millimetre clear of the object; a pinch pad
+    that clear squeezes nothing until the closing has pushed the object onto it (of 21
+    verified pen pinches the 4 whose pads both touch held in MuJoCo, 7 of the other 17 did).
+
+    Args:
+        grasp: The grasp (its contacts' signed distances [m]).
+        digits: The digits that must touch (``"thumb"``, ``"index"``, ...).
+    """
+    return all(any(c.distance <= 0.0 for c in grasp.contacts if c.link.startswith(f"{d}_"))
+               for d in digits)
+
+
 def opposed(grasp: Grasp, posture: Posture, friction: float) -> bool:
     """Whether an opposed precision grasp squeezes through its object.
 
-    A two-digit pinch: its antipodal margin (:func:`~cyjplan.grasp.robustness.pinch_margin`
-    at ``friction``) at least :data:`PINCH_MARGIN`; three or more digits: the thumb's
-    opposition error at most :data:`OPPOSITION_LIMIT`. Other grasps: True.
+    A two-digit pinch: both pads touch (:func:`pads_touch`) and its antipodal margin
+    (:func:`~cyjplan.grasp.robustness.pinch_margin` at ``friction``) is at least
+    :data:`PINCH_MARGIN`; three or more digits: the thumb's opposition error at most
+    :data:`OPPOSITION_LIMIT`. Other grasps: True.
     """
     if posture.kind != "precision" or posture.thumb != "opposed":
         return True
     if len(posture.digits) == 2:
         margin = pinch_margin(grasp, friction)
-        return margin is not None and margin >= PINCH_MARGIN
+        return (margin is not None and margin >= PINCH_MARGIN
+                and pads_touch(grasp, posture.digits))
     error = grasp_opposition(grasp)
     return error is not None and error <= OPPOSITION_LIMIT
