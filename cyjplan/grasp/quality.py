@@ -32,7 +32,7 @@ from .contact_model import (
     contact_wrenches,
     primitive_sets,
 )
-from .wrench_space import l1_epsilon, linf_epsilon, positive_span_margin
+from .wrench_space import hull_epsilon, l1_epsilon, linf_epsilon, positive_span_margin
 
 
 class Epsilon(NamedTuple):
@@ -157,10 +157,12 @@ def grasp_quality(
     """
     primitives = primitive_sets(positions, normals, mu, torque_scale=torque_scale, **options)
     sets = primitives.wrenches
-    l1, facet_normals = l1_epsilon(sets)
     eps_inf: float | None = None
-    if linf:
+    if linf:  # the whole hull's facet normals start the L-infinity search
+        l1, facet_normals = l1_epsilon(sets)
         eps_inf = linf_epsilon(sets, facet_normals) if l1 > 0.0 else 0.0
+    else:
+        l1 = hull_epsilon(sets.reshape(-1, sets.shape[-1]))
     return GraspQuality(l1 > 0.0, l1, eps_inf, float(mu), primitives.edges, primitives.soft,
                         primitives.torque_scale, primitives.torsion)
 
