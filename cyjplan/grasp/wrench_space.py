@@ -7,9 +7,10 @@ it is the Minkowski sum :math:`W_{L\infty} = \bigoplus_i \operatorname{conv}(\{0
 Epsilon is the radius of the largest origin-centred ball inside the space (its distance to the
 nearest facet), 0 if the origin is not strictly inside. epsilon_L1 comes from the convex hull of
 a growing subset of the primitives, certified against all of them (:func:`hull_epsilon`: the
-same value as the whole set's hull, about six times faster on grasps with 20-26 contacts). The Minkowski sum has too many facets to build
-beyond two or three contacts (seconds for three, minutes for five), so epsilon_Linf minimises
-the sum's support function over directions by linear-programming descent from many starts
+whole set's hull's value, several times faster on wraps of 20-26 contacts). The Minkowski sum
+has too many facets to build beyond two or three contacts (seconds for three, minutes for
+five), so epsilon_Linf minimises the sum's support function over directions by
+linear-programming descent from many starts
 (:func:`linf_epsilon`): exact with two contacts, and equal to the exact hull's value in the
 tests with three; in general an upper bound that is exact when a start reaches the nearest
 facet. Force closure: the origin is strictly inside :math:`W_{L1}` (a linear program,
