@@ -51,9 +51,10 @@ def hull_epsilon(points: np.ndarray) -> float:
     the nearest facet of the subset's hull, :math:`u \cdot x \le d`, is at most epsilon
     away; when no point of :math:`P` lies beyond it (by more than :data:`CERTIFY_TOLERANCE`)
     it is a supporting plane of the whole hull as well, so epsilon is at most ``d`` too and
-    equals it. Otherwise the point farthest beyond it joins :math:`S` and the subset's hull
-    is built again. Typically 15-20 % of a grasp's primitives are used; the value is the
-    whole set's hull's (:func:`full_hull_epsilon`) within the tolerance and Qhull's rounding.
+    equals it. Otherwise the point farthest beyond it joins :math:`S` (added to Qhull's
+    hull incrementally; rebuilt where that fails). Typically 15-20 % of a grasp's primitives
+    are used; the value is the whole set's hull's (:func:`full_hull_epsilon`) within the
+    tolerance and Qhull's rounding.
 
     Args:
         points: Wrenches, shape (m, 6) (any dimension d works).
@@ -66,26 +67,55 @@ def hull_epsilon(points: np.ndarray) -> float:
     dim = points.shape[1] if points.ndim == 2 else 0
     if dim == 0 or len(points) <= dim or _rank(points)[0] < dim:
         return 0.0
-    chosen = np.zeros(len(points), dtype=bool)
-    axes = np.vstack([np.eye(dim), -np.eye(dim)])
-    chosen[np.argmax(points @ axes.T, axis=0)] = True
-    while True:
-        subset = points[chosen]
-        rank, basis = _rank(subset)
-        if rank < dim or len(subset) <= dim:  # flat: add the point farthest out of its span
-            residual = points - (points @ basis.T) @ basis
-            chosen[int(np.argmax(np.where(chosen, -1.0, np.linalg.norm(residual, axis=1))))] = True
+    chosen = _spanning_start(points)
+    for incremental in (True, False):
+        try:
+            distance = _certified(points, chosen.copy(), incremental)
+        except (QhullError, ValueError):
             continue
-        hull = _hull(subset)
-        if hull is None:
-            return full_hull_epsilon(points)
-        nearest = int(np.argmin(-hull.equations[:, -1]))
-        normal, distance = hull.equations[nearest, :-1], float(-hull.equations[nearest, -1])
-        beyond = np.where(chosen, -np.inf, points @ normal - distance)
-        farthest = int(np.argmax(beyond))
-        if beyond[farthest] <= CERTIFY_TOLERANCE:
+        if distance is not None:
             return distance if distance > CLOSURE_TOLERANCE else 0.0
-        chosen[farthest] = True
+    return full_hull_epsilon(points)
+
+
+def _spanning_start(points: np.ndarray) -> np.ndarray:
+    """The first subset (a mask): the supporting points of +-each axis, grown until it spans."""
+    dim = points.shape[1]
+    chosen = np.zeros(len(points), dtype=bool)
+    chosen[np.argmax(points @ np.vstack([np.eye(dim), -np.eye(dim)]).T, axis=0)] = True
+    while True:
+        rank, basis = _rank(points[chosen])
+        if rank == dim and chosen.sum() > dim:
+            return chosen
+        residual = np.linalg.norm(points - (points @ basis.T) @ basis, axis=1)
+        chosen[int(np.argmax(np.where(chosen, -1.0, residual)))] = True
+
+
+def _certified(points: np.ndarray, chosen: np.ndarray, incremental: bool) -> float | None:
+    """The nearest facet's distance of the grown subset's hull (:func:`hull_epsilon`).
+
+    ``incremental``: one Qhull hull that takes each new point (``Q0``, may raise); else the
+    hull is rebuilt (:func:`_hull`) each time. None when Qhull gives no hull.
+    """
+    hull = (ConvexHull(points[chosen], incremental=True, qhull_options="Q0") if incremental
+            else _hull(points[chosen]))
+    try:
+        while hull is not None:
+            nearest = int(np.argmin(-hull.equations[:, -1]))
+            normal, distance = hull.equations[nearest, :-1], float(-hull.equations[nearest, -1])
+            beyond = np.where(chosen, -np.inf, points @ normal - distance)
+            farthest = int(np.argmax(beyond))
+            if beyond[farthest] <= CERTIFY_TOLERANCE:
+                return distance
+            chosen[farthest] = True
+            if incremental:
+                hull.add_points(points[farthest:farthest + 1])
+            else:
+                hull = _hull(points[chosen])
+    finally:
+        if incremental and hull is not None:
+            hull.close()
+    return None
 
 
 def full_hull_epsilon(points: np.ndarray) -> float:
