@@ -5,8 +5,14 @@ import itertools
 import numpy as np
 import pytest
 
+from cyjplan.grasp import wrench_space
 from cyjplan.grasp.contact_model import primitive_sets
-from cyjplan.grasp.wrench_space import CERTIFY_TOLERANCE, full_hull_epsilon, hull_epsilon
+from cyjplan.grasp.wrench_space import (
+    CERTIFY_TOLERANCE,
+    full_hull_epsilon,
+    hull_epsilon,
+    positive_span_margin,
+)
 
 R = 0.03  # [m] torque scale
 
@@ -95,3 +101,25 @@ def test_facets_cut_by_left_out_points_are_not_the_answer():
     eps = hull_epsilon(points)
     assert eps > 1 / np.sqrt(6) + 0.01
     assert eps == pytest.approx(full_hull_epsilon(points), abs=1e-14)
+
+
+def test_separated_wrenches_have_no_closure_and_the_screen_agrees_with_the_program(monkeypatch):
+    rng = np.random.default_rng(5)
+    screened = closed = 0
+    for _ in range(60):
+        n = int(rng.integers(2, 12))
+        normals = rng.normal(size=(n, 3)) + rng.uniform(0.0, 3.0) * np.array([0.0, 0.0, 1.0])
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        W = primitive_sets(0.04 * normals, normals, float(rng.uniform(0.1, 0.9)),
+                           torque_scale=R).wrenches.reshape(-1, 6)
+        with monkeypatch.context() as patch:
+            patch.setattr(wrench_space, "_separated", lambda W: False)
+            reference = positive_span_margin(W)
+        separated = wrench_space._separated(W)
+        if separated:  # a plane through the origin with every wrench behind it: no closure
+            assert reference == 0.0
+            assert full_hull_epsilon(W) == 0.0
+        screened += separated
+        closed += reference > 0
+        assert positive_span_margin(W) == reference
+    assert screened >= 10 and closed >= 10

@@ -30,6 +30,9 @@ _RANK_TOLERANCE = 1e-9
 #: How far [scaled wrench units] a point may lie beyond a subset hull's nearest facet and
 #: still count as on it (:func:`hull_epsilon`); Qhull's own facets are that exact.
 CERTIFY_TOLERANCE = 1e-12
+#: How far [scaled wrench units] every wrench must lie behind a plane through the origin for
+#: :func:`positive_span_margin` to answer "no closure" without its linear program.
+SEPARATION = 1e-6
 #: Start directions refined by the L-infinity epsilon's local search.
 LINF_STARTS = 8
 _SPHERE_SAMPLES = np.random.default_rng(20240605).normal(size=(512, 6))
@@ -266,6 +269,22 @@ def linf_epsilon(
     return best if best > CLOSURE_TOLERANCE else 0.0
 
 
+def _separated(W: np.ndarray) -> bool:
+    r"""Whether a unit direction has every wrench at least :data:`SEPARATION` behind it.
+
+    Then :math:`u \cdot W^T \lambda \le -` SEPARATION for every convex combination, so no
+    combination cancels within the linear program's feasibility tolerance (1e-7): its answer
+    is 0 (no closure) and it need not run. Tried: -+ each axis, 512 seeded random
+    directions and minus the wrenches' mean.
+    """
+    dim = W.shape[1]
+    mean = W.mean(axis=0)
+    samples = _SPHERE_SAMPLES if dim == _SPHERE_SAMPLES.shape[1] else np.zeros((0, dim))
+    directions = np.vstack([np.eye(dim), -np.eye(dim), samples, -mean[None]])
+    directions = _unit_rows(directions[np.linalg.norm(directions, axis=1) > 0.0])
+    return bool(np.min(np.max(W @ directions.T, axis=0)) <= -SEPARATION)
+
+
 def positive_span_margin(wrenches: np.ndarray) -> float:
     r"""How strictly the origin lies inside the convex hull of ``wrenches`` (a linear program).
 
@@ -284,7 +303,7 @@ def positive_span_margin(wrenches: np.ndarray) -> float:
         the space or no strictly positive combination cancels.
     """
     W = np.asarray(wrenches, dtype=float)
-    if W.ndim != 2 or len(W) <= W.shape[1] or _rank(W)[0] < W.shape[1]:
+    if W.ndim != 2 or len(W) <= W.shape[1] or _rank(W)[0] < W.shape[1] or _separated(W):
         return 0.0
     m, dim = W.shape
     # variables (lambda_1..m, t): maximise t.
