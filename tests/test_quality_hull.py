@@ -7,12 +7,8 @@ import pytest
 
 from cyjplan.grasp import wrench_space
 from cyjplan.grasp.contact_model import primitive_sets
-from cyjplan.grasp.wrench_space import (
-    CERTIFY_TOLERANCE,
-    full_hull_epsilon,
-    hull_epsilon,
-    positive_span_margin,
-)
+from cyjplan.grasp.inscribed_ball import CERTIFY_TOLERANCE, full_hull_epsilon, hull_epsilon
+from cyjplan.grasp.wrench_space import positive_span_margin
 
 R = 0.03  # [m] torque scale
 

@@ -6,8 +6,9 @@ contact ``i`` (:mod:`cyjplan.grasp.contact_model`); under :math:`f_{n,i} \le 1` 
 it is the Minkowski sum :math:`W_{L\infty} = \bigoplus_i \operatorname{conv}(\{0\} \cup W_i)`.
 Epsilon is the radius of the largest origin-centred ball inside the space (its distance to the
 nearest facet), 0 if the origin is not strictly inside. epsilon_L1 comes from the convex hull of
-a growing subset of the primitives, certified against all of them (:func:`hull_epsilon`: the
-whole set's hull's value, several times faster on wraps of 20-26 contacts). The Minkowski sum
+a growing subset of the primitives, certified against all of them
+(:func:`~cyjplan.grasp.inscribed_ball.hull_epsilon`: the whole set's hull's value, several
+times faster on wraps of 20-26 contacts). The Minkowski sum
 has too many facets to build beyond two or three contacts (seconds for three, minutes for
 five), so epsilon_Linf minimises the sum's support function over directions by
 linear-programming descent from many starts
@@ -21,15 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull, QhullError
 
-#: Epsilon (in scaled wrench units, per newton of normal force) below which the origin is
-#: taken to lie on the boundary of the wrench space: no force closure.
-CLOSURE_TOLERANCE = 1e-9
-_RANK_TOLERANCE = 1e-9
-#: How far [scaled wrench units] a point may lie beyond a subset hull's nearest facet and
-#: still count as on it (:func:`hull_epsilon`); Qhull's own facets are that exact.
-CERTIFY_TOLERANCE = 1e-12
+from .inscribed_ball import CERTIFY_TOLERANCE as CERTIFY_TOLERANCE
+from .inscribed_ball import CLOSURE_TOLERANCE, full_hull_epsilon, hull_facets, qhull, span_basis
+from .inscribed_ball import hull_epsilon as hull_epsilon
+
 #: How far [scaled wrench units] every wrench must lie behind a plane through the origin for
 #: :func:`positive_span_margin` to answer "no closure" without its linear program.
 SEPARATION = 1e-6
@@ -38,136 +35,18 @@ LINF_STARTS = 8
 _SPHERE_SAMPLES = np.random.default_rng(20240605).normal(size=(512, 6))
 
 
-def _rank(points: np.ndarray) -> tuple[int, np.ndarray]:
-    if len(points) == 0:
-        return 0, np.zeros((0, points.shape[1]))
-    _, sv, vt = np.linalg.svd(points, full_matrices=False)
-    rank = int((sv > _RANK_TOLERANCE * max(1.0, sv[0])).sum())
-    return rank, vt[:rank]
-
-
-def hull_epsilon(points: np.ndarray) -> float:
-    r"""Distance from the origin to the boundary of ``conv(points)``, 0 if not strictly inside.
-
-    Built from a subset :math:`S` of the points (the supporting points of the coordinate
-    directions first). :math:`\operatorname{conv}(S) \subseteq \operatorname{conv}(P)`, so
-    the nearest facet of the subset's hull, :math:`u \cdot x \le d`, is at most epsilon
-    away; when no point of :math:`P` lies beyond it (by more than :data:`CERTIFY_TOLERANCE`)
-    it is a supporting plane of the whole hull as well, so epsilon is at most ``d`` too and
-    equals it. Otherwise the point farthest beyond it joins :math:`S` (added to Qhull's
-    hull incrementally; rebuilt where that fails). Typically 15-20 % of a grasp's primitives
-    are used; the value is the whole set's hull's (:func:`full_hull_epsilon`) within the
-    tolerance and Qhull's rounding.
-
-    Args:
-        points: Wrenches, shape (m, 6) (any dimension d works).
-
-    Returns:
-        The radius of the largest origin-centred ball inside the hull; 0 for fewer than d + 1
-        points, a hull that does not span the space, or an origin outside or on it.
-    """
-    points = np.asarray(points, dtype=float)
-    dim = points.shape[1] if points.ndim == 2 else 0
-    if dim == 0 or len(points) <= dim or _rank(points)[0] < dim:
-        return 0.0
-    chosen = _spanning_start(points)
-    for incremental in (True, False):
-        try:
-            distance = _certified(points, chosen.copy(), incremental)
-        except (QhullError, ValueError):
-            continue
-        if distance is not None:
-            return distance if distance > CLOSURE_TOLERANCE else 0.0
-    return full_hull_epsilon(points)
-
-
-def _spanning_start(points: np.ndarray) -> np.ndarray:
-    """The first subset (a mask): the supporting points of +-each axis, grown until it spans."""
-    dim = points.shape[1]
-    chosen = np.zeros(len(points), dtype=bool)
-    chosen[np.argmax(points @ np.vstack([np.eye(dim), -np.eye(dim)]).T, axis=0)] = True
-    while True:
-        rank, basis = _rank(points[chosen])
-        if rank == dim and chosen.sum() > dim:
-            return chosen
-        residual = np.linalg.norm(points - (points @ basis.T) @ basis, axis=1)
-        chosen[int(np.argmax(np.where(chosen, -1.0, residual)))] = True
-
-
-def _certified(points: np.ndarray, chosen: np.ndarray, incremental: bool) -> float | None:
-    """The nearest facet's distance of the grown subset's hull (:func:`hull_epsilon`).
-
-    ``incremental``: one Qhull hull that takes each new point (``Q0``, may raise); else the
-    hull is rebuilt (:func:`_hull`) each time. None when Qhull gives no hull.
-    """
-    hull = (ConvexHull(points[chosen], incremental=True, qhull_options="Q0") if incremental
-            else _hull(points[chosen]))
-    try:
-        while hull is not None:
-            nearest = int(np.argmin(-hull.equations[:, -1]))
-            normal, distance = hull.equations[nearest, :-1], float(-hull.equations[nearest, -1])
-            beyond = np.where(chosen, -np.inf, points @ normal - distance)
-            farthest = int(np.argmax(beyond))
-            if beyond[farthest] <= CERTIFY_TOLERANCE:
-                return distance
-            chosen[farthest] = True
-            if incremental:
-                hull.add_points(points[farthest:farthest + 1])
-            else:
-                hull = _hull(points[chosen])
-    finally:
-        if incremental and hull is not None:
-            hull.close()
-    return None
-
-
-def full_hull_epsilon(points: np.ndarray) -> float:
-    """:func:`hull_epsilon` from Qhull's hull of all the points (the reference; slower)."""
-    return _hull_facets(np.asarray(points, dtype=float))[0]
-
-
-def _hull_facets(points: np.ndarray) -> tuple[float, np.ndarray]:
-    """Epsilon of conv(points) and the hull's facet normals (none when epsilon is 0)."""
-    dim = points.shape[1] if points.ndim == 2 else 0
-    none = np.zeros((0, dim))
-    if dim == 0 or len(points) <= dim or _rank(points)[0] < dim:
-        return 0.0, none
-    hull = _hull(points)
-    if hull is None:
-        return 0.0, none
-    distance = float(np.min(-hull.equations[:, -1]))
-    if distance <= CLOSURE_TOLERANCE:
-        return 0.0, none
-    return distance, hull.equations[:, :-1]
-
-
 def l1_epsilon(sets: np.ndarray) -> tuple[float, np.ndarray]:
     """Epsilon of the L1 space of per-contact primitives (n, k, 6), and its hull's facet normals.
 
     The normals are start directions for :func:`linf_epsilon`.
     """
-    return _hull_facets(sets.reshape(-1, sets.shape[-1]))
-
-
-def _hull(points: np.ndarray) -> ConvexHull | None:
-    """Qhull's hull of full-dimensional points.
-
-    First without merging facets ("Q0": about twice as fast in 6-D; where it succeeds its
-    facets and so epsilon are the merged run's to rounding), then Qhull's default (exact
-    pre-merges), then joggled ("QJ").
-    """
-    for options in ("Q0", None, "QJ"):
-        try:
-            return ConvexHull(points, qhull_options=options)
-        except (QhullError, ValueError):
-            continue
-    return None
+    return hull_facets(sets.reshape(-1, sets.shape[-1]))
 
 
 def _hull_vertices(points: np.ndarray) -> np.ndarray:
     """The vertices of conv(points) (points containing the origin), in their linear span."""
     points = np.unique(np.round(points, 12), axis=0)
-    rank, basis = _rank(points)
+    rank, basis = span_basis(points)
     if rank == 0:
         return points[:1]
     coords = points @ basis.T
@@ -175,7 +54,7 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
         return points[[int(np.argmin(coords[:, 0])), int(np.argmax(coords[:, 0]))]]
     if len(points) <= rank + 1:
         return points
-    hull = _hull(coords)
+    hull = qhull(coords)
     return points if hull is None else points[hull.vertices]
 
 
@@ -303,7 +182,7 @@ def positive_span_margin(wrenches: np.ndarray) -> float:
         the space or no strictly positive combination cancels.
     """
     W = np.asarray(wrenches, dtype=float)
-    if W.ndim != 2 or len(W) <= W.shape[1] or _rank(W)[0] < W.shape[1] or _separated(W):
+    if W.ndim != 2 or len(W) <= W.shape[1] or span_basis(W)[0] < W.shape[1] or _separated(W):
         return 0.0
     m, dim = W.shape
     # variables (lambda_1..m, t): maximise t.
