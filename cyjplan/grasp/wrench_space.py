@@ -153,15 +153,15 @@ def _separated(W: np.ndarray) -> bool:
 
     Then :math:`u \cdot W^T \lambda \le -` SEPARATION for every convex combination, so no
     combination cancels within the linear program's feasibility tolerance (1e-7): its answer
-    is 0 (no closure) and it need not run. Tried: -+ each axis, 512 seeded random
-    directions and minus the wrenches' mean.
+    is 0 (no closure) and it need not run. Tried: -+ each axis and minus the wrenches'
+    mean (on the checks of the 22 canonical postures these find 46 of the 60 separated
+    sets 512 more random directions find).
     """
-    dim = W.shape[1]
+    if np.min(W.max(axis=0)) <= -SEPARATION or np.max(W.min(axis=0)) >= SEPARATION:
+        return True  # an axis
     mean = W.mean(axis=0)
-    samples = _SPHERE_SAMPLES if dim == _SPHERE_SAMPLES.shape[1] else np.zeros((0, dim))
-    directions = np.vstack([np.eye(dim), -np.eye(dim), samples, -mean[None]])
-    directions = _unit_rows(directions[np.linalg.norm(directions, axis=1) > 0.0])
-    return bool(np.min(np.max(W @ directions.T, axis=0)) <= -SEPARATION)
+    length = float(np.linalg.norm(mean))
+    return bool(length > 0.0 and np.max(W @ (-mean / length)) <= -SEPARATION)
 
 
 def positive_span_margin(wrenches: np.ndarray) -> float:
