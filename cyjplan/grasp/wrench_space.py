@@ -6,9 +6,12 @@ contact ``i`` (:mod:`cyjplan.grasp.contact_model`); under :math:`f_{n,i} \le 1` 
 it is the Minkowski sum :math:`W_{L\infty} = \bigoplus_i \operatorname{conv}(\{0\} \cup W_i)`.
 Epsilon is the radius of the largest origin-centred ball inside the space (its distance to the
 nearest facet), 0 if the origin is not strictly inside. epsilon_L1 comes from the convex hull of
-the primitives (qhull, :func:`hull_epsilon`). The Minkowski sum has too many facets to build
-beyond two or three contacts (seconds for three, minutes for five), so epsilon_Linf minimises
-the sum's support function over directions by linear-programming descent from many starts
+a growing subset of the primitives, certified against all of them
+(:func:`~cyjplan.grasp.inscribed_ball.hull_epsilon`: the whole set's hull's value, several
+times faster on wraps of 20-26 contacts). The Minkowski sum
+has too many facets to build beyond two or three contacts (seconds for three, minutes for
+five), so epsilon_Linf minimises the sum's support function over directions by
+linear-programming descent from many starts
 (:func:`linf_epsilon`): exact with two contacts, and equal to the exact hull's value in the
 tests with three; in general an upper bound that is exact when a start reaches the nearest
 facet. Force closure: the origin is strictly inside :math:`W_{L1}` (a linear program,
@@ -19,51 +22,17 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull, QhullError
 
-#: Epsilon (in scaled wrench units, per newton of normal force) below which the origin is
-#: taken to lie on the boundary of the wrench space: no force closure.
-CLOSURE_TOLERANCE = 1e-9
-_RANK_TOLERANCE = 1e-9
+from .inscribed_ball import CERTIFY_TOLERANCE as CERTIFY_TOLERANCE
+from .inscribed_ball import CLOSURE_TOLERANCE, full_hull_epsilon, hull_facets, qhull, span_basis
+from .inscribed_ball import hull_epsilon as hull_epsilon
+
+#: How far [scaled wrench units] every wrench must lie behind a plane through the origin for
+#: :func:`positive_span_margin` to answer "no closure" without its linear program.
+SEPARATION = 1e-6
 #: Start directions refined by the L-infinity epsilon's local search.
 LINF_STARTS = 8
 _SPHERE_SAMPLES = np.random.default_rng(20240605).normal(size=(512, 6))
-
-
-def _rank(points: np.ndarray) -> tuple[int, np.ndarray]:
-    if len(points) == 0:
-        return 0, np.zeros((0, points.shape[1]))
-    _, sv, vt = np.linalg.svd(points, full_matrices=False)
-    rank = int((sv > _RANK_TOLERANCE * max(1.0, sv[0])).sum())
-    return rank, vt[:rank]
-
-
-def hull_epsilon(points: np.ndarray) -> float:
-    """Distance from the origin to the boundary of ``conv(points)``, 0 if not strictly inside.
-
-    Args:
-        points: Wrenches, shape (m, 6) (any dimension d works).
-
-    Returns:
-        The radius of the largest origin-centred ball inside the hull; 0 for fewer than d + 1
-        points, a hull that does not span the space, or an origin outside or on it.
-    """
-    return _hull_facets(np.asarray(points, dtype=float))[0]
-
-
-def _hull_facets(points: np.ndarray) -> tuple[float, np.ndarray]:
-    """Epsilon of conv(points) and the hull's facet normals (none when epsilon is 0)."""
-    dim = points.shape[1] if points.ndim == 2 else 0
-    none = np.zeros((0, dim))
-    if dim == 0 or len(points) <= dim or _rank(points)[0] < dim:
-        return 0.0, none
-    hull = _hull(points)
-    if hull is None:
-        return 0.0, none
-    distance = float(np.min(-hull.equations[:, -1]))
-    if distance <= CLOSURE_TOLERANCE:
-        return 0.0, none
-    return distance, hull.equations[:, :-1]
 
 
 def l1_epsilon(sets: np.ndarray) -> tuple[float, np.ndarray]:
@@ -71,28 +40,13 @@ def l1_epsilon(sets: np.ndarray) -> tuple[float, np.ndarray]:
 
     The normals are start directions for :func:`linf_epsilon`.
     """
-    return _hull_facets(sets.reshape(-1, sets.shape[-1]))
-
-
-def _hull(points: np.ndarray) -> ConvexHull | None:
-    """Qhull's hull of full-dimensional points.
-
-    First without merging facets ("Q0": about twice as fast in 6-D; where it succeeds its
-    facets and so epsilon are the merged run's to rounding), then Qhull's default (exact
-    pre-merges), then joggled ("QJ").
-    """
-    for options in ("Q0", None, "QJ"):
-        try:
-            return ConvexHull(points, qhull_options=options)
-        except (QhullError, ValueError):
-            continue
-    return None
+    return hull_facets(sets.reshape(-1, sets.shape[-1]))
 
 
 def _hull_vertices(points: np.ndarray) -> np.ndarray:
     """The vertices of conv(points) (points containing the origin), in their linear span."""
     points = np.unique(np.round(points, 12), axis=0)
-    rank, basis = _rank(points)
+    rank, basis = span_basis(points)
     if rank == 0:
         return points[:1]
     coords = points @ basis.T
@@ -100,7 +54,7 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
         return points[[int(np.argmin(coords[:, 0])), int(np.argmax(coords[:, 0]))]]
     if len(points) <= rank + 1:
         return points
-    hull = _hull(coords)
+    hull = qhull(coords)
     return points if hull is None else points[hull.vertices]
 
 
@@ -122,7 +76,7 @@ def minkowski_epsilon(sets: np.ndarray) -> float:
     for primitives in sets:
         summand = np.vstack([np.zeros((1, dim)), primitives])
         total = _hull_vertices((total[:, None, :] + summand[None, :, :]).reshape(-1, dim))
-    return hull_epsilon(total)
+    return full_hull_epsilon(total)
 
 
 def _linf_support(sets: np.ndarray, directions: np.ndarray) -> np.ndarray:
@@ -194,6 +148,22 @@ def linf_epsilon(
     return best if best > CLOSURE_TOLERANCE else 0.0
 
 
+def _separated(W: np.ndarray) -> bool:
+    r"""Whether a unit direction has every wrench at least :data:`SEPARATION` behind it.
+
+    Then :math:`u \cdot W^T \lambda \le -` SEPARATION for every convex combination, so no
+    combination cancels within the linear program's feasibility tolerance (1e-7): its answer
+    is 0 (no closure) and it need not run. Tried: -+ each axis and minus the wrenches'
+    mean (on the checks of the 22 canonical postures these find 46 of the 60 separated
+    sets 512 more random directions find).
+    """
+    if np.min(W.max(axis=0)) <= -SEPARATION or np.max(W.min(axis=0)) >= SEPARATION:
+        return True  # an axis
+    mean = W.mean(axis=0)
+    length = float(np.linalg.norm(mean))
+    return bool(length > 0.0 and np.max(W @ (-mean / length)) <= -SEPARATION)
+
+
 def positive_span_margin(wrenches: np.ndarray) -> float:
     r"""How strictly the origin lies inside the convex hull of ``wrenches`` (a linear program).
 
@@ -212,7 +182,7 @@ def positive_span_margin(wrenches: np.ndarray) -> float:
         the space or no strictly positive combination cancels.
     """
     W = np.asarray(wrenches, dtype=float)
-    if W.ndim != 2 or len(W) <= W.shape[1] or _rank(W)[0] < W.shape[1]:
+    if W.ndim != 2 or len(W) <= W.shape[1] or span_basis(W)[0] < W.shape[1] or _separated(W):
         return 0.0
     m, dim = W.shape
     # variables (lambda_1..m, t): maximise t.
