@@ -77,3 +77,44 @@ def test_cool_targets_equal_the_states_own():
         for contraction in np.linspace(0.0, 0.02, 9):
             assert cool_target(PARAMS, state, contraction) == cool_target_from_states(
                 PARAMS, state, contraction)
+
+
+def test_bracketed_bisection_takes_the_plain_steps():
+    """Known answers outside the bracket change nothing on a monotone predicate."""
+    from cyjplan.schedule.sma_branches import _bisect_rising
+
+    rng = np.random.default_rng(3)
+    for threshold in rng.uniform(88.0, 120.0, 200):
+        def reached(t, threshold=threshold):
+            return t >= threshold
+
+        plain = _bisect(reached, 120.0, 88.0)
+        for width in (0.0, 1e-9, 1e-7, 1e-3, 5.0):
+            false = max(88.0, threshold - width - 1e-12)
+            true = min(120.0, threshold + width)
+            assert _bisect_rising(reached, 120.0, 88.0, false, true) == plain
+
+
+def test_held_heating_estimate_gives_the_contraction():
+    """The closed form's peak, latched at the hold temperature, has the wanted stroke."""
+    from cyjplan.schedule.sma_branches import _held_heating_estimate, hold_temperature
+
+    hold = hold_temperature(PARAMS)
+    found = 0
+    for state in states() + [initial_state(PARAMS)]:
+        for contraction in np.linspace(0.0005, 0.0175, 12):
+            peak = _held_heating_estimate(PARAMS, state, float(contraction), hold)
+            if peak is None or peak <= state.temperature:
+                continue  # no such peak, or the contraction was passed already
+            found += 1
+            reached = latched_stroke(PARAMS, state_at(PARAMS, state, peak))
+            assert abs(reached - contraction) < 1e-9
+            assert abs(heat_target(PARAMS, state, float(contraction), True) - peak) < 1e-6
+    assert found > 20
+
+
+def test_heat_targets_are_remembered_by_value():
+    state = sma_step(PARAMS, initial_state(PARAMS), 1.0, 0.3)
+    first = heat_target(PARAMS, state, 0.01, True)
+    again = sma_step(PARAMS, initial_state(PARAMS), 1.0, 0.3)
+    assert again is not state and heat_target(PARAMS, again, 0.01, True) == first

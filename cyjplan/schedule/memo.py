@@ -143,5 +143,8 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
 
 def clear() -> None:
     """Forget everything remembered (a benchmark's cold start; results do not change)."""
+    from .sma_branches import _HEAT_TARGETS
+
     _MEMOS.clear()
     _DISTANCES.clear()
+    _HEAT_TARGETS.clear()

@@ -131,6 +131,69 @@ def _bisect(reached: Callable[[float], bool], good: float, bad: float) -> float:
     return good
 
 
+def _bisect_rising(reached: Callable[[float], bool], high: float, low: float,
+                   false: float, true: float) -> float:
+    """:func:`_bisect` (``good = high``) on a predicate False up to a point and True above it.
+
+    ``false`` and ``true`` [degC] are points already seen False and True: a midpoint at or
+    below (above) the highest False (lowest True) seen has that answer without asking
+    ``reached``. On a monotone predicate every midpoint gets the answer ``reached`` would
+    give, so the steps and the result are :func:`_bisect`'s, bit for bit.
+    """
+    good, bad = high, low
+    for _ in range(60):
+        middle = 0.5 * (good + bad)
+        if middle <= false:
+            bad = middle
+        elif middle >= true:
+            good = middle
+        elif reached(middle):
+            good = true = middle
+        else:
+            bad = false = middle
+        if abs(good - bad) < 1e-7:
+            break
+    return good
+
+
+TARGETS_KEPT = 100_000
+"""Most heating targets remembered per parameter set (then forgotten all at once)."""
+_HEAT_TARGETS: dict[int, tuple[SmaParams, dict[tuple[SmaState, float, bool], float]]] = {}
+"""By the parameters' identity (hashing a parameter set costs more than a lookup)."""
+
+PROBE = 2e-8
+"""Half-width of the bracket probed around a heating target's closed form, in [K]."""
+
+
+def _held_heating_estimate(params: SmaParams, state: SmaState, contraction: float,
+                           hold: float) -> float | None:
+    r"""Closed-form peak temperature [degC] whose latched contraction is ``contraction`` [m].
+
+    At the hold temperature the stroke is affine in the martensite fraction,
+    :math:`y = a[(\varepsilon_r L - \alpha_A L \Delta T) - \xi(\varepsilon_r L +
+    (\alpha_M - \alpha_A) L \Delta T)]`, and heating from the reversal point
+    :math:`(T_r, \xi_r)` gives :math:`\xi = \xi_r g_A(T) / g_A(T_r)`: the fraction that
+    gives the contraction, then the cosine inverted. None when there is no such temperature
+    inside :math:`(A_s, A_f)` or the stroke does not fall with the fraction.
+    """
+    reversal_temperature, reversal_fraction = _branch(state, True)
+    a_s, a_f = params.austenite_start, params.austenite_finish
+    span = params.wire_length * (hold - params.ambient_temperature)
+    strain = params.recoverable_strain * params.wire_length
+    slope = strain + (params.expansion_martensite - params.expansion_austenite) * span
+    shape = 1.0 if reversal_temperature <= a_s else (
+        0.0 if reversal_temperature >= a_f else 0.5 * (1.0 + math.cos(
+            math.pi * (reversal_temperature - a_s) / (a_f - a_s))))
+    if slope <= 0.0 or contraction <= 0.0 or reversal_fraction <= 0.0 or shape <= 1e-12:
+        return None
+    fraction = (strain - params.expansion_austenite * span
+                - contraction / params.amplification) / slope
+    wanted = fraction * shape / reversal_fraction  # g_A at the peak
+    if not 0.0 < wanted < 1.0:
+        return None
+    return a_s + (a_f - a_s) / math.pi * math.acos(2.0 * wanted - 1.0)
+
+
 def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bool) -> float:
     """Peak temperature [degC] at which heating from ``state`` reaches ``contraction`` [m].
 
@@ -143,8 +206,25 @@ def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bo
 
     Returns:
         The temperature; capped at the safe temperature minus :data:`TEMPERATURE_MARGIN`
-        when the contraction is out of reach.
+        when the contraction is out of reach. Remembered per (parameters, state,
+        contraction, held): a relay plan asks the same question again on each pass.
     """
+    key = (state, contraction, held)
+    known = _HEAT_TARGETS.get(id(params))
+    if known is None or known[0] is not params:
+        if len(_HEAT_TARGETS) > 64:
+            _HEAT_TARGETS.clear()
+        known = _HEAT_TARGETS[id(params)] = (params, {})
+    found = known[1].get(key)
+    if found is None:
+        if len(known[1]) > TARGETS_KEPT:
+            known[1].clear()
+        found = known[1][key] = _heat_target(params, state, contraction, held)
+    return found
+
+
+def _heat_target(params: SmaParams, state: SmaState, contraction: float, held: bool) -> float:
+    """:func:`heat_target`, computed."""
     cap = params.max_safe_temperature - TEMPERATURE_MARGIN
     low, high = state.temperature, cap
     if low >= high:
@@ -162,7 +242,20 @@ def heat_target(params: SmaParams, state: SmaState, contraction: float, held: bo
     low = max(low, min(heating_threshold(params, state), high))
     if reached(low):
         return low
-    return _bisect(reached, high, low)
+    if not held or low < params.martensite_start:
+        return _bisect(reached, high, low)
+    # latched at the hold temperature, the stroke only grows with the peak: probe a narrow
+    # bracket around the closed form, and the bisection asks only inside what it leaves open
+    false, true = low, high
+    estimate = _held_heating_estimate(params, state, contraction, hold)
+    if estimate is not None and low < estimate - PROBE and estimate + PROBE < high:
+        if reached(estimate + PROBE):
+            true = estimate + PROBE
+            if not reached(estimate - PROBE):
+                false = estimate - PROBE
+        else:
+            false = estimate + PROBE
+    return _bisect_rising(reached, high, low, false, true)
 
 
 def cool_target(params: SmaParams, state: SmaState, contraction: float) -> float:
