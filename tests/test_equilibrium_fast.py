@@ -20,7 +20,8 @@ from cyjplan.tendons.equilibrium import Equilibrium
 class Reference(Equilibrium):
     """The solver with its first active-set walk."""
 
-    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper):
+    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper,
+              capped=None):
         n = self.act.table.channels
         R = np.vstack([jacobian[:n], jacobian[:n]])
         S = jacobian[n:]

@@ -38,6 +38,12 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+_clip = getattr(np, "_core", np.core).umath.clip
+"""The ufunc ``np.clip`` calls (same answers, without its Python wrapper)."""
+_any, _all = np.logical_or.reduce, np.logical_and.reduce
+_max, _min = np.maximum.reduce, np.minimum.reduce
+"""``ndarray.any``, ``.all``, ``.max``, ``.min`` on 1-D arrays, as the ufuncs (same answers)."""
+
 try:  # a private numpy module: without it, np.linalg.solve (the same answers, slower)
     from numpy.linalg import _umath_linalg
 
@@ -72,6 +78,8 @@ class Actuated(Protocol):
 
     @property
     def table(self) -> Any: ...  # noqa: D102
+
+_ZERO = np.zeros(1)
 
 FRICTION = 1e-5
 """Stiffness that keeps an unloaded joint where it was, in [N.m/rad] (see module docstring)."""
@@ -137,12 +145,13 @@ class Equilibrium:
         elastic = np.minimum(s, cap)
         d = q - previous
         terms = 0.5 * self.k * elastic**2 + force * (s - elastic)
-        out = np.bincount(self.term_digit, terms, self.n_digits).astype(float)
+        out = np.bincount(self.term_digit, terms, self.n_digits).astype(float, copy=False)
         out += np.bincount(self.spring_digit, 0.5 * self.spring_k * springs**2, self.n_digits)
         out += np.bincount(self.coordinate_digit, 0.5 * self.friction * d**2, self.n_digits)
         return out
 
-    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper):
+    def _step(self, q, previous, stretch, springs, jacobian, cap, force, lower, upper,
+              capped):
         """The minimizer, within the joint ranges, of the energy with linearized lengths.
 
         The tendon and spring lengths are linearized at ``q``. The model is convex and
@@ -153,48 +162,48 @@ class Equilibrium:
         tested for crossing it.)
         """
         n = self.act.table.channels
-        R = np.vstack([jacobian[:n], jacobian[:n]])
+        R = np.concatenate((jacobian[:n], jacobian[:n]))
         S = jacobian[n:]
         nq = len(q)
         base_H = (S.T * self.spring_k) @ S + self.friction * self._eye
         base_g = S.T @ (self.spring_k * springs) + self.friction * (q - previous)
         k_stretch = self.k * stretch
-        capped = np.flatnonzero(cap < np.inf)
         low, high = lower + 1e-12, upper - 1e-12
         step = np.zeros(nq)
         pieces = None
         H, g = base_H, base_g
-        for _ in range(60):
-            s = stretch + R @ step
-            taut = (s > 0.0) & (s < cap)
-            yielded = s >= cap
-            key = (taut.tobytes(), yielded.tobytes())
-            if key != pieces:
-                pieces = key
-                H, g = self._model(R, taut, yielded, base_H, base_g, k_stretch, force)
-            gradient = g + H @ step  # the model's gradient at the present step
-            at = q + step
-            free = ~(((at <= low) & (gradient > 0)) | ((at >= high) & (gradient < 0)))
-            direction = _newton(H, gradient, free, nq)
-            if np.abs(direction).max() < 1e-13:
-                break
-            rate = R @ direction
-            t = _first_crossing(s, rate, cap, capped)
-            new = np.clip(q + step + t * direction, lower, upper) - q
-            if np.abs(new - step).max() < 1e-13:
-                break
-            step = new
+        with np.errstate(all="ignore"):  # a singular model: NaN, then numpy's own solve
+            for _ in range(60):
+                s = stretch + R @ step
+                taut = (s > 0.0) & (s < cap)
+                yielded = s >= cap
+                key = (taut.tobytes(), yielded.tobytes())
+                if key != pieces:
+                    pieces = key
+                    H, g = self._model(R, taut, yielded, base_H, base_g, k_stretch, force)
+                gradient = g + H @ step  # the model's gradient at the present step
+                at = q + step
+                free = ~(((at <= low) & (gradient > 0)) | ((at >= high) & (gradient < 0)))
+                direction = _newton(H, gradient, free, nq)
+                if _max(np.abs(direction)) < 1e-13:
+                    break
+                rate = R @ direction
+                t = _first_crossing(s, rate, cap, capped)
+                new = _clip(q + step + t * direction, lower, upper) - q
+                if _max(np.abs(new - step)) < 1e-13:
+                    break
+                step = new
         return step
 
     def _model(self, R, taut, yielded, base_H, base_g, k_stretch, force):
         """The linearized model's Hessian and gradient at zero step for these pieces."""
-        if taut.any():
+        if _any(taut):
             Rt = R[taut]
             H = base_H + (Rt.T * self.k) @ Rt
             g = base_g + Rt.T @ k_stretch[taut]
         else:
             H, g = base_H, base_g
-        if yielded.any():
+        if _any(yielded):
             g = g + R[yielded].T @ force[yielded]
         return H, g
 
@@ -237,21 +246,23 @@ class Equilibrium:
         stop[act.sma_index] = zero[act.sma_index] + force[act.sma_index] / self.k
         forces = np.concatenate([np.zeros(n), force])
         cap = np.concatenate([np.full(n, np.inf), force / self.k])
-        q = np.clip(np.array(guess, dtype=float), lower, upper)
+        capped = np.flatnonzero(cap < np.inf)
+        q = _clip(np.array(guess, dtype=float), lower, upper)
         stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
         energy = self._energy(q, previous, stretch, springs, cap, forces)
         active = np.ones(self.n_digits, dtype=bool)  # digits still converging
         for _ in range(iterations):
-            step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper)
-            size = np.append(np.abs(step), 0.0)[self._digit_table].max(axis=1)
+            step = self._step(q, previous, stretch, springs, jacobian, cap, forces, lower, upper,
+                              capped)
+            size = np.concatenate((np.abs(step), _ZERO))[self._digit_table].max(axis=1)
             active &= size >= STEP_TOLERANCE
-            if not np.any(active):
+            if not _any(active):
                 break
             alpha = np.zeros(self.n_digits)
             pending = active.copy()
             trial_alpha = 1.0
-            while np.any(pending) and trial_alpha >= 1e-4:
-                trial = np.clip(q + trial_alpha * step, lower, upper)
+            while _any(pending) and trial_alpha >= 1e-4:
+                trial = _clip(q + trial_alpha * step, lower, upper)
                 t_stretch, t_springs, _ = self._pieces(trial, (stop, wire), False)
                 t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
                 accept = pending & (t_energy <= energy + 1e-15)
@@ -260,10 +271,10 @@ class Equilibrium:
                 trial_alpha *= 0.5
             # a digit with no descent has converged to within the kinks' resolution
             active &= alpha > 0.0
-            if not np.any(active):
+            if not _any(active):
                 break
-            trial = np.clip(q + alpha[self.coordinate_digit] * step, lower, upper)
-            moved = np.abs(trial - q).max()
+            trial = _clip(q + alpha[self.coordinate_digit] * step, lower, upper)
+            moved = _max(np.abs(trial - q))
             q = trial
             stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
             energy = self._energy(q, previous, stretch, springs, cap, forces)
@@ -278,17 +289,17 @@ def _newton(H: NDArray[np.float64], gradient: NDArray[np.float64], free: NDArray
             nq: int) -> NDArray[np.float64]:
     """Newton's direction [rad] of the model on the ``free`` coordinates (0 on the others)."""
     direction = np.zeros(nq)
-    if free.all():
+    if _all(free):
         Hf, gf = H, gradient
-    elif free.any():
+    elif _any(free):
         Hf, gf = H[free][:, free], gradient[free]
     else:
         return direction
-    solved = np.full(len(gf), np.nan)
-    if _solve1 is not None:
-        with np.errstate(all="ignore"):  # a singular model: NaN, then numpy's own solve
-            solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
-    if not np.isfinite(solved).all():
+    if _solve1 is not None:  # a singular model: NaN (the caller ignores the FP errors)
+        solved = _solve1(Hf, gf, signature="dd->d")  # np.linalg.solve's kernel, no checks
+    else:
+        solved = np.full(len(gf), np.nan)
+    if not _all(np.isfinite(solved)):
         try:
             solved = np.linalg.solve(Hf, gf)
         except np.linalg.LinAlgError:
@@ -308,12 +319,12 @@ def _first_crossing(s: NDArray[np.float64], rate: NDArray[np.float64],
     moving = rate != 0.0
     t = (0.0 - s[moving]) / rate[moving]
     crossing = (t > 1e-12) & (t < 1.0)
-    if crossing.any():
-        first = min(first, float(t[crossing].min()))
+    if _any(crossing):
+        first = min(first, float(_min(t[crossing])))
     edge = capped[rate[capped] != 0.0]
     if len(edge):
         t = (cap[edge] - s[edge]) / rate[edge]
         crossing = (t > 1e-12) & (t < 1.0)
-        if crossing.any():
-            first = min(first, float(t[crossing].min()))
+        if _any(crossing):
+            first = min(first, float(_min(t[crossing])))
     return first
