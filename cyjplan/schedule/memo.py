@@ -138,7 +138,23 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
     else:
         reversal = (state.reversal_temperature, state.reversal_fraction)
     xi = martensite_fraction(params, temperature, heating, *reversal)
-    return SmaState(temperature, xi, *reversal, heating)
+    return _state(temperature, xi, reversal[0], reversal[1], heating)
+
+
+def _state(temperature: float, fraction: float, reversal_temperature: float,
+           reversal_fraction: float, heating: bool) -> SmaState:
+    """``SmaState(...)`` without its checks, for states a step made from a checked one.
+
+    The step keeps the temperature finite (a convex combination of two finite ones) and
+    :func:`~cyjplan.actuators.sma.martensite_fraction` clips the fraction to [0, 1]; the
+    reversal point is one of the checked state's. The fields are the constructor's, so the
+    state is equal to (and hashes as) the checked one.
+    """
+    state = object.__new__(SmaState)
+    state.__dict__.update(temperature=temperature, martensite_fraction=fraction,
+                          reversal_temperature=reversal_temperature,
+                          reversal_fraction=reversal_fraction, heating=heating)
+    return state
 
 
 def clear() -> None:
