@@ -74,12 +74,47 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidInput
 from .sma_params import SmaParams
+
+
+class _Constants(NamedTuple):
+    """The derived numbers of a parameter set the model reads at every step (SI)."""
+
+    ambient: float  # [degC]
+    power: float  # heating power [W]
+    conductance: float  # [W/K]
+    tau: float  # time constant [s]
+    strain_length: float  # recoverable strain x wire length [m]
+    wire_length: float  # [m]
+    expansion_martensite: float  # [1/K]
+    expansion_austenite: float  # [1/K]
+    amplification: float
+    max_force: float  # [N]
+
+
+_CONSTANTS: dict[int, tuple[SmaParams, _Constants]] = {}
+"""By the parameters' identity (a frozen parameter set; its properties are computed afresh at
+every read, which costs more than the step that reads them)."""
+
+
+def _constants(params: SmaParams) -> _Constants:
+    """``params``' derived numbers, each computed once by its property (the same floats)."""
+    found = _CONSTANTS.get(id(params))
+    if found is None or found[0] is not params:
+        if len(_CONSTANTS) > 64:
+            _CONSTANTS.clear()
+        found = _CONSTANTS[id(params)] = (params, _Constants(
+            params.ambient_temperature, params.heating_power, params.conductance,
+            params.time_constant, params.recoverable_strain * params.wire_length,
+            params.wire_length, params.expansion_martensite, params.expansion_austenite,
+            params.amplification, params.max_force))
+    return found[1]
 
 
 @dataclass(frozen=True)
@@ -146,9 +181,8 @@ def steady_state_temperature(params: SmaParams, duty: float = 1.0) -> float:
     Returns:
         The steady-state temperature in [degC].
     """
-    return (
-        params.ambient_temperature + _check_duty(duty) * params.heating_power / params.conductance
-    )
+    c = _constants(params)
+    return c.ambient + _check_duty(duty) * c.power / c.conductance
 
 
 def heating_time(
@@ -175,7 +209,7 @@ def heating_time(
         return 0.0
     if target >= t_inf:
         return math.inf
-    return params.time_constant * math.log((t_inf - t0) / (t_inf - target))
+    return _constants(params).tau * math.log((t_inf - t0) / (t_inf - target))
 
 
 def cooling_time(params: SmaParams, start: float, target: float) -> float:
@@ -194,7 +228,7 @@ def cooling_time(params: SmaParams, start: float, target: float) -> float:
     if target <= params.ambient_temperature:
         return math.inf
     ambient = params.ambient_temperature
-    return params.time_constant * math.log((start - ambient) / (target - ambient))
+    return _constants(params).tau * math.log((start - ambient) / (target - ambient))
 
 
 def full_stroke_time(params: SmaParams, duty: float = 1.0) -> float:
@@ -307,12 +341,16 @@ def stroke(params: SmaParams, state: SmaState) -> float:
         :math:`y` in [m]: up to the 18 mm stroke, less the (sub-millimetre) thermal
         expansion of the hot wire.
     """
-    xi = state.martensite_fraction
-    expansion = xi * params.expansion_martensite + (1.0 - xi) * params.expansion_austenite
-    wire = params.recoverable_strain * params.wire_length * (1.0 - xi) - expansion * (
-        params.wire_length * (state.temperature - params.ambient_temperature)
-    )
-    return params.amplification * wire
+    return stroke_at(params, state.temperature, state.martensite_fraction)
+
+
+def stroke_at(params: SmaParams, temperature: float, fraction: float) -> float:
+    """:func:`stroke` of a state at ``temperature`` [degC] with martensite ``fraction``, [m]."""
+    c = _constants(params)
+    expansion = fraction * c.expansion_martensite + (1.0 - fraction) * c.expansion_austenite
+    wire = c.strain_length * (1.0 - fraction) - expansion * (
+        c.wire_length * (temperature - c.ambient))
+    return c.amplification * wire
 
 
 def max_tension(params: SmaParams, state: SmaState) -> float:
@@ -325,7 +363,7 @@ def max_tension(params: SmaParams, state: SmaState) -> float:
     Returns:
         :math:`F = F_{max} (1 - \xi)` in [N]; 0 when cold.
     """
-    return params.max_force * (1.0 - state.martensite_fraction)
+    return _constants(params).max_force * (1.0 - state.martensite_fraction)
 
 
 # ---- time stepping -----------------------------------------------------------------------
@@ -347,7 +385,7 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
     if not math.isfinite(dt) or dt < 0.0:
         raise InvalidInput(f"dt must be finite and >= 0 [s], got {dt!r}")
     t_inf = steady_state_temperature(params, duty)
-    decay = math.exp(-dt / params.time_constant)
+    decay = math.exp(-dt / _constants(params).tau)
     temperature = t_inf + (state.temperature - t_inf) * decay
     if temperature == state.temperature:
         return state

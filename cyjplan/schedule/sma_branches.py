@@ -14,9 +14,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import NamedTuple, cast
 
-from ..actuators.sma import SmaParams, SmaState, martensite_fraction, stroke
+from ..actuators.sma import SmaParams, SmaState, martensite_fraction, stroke, stroke_at
 from ..actuators.sma_hold import HOLD_MARGIN as HOLD_MARGIN
 from ..actuators.sma_hold import hold_temperature
 
@@ -33,16 +32,9 @@ def effective_stroke(params: SmaParams, state: SmaState) -> float:
     return max(stroke(params, state), 0.0)
 
 
-class _Trial(NamedTuple):
-    """The two fields of an :class:`SmaState` its stroke reads: a trial state, unchecked."""
-
-    temperature: float  # [degC]
-    martensite_fraction: float
-
-
 def _effective_stroke_at(params: SmaParams, temperature: float, fraction: float) -> float:
     """:func:`effective_stroke` of the state at ``temperature`` [degC] with ``fraction``, [m]."""
-    return max(stroke(params, cast(SmaState, _Trial(temperature, fraction))), 0.0)
+    return max(stroke_at(params, temperature, fraction), 0.0)
 
 
 # ---- hysteresis branches ----------------------------------------------------------------

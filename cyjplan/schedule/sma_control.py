@@ -44,9 +44,9 @@ from ..actuators.sma import (
     cooling_time,
     heating_time,
     initial_state,
-    sma_step,
     steady_state_temperature,
 )
+from .memo import sma_step  # the module's step, bit for bit, with its constants kept
 from .sma_branches import (  # noqa: F401 (the branches are read from here too)
     HOLD_MARGIN,
     TEMPERATURE_MARGIN,
