@@ -118,3 +118,20 @@ def test_heat_targets_are_remembered_by_value():
     first = heat_target(PARAMS, state, 0.01, True)
     again = sma_step(PARAMS, initial_state(PARAMS), 1.0, 0.3)
     assert again is not state and heat_target(PARAMS, again, 0.01, True) == first
+
+
+def test_constants_follow_the_parameters():
+    """The derived numbers are the properties' own, per parameter set."""
+    import dataclasses
+
+    from cyjplan.actuators.sma import sma_constants, stroke, stroke_at
+
+    thicker = dataclasses.replace(PARAMS, wire_diameter=PARAMS.wire_diameter * 1.5)
+    for params in (PARAMS, thicker, PARAMS):
+        c = sma_constants(params)
+        assert (c.tau, c.power, c.conductance, c.max_force) == (
+            params.time_constant, params.heating_power, params.conductance, params.max_force)
+        for state in states():
+            assert stroke_at(params, state.temperature, state.martensite_fraction) == stroke(
+                params, state)
+    assert sma_constants(thicker).tau > sma_constants(PARAMS).tau

@@ -83,7 +83,7 @@ from ..exceptions import InvalidInput
 from .sma_params import SmaParams
 
 
-class _Constants(NamedTuple):
+class SmaConstants(NamedTuple):
     """The derived numbers of a parameter set the model reads at every step (SI)."""
 
     ambient: float  # [degC]
@@ -98,18 +98,18 @@ class _Constants(NamedTuple):
     max_force: float  # [N]
 
 
-_CONSTANTS: dict[int, tuple[SmaParams, _Constants]] = {}
+_CONSTANTS: dict[int, tuple[SmaParams, SmaConstants]] = {}
 """By the parameters' identity (a frozen parameter set; its properties are computed afresh at
 every read, which costs more than the step that reads them)."""
 
 
-def _constants(params: SmaParams) -> _Constants:
+def sma_constants(params: SmaParams) -> SmaConstants:
     """``params``' derived numbers, each computed once by its property (the same floats)."""
     found = _CONSTANTS.get(id(params))
     if found is None or found[0] is not params:
         if len(_CONSTANTS) > 64:
             _CONSTANTS.clear()
-        found = _CONSTANTS[id(params)] = (params, _Constants(
+        found = _CONSTANTS[id(params)] = (params, SmaConstants(
             params.ambient_temperature, params.heating_power, params.conductance,
             params.time_constant, params.recoverable_strain * params.wire_length,
             params.wire_length, params.expansion_martensite, params.expansion_austenite,
@@ -181,7 +181,7 @@ def steady_state_temperature(params: SmaParams, duty: float = 1.0) -> float:
     Returns:
         The steady-state temperature in [degC].
     """
-    c = _constants(params)
+    c = sma_constants(params)
     return c.ambient + _check_duty(duty) * c.power / c.conductance
 
 
@@ -209,7 +209,7 @@ def heating_time(
         return 0.0
     if target >= t_inf:
         return math.inf
-    return _constants(params).tau * math.log((t_inf - t0) / (t_inf - target))
+    return sma_constants(params).tau * math.log((t_inf - t0) / (t_inf - target))
 
 
 def cooling_time(params: SmaParams, start: float, target: float) -> float:
@@ -228,7 +228,7 @@ def cooling_time(params: SmaParams, start: float, target: float) -> float:
     if target <= params.ambient_temperature:
         return math.inf
     ambient = params.ambient_temperature
-    return _constants(params).tau * math.log((start - ambient) / (target - ambient))
+    return sma_constants(params).tau * math.log((start - ambient) / (target - ambient))
 
 
 def full_stroke_time(params: SmaParams, duty: float = 1.0) -> float:
@@ -346,7 +346,7 @@ def stroke(params: SmaParams, state: SmaState) -> float:
 
 def stroke_at(params: SmaParams, temperature: float, fraction: float) -> float:
     """:func:`stroke` of a state at ``temperature`` [degC] with martensite ``fraction``, [m]."""
-    c = _constants(params)
+    c = sma_constants(params)
     expansion = fraction * c.expansion_martensite + (1.0 - fraction) * c.expansion_austenite
     wire = c.strain_length * (1.0 - fraction) - expansion * (
         c.wire_length * (temperature - c.ambient))
@@ -363,7 +363,7 @@ def max_tension(params: SmaParams, state: SmaState) -> float:
     Returns:
         :math:`F = F_{max} (1 - \xi)` in [N]; 0 when cold.
     """
-    return _constants(params).max_force * (1.0 - state.martensite_fraction)
+    return sma_constants(params).max_force * (1.0 - state.martensite_fraction)
 
 
 # ---- time stepping -----------------------------------------------------------------------
@@ -385,7 +385,7 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
     if not math.isfinite(dt) or dt < 0.0:
         raise InvalidInput(f"dt must be finite and >= 0 [s], got {dt!r}")
     t_inf = steady_state_temperature(params, duty)
-    decay = math.exp(-dt / _constants(params).tau)
+    decay = math.exp(-dt / sma_constants(params).tau)
     temperature = t_inf + (state.temperature - t_inf) * decay
     if temperature == state.temperature:
         return state

@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, martensite_fraction
+from ..actuators.sma import SmaState, martensite_fraction, sma_constants
 from ..actuators.sma_params import SmaParams
 from ..exceptions import InvalidInput
 
@@ -97,22 +97,6 @@ def min_self_distance(hand: Any, q: NDArray[np.float64]) -> tuple[float, tuple[s
     return value
 
 
-_THERMAL: dict[int, tuple[SmaParams, tuple[float, float, float, float]]] = {}
-"""By the parameters' identity (hashing a parameter set costs more than a step)."""
-
-
-def _thermal(params: SmaParams) -> tuple[float, float, float, float]:
-    """Ambient [degC], heating power [W], conductance [W/K] and time constant [s]."""
-    found = _THERMAL.get(id(params))
-    if found is None or found[0] is not params:
-        if len(_THERMAL) > 64:
-            _THERMAL.clear()
-        found = _THERMAL[id(params)] = (params, (
-            params.ambient_temperature, params.heating_power, params.conductance,
-            params.time_constant))
-    return found[1]
-
-
 def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaState:
     """:func:`cyjplan.actuators.sma.sma_step`, bit for bit (module docstring).
 
@@ -125,7 +109,8 @@ def sma_step(params: SmaParams, state: SmaState, duty: float, dt: float) -> SmaS
         raise InvalidInput(f"dt must be finite and >= 0 [s], got {dt!r}")
     if not math.isfinite(duty) or not 0.0 <= duty <= 1.0:
         raise InvalidInput(f"relay duty must be in [0, 1], got {duty!r}")
-    ambient, power, conductance, tau = _thermal(params)
+    c = sma_constants(params)
+    ambient, power, conductance, tau = c.ambient, c.power, c.conductance, c.tau
     t_inf = ambient + float(duty) * power / conductance
     if state.temperature == t_inf:  # at its steady state (a cold idle wire): it stays
         return state
