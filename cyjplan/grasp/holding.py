@@ -356,15 +356,17 @@ def max_object_mass(
     torque_scale: float,
     directions: Sequence[Sequence[float]] = DIRECTIONS,
     statics: Statics | None = None,
+    reserves: bool = True,
 ) -> float:
     """Largest mass [kg] the grasp holds in every given gravity direction (LP per direction).
 
     ``statics``: the grasp's :class:`Statics` if already built (same arguments).
+    ``reserves``: as in :func:`direction_masses`.
     """
     if len(contacts.links) == 0:
         return 0.0
     masses = direction_masses(hand, q, object_pose, contacts, mu, torque_scale, directions,
-                              statics)
+                              statics, reserves)
     return float(min(np.nan_to_num(masses, nan=0.0)))
 
 

@@ -10,7 +10,8 @@ that:
   +-5 deg about each), the hand's contact points, fixed in the palm frame, are carried into
   the moved object's frame and projected onto its surface (the contact slides on the
   surface, its normal tilts with it), and the tendon LP of :mod:`cyjplan.grasp.holding` asks
-  whether the actuators hold :data:`MASS_FACTOR` times the object's mass, at each friction
+  whether the actuators hold :data:`MASS_FACTOR` times the object's mass (the tendons, springs
+  and stops only: the joints' dry friction is a reserve of the nominal check, not a margin), at each friction
   coefficient of :data:`FRICTIONS` (the range 0.3-0.7; the low end binds, as a larger
   coefficient only widens the cones, but a grasp holding at 0.5 and 0.7 is better than one
   holding nowhere);
@@ -247,7 +248,7 @@ def holding_margins(hand: Hand, obj: GraspObject, grasp: Grasp,
             statics = Statics(hand, grasp.q, pose, moved, mu, obj.characteristic_length,
                               normal_error)
             held = max_object_mass(hand, grasp.q, pose, moved, mu, obj.characteristic_length,
-                                   _directions(posture, pose, error), statics)
+                                   _directions(posture, pose, error), statics, reserves=False)
             margins[i, j] = max(held, 0.0) / required if required > 0 else MARGIN_CAP
     return margins
 
