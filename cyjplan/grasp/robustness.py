@@ -11,10 +11,10 @@ that:
   the moved object's frame and projected onto its surface (the contact slides on the
   surface, its normal tilts with it), and the tendon LP of :mod:`cyjplan.grasp.holding` asks
   whether the actuators hold :data:`MASS_FACTOR` times the object's mass (the tendons, springs
-  and stops only: the joints' dry friction is a reserve of the nominal check, not a margin), at each friction
-  coefficient of :data:`FRICTIONS` (the range 0.3-0.7; the low end binds, as a larger
-  coefficient only widens the cones, but a grasp holding at 0.5 and 0.7 is better than one
-  holding nowhere);
+  and stops only: the joints' dry friction is a reserve of the nominal check, not a margin),
+  at each friction coefficient of :data:`FRICTIONS` (the range 0.3-0.7; the low end binds,
+  as a larger coefficient only widens the cones, but a grasp holding at 0.5 and 0.7 is better
+  than one holding nowhere);
 - **antipodality** of two-digit pinches (:func:`antipodal_margin`): the angle between the
   pinch line and each pad's inward normal must stay inside the friction cone,
   :math:`\arctan\mu`;
