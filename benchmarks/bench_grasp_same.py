@@ -7,7 +7,8 @@ set sizes. A speed change must leave all of them equal. Prints the time taken [s
 
 Run: ``python benchmarks/bench_grasp_same.py --save before.npz`` on one version, then
 ``python benchmarks/bench_grasp_same.py --compare before.npz`` on the other
-(``--postures ID ...`` for a subset, ``--batch N``, default 8).
+(``--postures ID ...`` for a subset, ``--batch N``, default 8). ``--quick``: one posture,
+``n=2``, computed twice in one run and compared (the engine is deterministic).
 """
 
 from __future__ import annotations
@@ -53,14 +54,25 @@ def differences(before: dict[str, np.ndarray], now: dict[str, np.ndarray]) -> li
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    action = parser.add_mutually_exclusive_group(required=True)
+    action = parser.add_mutually_exclusive_group()
     action.add_argument("--save", type=Path, help="write the arrays to this .npz")
     action.add_argument("--compare", type=Path, help="compare with the arrays of this .npz")
     parser.add_argument("--postures", nargs="*", default=None)
     parser.add_argument("--batch", type=int, default=8)
+    parser.add_argument("--quick", action="store_true",
+                        help="one posture, n=2, computed twice and compared")
     args = parser.parse_args()
+    if not (args.save or args.compare or args.quick):
+        parser.error("one of --save, --compare or --quick is required")
     warnings.filterwarnings("ignore")
     started = time.perf_counter()
+    if args.quick:
+        postures = args.postures or ["cutkosky/14-tripod"]
+        first, again = answers(postures, 2), answers(postures, 2)
+        differ = differences(first, again)
+        print(f"{len(first)} arrays computed twice, {len(differ)} differ")
+        print(f"time {time.perf_counter() - started:.1f} s")
+        raise SystemExit(1 if differ else 0)
     now = answers(args.postures, args.batch)
     sizes = sum(len(v) for k, v in now.items() if k.endswith("|set|q"))
     if args.save:

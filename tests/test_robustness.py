@@ -121,8 +121,12 @@ def test_holding_under_perturbations_matches_the_lp(hand, ball_grasp):
         statics = Statics(hand, grasp.q, pose, projected, mu, ball.characteristic_length,
                           collided_normal_error(ball))
         held = max_object_mass(hand, grasp.q, pose, projected, mu, ball.characteristic_length,
-                               statics=statics)
+                               statics=statics, reserves=False)
         assert margins[0, j] == pytest.approx(held / (MASS_FACTOR * ball.mass), rel=1e-9)
+        # the joints' friction and near stops only add to what the tendons hold
+        with_reserves = max_object_mass(hand, grasp.q, pose, projected, mu,
+                                        ball.characteristic_length, statics=statics)
+        assert with_reserves >= held - 1e-9
     # more friction only widens the cones
     assert np.all(np.diff(margins, axis=1) >= -1e-6)
     assert result.worst_margin == pytest.approx(margins.min())
