@@ -39,12 +39,9 @@ from scipy.optimize import nnls
 from ..hand import Hand
 from ..motion.phase import Phase, PhaseLabel
 from ..tendons.actuation import Actuation
-
-JOINT_FRICTION = 0.03
-"""Dry friction of a flexion joint and of the thumb's CMC ab/ad [N m] (MuJoCo's)."""
-
-LATERAL_FRICTION = 0.005
-"""Dry friction of a finger's ab/ad and of the thumb's CMC rotation [N m] (MuJoCo's)."""
+from ..tendons.held import JOINT_FRICTION as JOINT_FRICTION
+from ..tendons.held import LATERAL_FRICTION as LATERAL_FRICTION
+from ..tendons.held import held_friction
 
 MOVING = 1e-7
 """A coordinate moves when it changes by more than this [rad]."""
@@ -52,10 +49,7 @@ MOVING = 1e-7
 
 def coordinate_friction(hand: Hand | Any) -> NDArray[np.float64]:
     """Dry friction on each coordinate [N m], (nq,) (module docstring)."""
-    per_joint = np.array([
-        LATERAL_FRICTION if name.endswith("_mcp_abd") or name == "thumb_cmc_rot"
-        else JOINT_FRICTION for name in hand.joint_names])
-    return np.abs(np.asarray(hand.coupling_matrix)).T @ per_joint
+    return held_friction(hand.actuation)
 
 
 def directions(q: NDArray[np.float64]) -> NDArray[np.float64]:
