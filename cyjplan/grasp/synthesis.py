@@ -28,10 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-import qpsolvers
 
 from ..deadline import Deadline
-from ..exceptions import NoSolutionFound
 from ..hand import Hand
 from ..ik.terms import Bounds, Constraint, Objective
 from ..taxonomy import Posture
@@ -59,6 +57,7 @@ from .opposition import (
     pad_link,
 )
 from .placement import ELONGATED
+from .step_qp import least_squares, solve_step, step_box
 from .support import TABLE_CLEARANCE
 
 AXIAL_WEIGHT = 0.3
@@ -301,17 +300,24 @@ class GraspSynthesis:
         self, q, pose, links: list[Proximity], pads: list[Proximity], below: list[Proximity]
     ) -> np.ndarray:
         """One QP step ``x = (dq, xi)``: the objective, the constraints, the step's box."""
+        shapes = [*pads, *links, *below]  # every distance rate of the iteration, in one go
+        table = rate_rows(self.hand, shapes, self._joint_jacobians())
+        self._memo["rates"] = {id(p): row for p, row in zip(shapes, table, strict=True)}
         objective = self._objective(q, *self._objective_rows(pose, links, pads))
         constraint = self._constraint(q, links, below)
         G, h = (None, None) if constraint is None else constraint
         bounds = self._step_bounds(q)
-        problem = qpsolvers.Problem(
-            objective.H, objective.c, G, h, lb=bounds.lower, ub=bounds.upper
-        )
-        solution = qpsolvers.solve_problem(problem, solver=self.settings.solver)
-        if not solution.found or solution.x is None:
-            raise NoSolutionFound("grasp synthesis step has no solution", problem, solution)
-        return np.asarray(solution.x)
+        return solve_step(objective.H, objective.c, G, h, bounds.lower, bounds.upper,
+                          self.settings.solver)
+
+    def _rate_rows(self, proximities: list[Proximity]) -> np.ndarray:
+        """:func:`rate_rows` of ``proximities`` (k, nv + 6), from this iteration's table."""
+        table = self._memo.get("rates")
+        if not isinstance(table, dict) or not all(id(p) in table for p in proximities):
+            return rate_rows(self.hand, proximities, self._joint_jacobians())
+        if not proximities:
+            return np.zeros((0, self._nv + 6))
+        return np.array([table[id(p)] for p in proximities])
 
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
         """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
@@ -338,7 +344,7 @@ class GraspSynthesis:
         s = self.settings
         if not pads:
             return [], [], []
-        rates = rate_rows(self.hand, pads, self._joint_jacobians())
+        rates = self._rate_rows(pads)
         frames = self._frames()
         objects = np.array([pad.normal for pad in pads])
         # d(n_pad + u)/dt = w_link x n_pad + w_object x u
@@ -378,17 +384,13 @@ class GraspSynthesis:
         s = self.settings
         palm = next(p for p in links if p.name == "palm")
         target = -s.contact_gain * (palm.distance - s.target_distance)
-        return [rate_rows(self.hand, [palm], self._joint_jacobians())[0]], [target]
+        return [self._rate_rows([palm])[0]], [target]
 
     def _objective(self, q, rows, targets, weights) -> Objective:
         """``H, c`` of the rows, the step damping and the holds on idle and spread joints."""
         s = self.settings
         nv, n = self._nv, self._nv + 6
-        A = np.vstack(rows) if rows else np.zeros((0, n))
-        b = np.concatenate(targets) if targets else np.zeros(0)
-        W = np.concatenate(weights) if weights else np.zeros(0)
-        H = A.T @ (W[:, None] * A)
-        c = -A.T @ (W * b)
+        H, c = least_squares(rows, targets, weights, n)
         damping = np.concatenate([np.full(nv, s.damping_joint), np.full(6, s.damping_object)])
         # Digits that take no part in the grasp hold their pre-shape.
         hold = np.zeros(n)
@@ -414,7 +416,7 @@ class GraspSynthesis:
         if not (near or under or len(own)):
             return None
         G = np.vstack([
-            -rate_rows(self.hand, near, jacobians), -rate_rows(self.hand, under, jacobians),
+            -self._rate_rows(near), -self._rate_rows(under),
             -np.hstack([own, np.zeros((len(own), 6))]),
         ])
         h = np.concatenate([
@@ -427,15 +429,7 @@ class GraspSynthesis:
     def _step_bounds(self, q) -> Bounds:
         """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
         s = self.settings
-        lower = np.concatenate([
-            np.maximum(self.lower - q, -s.max_joint_step),
-            np.full(3, -s.max_object_step[0]), np.full(3, -s.max_object_step[1]),
-        ])
-        upper = np.concatenate([
-            np.minimum(self.upper - q, s.max_joint_step),
-            np.full(3, s.max_object_step[0]), np.full(3, s.max_object_step[1]),
-        ])
-        return Bounds(lower, upper)
+        return step_box(q, self.lower, self.upper, s.max_joint_step, s.max_object_step)
 
     def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
