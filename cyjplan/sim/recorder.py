@@ -41,6 +41,9 @@ class PlannedMotion(Protocol):
     def reference(self, t: float) -> np.ndarray | None:
         """The 21 planned joint angles [rad] at ``t`` [s], or None."""
 
+    def references(self, times: np.ndarray) -> np.ndarray:
+        """:meth:`reference` at each of ``times`` [s], (m, 21) [rad]."""
+
 
 class Recorder:
     """Penetrations, tensions, joint samples, taken every control tick.
@@ -57,7 +60,9 @@ class Recorder:
         model = scene.model
         sample_times = plan.times
         self.plan = plan
-        self.free_error = 0.0
+        self.free_error = 0.0  # [rad], complete after :meth:`finish`
+        self._free_times: list[float] = []
+        self._free_joints: list[np.ndarray] = []
         self.trace: dict[str, list[Any]] | None = (
             {"t": [], "object": [], "palm": [], "joints": [], "tensions": []} if trace else None
         )
@@ -116,18 +121,31 @@ class Recorder:
             self.trace["palm"].append(np.array(data.xpos[self.scene.palm_body]))
             self.trace["joints"].append(joints)
             self.trace["tensions"].append(tensions)
-        if t <= self._free_until and self.plan.phase_at(t).phase in FREE_PHASES:
-            reference = self.plan.reference(t)
-            if reference is not None:
-                joints = self.scene.joint_angles(data) if joints is None else joints
-                error = float(np.abs(joints - reference).max())
-                if error > self.free_error:
-                    self.free_error = error
+        if t <= self._free_until:  # compared with the plan in :meth:`finish`
+            joints = self.scene.joint_angles(data) if joints is None else joints
+            self._free_times.append(t)
+            self._free_joints.append(joints)
         times, count = self.sample_times, len(self.sample_times)
         while self.next_sample < count and times[self.next_sample] <= t + 1e-9:
             joints = self.scene.joint_angles(data) if joints is None else joints
             self.samples[self.next_sample] = joints
             self.next_sample += 1
+
+    def finish(self) -> None:
+        """Fold the ticks kept for the free phases into :attr:`free_error` [rad].
+
+        Each tick up to the last free time whose phase is free counts, with the largest
+        deviation of a joint from the plan's reference there (the plan asked once for all).
+        """
+        kept = [k for k, t in enumerate(self._free_times)
+                if self.plan.phase_at(t).phase in FREE_PHASES]
+        if kept:
+            references = self.plan.references(np.array([self._free_times[k] for k in kept]))
+            for k, reference in zip(kept, references, strict=True):
+                error = float(np.abs(self._free_joints[k] - reference).max())
+                if error > self.free_error:
+                    self.free_error = error
+        self._free_times, self._free_joints = [], []
 
 
 def _free_until(plan: PlannedMotion) -> float:

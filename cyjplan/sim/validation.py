@@ -53,7 +53,6 @@ import numpy as np
 from ..exceptions import InvalidInput
 from ..grasp.support import Support, support_of
 from ..hand import Hand
-from ..motion.interpolation import interpolate
 from ..motion.phase import Phase, PhaseLabel
 from ..objects import GraspObject, load
 from ..schedule.format import Schedule
@@ -62,6 +61,7 @@ from .actuation import Player, schedule_document, schedule_events
 from .gravity_test import gravity_test, pose_change, required_directions
 from .lift import lift_height, lift_point
 from .recorder import FREE_PHASES, Recorder
+from .reference_path import interpolate_many, plan_angles_many
 from .report import DirectionResult, SimReport, failure_reason
 from .scene import Scene, SimSettings, body_pose, release
 from .scene_cache import scene_for
@@ -104,7 +104,8 @@ class _Plan:
     q: np.ndarray  # (n, nq) [rad]
     wrist: np.ndarray  # (n, 4, 4) [m], world
     phases: tuple[PhaseLabel, ...]
-    angles: Any  # t -> the 21 planned joint angles [rad] at t
+    coordinates: Any  # times (m,) [s] -> the planned coordinates there (m, nq) [rad]
+    coupling: np.ndarray  # (21, nq): joint angles = coupling @ coordinates
 
     @property
     def end(self) -> float:
@@ -115,7 +116,12 @@ class _Plan:
         return self.phases[min(max(i, 0), len(self.phases) - 1)]
 
     def reference(self, t: float) -> np.ndarray | None:
-        return self.angles(t)
+        return self.coupling @ self.coordinates(np.array([float(t)]))[0]
+
+    def references(self, times: np.ndarray) -> np.ndarray:
+        """:meth:`reference` at each of ``times`` [s], (m, 21) [rad] (the same floats)."""
+        E = self.coupling
+        return np.array([E @ q for q in self.coordinates(np.asarray(times, dtype=float))])
 
 
 def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
@@ -126,14 +132,13 @@ def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
         if plan.nq != hand.nq or plan.q_names != hand.q_names:
             raise InvalidInput("the schedule's plan is for other coordinates than the hand's")
         return _Plan(plan.times, plan.q, plan.wrist, plan.phases,
-                     lambda t: E @ plan.at(t))
+                     lambda ts: plan_angles_many(plan, ts), E)
     if trajectory is None:
         raise InvalidInput(
             "the schedule carries no wrist path (Schedule.plan): pass the trajectory on its clock"
         )
     times, q, wrist, phases = _trajectory_arrays(hand, trajectory)
-    return _Plan(times, q, wrist, phases,
-                 lambda t: E @ interpolate(times, q, t))
+    return _Plan(times, q, wrist, phases, lambda ts: interpolate_many(times, q, ts), E)
 
 
 def _schedule(schedule: Any) -> Schedule:
@@ -227,6 +232,7 @@ def validate(
                                   required_directions(posture))
     if frames is not None:
         frames.save()
+    recorder.finish()
     return _report(scene, player, recorder, plan, posture, directions, height, rest, support,
                    seed, t, started)
 

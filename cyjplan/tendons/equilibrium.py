@@ -261,10 +261,17 @@ class Equilibrium:
             alpha = np.zeros(self.n_digits)
             pending = active.copy()
             trial_alpha = 1.0
+            first = None  # the full step's pose and pieces (with the Jacobian)
             while _any(pending) and trial_alpha >= 1e-4:
-                trial = _clip(q + trial_alpha * step, lower, upper)
-                t_stretch, t_springs, _ = self._pieces(trial, (stop, wire), False)
+                # the pending digits at the trial step, the others where they stay (a digit's
+                # energy depends on its own coordinates only)
+                scale = np.where(pending, trial_alpha, alpha)[self.coordinate_digit]
+                trial = _clip(q + scale * step, lower, upper)
+                t_stretch, t_springs, t_jacobian = self._pieces(trial, (stop, wire),
+                                                                first is None)
                 t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
+                if first is None:
+                    first = (scale, trial, t_stretch, t_springs, t_jacobian, t_energy)
                 accept = pending & (t_energy <= energy + 1e-15)
                 alpha[accept] = trial_alpha
                 pending &= ~accept
@@ -273,11 +280,17 @@ class Equilibrium:
             active &= alpha > 0.0
             if not _any(active):
                 break
-            trial = _clip(q + alpha[self.coordinate_digit] * step, lower, upper)
-            moved = _max(np.abs(trial - q))
-            q = trial
-            stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
-            energy = self._energy(q, previous, stretch, springs, cap, forces)
+            scale = alpha[self.coordinate_digit]
+            if first is not None and _all(scale == first[0]):  # the full step, as evaluated
+                _, trial, stretch, springs, jacobian, energy = first
+                moved = _max(np.abs(trial - q))
+                q = trial
+            else:
+                trial = _clip(q + scale * step, lower, upper)
+                moved = _max(np.abs(trial - q))
+                q = trial
+                stretch, springs, jacobian = self._pieces(q, (stop, wire), True)
+                energy = self._energy(q, previous, stretch, springs, cap, forces)
             if moved < STEP_TOLERANCE:
                 break
         s = np.maximum(stretch, 0.0)
