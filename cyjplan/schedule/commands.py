@@ -17,11 +17,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, initial_state, max_tension
+from ..actuators.sma import SmaParams, SmaState, initial_state, sma_constants
 from ..tendons.actuation import Actuation
 from .format import Schedule
 from .memo import sma_step
-from .sma_control import effective_stroke
 
 
 @dataclass(frozen=True)
@@ -152,7 +151,23 @@ def histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) ->
         if len(commands.times[int(c)]) == 0:
             continue
         states = sma_states(commands, int(c), act.sma, times)
-        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
-        temperatures[:, j] = [s.temperature for s in states]
-        forces[:, j] = [max_tension(act.sma, s) for s in states]
+        temperature = np.array([s.temperature for s in states])
+        fraction = np.array([s.martensite_fraction for s in states])
+        strokes[:, j] = effective_strokes(act.sma, temperature, fraction)
+        temperatures[:, j] = temperature
+        forces[:, j] = sma_constants(act.sma).max_force * (1.0 - fraction)
     return Histories(positions, travel, command, strokes, temperatures, forces)
+
+
+def effective_strokes(params: SmaParams, temperature: NDArray[np.float64],
+                       fraction: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`~cyjplan.schedule.sma_branches.effective_stroke` of many states [m].
+
+    The states at ``temperature`` [degC] with martensite ``fraction``: the same arithmetic
+    as :func:`~cyjplan.actuators.sma.stroke_at`, element by element (the same floats).
+    """
+    c = sma_constants(params)
+    expansion = fraction * c.expansion_martensite + (1.0 - fraction) * c.expansion_austenite
+    wire = c.strain_length * (1.0 - fraction) - expansion * (
+        c.wire_length * (temperature - c.ambient))
+    return np.maximum(c.amplification * wire, 0.0)

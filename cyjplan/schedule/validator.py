@@ -69,13 +69,12 @@ from ..exceptions import ScheduleFormatError, UnsafeSchedule
 from ..hand import Hand
 from ..tendons.actuation import Actuation
 from .canonical import on_grid
-from .commands import Commands, sma_states
+from .commands import Commands, effective_strokes, sma_states
 from .executed import ExecutedPath, ObjectStops, is_reconstruction, object_stops, reconstruct
 from .format import MOTOR_ACTIONS, SMA_ACTIONS, Schedule
 from .memo import schedule_memo
 from .motor_rules import STROKE_TOLERANCE, motor_violations  # noqa: F401 (re-exported)
 from .pins import PIN_MAP
-from .sma_control import effective_stroke
 from .violation import Violation, first_time
 
 RULES: Mapping[str, str] = {
@@ -239,7 +238,8 @@ def _sma_violations(act: Actuation, schedule: Schedule, path: ExecutedPath,
         times = np.unique(np.concatenate([changes, path.times]))
         states = sma_states(commands, int(c), sma, times)
         temperatures = np.array([state.temperature for state in states])
-        strokes = np.array([effective_stroke(sma, state) for state in states])
+        strokes = effective_strokes(sma, temperatures,
+                                    np.array([state.martensite_fraction for state in states]))
         when = first_time(times, temperatures > safe + 1e-6)
         if when is not None:
             out.append(Violation("sma_temperature", name, when,
