@@ -100,8 +100,10 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
     out: list[SmaState] = []
     if len(changes) == 0:
         return [state] * len(times)
-    now, duty, j = 0.0, 0.0, 0
-    for t in times:
+    c = sma_constants(params)
+    now, duty, j, k, m = 0.0, 0.0, 0, 0, len(times)
+    while k < m:
+        t = times[k]
         while j < len(changes) and changes[j] <= t:
             state = sma_step(params, state, duty, max(changes[j] - now, 0.0))
             now, duty = max(changes[j], now), values[j]
@@ -109,6 +111,14 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
         state = sma_step(params, state, duty, max(t - now, 0.0))
         now = max(t, now)
         out.append(state)
+        k += 1
+        if state.temperature == c.ambient + float(duty) * c.power / c.conductance:
+            # at its steady state: every step until the next change returns it unchanged
+            until = int(np.searchsorted(times, changes[j], side="left")) if j < len(changes) \
+                else m
+            if until > k:
+                out.extend([state] * (until - k))
+                now, k = max(float(times[until - 1]), now), until
     return out
 
 
