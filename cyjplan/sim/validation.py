@@ -232,7 +232,6 @@ def validate(
                                   required_directions(posture))
     if frames is not None:
         frames.save()
-    recorder.finish()
     return _report(scene, player, recorder, plan, posture, directions, height, rest, support,
                    seed, t, started)
 
@@ -292,6 +291,7 @@ def _report(scene: Scene, player: Player, recorder: Recorder, plan: _Plan, postu
     (``time.perf_counter``) [s].
     """
     hand, settings = scene.hand, scene.settings
+    recorder.finish()
     simulated = settings.settle_time + t
     for result in directions:
         simulated += result.duration

@@ -207,6 +207,31 @@ class Equilibrium:
             g = g + R[yielded].T @ force[yielded]
         return H, g
 
+    def _line_search(self, q, previous, step, energy, active, allowed, cap, forces, lower,
+                     upper):
+        """Per digit, the step fraction whose energy is no higher (0: none), halving from 1.
+
+        Also the full step's ``(scale, pose, stretch, springs, Jacobian, energy)`` (the first
+        trial), or None. The pending digits are tried at the trial fraction, the others where
+        they stay: a digit's energy depends on its own coordinates only.
+        """
+        alpha = np.zeros(self.n_digits)
+        pending = active.copy()
+        trial_alpha = 1.0
+        first = None
+        while _any(pending) and trial_alpha >= 1e-4:
+            scale = np.where(pending, trial_alpha, alpha)[self.coordinate_digit]
+            trial = _clip(q + scale * step, lower, upper)
+            t_stretch, t_springs, t_jacobian = self._pieces(trial, allowed, first is None)
+            t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
+            if first is None:
+                first = (scale, trial, t_stretch, t_springs, t_jacobian, t_energy)
+            accept = pending & (t_energy <= energy + 1e-15)
+            alpha[accept] = trial_alpha
+            pending &= ~accept
+            trial_alpha *= 0.5
+        return alpha, first
+
     def solve(
         self,
         guess: NDArray[np.float64],
@@ -258,24 +283,8 @@ class Equilibrium:
             active &= size >= STEP_TOLERANCE
             if not _any(active):
                 break
-            alpha = np.zeros(self.n_digits)
-            pending = active.copy()
-            trial_alpha = 1.0
-            first = None  # the full step's pose and pieces (with the Jacobian)
-            while _any(pending) and trial_alpha >= 1e-4:
-                # the pending digits at the trial step, the others where they stay (a digit's
-                # energy depends on its own coordinates only)
-                scale = np.where(pending, trial_alpha, alpha)[self.coordinate_digit]
-                trial = _clip(q + scale * step, lower, upper)
-                t_stretch, t_springs, t_jacobian = self._pieces(trial, (stop, wire),
-                                                                first is None)
-                t_energy = self._energy(trial, previous, t_stretch, t_springs, cap, forces)
-                if first is None:
-                    first = (scale, trial, t_stretch, t_springs, t_jacobian, t_energy)
-                accept = pending & (t_energy <= energy + 1e-15)
-                alpha[accept] = trial_alpha
-                pending &= ~accept
-                trial_alpha *= 0.5
+            alpha, first = self._line_search(q, previous, step, energy, active, (stop, wire),
+                                             cap, forces, lower, upper)
             # a digit with no descent has converged to within the kinks' resolution
             active &= alpha > 0.0
             if not _any(active):
