@@ -62,6 +62,8 @@ class Recorder:
         self.plan = plan
         self.free_error = 0.0  # [rad], complete after :meth:`finish`
         self._free_times: list[float] = []
+        self._contact_geoms: list[np.ndarray] = []  # per tick with contacts, (ncon, 2)
+        self._contact_dists: list[np.ndarray] = []  # their signed distances [m]
         self._free_joints: list[np.ndarray] = []
         self.trace: dict[str, list[Any]] | None = (
             {"t": [], "object": [], "palm": [], "joints": [], "tensions": []} if trace else None
@@ -97,16 +99,25 @@ class Recorder:
     @property
     def depth(self) -> dict[str, float]:
         """The deepest overlap [m] of each pair kind so far (:data:`PAIRS`; 0: none)."""
+        self._fold_contacts()
         return {name: float(d) for (name, _), d in zip(PAIRS, self._deepest, strict=True)}
+
+    def _fold_contacts(self) -> None:
+        """Fold the contacts kept since the last fold into the deepest overlaps."""
+        if self._contact_geoms:
+            geom = np.concatenate(self._contact_geoms)
+            dist = np.concatenate(self._contact_dists)
+            self._contact_geoms, self._contact_dists = [], []
+            pair = self._pair_of[geom[:, 0], geom[:, 1]]
+            kept = pair >= 0
+            np.maximum.at(self._deepest, pair[kept], -dist[kept])
 
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""
-        if data.ncon:
+        if data.ncon:  # their pair kinds and depths in :meth:`finish`
             contacts = data.contact
-            geom = contacts.geom
-            pair = self._pair_of[geom[:, 0], geom[:, 1]]
-            kept = pair >= 0
-            np.maximum.at(self._deepest, pair[kept], -contacts.dist[kept])
+            self._contact_geoms.append(contacts.geom.copy())
+            self._contact_dists.append(contacts.dist.copy())
         height = float(data.xpos[self._object, 2])
         if height > self.peak_height:
             self.peak_height = height
@@ -146,6 +157,7 @@ class Recorder:
                 if error > self.free_error:
                     self.free_error = error
         self._free_times, self._free_joints = [], []
+        self._fold_contacts()
 
 
 def _free_until(plan: PlannedMotion) -> float:
