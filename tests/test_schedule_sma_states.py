@@ -26,17 +26,17 @@ def hand():
 
 
 def _stepped(changes, values, params, times):
-    """The states at ``times``, stepping at every time (the loop as it was)."""
-    state, out = initial_state(params), []
-    now, duty, j = 0.0, 0.0, 0
-    for t in times:
-        while j < len(changes) and changes[j] <= t:
-            state = sma_step(params, state, duty, max(changes[j] - now, 0.0))
-            now, duty = max(changes[j], now), values[j]
-            j += 1
-        state = sma_step(params, state, duty, max(t - now, 0.0))
-        now = max(t, now)
-        out.append(state)
+    """The states at ``times``, stepping through every change and every time in time order."""
+    points = sorted([(float(t), 0, float(v)) for t, v in zip(changes, values, strict=True)]
+                    + [(float(t), 1, 0.0) for t in times])  # a change before a time at one time
+    state, duty, now, out = initial_state(params), 0.0, 0.0, []
+    for when, is_time, value in points:
+        state = sma_step(params, state, duty, max(when - now, 0.0))
+        now = max(when, now)
+        if is_time:
+            out.append(state)
+        else:
+            duty = value
     return out
 
 
