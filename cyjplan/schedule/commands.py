@@ -17,11 +17,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..actuators.sma import SmaState, initial_state, max_tension
+from ..actuators.sma import SmaParams, SmaState, initial_state, sma_constants
 from ..tendons.actuation import Actuation
 from .format import Schedule
 from .memo import sma_step
-from .sma_control import effective_stroke
 
 
 @dataclass(frozen=True)
@@ -101,8 +100,10 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
     out: list[SmaState] = []
     if len(changes) == 0:
         return [state] * len(times)
-    now, duty, j = 0.0, 0.0, 0
-    for t in times:
+    c = sma_constants(params)
+    now, duty, j, k, m = 0.0, 0.0, 0, 0, len(times)
+    while k < m:
+        t = times[k]
         while j < len(changes) and changes[j] <= t:
             state = sma_step(params, state, duty, max(changes[j] - now, 0.0))
             now, duty = max(changes[j], now), values[j]
@@ -110,6 +111,14 @@ def sma_states(commands: Commands, channel: int, params, times: NDArray[np.float
         state = sma_step(params, state, duty, max(t - now, 0.0))
         now = max(t, now)
         out.append(state)
+        k += 1
+        if state.temperature == c.ambient + float(duty) * c.power / c.conductance:
+            # at its steady state: every step until the next change returns it unchanged
+            until = int(np.searchsorted(times, changes[j], side="left")) if j < len(changes) \
+                else m
+            if until > k:
+                out.extend([state] * (until - k))
+                now, k = max(float(times[until - 1]), now), until
     return out
 
 
@@ -152,7 +161,23 @@ def histories(schedule: Schedule, act: Actuation, times: NDArray[np.float64]) ->
         if len(commands.times[int(c)]) == 0:
             continue
         states = sma_states(commands, int(c), act.sma, times)
-        strokes[:, j] = [effective_stroke(act.sma, s) for s in states]
-        temperatures[:, j] = [s.temperature for s in states]
-        forces[:, j] = [max_tension(act.sma, s) for s in states]
+        temperature = np.array([s.temperature for s in states])
+        fraction = np.array([s.martensite_fraction for s in states])
+        strokes[:, j] = effective_strokes(act.sma, temperature, fraction)
+        temperatures[:, j] = temperature
+        forces[:, j] = sma_constants(act.sma).max_force * (1.0 - fraction)
     return Histories(positions, travel, command, strokes, temperatures, forces)
+
+
+def effective_strokes(params: SmaParams, temperature: NDArray[np.float64],
+                       fraction: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`~cyjplan.schedule.sma_branches.effective_stroke` of many states [m].
+
+    The states at ``temperature`` [degC] with martensite ``fraction``: the same arithmetic
+    as :func:`~cyjplan.actuators.sma.stroke_at`, element by element (the same floats).
+    """
+    c = sma_constants(params)
+    expansion = fraction * c.expansion_martensite + (1.0 - fraction) * c.expansion_austenite
+    wire = c.strain_length * (1.0 - fraction) - expansion * (
+        c.wire_length * (temperature - c.ambient))
+    return np.maximum(c.amplification * wire, 0.0)
