@@ -24,7 +24,7 @@ import pinocchio as pin
 from ..deadline import Deadline
 from ..exceptions import NoSolutionFound
 from ..hand import Hand
-from ..objects import GraspObject, find_handle
+from ..objects import GraspObject, find_handle, on_mesh
 from ..taxonomy import Posture
 from .contact_geometry import HandObjectDistances
 from .evaluation import Scene, grasp_problems, scene
@@ -70,7 +70,7 @@ def context(hand: Hand, obj: GraspObject, posture: Posture,
         _CONTEXTS.move_to_end(key)
         return cached
     if posture.approach == "hook":
-        handle = handle or HANDLES.get(obj.name) or find_handle(obj)
+        handle = handle or on_mesh(obj, HANDLES.get(obj.name)) or find_handle(obj)
     axis = int(np.argmax(np.abs(handle.axis))) if handle is not None else None
     parts = convex_parts(obj, axis=axis)
     support = support_of(obj, posture)

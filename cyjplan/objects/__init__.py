@@ -10,7 +10,7 @@
 
 from .catalog import CatalogEntry, catalog, catalog_entry, load, objects_dir
 from .grasp_object import GraspObject
-from .handle import Handle, find_handle
+from .handle import Handle, find_handle, on_mesh
 from .mesh_import import UP_CHOICES, from_mesh, up_rotation
 from .proximity import SurfacePoints
 from .stability import RestingPose, is_round, resting_pose, standing_margin, stands
@@ -29,6 +29,7 @@ __all__ = [
     "is_round",
     "load",
     "objects_dir",
+    "on_mesh",
     "resting_pose",
     "standing_margin",
     "stands",

@@ -103,6 +103,19 @@ def _longest_run(islands: list[_Island], step: float) -> list[_Island]:
     return max(runs, key=len) if runs else []
 
 
+def on_mesh(obj: GraspObject, handle: Handle | None) -> Handle | None:
+    """``handle`` if its bar's centre lies in the object's material, else None.
+
+    A handle known by an object's name (a catalogue mug's) fits only that mesh: another mesh
+    of the same name (a user's mug, its handle elsewhere) gets :func:`find_handle`'s instead
+    of a bar in the air, which no hook closes on.
+    """
+    if handle is None:
+        return None
+    inside = obj.signed_distance(np.array([handle.center], dtype=float))[0] < 0.0
+    return handle if inside else None
+
+
 def find_handle(obj: GraspObject) -> Handle:
     """The bar of the object's handle loop, found from its mesh.
 
