@@ -344,3 +344,19 @@ def test_a_triangle_soup_is_welded():
     assert not soup.is_watertight
     obj = objects.GraspObject("soup", soup, mass=0.01)
     assert obj.mesh.is_watertight and obj.volume == pytest.approx(6e-6)
+
+
+def test_a_handle_known_by_name_is_kept_only_on_its_own_mesh():
+    """The catalogue mug's bar lies in its mesh; the real set's mug (same name, its handle
+    on +y, not +x) gets None from on_mesh and its own bar from find_handle."""
+    from cyjplan.grasp import HANDLES
+    from cyjplan.objects.real_set import load_real
+
+    known = HANDLES["mug"]
+    assert objects.on_mesh(objects.load("mug"), known) is known
+    real = load_real("mug")
+    assert real.name == "mug" and objects.on_mesh(real, known) is None
+    found = objects.find_handle(real)
+    assert objects.on_mesh(real, found) is found
+    assert found.center[1] > 0.06 and np.dot(found.opening, [0.0, -1.0, 0.0]) > 0.99
+    assert objects.on_mesh(real, None) is None
