@@ -20,7 +20,7 @@ from cyjplan.grasp.object_parts import collided_normal_error
 from cyjplan.grasp.planner import plan_grasp
 from cyjplan.hand import load_hand
 from cyjplan.objects import load
-from cyjplan.tendons.held import held_tension_limits
+from cyjplan.tendons.held import held_tension_limits, unturned
 
 SMA = SmaParams()
 STIFFNESS = 3.5e4  # [N/m] the hand's tendons
@@ -198,3 +198,18 @@ def test_a_too_weak_grasp_names_its_binding_joints_and_what_sets_each_channels_l
             elif "SMA latched" in detail:
                 assert limits[name] > 0.0, words
     assert grasp.allocation.weakest == words  # the message the search gave
+
+
+def test_unturned_says_which_way_no_tension_turns_a_joint(hand):
+    """An ulnar-spread little finger: only its SMA pulls it further ulnar (toward smaller
+    angles), nothing back (its spring does); the thumb's CMC flexion toward smaller angles
+    only by its extensors, cold (0 N) in a flexed hold; toward larger by the flexors."""
+    q = hand.q_from_joints({"little_mcp_abd": math.radians(-13.0), "little_mcp": 0.4,
+                            "thumb_cmc_flex": 0.9, "thumb_cmc_abd": 0.9})
+    limits = held_tension_limits(hand.actuation, q)
+    j_little, j_flex = hand.q_names.index("little_mcp_abd"), hand.q_names.index("thumb_cmc_flex")
+    assert unturned(hand.actuation, q, j_little, 1.0, limits).startswith("no tendon turns it")
+    assert unturned(hand.actuation, q, j_little, -1.0, limits) == ""
+    cold = unturned(hand.actuation, q, j_flex, -1.0, limits)
+    assert "thumb_ext_proximal" in cold and "0 N" in cold
+    assert unturned(hand.actuation, q, j_flex, 1.0, limits) == ""

@@ -41,7 +41,7 @@ from scipy.optimize import linprog
 from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
-from ..tendons.held import held_friction, held_tension_limits
+from ..tendons.held import held_friction, held_tension_limits, unturned
 from .contact_model import box_contact_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 
@@ -305,7 +305,7 @@ def weakest_direction(hand: Hand, statics: Statics, directions, masses) -> str:
     result = _mass_program(hand, statics, directions[i])
     if result.status != 0:
         return f"{where}: no tensions within limits balance the contacts and the springs"
-    parts = [part for part in (_binding_joints(hand, result), _binding_channels(
+    parts = [part for part in (_binding_joints(hand, result, statics), _binding_channels(
         hand, statics, result)) if part]
     if not parts:
         return f"{where}: the contact forces, not a tension limit (friction cones, stops)"
@@ -316,15 +316,17 @@ BINDING = 0.25
 """A coordinate or a channel is named when its dual is at least this fraction of the largest."""
 
 
-def _binding_joints(hand: Hand, result) -> str:
+def _binding_joints(hand: Hand, result, statics: Statics) -> str:
     """The coordinates of :func:`weakest_direction`, from the LP's joint-row duals."""
     gain = -np.asarray(result.eqlin.marginals[6:], dtype=float)  # dm/dtau [kg / N m]
     top = float(np.max(np.abs(gain), initial=0.0))
     if top <= 1e-9:
         return ""
     order = [j for j in np.argsort(-np.abs(gain)) if abs(gain[j]) >= BINDING * top][:3]
+    why = [unturned(hand.actuation, statics.q, j, np.sign(gain[j]), statics.t_max) for j in order]
     words = [f"{hand.q_names[j]} (a torque toward {'larger' if gain[j] > 0 else 'smaller'} "
-             f"angles: {abs(gain[j]):.2g} kg per N m)" for j in order]
+             f"angles: {abs(gain[j]):.2g} kg per N m{': ' + w if w else ''})"
+             for j, w in zip(order, why, strict=True)]
     return "limited at " + ", ".join(words)
 
 

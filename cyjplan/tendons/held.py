@@ -70,3 +70,23 @@ def held_friction(actuation: Actuation) -> NDArray[np.float64]:
     per_joint = np.array([LATERAL_FRICTION if name.endswith("_mcp_abd") or name == "thumb_cmc_rot"
                           else JOINT_FRICTION for name in hand.joint_names])
     return np.abs(np.asarray(hand.coupling_matrix)).T @ per_joint
+
+
+def unturned(actuation: Actuation, q: NDArray[np.float64], coordinate: int, sign: float,
+             limits: NDArray[np.float64]) -> str:
+    """Why no tension turns coordinate ``coordinate`` the way ``sign`` asks, in words (or "").
+
+    A tension :math:`t_c` turns coordinate :math:`j` by :math:`-R_{cj} t_c` (``R`` the
+    moment arms at ``q`` [rad]). Where no channel turns it toward ``sign`` (+1: larger
+    angles), only its return spring and dry friction can; where the channels that do have no
+    tension to give in the hold (``limits`` [N], :func:`held_tension_limits`: cold
+    extensors), they are named. "" when some channel can pull that way.
+    """
+    arms = -np.asarray(actuation.hand.moment_arms(q))[:, coordinate] * sign
+    turning = np.flatnonzero(arms > 1e-9)
+    if len(turning) == 0:
+        return "no tendon turns it that way: only its return spring and dry friction"
+    if np.all(limits[turning] <= 0.0):
+        names = ", ".join(actuation.hand.channels[c].name for c in turning)
+        return f"only {names} turn it that way, and they give 0 N in the hold"
+    return ""
