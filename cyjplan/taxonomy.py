@@ -18,7 +18,7 @@ flat card flexes the index less than the lateral pinch of a key.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Literal
@@ -81,6 +81,19 @@ class Posture:
     def prehensile(self) -> bool:
         """Whether the grasp must reach force closure (hook and platform need not)."""
         return self.kind != "non-prehensile"
+
+
+def untouched(posture: Posture, links: Iterable[str]) -> str:
+    """The posture's closing digits (and palm) that no contact is on, in words ("" if none).
+
+    ``links``: the links that touch the object (``Contact.link``: ``"index_distal"``,
+    ``"palm"``, ...). A grasp without closure often lacks one of them.
+    """
+    touching = {link.split("_")[0] for link in links}
+    missing = [d for d in posture.digits if d not in touching]
+    if posture.palm_contact and "palm" not in touching:
+        missing.append("palm")
+    return f" (nothing touches on the {', '.join(missing)})" if missing else ""
 
 
 def _deg(**angles: float) -> Mapping[str, float]:

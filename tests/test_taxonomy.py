@@ -92,3 +92,14 @@ def test_cylindrical_and_medium_wrap_give_different_grasps_of_one_object(hand):
     a = plan_grasp(hand, bottle, "schlesinger/cylindrical", seed=0)
     b = plan_grasp(hand, bottle, "cutkosky/3-medium-wrap", seed=0)
     assert not np.allclose(a.q, b.q, atol=1e-3)
+
+
+def test_untouched_names_the_closing_digits_and_the_palm_no_contact_is_on():
+    from cyjplan.taxonomy import untouched
+
+    thumb_4 = posture("cutkosky/6-thumb-4-finger")
+    touching = ["thumb_distal", "thumb_distal", "middle_distal", "ring_distal"]
+    assert untouched(thumb_4, touching) == " (nothing touches on the index, little)"
+    assert untouched(thumb_4, touching + ["index_middle", "little_distal"]) == ""
+    wrap = posture("schlesinger/cylindrical")
+    assert wrap.palm_contact and untouched(wrap, []).endswith("little, palm)")

@@ -22,7 +22,7 @@ import pinocchio as pin
 from ..exceptions import GraspFailure
 from ..hand import Hand
 from ..objects import GraspObject
-from ..taxonomy import Posture
+from ..taxonomy import Posture, untouched
 from .contact_geometry import HandObjectDistances, ObjectPart
 from .contact_model import primitive_sets
 from .grasp import Contact, Grasp
@@ -144,10 +144,12 @@ def _holding_problems(contacts, closure: bool, resists: bool, posture: Posture) 
     if not contacts:
         out.append(Problem(GraspFailure.UNREACHABLE_CONTACT, "no link touches the object"))
     if posture.prehensile and not closure:
-        out.append(Problem(GraspFailure.NO_CLOSURE, "the contacts do not reach force closure"))
+        out.append(Problem(GraspFailure.NO_CLOSURE, "the contacts do not reach force closure"
+                           + untouched(posture, (c.link for c in contacts))))
     if not posture.prehensile and not resists:
         out.append(Problem(GraspFailure.NO_CLOSURE,
-                           "the contacts do not hold the weight in the lifting direction"))
+                           "the contacts do not hold the weight in the lifting direction"
+                           + untouched(posture, (c.link for c in contacts))))
     return out
 
 
