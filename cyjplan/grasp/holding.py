@@ -41,9 +41,10 @@ from scipy.optimize import linprog
 from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
-from ..tendons.held import held_friction, held_tension_limits, unturned
+from ..tendons.held import held_friction, held_tension_limits
 from .contact_model import box_contact_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
+from .weakness import joint_reason
 
 LIMIT_CONTACT = 2e-3  # [rad] a joint this close to a range limit rests on its stop
 
@@ -179,6 +180,7 @@ class Statics:
                 spin = W[k, 3:] * scale - np.cross(contacts.positions[i], force)
                 hand_load[:, k] = J_lin.T @ (R_po @ force) + J[3:].T @ (R_po @ spin)
         self.hand_load = hand_load  # tau per unit lambda (the hand pushes the object)
+        self.links = tuple(contacts.links)
         self.R = hand.moment_arms(q)  # (32, nv)
         self.spring = hand.coupling_matrix.T @ spring_torques(hand.joint_angles(q))  # (nv,)
         # Joints resting on (or within STOP_REACH of) a range limit: the stop pushes back
@@ -323,7 +325,7 @@ def _binding_joints(hand: Hand, result, statics: Statics) -> str:
     if top <= 1e-9:
         return ""
     order = [j for j in np.argsort(-np.abs(gain)) if abs(gain[j]) >= BINDING * top][:3]
-    why = [unturned(hand.actuation, statics.q, j, np.sign(gain[j]), statics.t_max) for j in order]
+    why = [joint_reason(hand, statics, result.x, j, np.sign(gain[j])) for j in order]
     words = [f"{hand.q_names[j]} (a torque toward {'larger' if gain[j] > 0 else 'smaller'} "
              f"angles: {abs(gain[j]):.2g} kg per N m{': ' + w if w else ''})"
              for j, w in zip(order, why, strict=True)]
