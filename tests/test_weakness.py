@@ -22,30 +22,26 @@ def test_pressing_links_sums_each_link_s_contacts_and_names_those_against_the_si
 
 
 def test_a_pad_squeezed_object_s_weakest_joint_is_pressed_by_that_pad():
-    """The object between the palm and a flexed index's pad, its weight across the squeeze:
-    index_mcp binds (flexors turn it the way asked, so no "no tendon"), and the only link
-    that loads it is the index's distal phalanx, pressing it toward extension."""
-    import pinocchio as pin
-
+    """The object between the palm and a flexed middle finger's pad, its weight across the
+    squeeze: middle_mcp binds (flexors turn it the way asked, so no "no tendon"), and the
+    only link that loads it is the middle's distal phalanx, pressing it toward extension."""
     from cyjplan.grasp.holding import ContactSet, Statics, direction_masses, weakest_direction
     from cyjplan.hand import load_hand
 
     hand = load_hand()
-    q = hand.neutral().copy()
-    q[hand.q_names.index("index_mcp")], q[hand.q_names.index("index_pip")] = 1.2, 1.0
-    pin.framesForwardKinematics(hand.model, hand.data, q)
-    tip = hand.data.oMf[hand.frame_id("index_distal")].translation
-    palm = hand.data.oMf[hand.frame_id("palm")].translation
-    axis = (tip - palm) / np.linalg.norm(tip - palm)
-    pose = pin.SE3(np.eye(3), 0.5 * (tip + palm))
-    contacts = ContactSet(np.array([palm, tip]) - pose.translation, np.array([-axis, axis]),
-                          ("palm", "index_distal"))
+    q = hand.q_from_joints({"middle_mcp": 1.1, "middle_pip": 1.0})
+    fk = hand.fk(q)
+    ends = np.array([fk[name].translation for name in ("palm", "middle_distal")])
+    axis = (ends[1] - ends[0]) / np.linalg.norm(ends[1] - ends[0])
+    centre = ends.mean(axis=0)
+    pose = type(fk["palm"])(np.eye(3), centre)
+    contacts = ContactSet(ends - centre, np.array([-axis, axis]), ("palm", "middle_distal"))
     across = np.cross(axis, [0.0, 1.0, 0.0])
     down = [tuple(across / np.linalg.norm(across))]
     s = Statics(hand, q, pose, contacts, 0.5, 0.05, 0.0)
-    words = weakest_direction(hand, s, down, direction_masses(hand, q, pose, contacts, 0.5,
-                                                              0.05, down, s))
-    index_mcp = words.split("limited at index_mcp (")[1].split(")")[0]
-    assert "no tendon" not in index_mcp and "0 N in the hold" not in index_mcp
-    pressed = index_mcp.split("pressed the other way by the object at ")[1]
-    assert pressed.startswith("index_distal (") and float(pressed.split("(")[1].split()[0]) > 0
+    masses = direction_masses(hand, q, pose, contacts, 0.5, 0.05, down, s)
+    middle_mcp = weakest_direction(hand, s, down, masses).split("limited at middle_mcp (")[1]
+    middle_mcp = middle_mcp.split(")")[0]
+    assert "no tendon" not in middle_mcp and "0 N in the hold" not in middle_mcp
+    pressed = middle_mcp.split("pressed the other way by the object at ")[1]
+    assert pressed.startswith("middle_distal (") and float(pressed.split("(")[1].split()[0]) > 0
