@@ -1,0 +1,235 @@
+r"""Which contacts the closing really makes: the digits pulled onto the object until they stop.
+
+A planned grasp lists every link within 1 mm of the object as a contact
+(:func:`~cyjplan.grasp.evaluation.contacts_on_mesh`), but the hand does not close to the plan
+and stop there: its flexors go on pulling (the motion's squeeze), and each digit turns until
+its links stop on the object. What stops where follows from the digit's chain: the first link
+of a digit to touch blocks every joint proximal to it (turning one of them would push that
+link into the object), and the joints distal to it go on until a link of theirs touches, or
+their range ends, or the squeeze's travel (:data:`CLOSING_TRAVEL`) is used up. The coupled
+DIP turns with its PIP (one coordinate). A link the plan left a fraction of a millimetre clear
+whose proximal joint is blocked by a more distal touch never reaches the object: in MuJoCo
+the jar lid's power disk planned 15 contacts and made 2.
+
+:func:`predict_closing` plays that closing quasi-statically on the object's convex parts (the
+object held where the plan put it) and returns where each coordinate stops and the contacts
+the links make there (:class:`ClosingPrediction`); :func:`closing_masses` is the holding LP
+(:mod:`cyjplan.grasp.holding`) over them.
+
+Units: [m], [rad], [kg].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from ..hand import Hand
+from ..objects import GraspObject
+from .contact_geometry import HandObjectDistances
+from .holding import DIRECTIONS, ContactSet, Statics, holding_masses
+from .object_parts import collided_normal_error
+
+CLOSING_TRAVEL = math.radians(20.0)
+"""Farthest [rad] a flexion coordinate turns past the plan while the flexors press: the
+motion's squeeze commands at most this much extra flexion of a joint."""
+
+TOUCH = 2e-5
+"""A link this close [m] to the object (or overlapping it) has stopped on it."""
+
+CONTACT_BAND = 2e-4
+"""After the closing, a link within this [m] of the object presses on it. A soft contact sinks
+into the object under the squeeze (MuJoCo's hand-object overlaps reach 0.3-0.7 mm at the
+tensions of a hold), so a link this close to a touching neighbour is pressed there too."""
+
+STEP_LEVER = 0.11
+"""[m] Farthest a link point lies from a digit's base joint (a finger's tip from its MCP):
+a turn of ``gap / STEP_LEVER`` moves no link by more than ``gap``."""
+
+STEPS = (math.radians(0.02), math.radians(1.0))
+"""Smallest and largest step [rad] of the closing's coordinates."""
+
+PATCH_SAMPLES = 5
+"""Points sampled along a touching capsule's axis (each a contact where within the band)."""
+
+PATCH_SPACING = 4e-3
+"""[m] Closest two contacts of one link are kept."""
+
+
+@dataclass(frozen=True)
+class ClosingPrediction:
+    """Where the closing stops and what it touches.
+
+    Attributes:
+        q: The configuration where every closing coordinate has stopped [rad].
+        contacts: The contacts made there (object frame), :data:`CONTACT_BAND`.
+        stopped_by: Per closing digit that touched, the links that stopped it, in the order
+            they touched.
+        travel: Per coordinate, how far it turned past the plan [rad].
+    """
+
+    q: np.ndarray
+    contacts: ContactSet
+    stopped_by: dict[str, tuple[str, ...]]
+    travel: np.ndarray
+
+    @property
+    def links(self) -> tuple[str, ...]:
+        """The links in contact (each once, in contact order)."""
+        return tuple(dict.fromkeys(self.contacts.links))
+
+
+def digit_of(name: str) -> str:
+    """The digit a link or a coordinate belongs to (``"palm"`` for the palm)."""
+    return name.split("_")[0]
+
+
+def flexor_coordinates(hand: Hand, q: np.ndarray, digits: Iterable[str]) -> np.ndarray:
+    """Mask of the coordinates the motor flexors of ``digits`` turn (their closing joints)."""
+    wanted = set(digits)
+    R = hand.moment_arms(np.asarray(q, dtype=float))
+    motors = [i for i, c in enumerate(hand.channels)
+              if c.kind == "motor" and digit_of(c.name) in wanted]
+    pulled = np.any(R[motors] < -1e-6, axis=0) if motors else np.zeros(hand.nq, dtype=bool)
+    return np.array([bool(pulled[j]) and digit_of(n) in wanted
+                     for j, n in enumerate(hand.q_names)])
+
+
+def link_chains(hand: Hand, q: np.ndarray, names: Sequence[str]) -> dict[str, np.ndarray]:
+    """Per link, the mask of the coordinates that move it (its frame Jacobian's columns)."""
+    pin.computeJointJacobians(hand.model, hand.data, np.asarray(q, dtype=float))
+    pin.updateFramePlacements(hand.model, hand.data)
+    out = {}
+    for name in names:
+        J = pin.getFrameJacobian(hand.model, hand.data, hand.frame_id(name), pin.LOCAL)
+        out[name] = np.any(np.abs(J) > 1e-9, axis=0)
+    return out
+
+
+def _distances(distances: HandObjectDistances, q: np.ndarray, pose: pin.SE3) -> dict[str, float]:
+    return {p.name: p.distance for p in distances.links(q, pose)}
+
+
+def close_digits(hand: Hand, distances: HandObjectDistances, q: np.ndarray, object_pose: pin.SE3,
+                 digits: Iterable[str], travel: float = CLOSING_TRAVEL
+                 ) -> tuple[np.ndarray, dict[str, tuple[str, ...]]]:
+    """Close ``digits`` from ``q`` until their links stop on the object (module docstring).
+
+    Every free closing coordinate turns towards flexion at one rate, in steps that move no
+    link by more than its gap to the object; a link within :data:`TOUCH` [m] blocks the
+    coordinates of its chain. Returns the configuration reached [rad] and, per digit, the
+    links that stopped it.
+    """
+    q = np.array(q, dtype=float)
+    start = q.copy()
+    moving = flexor_coordinates(hand, q, digits)
+    names = [n for n in distances.names if n != "palm" and digit_of(n) in set(digits)]
+    chains = link_chains(hand, q, names)
+    names = [n for n in names if np.any(chains[n] & moving)]
+    stopped: dict[str, list[str]] = {}
+    free = moving.copy()
+    while True:
+        gaps = _distances(distances, q, object_pose)
+        for name in names:
+            if gaps[name] <= TOUCH and np.any(chains[name] & free):
+                free &= ~chains[name]
+                stopped.setdefault(digit_of(name), []).append(name)
+        free &= (q < hand.upper - 1e-9) & (q - start < travel - 1e-9)
+        if not free.any():
+            break
+        open_gaps = [gaps[n] for n in names if np.any(chains[n] & free)]
+        step = float(np.clip(min(open_gaps, default=1.0) / STEP_LEVER, *STEPS))
+        q[free] = np.minimum(np.minimum(q[free] + step, hand.upper[free]),
+                             start[free] + travel)
+    return q, {d: tuple(v) for d, v in stopped.items()}
+
+
+def _frozen(array) -> np.ndarray:
+    out = np.array(array, dtype=float)
+    out.flags.writeable = False
+    return out
+
+
+def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.ndarray,
+                      object_pose: pin.SE3, band: float = CONTACT_BAND) -> ContactSet:
+    """The contacts (object frame) of the links within ``band`` [m] of the object at ``q``.
+
+    Each such link's witness point, and for a capsule the points of its axis
+    (:data:`PATCH_SAMPLES`) whose surface is within ``band`` of the real mesh, projected onto
+    the mesh (its outward normal there); a link's points closer than :data:`PATCH_SPACING`
+    to a kept one are dropped.
+    """
+    links = [p for p in distances.links(q, object_pose) if p.distance <= band]
+    geometry = distances.hand.collision_model.geometryObjects
+    index = {g.name.removesuffix("_collision"): i for i, g in enumerate(geometry)}
+    inverse = object_pose.inverse()
+    samples: list[tuple[str, np.ndarray, float]] = []
+    for p in links:
+        samples.append((p.name, inverse.act(p.point_object), 0.0))
+        shape = geometry[index[p.name]].geometry if p.name in index else None
+        if isinstance(shape, coal.Capsule):
+            placement = distances.geometry_data.oMg[index[p.name]]
+            axis = placement.rotation[:, 2]
+            for s in np.linspace(-shape.halfLength, shape.halfLength, PATCH_SAMPLES):
+                point = placement.translation + s * axis
+                samples.append((p.name, inverse.act(point), float(shape.radius)))
+    if not samples:
+        return ContactSet(np.zeros((0, 3)), np.zeros((0, 3)), ())
+    surface = obj.closest_points(np.array([s[1] for s in samples]))
+    positions: list[np.ndarray] = []
+    normals: list[np.ndarray] = []
+    names: list[str] = []
+    for i, (name, _, radius) in enumerate(samples):
+        if radius > 0.0 and float(surface.distances[i]) - radius > band:
+            continue
+        point = surface.points[i]
+        if any(n == name and np.linalg.norm(p - point) < PATCH_SPACING
+               for n, p in zip(names, positions, strict=True)):
+            continue
+        positions.append(point)
+        normals.append(surface.normals[i])
+        names.append(name)
+    return ContactSet(_frozen(np.reshape(positions, (-1, 3))),
+                      _frozen(np.reshape(normals, (-1, 3))), tuple(names))
+
+
+def predict_closing(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
+                    q: np.ndarray, object_pose: pin.SE3, digits: Iterable[str],
+                    travel: float = CLOSING_TRAVEL) -> ClosingPrediction:
+    """The closing of ``digits`` from the plan ``q`` and the contacts it makes.
+
+    Args:
+        hand: The hand.
+        obj: The object (its real mesh gives the contact points and normals).
+        distances: Distances to the object's convex parts (the search's).
+        q: The planned grasp [rad].
+        object_pose: The object's placement in the palm frame.
+        digits: The digits whose flexors close (the grasping ones).
+        travel: The squeeze's largest extra flexion of a coordinate [rad].
+    """
+    digits = tuple(digits)
+    closed, stopped = close_digits(hand, distances, q, object_pose, digits, travel)
+    contacts = touching_contacts(obj, distances, closed, object_pose)
+    return ClosingPrediction(_frozen(closed), contacts, stopped,
+                             _frozen(closed - np.asarray(q, dtype=float)))
+
+
+def closing_masses(hand: Hand, obj: GraspObject, prediction: ClosingPrediction,
+                   object_pose: pin.SE3, directions: Sequence[Sequence[float]] = DIRECTIONS
+                   ) -> list[float]:
+    """The holding LP's mass [kg] per gravity direction over the predicted contacts.
+
+    :func:`~cyjplan.grasp.holding.holding_masses` at the predicted configuration (the
+    tendons alone where they hold ``obj.mass``, else with the joints' friction and near
+    stops); 0 in every direction without contacts.
+    """
+    if not prediction.contacts.links:
+        return [0.0] * len(directions)
+    statics = Statics(hand, prediction.q, object_pose, prediction.contacts, obj.friction,
+                      obj.characteristic_length, collided_normal_error(obj))
+    return holding_masses(hand, statics, obj.mass, directions)
