@@ -124,10 +124,10 @@ def check(hand, spec: str, cached: dict) -> None:
     print(f"            LP {fmt(lp(hand, obj, grasp.q, pose, planned))}")
     print(f"  predicted {len(prediction.contacts.links):2d} {sorted(prediction.links)}"
           f"  stopped {prediction.stopped_by}")
-    print(f"            travel [deg] " + " ".join(
+    print("            travel [deg] " + " ".join(
         f"{n}:{np.degrees(v):.1f}" for n, v in zip(hand.q_names, prediction.travel,
                                                      strict=True) if abs(v) > 1e-6))
-    print(f"            LP {fmt(closing_masses(hand, obj, prediction, pose))}")
+    print(f"            LP {fmt(closing_masses(hand, obj, prediction))}")
     if spec not in cached:
         motion = plan_motion(hand, obj, grasp)
         schedule = compile_schedule(hand, Trajectory.from_samples(motion),

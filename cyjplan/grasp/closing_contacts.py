@@ -31,9 +31,13 @@ import pinocchio as pin
 
 from ..hand import Hand
 from ..objects import GraspObject
+from ..taxonomy import Posture
 from .contact_geometry import HandObjectDistances
+from .evaluation import Scene, lift_directions
+from .grasp import Grasp
 from .holding import DIRECTIONS, ContactSet, Statics, holding_masses
 from .object_parts import collided_normal_error
+from .squeeze_equilibrium import squeeze_equilibrium
 
 CLOSING_TRAVEL = math.radians(20.0)
 """Farthest [rad] a flexion coordinate turns past the plan while the flexors press: the
@@ -71,12 +75,14 @@ class ClosingPrediction:
         stopped_by: Per closing digit that touched, the links that stopped it, in the order
             they touched.
         travel: Per coordinate, how far it turned past the plan [rad].
+        object_pose: Where the object ends, in the palm frame.
     """
 
     q: np.ndarray
     contacts: ContactSet
     stopped_by: dict[str, tuple[str, ...]]
     travel: np.ndarray
+    object_pose: pin.SE3
 
     @property
     def links(self) -> tuple[str, ...]:
@@ -156,15 +162,21 @@ def _frozen(array) -> np.ndarray:
 
 
 def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.ndarray,
-                      object_pose: pin.SE3, band: float = CONTACT_BAND) -> ContactSet:
+                      object_pose: pin.SE3, band: float = CONTACT_BAND,
+                      only: Iterable[str] | None = None) -> ContactSet:
     """The contacts (object frame) of the links within ``band`` [m] of the object at ``q``.
+
+    ``only``: the links that touch (their witness points are contacts whatever their gap);
+    None: those within ``band``.
 
     Each such link's witness point, and for a capsule the points of its axis
     (:data:`PATCH_SAMPLES`) whose surface is within ``band`` of the real mesh, projected onto
     the mesh (its outward normal there); a link's points closer than :data:`PATCH_SPACING`
     to a kept one are dropped.
     """
-    links = [p for p in distances.links(q, object_pose) if p.distance <= band]
+    wanted = None if only is None else set(only)
+    links = [p for p in distances.links(q, object_pose)
+             if (p.distance <= band if wanted is None else p.name in wanted)]
     geometry = distances.hand.collision_model.geometryObjects
     index = {g.name.removesuffix("_collision"): i for i, g in enumerate(geometry)}
     inverse = object_pose.inverse()
@@ -200,7 +212,8 @@ def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.nd
 
 def predict_closing(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
                     q: np.ndarray, object_pose: pin.SE3, digits: Iterable[str],
-                    travel: float = CLOSING_TRAVEL) -> ClosingPrediction:
+                    travel: float = CLOSING_TRAVEL, equilibrium: bool = True
+                    ) -> ClosingPrediction:
     """The closing of ``digits`` from the plan ``q`` and the contacts it makes.
 
     Args:
@@ -211,17 +224,27 @@ def predict_closing(hand: Hand, obj: GraspObject, distances: HandObjectDistances
         object_pose: The object's placement in the palm frame.
         digits: The digits whose flexors close (the grasping ones).
         travel: The squeeze's largest extra flexion of a coordinate [rad].
+        equilibrium: Let the object give way to the squeeze
+            (:func:`~cyjplan.grasp.squeeze_equilibrium.squeeze_equilibrium`); False: the
+            object stays put and every link within :data:`CONTACT_BAND` touches.
     """
     digits = tuple(digits)
     closed, stopped = close_digits(hand, distances, q, object_pose, digits, travel)
-    contacts = touching_contacts(obj, distances, closed, object_pose)
-    return ClosingPrediction(_frozen(closed), contacts, stopped,
-                             _frozen(closed - np.asarray(q, dtype=float)))
+    if not equilibrium:
+        contacts = touching_contacts(obj, distances, closed, object_pose)
+        return ClosingPrediction(_frozen(closed), contacts, stopped,
+                                 _frozen(closed - np.asarray(q, dtype=float)), object_pose)
+    squeezed = squeeze_equilibrium(hand, distances, closed, object_pose,
+                                   flexor_coordinates(hand, closed, digits))
+    contacts = touching_contacts(obj, distances, squeezed.q, squeezed.object_pose,
+                                 only=squeezed.pressing)
+    return ClosingPrediction(_frozen(squeezed.q), contacts, stopped,
+                             _frozen(squeezed.q - np.asarray(q, dtype=float)),
+                             squeezed.object_pose)
 
 
 def closing_masses(hand: Hand, obj: GraspObject, prediction: ClosingPrediction,
-                   object_pose: pin.SE3, directions: Sequence[Sequence[float]] = DIRECTIONS
-                   ) -> list[float]:
+                   directions: Sequence[Sequence[float]] = DIRECTIONS) -> list[float]:
     """The holding LP's mass [kg] per gravity direction over the predicted contacts.
 
     :func:`~cyjplan.grasp.holding.holding_masses` at the predicted configuration (the
@@ -230,6 +253,40 @@ def closing_masses(hand: Hand, obj: GraspObject, prediction: ClosingPrediction,
     """
     if not prediction.contacts.links:
         return [0.0] * len(directions)
-    statics = Statics(hand, prediction.q, object_pose, prediction.contacts, obj.friction,
+    statics = Statics(hand, prediction.q, prediction.object_pose, prediction.contacts,
+                      obj.friction,
                       obj.characteristic_length, collided_normal_error(obj))
     return holding_masses(hand, statics, obj.mass, directions)
+
+
+def closing_digits(posture: Posture, links: Iterable[str]) -> tuple[str, ...]:
+    """The digits whose flexors close and press: the template's and every touching one's."""
+    touching = {digit_of(link) for link in links if link != "palm"}
+    return tuple(sorted(set(posture.digits) | touching))
+
+
+def closing_margin(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
+                   grasp: Grasp, posture: Posture) -> float:
+    """The mass held over the contacts the closing makes over ``obj.mass`` (dimensionless).
+
+    :func:`closing_masses` of :func:`predict_closing` in the directions the posture holds
+    (:func:`~cyjplan.grasp.evaluation.lift_directions`), the smallest; infinite for a
+    massless object.
+    """
+    pose = grasp.object_pose
+    prediction = predict_closing(hand, obj, distances, grasp.q, pose,
+                                 closing_digits(posture, grasp.contact_links))
+    held = closing_masses(hand, obj, prediction, lift_directions(posture, pose))
+    least = float(min(np.nan_to_num(held, nan=0.0)))
+    return least / obj.mass if obj.mass > 0 else math.inf
+
+
+def closing_ranked(scene: Scene, grasp: Grasp, score: tuple) -> tuple:
+    """A search score (``(-problems, opposed, margin, epsilon)``) with the closing's margin.
+
+    The mass margin becomes the smaller of the planned contacts' and
+    :func:`closing_margin`'s, so that a grasp whose contacts after the closing hold less
+    ranks after one whose hold more, and a search does not stop at it.
+    """
+    made = closing_margin(scene.hand, scene.obj, scene.distances, grasp, scene.posture)
+    return (score[0], score[1], min(score[2], made), *score[3:])
