@@ -282,11 +282,14 @@ def closing_margin(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
 
 
 def closing_ranked(scene: Scene, grasp: Grasp, score: tuple) -> tuple:
-    """A search score (``(-problems, opposed, margin, epsilon)``) with the closing's margin.
+    """A search score (``(-problems, opposed, margin, epsilon)``) ranked by the closing.
 
-    The mass margin becomes the smaller of the planned contacts' and
-    :func:`closing_margin`'s, so that a grasp whose contacts after the closing hold less
-    ranks after one whose hold more, and a search does not stop at it.
+    Where the contacts the closing makes hold the object (:func:`closing_margin` at least
+    1), the score as it is; else its mass margin becomes that closing margin (below 1), so
+    that the grasp ranks after every one of its kind whose closing holds, and a search does
+    not stop at it.
     """
     made = closing_margin(scene.hand, scene.obj, scene.distances, grasp, scene.posture)
+    if made >= 1.0:
+        return score
     return (score[0], score[1], min(score[2], made), *score[3:])

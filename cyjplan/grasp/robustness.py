@@ -18,7 +18,10 @@ that:
 - **antipodality** of two-digit pinches (:func:`antipodal_margin`): the angle between the
   pinch line and each pad's inward normal must stay inside the friction cone,
   :math:`\arctan\mu`;
-- **a palm contact** in power grasps.
+- **a palm contact** in power grasps;
+- **the contacts the closing makes** (:mod:`cyjplan.grasp.closing_contacts`: each digit stops
+  on the object where its first link touches, the object gives way to the squeeze): the
+  tendon LP over those must hold the object's mass, as MuJoCo keeps only those.
 
 The score (:class:`Robustness`) orders candidate grasps; the reasons say what falls short.
 """
@@ -37,9 +40,11 @@ from ..hand import Hand
 from ..objects import GraspObject
 from ..taxonomy import Posture
 from ..taxonomy import posture as get_posture
+from .closing_contacts import closing_margin
+from .contact_geometry import HandObjectDistances
 from .grasp import Grasp
 from .holding import DIRECTIONS, ContactSet, Statics, max_object_mass
-from .object_parts import collided_normal_error
+from .object_parts import collided_normal_error, convex_parts
 
 POSE_SHIFT = 3e-3
 """Object position error tested along each object axis [m]."""
@@ -65,7 +70,8 @@ class Robustness:
         score: In [-1, 1], higher is more robust: the mean of the hold fraction, the mean
             holding margin (each capped at :data:`MARGIN_CAP`, divided by it), for pinches the
             antipodal margin over the cone half-angle (clipped to [-1, 1]), for power grasps
-            1 with a palm contact and 0 without.
+            1 with a palm contact and 0 without, and the closing's margin (capped at
+            :data:`MARGIN_CAP`, divided by it).
         holds_fraction: Fraction of the (perturbed pose, friction) pairs at which the
             tendons hold :data:`MASS_FACTOR` times the mass (dimensionless).
         worst_margin: Smallest, over those pairs, of the mass the tendons hold over the mass
@@ -76,6 +82,9 @@ class Robustness:
             negative: outside the cone); None for other grasps.
         palm_contact: Whether the palm touches the object.
         reasons: What falls short, in words (empty when nothing does).
+        closing_margin: The mass the contacts the closing makes hold over the object's
+            mass (:func:`~cyjplan.grasp.closing_contacts.closing_margin`, dimensionless;
+            below 1 the closing is predicted to let the object slip).
     """
 
     score: float
@@ -84,6 +93,7 @@ class Robustness:
     antipodal_margin_deg: float | None
     palm_contact: bool
     reasons: tuple[str, ...]
+    closing_margin: float = math.inf
 
     @property
     def robust(self) -> bool:
@@ -293,4 +303,10 @@ def robustness(hand: Hand, obj: GraspObject, grasp: Grasp,
         terms.append(1.0 if palm else 0.0)
         if not palm:
             reasons.append("power grasp without a palm contact")
-    return Robustness(float(np.mean(terms)), holds, worst, antipodal, palm, tuple(reasons))
+    made = closing_margin(hand, obj, HandObjectDistances(hand, convex_parts(obj)), grasp,
+                          template)
+    terms.append(min(made, MARGIN_CAP) / MARGIN_CAP)
+    if made < 1.0:
+        reasons.append(f"the contacts the closing makes hold {made:.2f}x the mass")
+    return Robustness(float(np.mean(terms)), holds, worst, antipodal, palm, tuple(reasons),
+                      made)

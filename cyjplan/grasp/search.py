@@ -26,6 +26,7 @@ from ..exceptions import NoSolutionFound
 from ..hand import Hand
 from ..objects import GraspObject, find_handle
 from ..taxonomy import Posture
+from .closing_contacts import closing_ranked
 from .contact_geometry import HandObjectDistances
 from .evaluation import Scene, grasp_problems, scene
 from .grasp import Grasp
@@ -208,6 +209,8 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
         if grasp is None:
             continue
         grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)
+        if stop_early and grasp_score[0] == 0:  # the contacts the closing makes must hold
+            grasp_score = closing_ranked(ctx.scene, grasp, grasp_score)
         if grasp_score[0] == 0:
             verified.append(grasp)
         if best is None or grasp_score > best_score:
