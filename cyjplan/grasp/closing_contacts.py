@@ -285,11 +285,11 @@ def closing_ranked(scene: Scene, grasp: Grasp, score: tuple) -> tuple:
     """A search score (``(-problems, opposed, margin, epsilon)``) ranked by the closing.
 
     Where the contacts the closing makes hold the object (:func:`closing_margin` at least
-    1), the score as it is; else its mass margin becomes that closing margin (below 1), so
-    that the grasp ranks after every one of its kind whose closing holds, and a search does
-    not stop at it.
+    1), the score as it is; else it counts as not opposed and its mass margin becomes that
+    closing margin (below 1), so that the grasp ranks after every one with as few problems
+    whose closing holds, and a search does not stop at it.
     """
     made = closing_margin(scene.hand, scene.obj, scene.distances, grasp, scene.posture)
     if made >= 1.0:
         return score
-    return (score[0], score[1], min(score[2], made), *score[3:])
+    return (score[0], False, min(score[2], made), *score[3:])
