@@ -9,8 +9,10 @@ import pytest
 
 from cyjplan.exceptions import InvalidInput
 from cyjplan.grasp import Contact, plan_grasp
+from cyjplan.grasp.closing_contacts import closing_margin
+from cyjplan.grasp.contact_geometry import HandObjectDistances
 from cyjplan.grasp.holding import ContactSet, Statics, max_object_mass
-from cyjplan.grasp.object_parts import collided_normal_error
+from cyjplan.grasp.object_parts import collided_normal_error, convex_parts
 from cyjplan.grasp.robustness import (
     FRICTIONS,
     MASS_FACTOR,
@@ -25,6 +27,7 @@ from cyjplan.grasp.robustness import (
     robustness,
 )
 from cyjplan.objects import load
+from cyjplan.taxonomy import posture as get_posture
 
 R = 0.02  # [m] radius of the 40 mm sphere
 
@@ -134,6 +137,11 @@ def test_holding_under_perturbations_matches_the_lp(hand, ball_grasp):
     assert result.antipodal_margin_deg is None  # three digits: not a pinch
     assert result.palm_contact is False
     assert (result.holds_fraction < 1.0) == any("perturbed" in r for r in result.reasons)
+    # the closing's margin is closing_contacts' own, and a reason exactly when below 1
+    distances = HandObjectDistances(hand, convex_parts(ball))
+    made = closing_margin(hand, ball, distances, grasp, get_posture(grasp.posture))
+    assert result.closing_margin == pytest.approx(made, rel=1e-9)
+    assert (made < 1.0) == any("closing" in r for r in result.reasons)
 
 
 def test_turning_a_sphere_about_its_centre_changes_nothing(hand, ball_grasp):
