@@ -12,9 +12,16 @@ whose proximal joint is blocked by a more distal touch never reaches the object:
 the jar lid's power disk planned 15 contacts and made 2.
 
 :func:`predict_closing` plays that closing quasi-statically on the object's convex parts (the
-object held where the plan put it) and returns where each coordinate stops and the contacts
-the links make there (:class:`ClosingPrediction`); :func:`closing_masses` is the holding LP
-(:mod:`cyjplan.grasp.holding`) over them.
+object held where the plan put it, :func:`close_digits`), then lets the object give way to
+the squeeze (:func:`~cyjplan.grasp.squeeze_equilibrium.squeeze_equilibrium`: in MuJoCo the
+object moved 0.2-3 mm in the palm there, and links that touched at the plan but pressed
+least lifted off), and returns where the hand and the object end and the contacts of the
+links that press (:class:`ClosingPrediction`); :func:`closing_masses` is the holding LP
+(:mod:`cyjplan.grasp.holding`) over them, and :func:`closing_ranked` ranks a search's grasps
+by it. Checked against MuJoCo's contacts at the lift's start on 15 grasps
+(``benchmarks/closing_contacts_check.py``): the LP over MuJoCo's contacts held at most 1.3x
+the mass on the 6 that slipped or were not lifted and at least 1.16x on the 9 that held; the
+prediction's LP gave 0-5.1x (below 1 on 3 of the 6) and 0.96-25x (below 1 on 1 of the 9).
 
 Units: [m], [rad], [kg].
 """
@@ -131,10 +138,11 @@ def close_digits(hand: Hand, distances: HandObjectDistances, q: np.ndarray, obje
     coordinates of its chain. Returns the configuration reached [rad] and, per digit, the
     links that stopped it.
     """
+    digits = tuple(digits)
     q = np.array(q, dtype=float)
     start = q.copy()
     moving = flexor_coordinates(hand, q, digits)
-    names = [n for n in distances.names if n != "palm" and digit_of(n) in set(digits)]
+    names = [n for n in distances.names if n != "palm" and digit_of(n) in digits]
     chains = link_chains(hand, q, names)
     names = [n for n in names if np.any(chains[n] & moving)]
     stopped: dict[str, list[str]] = {}
