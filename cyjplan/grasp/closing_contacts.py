@@ -274,16 +274,19 @@ def closing_digits(posture: Posture, links: Iterable[str]) -> tuple[str, ...]:
 
 
 def closing_margin(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
-                   grasp: Grasp, posture: Posture) -> float:
+                   grasp: Grasp, posture: Posture, equilibrium: bool = False) -> float:
     """The mass held over the contacts the closing makes over ``obj.mass`` (dimensionless).
 
     :func:`closing_masses` of :func:`predict_closing` in the directions the posture holds
     (:func:`~cyjplan.grasp.evaluation.lift_directions`), the smallest; infinite for a
-    massless object.
+    massless object. ``equilibrium``: let the object give way to the squeeze; by default
+    not: on the pen's two-finger pinch, the 0.8 mm the equilibrium moved the pen left its
+    two pads holding nothing, where MuJoCo held it (the static closing gave 9x its mass).
     """
     pose = grasp.object_pose
     prediction = predict_closing(hand, obj, distances, grasp.q, pose,
-                                 closing_digits(posture, grasp.contact_links))
+                                 closing_digits(posture, grasp.contact_links),
+                                 equilibrium=equilibrium)
     held = closing_masses(hand, obj, prediction, lift_directions(posture, pose))
     least = float(min(np.nan_to_num(held, nan=0.0)))
     return least / obj.mass if obj.mass > 0 else math.inf
