@@ -20,8 +20,9 @@ that:
   :math:`\arctan\mu`;
 - **a palm contact** in power grasps;
 - **the contacts the closing makes** (:mod:`cyjplan.grasp.closing_contacts`: each digit stops
-  on the object where its first link touches, the object gives way to the squeeze): the
-  tendon LP over those must hold the object's mass, as MuJoCo keeps only those.
+  on the object where its first link touches; links a touch leaves short of the object do
+  not count): the tendon LP over those must hold the object's mass, as MuJoCo keeps only
+  those.
 
 The score (:class:`Robustness`) orders candidate grasps; the reasons say what falls short.
 """
