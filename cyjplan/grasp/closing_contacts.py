@@ -19,10 +19,10 @@ least lifted off), and returns where the hand and the object end and the contact
 links that press (:class:`ClosingPrediction`); :func:`closing_masses` is the holding LP
 (:mod:`cyjplan.grasp.holding`) over them, and :func:`closing_ranked` ranks a search's grasps
 by it (over the static closing: :func:`closing_margin`). Checked against MuJoCo's contacts at
-the lift's start on 15 grasps (``benchmarks/closing_contacts_check.py``): the LP over
-MuJoCo's contacts held at most 1.3x the mass on the 6 that slipped or were not lifted and at
-least 1.16x on the 9 that held; the prediction's LP gave 0-5.1x (below 1 on 3 of the 6) and 0.96-25x (below 1 on 1 of the 9),
-the static closing's alone 0-2.5x (below 1 on 2) and 0.67-29x (below 1 on 1).
+the lift's start on 15 grasps (``benchmarks/closing_contacts_check.py``): the LP over MuJoCo's
+contacts held at most 1.3x the mass on the 6 that slipped or were not lifted and at least 1.16x
+on the 9 that held; the prediction's LP gave 0-5.1x (below 1 on 3 of the 6) and 0.96-25x (below
+1 on 1 of the 9), the static closing's alone 0-2.5x (below 1 on 2) and 0.67-29x (below 1 on 1).
 
 Units: [m], [rad], [kg].
 """
