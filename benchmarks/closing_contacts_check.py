@@ -3,12 +3,15 @@
 For each (set, object, posture): plan the grasp, its motion and schedule as the bench does,
 play the schedule in MuJoCo up to the lift's start (the squeeze done), and print
 - the planned contacts (links within 1 mm) and the holding LP over them,
-- the predicted contacts (:func:`cyjplan.grasp.closing_contacts.predict_closing`) and the LP,
+- the predicted contacts (:func:`cyjplan.grasp.closing_contacts.predict_closing`: with the
+  squeeze's equilibrium, then the static closing alone) and the LP over each,
 - MuJoCo's hand-object contacts there (link, normal force [N]) and the LP over them (at
   MuJoCo's joint angles and object pose),
 then the MuJoCo verdict. Masses per direction +x +y +z -x -y -z [kg].
 
     python benchmarks/closing_contacts_check.py real:mug:schlesinger/cylindrical ...
+    python benchmarks/closing_contacts_check.py --cache F PAIRS  # keeps the MuJoCo runs in F
+    python benchmarks/closing_contacts_check.py --cache F        # the prediction again, on F's
 """
 
 from __future__ import annotations
@@ -128,6 +131,10 @@ def check(hand, spec: str, cached: dict) -> None:
         f"{n}:{np.degrees(v):.1f}" for n, v in zip(hand.q_names, prediction.travel,
                                                      strict=True) if abs(v) > 1e-6))
     print(f"            LP {fmt(closing_masses(hand, obj, prediction))}")
+    static = predict_closing(hand, obj, ctx.scene.distances, grasp.q, pose, digits,
+                             equilibrium=False)
+    print(f"  static    {len(static.contacts.links):2d} {sorted(static.links)}")
+    print(f"            LP {fmt(closing_masses(hand, obj, static))}")
     if spec not in cached:
         motion = plan_motion(hand, obj, grasp)
         schedule = compile_schedule(hand, Trajectory.from_samples(motion),
