@@ -32,6 +32,7 @@ from .grasp import Grasp
 from .object_parts import convex_parts
 from .opposition import opposed
 from .placement import HANDLES, Handle, nominal_placements, perturbed
+from .sma_reach import ReachChoice
 from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
 
@@ -194,6 +195,7 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     best_score: tuple = ()
     bar: int | None = None
     verified: list[Grasp] = []
+    reach = ReachChoice(ctx.scene.hand, HOLD_MARGIN)  # prefers grasps the SMA wires execute
 
     def passed(family: int) -> bool:  # a later nominal is a fallback: not needed now
         return stop_early and family > 0 and bar == 0
@@ -208,11 +210,13 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
         if grasp is None:
             continue
         grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)
+        reach.offer(grasp, grasp_score)
         if grasp_score[0] == 0:
             verified.append(grasp)
         if best is None or grasp_score > best_score:
             best, best_score = grasp, grasp_score
             bar = -grasp_score[0]
         if stop_early and bar == 0 and best_score[1] and best_score[2] >= HOLD_MARGIN:
-            break
-    return Outcome(verified, best)
+            if reach.settled(best):
+                break
+    return Outcome(verified, reach.choice(best, best_score))

@@ -30,45 +30,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..exceptions import InvalidInput
-from ..hand import Hand
-from ..units import STANDARD_GRAVITY
+from ..tendons.weight import gravity_torques
 
-
-def gravity_torques(hand: Hand, q: NDArray[np.float64],
-                    rotation: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
-    """The weight's torque on each coordinate [N m], (nq,) (module docstring).
-
-    Args:
-        hand: The hand.
-        q: Configuration [rad], (nq,).
-        rotation: The wrist's rotation in the world (3x3, or a 4x4 pose), or None: the hand's
-            frame is the world's.
-
-    Raises:
-        InvalidInput: ``q`` or ``rotation`` has the wrong shape or is not finite.
-    """
-    import pinocchio as pin
-
-    q = np.asarray(q, dtype=float)
-    if q.shape != (hand.nq,) or not np.all(np.isfinite(q)):
-        raise InvalidInput(f"q must be {hand.nq} finite angles [rad], got shape {q.shape}")
-    down = np.array([0.0, 0.0, -STANDARD_GRAVITY])
-    if rotation is not None:
-        r = np.asarray(rotation, dtype=float)
-        if r.shape == (4, 4):
-            r = r[:3, :3]
-        if r.shape != (3, 3) or not np.all(np.isfinite(r)):
-            raise InvalidInput(f"rotation must be a finite 3x3 or 4x4 matrix, got {r.shape}")
-        down = r.T @ down
-    model = hand.model
-    data = _data(model)
-    saved = model.gravity.linear.copy()
-    try:
-        model.gravity.linear = down
-        return np.array(pin.computeGeneralizedGravity(model, data, q))
-    finally:
-        model.gravity.linear = saved
+__all__ = ["gravity_torques", "wrist_rotations"]
 
 
 def wrist_rotations(plan: Any, times: NDArray[np.float64]) -> NDArray[np.float64] | None:
@@ -81,14 +45,3 @@ def wrist_rotations(plan: Any, times: NDArray[np.float64]) -> NDArray[np.float64
     if plan is None or getattr(plan, "wrist", None) is None:
         return None
     return np.array([plan.wrist_at(float(t))[:3, :3] for t in times])
-
-
-_DATA: dict[int, Any] = {}
-
-
-def _data(model: Any) -> Any:
-    """A pinocchio data for ``model``, made once per model."""
-    key = id(model)
-    if key not in _DATA:
-        _DATA[key] = (model, model.createData())
-    return _DATA[key][1]
