@@ -173,3 +173,46 @@ def test_bad_input_is_refused(hand):
         sma_shortfalls(hand, hand.neutral(), tolerance=0.0)
     with pytest.raises(InvalidInput, match="rotation"):
         sma_shortfalls(hand, np.full(hand.nq, 0.3), np.eye(2))
+
+
+def _candidate(hand, stalls: bool):
+    """A stand-in grasp: the adducted thumb's posture (stalls) or the open hand (reaches)."""
+    from types import SimpleNamespace
+
+    q = hand.neutral()
+    if stalls:
+        for name, value in ADDUCTED_THUMB.items():
+            q[hand.q_names.index(name)] = value
+    return SimpleNamespace(q=q, wrist=np.array(ADDUCTED_WRIST))
+
+
+def test_a_choice_prefers_a_reached_grasp_with_as_few_problems(hand):
+    from cyjplan.grasp.sma_reach import ReachChoice
+
+    stalled, reached = _candidate(hand, True), _candidate(hand, False)
+    assert not sma_reachable(hand, stalled) and sma_reachable(hand, reached)
+    choice = ReachChoice(hand, 2.0)
+    choice.offer(stalled, (0, True, 2.0, 0.3))
+    choice.offer(reached, (0, False, 0.5, 0.1))
+    assert choice.choice(stalled, (0, True, 2.0, 0.3)) is reached
+    fewer = ReachChoice(hand, 2.0)  # the reached one has a problem more: the best stands
+    fewer.offer(stalled, (0, True, 2.0, 0.3))
+    fewer.offer(reached, (-1, True, 2.0, 0.3))
+    assert fewer.choice(stalled, (0, True, 2.0, 0.3)) is stalled
+
+
+def test_a_choice_keeps_the_search_s_stop_when_every_grasp_stalls(hand):
+    from cyjplan.grasp.sma_reach import ReachChoice
+
+    first, later = _candidate(hand, True), _candidate(hand, True)
+    choice = ReachChoice(hand, 2.0)
+    choice.offer(first, (0, True, 2.0, 0.3))
+    assert not choice.settled(first)  # good enough, but the wires do not reach it: go on
+    choice.offer(later, (0, True, 2.0, 0.5))
+    assert not choice.settled(later)
+    assert choice.choice(later, (0, True, 2.0, 0.5)) is first  # where the search stopped
+    reached = _candidate(hand, False)
+    choice.offer(reached, (0, True, 1.5, 0.1))
+    assert not choice.settled(later)  # reached, but short of the hold margin
+    choice.offer(reached, (0, True, 2.0, 0.1))
+    assert choice.settled(later) and choice.choice(later, (0, True, 2.0, 0.5)) is reached
