@@ -186,15 +186,20 @@ def _candidate(hand, stalls: bool):
     return SimpleNamespace(q=q, wrist=np.array(ADDUCTED_WRIST))
 
 
-def test_a_choice_prefers_a_reached_grasp_with_as_few_problems(hand):
+def test_a_choice_prefers_a_reached_grasp_as_good_but_in_epsilon(hand):
     from cyjplan.grasp.sma_reach import ReachChoice
 
     stalled, reached = _candidate(hand, True), _candidate(hand, False)
     assert not sma_reachable(hand, stalled) and sma_reachable(hand, reached)
     choice = ReachChoice(hand, 2.0)
     choice.offer(stalled, (0, True, 2.0, 0.3))
-    choice.offer(reached, (0, False, 0.5, 0.1))
+    choice.offer(reached, (0, True, 2.0, 0.1))  # worse only in epsilon
     assert choice.choice(stalled, (0, True, 2.0, 0.3)) is reached
+    for worse in [(0, False, 2.0, 0.3), (0, True, 1.06, 0.3)]:  # not opposed; holds less
+        weaker = ReachChoice(hand, 2.0)
+        weaker.offer(stalled, (0, True, 2.0, 0.3))
+        weaker.offer(reached, worse)
+        assert weaker.choice(stalled, (0, True, 2.0, 0.3)) is stalled
     fewer = ReachChoice(hand, 2.0)  # the reached one has a problem more: the best stands
     fewer.offer(stalled, (0, True, 2.0, 0.3))
     fewer.offer(reached, (-1, True, 2.0, 0.3))

@@ -171,9 +171,12 @@ class ReachChoice:
     """A search's choice between its best grasp and its best one the SMA wires can execute.
 
     The search (:func:`cyjplan.grasp.search.search`) offers every checked grasp with its
-    score (larger is better, fewest problems first). Of the grasps with as few problems as
-    the search's best, one whose SMA-driven coordinates the wires reach and hold
-    (:func:`sma_reachable`) is chosen before any whose they do not; with none such the
+    score ``(-problems, opposed, margin, epsilon)`` (larger is better; the hold margin is
+    capped at the one that makes a grasp good enough). A grasp whose SMA-driven coordinates
+    the wires reach and hold (:func:`sma_reachable`) is chosen before the search's best when
+    it is as good in all but epsilon: as few problems, as opposed, as large a margin. A
+    stall thus ranks after the holding terms, not before them (a reached grasp that holds
+    half as much lost a pair the stalled one held in MuJoCo). With no such grasp the
     search's own choice stands: its best, or, searching until a grasp is good enough, the
     first that was (a stall the planner cannot avoid changes nothing).
     """
@@ -186,7 +189,7 @@ class ReachChoice:
         self.fallback: Grasp | None = None
 
     def offer(self, grasp: Grasp, score: tuple) -> None:
-        """Note a checked grasp and its score ``(-problems, opposed, margin, ...)``."""
+        """Note a checked grasp and its score (class docstring)."""
         if (self.reached is None or score > self.reached[0]) and sma_reachable(self.hand, grasp):
             self.reached = (score, grasp)
 
@@ -200,6 +203,6 @@ class ReachChoice:
 
     def choice(self, best: Grasp | None, best_score: tuple) -> Grasp | None:
         """The grasp the search returns (class docstring)."""
-        if self.reached is not None and self.reached[0][0] == best_score[0]:
+        if self.reached is not None and tuple(self.reached[0][:3]) == tuple(best_score[:3]):
             return self.reached[1]
         return self.fallback or best
