@@ -105,17 +105,19 @@ class ClockCheck:
                   ) -> dict[int, tuple[str, str]]:
         """Phases whose planned path (each clock on its own time) self-collides, and where.
 
-        A phase on one time is checked only when a clock that it does not move moves while it
-        runs (a deferred pre-shape, :mod:`~cyjplan.schedule.layout`).
+        A phase on one time (or a static one) is checked only when a clock that it does not
+        move moves while it runs (a deferred pre-shape, :mod:`~cyjplan.schedule.layout`).
         """
         bad: dict[int, tuple[str, str]] = {}
         paths = planned_paths(self.path.q, self.clocks, timelines)
         for b, block in enumerate(blocks):
-            if block.static or block.end <= block.start:
+            if block.end <= block.start:
                 continue
             moving = self._moving(paths, block)
             foreign = tuple(sorted(set(moving) - set(block.moving)))
-            if len(moving) < 2 or (block.mode == "sync" and not foreign):
+            if block.static and not foreign:
+                continue
+            if not block.static and (len(moving) < 2 or (block.mode == "sync" and not foreign)):
                 continue
             key = (b, tuple(tuple(g) for g in block.groups), foreign, block.start, block.end)
             if key in self.checked:

@@ -221,10 +221,11 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
              check_collisions: bool, timing: str, object_check: ObjectCheck | None,
-             feed_forward: bool = True) -> tuple[Schedule, bool]:
+             feed_forward: bool = True) -> tuple[Schedule, bool, bool]:
     """The steps of :func:`compile_schedule` (module docstring).
 
-    Returns the schedule and whether any flexor took up friction (the feed-forward changed it).
+    Returns the schedule, whether any flexor took up friction (the feed-forward changed it)
+    and whether a pre-shape was deferred past the approach's start.
     """
     path = path_points(tr)
     clocks = digit_clocks(act)
@@ -255,7 +256,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                     sma_pwm_period=act.pwm_period, initial=initial,
                     makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                     timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=plan), bool(np.any(weights))
+                    plan=plan), bool(np.any(weights)), timer.cut is not None
 
 
 def compile_schedule(
@@ -292,8 +293,10 @@ def compile_schedule(
 
     Returns:
         The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios. When
-        the flexors' friction take-up makes it break a rule of :func:`validate_schedule`
-        (self-collision, antagonists), it is compiled again without the take-up.
+        a deferred pre-shape makes it break a rule of :func:`validate_schedule` (the executed
+        path, not the planned one, self-collides), it is compiled again without deferring;
+        when the flexors' friction take-up does (self-collision, antagonists), again without
+        the take-up.
 
     Raises:
         InvalidInput: A trajectory that does not fit the hand, or a bad option.
@@ -310,7 +313,10 @@ def compile_schedule(
     act = actuation or hand.actuation
     options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing,
                object_check)
-    schedule, took_up = _compile(*options)
+    schedule, took_up, deferred = _compile(*options)
+    if deferred and validate_schedule(hand, schedule, actuation=act):  # the cut made it unsafe
+        options = options[:-1] + (None,)
+        schedule, took_up, _ = _compile(*options)
     if took_up and validate_schedule(hand, schedule, actuation=act):  # the take-up made it unsafe
-        schedule, _ = _compile(*options, feed_forward=False)
+        schedule, _, _ = _compile(*options, feed_forward=False)
     return schedule

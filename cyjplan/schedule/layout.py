@@ -120,20 +120,32 @@ def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, l
     done, taking no time.
     """
     start = max([now] + [k.free for k in knots.values() if not k.pending])
-    for c, k in knots.items():
-        if k.pending:
-            k.pending += [(owner, 0.0, p) for owner, _, p in _intervals(block, own[c])]
-            continue
-        k.run(start, _intervals(block, own[c]), (-1, b))
-        if k.times[-1] < round(start + length):
-            k.add(start + length, block.last, (-1, b))
     t = start
     for j, duration in zip(range(block.first, block.last), next(iter(own.values())),
                            strict=True):
         t += duration
         static_times[j + 1] = round(t)
+    for c, k in knots.items():
+        if k.pending:
+            _tail_through(b, block, k, start, static_times)
+            continue
+        k.run(start, _intervals(block, own[c]), (-1, b))
+        if k.times[-1] < round(start + length):
+            k.add(start + length, block.last, (-1, b))
     block.start, block.end = round(start), round(start + length)
     return start + length
+
+
+def _tail_through(b: int, block: Block, k: ClockKnots, start: float,
+                  static_times: dict[int, int]) -> None:
+    """A clock with a deferred tail does it from the static phase's ``start`` [ms] on.
+
+    It then goes through the phase's points with the wrist (it does not move there), or,
+    when the tail outlasts the phase, right after the tail, taking no time.
+    """
+    k.flush(start, (-1, b))
+    for j in range(block.first, block.last):
+        k.add(max(float(static_times[j + 1]), k.free), j + 1, (j, -1))
 
 
 def _cut_tail(b: int, block: Block, k: ClockKnots, items: list[tuple[Owner, float, int]],
