@@ -3,9 +3,12 @@
 Clock ``a`` curls out of the way in the pre-shape (6 s) and does nothing after; clock ``b``
 pre-shapes for 2 s and closes for 3 s; the approach and the lift take 1 s each, nothing
 moving. One after another: 6 + 1 + 3 + 1 = 11 s. The global bound: the fixed 2 s plus the
-longest travel, a's 6 s: 8 s. Cutting the pre-shape at 3 s (a's remaining 3 s then run
-during b's 3 s closing) reaches it exactly; a cut later than a's next knot (4 s) costs what it
-is late by.
+longest travel, a's 6 s: 8 s. A deferred tail goes on through the approach without stopping
+(the wrist moves, a digit finishes its pre-shape), so cutting the pre-shape when b is done
+(2 s) runs a's last 4 s during the approach and b's closing: max(a's 6 s, b's 2 + 1 + 3 s)
+and the lift, 7 s, below the global bound (which counts the approach whole). A cut before a's
+knot at 3 s still ends the pre-shape at 2 s (no clock stops later); a cut at 3 s or later
+costs what it is late by.
 """
 
 import numpy as np
@@ -80,15 +83,17 @@ def test_the_latest_free_cut_reaches_the_global_bound(close_mode):
     assert cut_candidate(blocks) == 1
     cut, uncut, length = free_cut(_Layout(blocks))
     assert (uncut, length) == (11000, 6000)
-    # a stops at its last knot before the cut: every cut in [3 s, 4 s) is the 3 s one
-    assert 3000 <= cut.at < 4000 and 4000 - cut.at <= 2 * CUT_STEP
-    assert _end(blocks, cut.at) == _end(blocks, 3000) == 8000  # 1 + 1 + 6 s: the global bound
-    assert _end(blocks, 0) == 8000  # earlier cuts gain nothing more
-    assert _end(blocks, 4000) == 9000  # a later one costs what it is late by
+    # the pre-shape ends at the clocks' last knot before the cut: a cut in [2 s, 3 s) is 2 s
+    assert 2000 <= cut.at < 3000 and 3000 - cut.at <= 2 * CUT_STEP
+    assert _end(blocks, cut.at) == _end(blocks, 2000) == 7000  # max(6, 2 + 1 + 3) + 1 s
+    assert blocks[2].start == 2000
+    assert _end(blocks, 0) == 7000  # earlier cuts gain nothing more
+    assert _end(blocks, 3000) == 8000  # a later one costs what it is late by
+    assert _end(blocks, 4000) == 9000
     assert _end(blocks, 6000) == 11000
 
 
-def test_nothing_moves_during_the_approach():
+def test_a_deferred_tail_goes_on_through_the_approach():
     blocks = _blocks()
     knots, static_times = lay_out(blocks, CLOCKS, _durations, _movers, Cut(1, 3000))
     approach = blocks[2]
@@ -97,9 +102,9 @@ def test_nothing_moves_during_the_approach():
     a = knots["a.motor"]
     steps = zip(a.times[:-1], a.times[1:], a.points[:-1], a.points[1:], strict=True)
     moving = [(t0, t1) for t0, t1, p0, p1 in steps if p1 != p0 and 1 <= p0 < 7]
-    assert moving[:3] == [(0, 1000), (1000, 2000), (2000, 3000)]
-    assert moving[3:] == [(4000, 5000), (5000, 6000), (6000, 7000)]  # after the approach
-    assert all(t1 <= approach.start or t0 >= approach.end for t0, t1 in moving)
+    assert moving == [(t, t + 1000) for t in range(0, 6000, 1000)]  # never stops
+    assert (3000, 4000) in moving  # the approach's second: a pre-shapes on
+    assert a.times[a.points.index(8)] == 6000  # through the approach's point once done
     b = knots["b.motor"]  # b closes from the approach's end
     assert b.times[b.points.index(11)] == 7000
 
@@ -120,8 +125,8 @@ def test_a_cut_of_some_clocks_defers_only_theirs():
     blocks = _blocks()
     # a, the long pre-shape, deferred alone: what deferring both gains (b is done by 3 s)
     assert _end_cut(blocks, Cut(1, 3000, frozenset({"a.motor"}))) == 8000
-    # b deferred alone: a's 6 s hold the approach back, b finishes after it: 6+1+1+3+1 s
-    assert _end_cut(blocks, Cut(1, 1000, frozenset({"b.motor"}))) == 12000
+    # b deferred alone: a's 6 s hold the approach back; b goes on to its 2 s: 6+1+3+1 s
+    assert _end_cut(blocks, Cut(1, 1000, frozenset({"b.motor"}))) == 11000
     assert (blocks[2].start, blocks[2].end) == (6000, 7000)
     # nothing deferred: one phase after another
     assert _end_cut(blocks, Cut(1, 3000, frozenset())) == _end(blocks, None) == 11000
@@ -132,7 +137,7 @@ def test_a_clock_kept_on_the_sequential_lay_out_does_its_whole_pre_shape_first()
     knots, _ = lay_out(blocks, CLOCKS, _durations, _movers, Cut(1, 1000, frozenset({"b.motor"})))
     a, b = knots["a.motor"], knots["b.motor"]
     assert a.times[a.points.index(7)] == 6000  # a's pre-shape whole, before the approach
-    assert b.times[b.points.index(2)] == 1000 and b.times[b.points.index(3)] == 8000
+    assert b.times[b.points.index(2)] == 1000 and b.times[b.points.index(3)] == 2000
 
 
 def test_a_digit_near_the_object_keeps_first_the_clock_done_first():

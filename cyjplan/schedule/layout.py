@@ -127,7 +127,7 @@ def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, l
         static_times[j + 1] = round(t)
     for c, k in knots.items():
         if k.pending:
-            _tail_through(b, block, k, start, static_times)
+            _tail_through(b, block, k, static_times)
             continue
         k.run(start, _intervals(block, own[c]), (-1, b))
         if k.times[-1] < round(start + length):
@@ -136,14 +136,13 @@ def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, l
     return start + length
 
 
-def _tail_through(b: int, block: Block, k: ClockKnots, start: float,
-                  static_times: dict[int, int]) -> None:
-    """A clock with a deferred tail does it from the static phase's ``start`` [ms] on.
+def _tail_through(b: int, block: Block, k: ClockKnots, static_times: dict[int, int]) -> None:
+    """A clock with a deferred tail goes on with it, without stopping, through the approach.
 
     It then goes through the phase's points with the wrist (it does not move there), or,
     when the tail outlasts the phase, right after the tail, taking no time.
     """
-    k.flush(start, (-1, b))
+    k.flush(k.free, (-1, b))
     for j in range(block.first, block.last):
         k.add(max(float(static_times[j + 1]), k.free), j + 1, (j, -1))
 
