@@ -83,20 +83,24 @@ def _motor_commands(schedule, hand, t):
     return state
 
 
-def test_a_deferred_pre_shape_shortens_the_grasp_without_moving_in_the_approach(hand):
+def test_a_deferred_pre_shape_goes_on_through_the_approach(hand):
+    """The ring and little fingers curl on while the wrist approaches (only they move), and
+    then while the index closes: the approach's 2 s no longer add to the schedule, which so
+    ends below the global bound (it counts the approach whole)."""
     plan = _grasp(hand)
     sequential = compile_schedule(hand, plan)
     deferred = compile_schedule(hand, plan, object_check=_check(hand, distance=0.05))
-    assert deferred.makespan.duration < sequential.makespan.duration - 1.0
     assert deferred.makespan.lower_bound == pytest.approx(sequential.makespan.lower_bound)
-    assert deferred.makespan.ratio >= 1.0  # nothing moves in the approach: the bound holds
+    curl = _window(sequential, Phase.PRESHAPE)  # the ring's and little's curl, the longest
+    lift = _window(deferred, Phase.LIFT)
+    assert lift.start == pytest.approx(curl.end - curl.start, abs=0.01)  # the curl, no wait
+    assert deferred.makespan.duration < sequential.makespan.duration - 2.0
+    assert deferred.makespan.ratio < 1.0
     approach = _window(deferred, Phase.APPROACH)
-    assert approach.start < _window(sequential, Phase.APPROACH).start
     for t in np.linspace(approach.start + 1e-3, approach.end - 1e-3, 9):
-        assert set(_motor_commands(deferred, hand, t).values()) == {"stop"}
-    path = reconstruct(hand, deferred)
-    inside = (path.times > approach.start) & (path.times < approach.end)
-    assert np.abs(np.diff(path.q[inside], axis=0)).max() < np.radians(0.1)
+        moving = {c for c, command in _motor_commands(deferred, hand, t).items()
+                  if command != "stop"}
+        assert moving and {c.split("_")[0] for c in moving} <= {"ring", "little"}
     assert not validate_schedule(hand, deferred)
     report = verify_executed(hand, deferred, target=plan.q[-1])
     assert report.passed, report
@@ -150,7 +154,8 @@ def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
 
 def test_a_digit_that_would_come_near_keeps_its_pre_shape_and_the_other_is_deferred(hand):
     """The ring curls further than the little finger; the little would pass near the object
-    on its way: it pre-shapes whole before the approach, the ring finishes after it."""
+    on its way: it pre-shapes whole before the approach, the ring finishes during and after
+    it."""
     curled = dict(ring_mcp=70, ring_pip=80, little_mcp=50, little_pip=60)
     pre = _q(hand, index_mcp=10, **curled)
     closed = _q(hand, index_mcp=60, index_pip=50, **curled)
@@ -167,7 +172,8 @@ def test_a_digit_that_would_come_near_keeps_its_pre_shape_and_the_other_is_defer
     approach = _window(kept, Phase.APPROACH)
     path = reconstruct(hand, kept)
     inside = (path.times > approach.start) & (path.times < approach.end)
-    assert np.abs(np.diff(path.q[inside], axis=0)).max() < np.radians(0.1)
+    little = [hand.q_names.index(j) for j in ("little_mcp", "little_pip")]
+    assert np.abs(np.diff(path.q[inside][:, little], axis=0)).max() < np.radians(0.1)
     at_start = path.q[int(np.searchsorted(path.times, approach.start))]
     names = hand.q_names
     for joint in ("little_mcp", "little_pip"):  # the little's pre-shape done
@@ -177,3 +183,28 @@ def test_a_digit_that_would_come_near_keeps_its_pre_shape_and_the_other_is_defer
     assert not validate_schedule(hand, kept)
     report = verify_executed(hand, kept, target=plan.q[-1])
     assert report.passed, report
+
+
+def test_the_light_tools_little_finger_curls_on_through_the_approach(hand, plans):
+    """The light tool's little finger pre-shapes for 8 s, 2.4 s longer than any other digit:
+    it finishes while the wrist approaches, clear of the handle and the table, and the
+    schedule comes within 1.15 of its global bound (1.22 one phase after another)."""
+    grasp, motion = plans.motion("tool_handle", "cutkosky/5-light-tool")
+    checker = MotionChecker(hand, load("tool_handle"), grasp)
+    sequential = compile_schedule(hand, motion)
+    checked = compile_schedule(hand, motion, object_check=checker)
+    assert sequential.makespan.ratio > 1.2
+    assert checked.makespan.ratio <= 1.15
+    approach = _window(checked, Phase.APPROACH)
+    middle = approach.start + 0.5 * (approach.end - approach.start)
+    moving = {c for c, command in _motor_commands(checked, hand, middle).items()
+              if command != "stop"}
+    assert moving and {c.split("_")[0] for c in moving} == {"little"}
+    plan = checked.plan
+    nearest = min(link.distance for t in np.linspace(approach.start, approach.end, 41)
+                  for distances in (checker.distances, checker.support)
+                  for link in distances.links(
+                      plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse())
+                  if link.name.startswith("little_"))
+    assert nearest >= DEFER_CLEARANCE
+    assert not validate_schedule(hand, checked)
