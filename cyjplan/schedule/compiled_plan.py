@@ -3,7 +3,7 @@
 Each clock reaches a point at its first knot there; the whole hand (and the wrist, which
 follows :attr:`~cyjplan.motion.Plan.times`) when its last clock does, but in a static phase
 (an approach, a lift: only the wrist moves), which keeps its own times. A pre-shape deferred
-past the approach (:mod:`~cyjplan.schedule.layout`) has clocks reach the pre-shape's last
+into the approach (:mod:`~cyjplan.schedule.layout`) has clocks reach the pre-shape's last
 points after the approach has started: the hand's times of those points are its start.
 
 Units: [s], [rad].

@@ -40,9 +40,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    does a lockstep closing followed by a squeeze (the closing ends where the digits meet the
    object). No extensor assists an extension that starts in a closing: the joint flexes
    again before the phase ends, and the heated wire would have to cool first. Nothing moves
-   in a static phase. Given the grasp's object check (``object_check``), a pre-shape may be
-   cut short where the approach starts: a digit still pre-shaping finishes after it, while the
-   others close, if it keeps clear of the object and its support
+   in a static phase but a deferred pre-shape: given the grasp's object check
+   (``object_check``), a pre-shape may be cut short where the approach starts: a digit still
+   pre-shaping goes on while the wrist approaches and then while the others close, if it
+   keeps clear of the object and its support
    (:mod:`~cyjplan.schedule.layout`, :mod:`~cyjplan.schedule.deferral`).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
@@ -50,10 +51,11 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    ``Schedule.duration``, but a grasp's: its SMAs that hold a contraction stay on at their
    steady holding duty (:mod:`~cyjplan.schedule.held`; the firmware keeps them on).
 
-The makespan is reported against a lower bound that no schedule of this trajectory can beat:
-the phases' fixed durations plus the largest, over channels, of a motor's total travel over
-its speed and an SMA's unavoidable heating (cold to :math:`A_s` at full power, for every SMA
-that must contract). ``phase_lower_bound`` adds that per phase (phases run in order).
+The makespan is reported against a lower bound that no schedule of this trajectory beats
+while nothing moves in its static phases: the phases' fixed durations plus the largest, over
+channels, of a motor's total travel over its speed and an SMA's unavoidable heating (cold to
+:math:`A_s` at full power, for every SMA that must contract). ``phase_lower_bound`` adds that
+per phase (phases run in order). A pre-shape deferred into the approach may end before it.
 
 Units: [s] (events on the 1 ms grid), [m], [rad].
 """

@@ -4,12 +4,14 @@ The phases of a grasp run one after another: the digits pre-shape, the wrist app
 digit moves), they close, squeeze, and the wrist lifts. A digit that pre-shapes longer than
 the others (fingers curling out of the way of a hook, a lateral pinch) then holds every other
 digit's closing back. A :class:`~cyjplan.schedule.layout.Cut` stops the pre-shape early: the
-approach starts, and each digit still pre-shaping finishes after it, while the others close
-(before its own closing, if it closes). No digit moves during the approach, so the makespan's
-lower bound (:func:`~cyjplan.schedule.makespan.lower_bounds`) still holds.
+approach starts, and each digit still pre-shaping goes on while the wrist moves in and, if
+need be, after it, while the others close (before its own closing, if it closes). The
+makespan's global bound (:func:`~cyjplan.schedule.makespan.lower_bounds`) counts the approach
+whole, as if no digit moved in it: a schedule with a cut may end before it.
 
-A digit that finishes its pre-shape at the object may hit it (a finger that curls towards the
-palm is straighter while the hand arrives), and the compiler does not know the object. So a
+A digit that finishes its pre-shape while the hand arrives, or at the object, may hit it (a
+finger that curls towards the palm is straighter while the hand arrives), and the compiler
+does not know the object. So a
 cut is made only with an :class:`~cyjplan.schedule.deferred_path.ObjectCheck` of the grasp's
 object (the motion's :class:`~cyjplan.motion.collision.MotionChecker`), and defers only the
 digits that, on the planned path (each clock on its times, the wrist on its own:

@@ -1,8 +1,8 @@
 r"""Laying the phases out in time: each clock's knots, phase after phase, with a deferred tail.
 
 The phases keep their order, and nothing moves in a static phase (an approach, a lift: only
-the wrist moves there, so the makespan's bound counts their durations whole). Within that, a
-clock does not wait for the others more than the phases need:
+the wrist moves there, so the makespan's bound counts their durations whole) but a deferred
+tail. Within that, a clock does not wait for the others more than the phases need:
 
 - **A phase** starts when the one before ends, and its moving clocks (their coordinates change
   in it, or their actuators work) start with it, or when they are done with what they still
@@ -11,12 +11,15 @@ clock does not wait for the others more than the phases need:
   them may; a phase whose digits arrive together, ``together``, has each clock's intervals
   stretched to end with it). The next static phase waits for every clock.
 - **A deferred tail** (:class:`Cut`): the free motion before an approach (a pre-shape) may
-  stop ``at`` some time after its start, for all clocks or for some (the others finish it
-  before the approach, as without a cut); what a clock had still to do of it then, it does
-  after the approach, before its own part of the phase after. The approach thus starts before
-  the slowest pre-shaping digit is done, which finishes its pre-shape while the others close
-  (or, a digit that closes too, before it closes). Nothing is deferred without the object:
-  :mod:`~cyjplan.schedule.deferral` chooses the cut.
+  end ``at`` some time after its start (at the last knot a clock reaches by then), for all
+  clocks or for some (the others finish it before the approach, as without a cut); what a
+  clock had still to do of it then, it goes on doing, without stopping, while the wrist
+  approaches, and, if that is not enough, after the approach, before its own part of the
+  phase after. The approach thus starts before the slowest pre-shaping digit is done, which
+  finishes its pre-shape while the wrist moves in and the others close (or, a digit that
+  closes too, before it closes). The schedule may then end before the makespan's global
+  bound (:mod:`~cyjplan.schedule.makespan`), which counts the approach whole. Nothing is
+  deferred without the object: :mod:`~cyjplan.schedule.deferral` chooses the cut.
 
 Times in [ms] (exact while laid out, knots rounded to the millisecond one by one).
 """
@@ -116,8 +119,7 @@ def _static(b: int, block: Block, knots: dict[str, ClockKnots], own: dict[str, l
             now: float, length: float, static_times: dict[int, int]) -> float:
     """Lay out a static phase from ``now`` [ms]; its end [ms].
 
-    A clock with a deferred tail goes through it (it does not move there) once the tail is
-    done, taking no time.
+    A clock with a deferred tail goes on with it there (:func:`_tail_through`).
     """
     start = max([now] + [k.free for k in knots.values() if not k.pending])
     t = start

@@ -1,9 +1,11 @@
 """Lower bounds on a schedule's length, and its :class:`~cyjplan.schedule.records.Makespan`.
 
-No schedule of a trajectory can beat the phases' fixed durations plus the largest, over the
-channels, of a motor's total travel over its speed and an SMA's unavoidable heating (cold to
-:math:`A_s` at full power, for every SMA that must contract). The phase bound adds that per
-phase (phases run in order).
+No schedule of a trajectory in which nothing moves during the static phases (an approach, a
+lift) can beat the phases' fixed durations plus the largest, over the channels, of a motor's
+total travel over its speed and an SMA's unavoidable heating (cold to :math:`A_s` at full
+power, for every SMA that must contract). The phase bound adds that per phase (phases run in
+order). A pre-shape deferred into the approach (:mod:`~cyjplan.schedule.layout`) moves a
+digit while the wrist does, so its schedule may end before either: its ratio is then below 1.
 
 Units: [s].
 """
