@@ -172,7 +172,10 @@ class InitialState:
 
 @dataclass(frozen=True)
 class Makespan:
-    """A compiled schedule's length against lower bounds that no schedule can beat.
+    """A compiled schedule's length against lower bounds (:mod:`~cyjplan.schedule.makespan`).
+
+    No schedule beats them while nothing moves in its static phases; one with a pre-shape
+    deferred into the approach may (its ratios are then below 1).
 
     Attributes:
         duration: The schedule's length [s].
