@@ -31,6 +31,13 @@ their times changed, until those still deferred keep clear (:func:`_settle`). Th
 kept only if it still shortens the schedule by more than :data:`CUT_GAIN`, once the SMAs
 are timed with it (:func:`_timed`: digits it then brings near are kept too).
 
+Only the clocks that follow motors are deferred (:func:`motor_clocks`): a motor tracks its
+profile within a tracking tolerance, but an SMA's contraction follows its wire's temperature,
+open loop, and lags its plan (the executed thumb CMC was seen 20 deg off its plan); a thumb
+whose CMC still swings in while the wrist arrives knocked a milk carton over in MuJoCo with its
+planned path clear. So an SMA-only clock (ab/ad, the thumb's CMC) always finishes its
+pre-shape before the approach.
+
 Times in [ms].
 """
 
@@ -74,10 +81,12 @@ def _end(timer: Timer, cut: Cut | None) -> int:
     return timer.blocks[-1].end
 
 
-def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
+def free_cut(timer: Timer, deferrable: frozenset[str] | None = None
+             ) -> tuple[Cut, int, int] | None:
     """The latest cut that costs nothing; the schedule's end and the cut phase's length [ms].
 
-    The end and the length are without the cut. None when no phase may be cut
+    The end and the length are without the cut; the cut defers the ``deferrable`` clocks
+    (None: every clock). None when no phase may be cut
     (:func:`~cyjplan.schedule.layout.cut_candidate`) or cutting gains no more than
     :data:`CUT_GAIN`.
     """
@@ -86,19 +95,24 @@ def free_cut(timer: Timer) -> tuple[Cut, int, int] | None:
         return None
     uncut = _end(timer, None)
     length = timer.blocks[b].end - timer.blocks[b].start
-    best = _end(timer, Cut(b, 0.0))
+    best = _end(timer, Cut(b, 0.0, deferrable))
     timer.cut = None
     if best >= uncut - CUT_GAIN:
         return None
     low, high = 0.0, float(length)
     while high - low > CUT_STEP:
         middle = 0.5 * (low + high)
-        if _end(timer, Cut(b, middle)) <= best + CUT_STEP:
+        if _end(timer, Cut(b, middle, deferrable)) <= best + CUT_STEP:
             low = middle
         else:
             high = middle
     timer.cut = None
-    return Cut(b, low), uncut, length
+    return Cut(b, low, deferrable), uncut, length
+
+
+def motor_clocks(timer: Timer) -> frozenset[str]:
+    """The clocks that follow motors: the only ones a cut defers (module docstring)."""
+    return frozenset(timer.clocks.channel[int(c)] for c in timer.act.motor_index)
 
 
 def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
@@ -229,7 +243,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     measured = PathCheck(check, hand)  # the distances measured, kept through the search
     timelines = timer.time()  # its SMAs' requests: the search lays out with them
     sequential = Sequential.of(timer) if _same(timelines, timer.lay_out()) else None
-    choice = free_cut(timer)
+    choice = free_cut(timer, motor_clocks(timer))
     timer.cut = None
     if choice is None:
         return (timer.time() if sequential is None else timer.lay_out()), sequential
@@ -241,15 +255,15 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     for _ in range(SEARCH_STEPS + 1):
         if best is not None and best[0] <= floor + CUT_STEP:
             break
-        if _end(timer, Cut(cut.block, at)) >= uncut - CUT_GAIN:
+        if _end(timer, Cut(cut.block, at, cut.clocks)) >= uncut - CUT_GAIN:
             high = at  # too late to gain even with every digit deferred
         else:
-            timer.cut = Cut(cut.block, at)
+            timer.cut = Cut(cut.block, at, cut.clocks)
             settled, end = _settle(hand, tr, path, clocks, timer, measured)
             if settled is not None and end < uncut - CUT_GAIN and (
                     best is None or end < best[0]):
                 best = (end, settled)
-            if settled is not None and settled.clocks is None:  # all clear: try earlier
+            if settled is not None and settled.clocks == cut.clocks:  # all clear: earlier
                 high = at
             else:  # a digit near the object: later, more of its pre-shape is done before
                 low = at
