@@ -220,3 +220,20 @@ def test_a_deferral_whose_executed_path_self_collides_is_dropped(hand, plans):
     checked = compile_schedule(hand, motion, object_check=checker)
     assert not validate_schedule(hand, checked)
     assert checked.events == compile_schedule(hand, motion).events
+
+
+def test_an_sma_driven_pre_shape_is_done_before_the_approach(hand, plans):
+    """The bottle's thumb CMC (SMAs only) pre-shapes in 1.5 s, heating included: it is not
+    deferred (its open-loop contraction lags its plan), while the ring and little fingers'
+    motors pre-shape on into the approach."""
+    grasp, motion = plans.motion("bottle_550ml", "schlesinger/cylindrical")
+    checker = MotionChecker(hand, load("bottle_550ml"), grasp)
+    checked = compile_schedule(hand, motion, object_check=checker)
+    approach = _window(checked, Phase.APPROACH)
+    plan, names = checked.plan, hand.q_names
+    start, end = (np.asarray(plan.at(t)) for t in (approach.start, approach.end))
+    cmc = [names.index(j) for j in ("thumb_cmc_abd", "thumb_cmc_rot")]
+    assert np.allclose(start[cmc], end[cmc], atol=1e-9)
+    assert np.abs(start - end).max() > np.radians(1.0)  # a motor clock pre-shapes on
+    assert approach.start >= 1.4  # the thumb's 1.47 s of heating and contraction first
+    assert checked.makespan.duration < compile_schedule(hand, motion).makespan.duration
