@@ -210,16 +210,16 @@ def test_the_light_tools_little_finger_curls_on_through_the_approach(hand, plans
     assert not validate_schedule(hand, checked)
 
 
-def test_a_deferral_whose_executed_path_self_collides_is_dropped(hand, plans):
+def test_a_deferral_whose_executed_path_self_collides_is_compiled_safe(hand, plans):
     """Deferring the medium wrap's pre-shape keeps its planned path clear, but on the
     executed path, with the flexors' friction take-up, the index then touches the thumb: it
-    is compiled again without the deferral (the take-up, which the closing's accuracy needs,
-    is kept; the deferral only saves time)."""
+    is compiled again without the take-up, keeping the deferral (safe, and 2 s shorter)."""
     grasp, motion = plans.motion("cylinder_medium", "cutkosky/3-medium-wrap")
     checker = MotionChecker(hand, load("cylinder_medium"), grasp)
     checked = compile_schedule(hand, motion, object_check=checker)
     assert not validate_schedule(hand, checked)
-    assert checked.events == compile_schedule(hand, motion).events
+    sequential = compile_schedule(hand, motion)
+    assert checked.makespan.duration < sequential.makespan.duration - 1.5
 
 
 def test_an_sma_driven_pre_shape_is_done_before_the_approach(hand, plans):

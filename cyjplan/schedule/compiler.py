@@ -295,10 +295,10 @@ def compile_schedule(
 
     Returns:
         The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios. When
-        a deferred pre-shape makes it break a rule of :func:`validate_schedule` (the executed
-        path, not the planned one, self-collides), it is compiled again without deferring;
-        when the flexors' friction take-up does (self-collision, antagonists), again without
-        the take-up.
+        the flexors' friction take-up makes it break a rule of :func:`validate_schedule`
+        (self-collision, antagonists), it is compiled again without the take-up; when a
+        deferred pre-shape still does (the executed path, not the planned one, self-collides),
+        again without deferring (with the take-up if that is safe).
 
     Raises:
         InvalidInput: A trajectory that does not fit the hand, or a bad option.
@@ -316,9 +316,10 @@ def compile_schedule(
     options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing,
                object_check)
     schedule, took_up, deferred = _compile(*options)
-    if deferred and validate_schedule(hand, schedule, actuation=act):  # the cut made it unsafe
-        options = options[:-1] + (None,)
-        schedule, took_up, _ = _compile(*options)
     if took_up and validate_schedule(hand, schedule, actuation=act):  # the take-up made it unsafe
-        schedule, _, _ = _compile(*options, feed_forward=False)
+        schedule, _, deferred = _compile(*options, feed_forward=False)
+    if deferred and validate_schedule(hand, schedule, actuation=act):  # the cut made it unsafe
+        schedule, took_up, _ = _compile(*options[:-1], None)
+        if took_up and validate_schedule(hand, schedule, actuation=act):
+            schedule, _, _ = _compile(*options[:-1], None, feed_forward=False)
     return schedule
