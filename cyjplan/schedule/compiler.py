@@ -40,9 +40,10 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    does a lockstep closing followed by a squeeze (the closing ends where the digits meet the
    object). No extensor assists an extension that starts in a closing: the joint flexes
    again before the phase ends, and the heated wire would have to cool first. Nothing moves
-   in a static phase. Given the grasp's object check (``object_check``), a pre-shape may be
-   cut short where the approach starts: a digit still pre-shaping finishes after it, while the
-   others close, if it keeps clear of the object and its support
+   in a static phase but a deferred pre-shape: given the grasp's object check
+   (``object_check``), a pre-shape may be cut short where the approach starts: a digit still
+   pre-shaping goes on while the wrist approaches and then while the others close, if it
+   keeps clear of the object and its support
    (:mod:`~cyjplan.schedule.layout`, :mod:`~cyjplan.schedule.deferral`).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
@@ -50,10 +51,11 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    ``Schedule.duration``, but a grasp's: its SMAs that hold a contraction stay on at their
    steady holding duty (:mod:`~cyjplan.schedule.held`; the firmware keeps them on).
 
-The makespan is reported against a lower bound that no schedule of this trajectory can beat:
-the phases' fixed durations plus the largest, over channels, of a motor's total travel over
-its speed and an SMA's unavoidable heating (cold to :math:`A_s` at full power, for every SMA
-that must contract). ``phase_lower_bound`` adds that per phase (phases run in order).
+The makespan is reported against a lower bound that no schedule of this trajectory beats
+while nothing moves in its static phases: the phases' fixed durations plus the largest, over
+channels, of a motor's total travel over its speed and an SMA's unavoidable heating (cold to
+:math:`A_s` at full power, for every SMA that must contract). ``phase_lower_bound`` adds that
+per phase (phases run in order). A pre-shape deferred into the approach may end before it.
 
 Units: [s] (events on the 1 ms grid), [m], [rad].
 """
@@ -221,10 +223,11 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
              check_collisions: bool, timing: str, object_check: ObjectCheck | None,
-             feed_forward: bool = True) -> tuple[Schedule, bool]:
+             feed_forward: bool = True) -> tuple[Schedule, bool, bool]:
     """The steps of :func:`compile_schedule` (module docstring).
 
-    Returns the schedule and whether any flexor took up friction (the feed-forward changed it).
+    Returns the schedule, whether any flexor took up friction (the feed-forward changed it)
+    and whether a pre-shape was deferred past the approach's start.
     """
     path = path_points(tr)
     clocks = digit_clocks(act)
@@ -255,7 +258,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                     sma_pwm_period=act.pwm_period, initial=initial,
                     makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                     timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=plan), bool(np.any(weights))
+                    plan=plan), bool(np.any(weights)), timer.cut is not None
 
 
 def compile_schedule(
@@ -293,7 +296,9 @@ def compile_schedule(
     Returns:
         The schedule; ``schedule.makespan`` has its duration, lower bounds and ratios. When
         the flexors' friction take-up makes it break a rule of :func:`validate_schedule`
-        (self-collision, antagonists), it is compiled again without the take-up.
+        (self-collision, antagonists), it is compiled again without the take-up; when a
+        deferred pre-shape still does (the executed path, not the planned one, self-collides),
+        again without deferring (with the take-up if that is safe).
 
     Raises:
         InvalidInput: A trajectory that does not fit the hand, or a bad option.
@@ -310,7 +315,11 @@ def compile_schedule(
     act = actuation or hand.actuation
     options = (hand, tr, act, float(tracking_tolerance), extensor_assist, check_collisions, timing,
                object_check)
-    schedule, took_up = _compile(*options)
+    schedule, took_up, deferred = _compile(*options)
     if took_up and validate_schedule(hand, schedule, actuation=act):  # the take-up made it unsafe
-        schedule, _ = _compile(*options, feed_forward=False)
+        schedule, _, deferred = _compile(*options, feed_forward=False)
+    if deferred and validate_schedule(hand, schedule, actuation=act):  # the cut made it unsafe
+        schedule, took_up, _ = _compile(*options[:-1], None)
+        if took_up and validate_schedule(hand, schedule, actuation=act):
+            schedule, _, _ = _compile(*options[:-1], None, feed_forward=False)
     return schedule
