@@ -207,8 +207,8 @@ def failure_reason(lifted: bool, lift_height: float, risen: float, min_lift: flo
                   "the end of the closing")
     if cause and pushed is not None:
         shift, turn = pushed
-        cause += (f", after the closing pushed it {shift * 1e3:.0f} mm, "
-                  f"{math.degrees(turn):.0f} deg on the {support} before the lift")
+        cause += (f", after it moved {shift * 1e3:.0f} mm, {math.degrees(turn):.0f} deg on the "
+                  f"{support} between its settle and the lift")  # the hand's push or its own
     if cause and unsettled is not None:
         shift, turn = unsettled
         return (f"not at rest where planned (it moved {shift * 1e3:.0f} mm, "
