@@ -9,7 +9,8 @@ def test_a_push_before_the_lift_is_said_last():
     pushed = (0.029, math.radians(12.0))
     text = failure_reason(False, 0.0, 0.0, 0.08, "table", (), pushed=pushed)
     assert text.startswith("not lifted (rose 0 mm of 80)")  # the cause the bench groups by
-    assert text.endswith("after it moved 29 mm, 12 deg on the table between its settle and the lift")
+    assert text.endswith(
+        "after it moved 29 mm, 12 deg on the table between its settle and the lift")
     lost = failure_reason(False, 0.0, 0.019, 0.08, "table", (), pushed=pushed)
     assert lost.startswith("lost during the lift") and "moved 29 mm" in lost
     both = failure_reason(False, -0.3, 0.0, 0.08, "stand", (), dropped=True,
