@@ -52,7 +52,7 @@ MIN_TIP_ANGLE = np.radians(7.0)
 #: Holder: height (at most this fraction of the object's height) [m], gap, wall [m].
 HOLDER_HEIGHT = 0.03
 HOLDER_FRACTION = 0.2
-HOLDER_GAP = 0.0015
+HOLDER_GAP = 0.001
 HOLDER_WALL = 0.002
 
 
