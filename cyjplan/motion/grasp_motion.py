@@ -72,52 +72,18 @@ def _segment(q0, q1, w0: pin.SE3, w1: pin.SE3, phase: PhaseLabel):
     return out
 
 
-def press_tensions(hand: Hand, grasp: Grasp, digit: str, rows: list[int], cols: list[int]
-                   ) -> np.ndarray | None:
-    """The tension pattern of ``digit``'s motor tendons that presses it on the object [-].
-
-    The tensions of its tendons ``rows`` that press its contacts along their normals, scaled
-    to a largest tension of 1 (None: no contact, or no such tensions).
-
-    A joint whose flexion mostly slides a contact along the object's surface (a thumb CMC
-    flexing across a pen) is not stopped by it, so a squeeze that pulls its tendon turns the
-    joint (dragging the object) instead of pressing. These tensions balance, through the
-    moment arms, the joint torques of unit forces into the object at the digit's contacts
-    (non-negative least squares over the flexion joints ``cols``).
-    """
-    q = np.array(grasp.q)
-    pose = grasp.object_pose.homogeneous
-    torque = np.zeros(len(cols))
-    for contact in grasp.contacts:
-        if not contact.link.startswith(f"{digit}_"):
-            continue
-        point = pose[:3, :3] @ contact.position + pose[:3, 3]
-        normal = pose[:3, :3] @ contact.normal
-        J = hand.frame_jacobian(q, contact.link)
-        arm = point - hand.frame_placement(q, contact.link).translation
-        velocity = J[:3] - np.cross(arm, J[3:].T).T  # the contact point's, per joint rate
-        torque += np.clip(-(normal @ velocity)[cols], 0.0, None)  # [m/rad]: into the object
-    if not np.any(torque > 0.0):
-        return None
-    R = hand.moment_arms(q)
-    tensions, _ = nnls(-R[np.ix_(rows, cols)].T, torque)
-    top = float(tensions.max())
-    return tensions / top if top > 1e-9 else None
-
-
 def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact. A
-    digit's largest tension is 1.5 times its largest holding tension in the grasp's
-    allocation plus 5 N, within :data:`SQUEEZE_TENSION` (below the 60 N motor overload): its
-    holding tensions plus, up to that, the pattern that presses its contacts along their
-    normals (:func:`press_tensions`); a digit without one takes that tension on every tendon.
+    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
+    tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
+    within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
     held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
+    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)
@@ -126,14 +92,7 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
                 if name.startswith(f"{digit}_") and np.any(R[rows, j] < -1e-6)]
         if not rows or not cols:
             continue
-        press = press_tensions(hand, grasp, digit, rows, cols)
-        if press is None:
-            wanted = np.clip(1.5 * held[rows] + 5.0, *SQUEEZE_TENSION)
-        else:
-            top = float(held[rows].max())
-            level = float(np.clip(1.5 * top + 5.0, *SQUEEZE_TENSION))
-            wanted = held[rows] + (level - top) * press
-        step, _ = nnls(-R[np.ix_(rows, cols)], wanted / hand.actuation.tendon_stiffness)
+        step, _ = nnls(-R[np.ix_(rows, cols)], wanted[rows])
         out[cols] += np.minimum(step, MAX_SQUEEZE)
     lower, upper = reachable_bounds(hand)
     return np.clip(out, lower, upper)
