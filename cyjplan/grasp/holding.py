@@ -36,12 +36,12 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 import qpsolvers
-from scipy.optimize import linprog
 
 from ..hand import Hand
 from ..model.spec import Box
 from ..tendons.channels import spring_torques
 from ..tendons.held import held_friction, held_tension_limits
+from ..tendons.linprog import linprog
 from .contact_model import box_contact_normal
 from .quality import STANDARD_GRAVITY, contact_wrenches
 

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 from typing import NamedTuple, Unpack
 
 import numpy as np
-from scipy.optimize import linprog
 
 from ..exceptions import InvalidInput
+from ..tendons.linprog import linprog
 from ..units import STANDARD_GRAVITY
 from .contact_model import (
     ContactOptions,

@@ -145,9 +145,8 @@ def fingertip_capacity(
         Infeasible: The digit cannot hold the posture even unloaded (``rows`` names the
             coordinates the tendons cannot balance, ``saturated`` the channels at their limit).
     """
-    from scipy.optimize import linprog
-
     from ..exceptions import Infeasible
+    from .linprog import linprog
 
     if digit not in DIGITS:
         raise UnknownName("digit", digit, DIGITS)
