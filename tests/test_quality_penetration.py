@@ -31,7 +31,7 @@ def _brute_force(hand, q, obj, pose):
     return out
 
 
-@pytest.mark.parametrize("name", ["sphere_40mm", "mug", "bottle_550ml"])
+@pytest.mark.parametrize("name", ["sphere_40mm", "mug", "bottle_550ml", "cylinder_thick"])
 def test_penetration_depths_equal_the_brute_force_ones(hand, name):
     obj = load(name)
     rng = np.random.default_rng(7)
@@ -61,3 +61,22 @@ def test_points_beyond_a_slab_are_outside_the_mesh(name):
     beyond = np.any(points @ directions.T > support, axis=1)
     assert beyond.sum() > 1000
     assert np.all(obj.signed_distance(points[beyond]) > 0.0)
+
+
+@pytest.mark.parametrize("name", ["cylinder_medium", "mug", "key"])
+def test_points_beyond_a_hull_plane_are_outside_the_mesh_and_the_planes_are_tight(name):
+    obj = load(name)
+    normals, reach = verify._facets(obj)
+    vertices = np.asarray(obj.mesh.vertices)
+    assert np.all(vertices @ normals.T <= reach)
+    low, high = obj.bounds
+    points = np.random.default_rng(4).uniform(low - 0.005, high + 0.005, size=(4000, 3))
+    beyond = np.any(points @ normals.T > reach, axis=1)
+    assert np.all(obj.signed_distance(points[beyond]) > 0.0)
+    # the hull's planes drop every point outside the hull, which the slabs leave in
+    directions, support = verify._slabs(obj)
+    between = ~np.any(points @ directions.T > support, axis=1) & beyond
+    assert between.any()
+    if name == "cylinder_medium":  # a convex mesh: behind every plane is inside the mesh
+        assert between.sum() > 50
+        assert np.all(obj.signed_distance(points[~beyond]) <= 1e-9)
