@@ -8,8 +8,6 @@ import scipy.optimize
 from scipy.optimize._highspy import _core as scipy_highs
 
 from cyjplan.exceptions import InvalidInput
-from cyjplan.grasp.contact_model import primitive_sets
-from cyjplan.grasp.wrench_space import positive_span_margin
 from cyjplan.tendons import linprog as lp
 
 #: Bit-identical answers need the same HiGHS release as SciPy's own copy.
@@ -82,33 +80,3 @@ def test_bad_input_is_named():
         lp.linprog([1.0, 1.0], A_eq=[[1.0, 1.0]], b_eq=[1.0, 2.0])
     with pytest.raises(InvalidInput, match="'highs'"):
         lp.linprog([1.0], method="simplex")
-
-
-def _margin_over_inequalities(W: np.ndarray) -> float:
-    """The positive-span program as stated (one row per lambda_j >= t), solved by SciPy."""
-    m, dim = W.shape
-    cost = np.zeros(m + 1)
-    cost[-1] = -1.0
-    A_eq = np.vstack([np.hstack([W.T, np.zeros((dim, 1))]), np.append(np.ones(m), 0.0)])
-    result = scipy.optimize.linprog(
-        cost, A_ub=np.hstack([-np.eye(m), np.ones((m, 1))]), b_ub=np.zeros(m), A_eq=A_eq,
-        b_eq=np.append(np.zeros(dim), 1.0), bounds=[(0.0, None)] * m + [(None, None)],
-        method="highs")
-    return float(result.x[-1]) * m if result.status == 0 else 0.0
-
-
-def test_positive_span_margin_is_the_optimum_of_the_program_as_stated():
-    rng = np.random.default_rng(7)
-    closed = open_ = 0
-    for _ in range(40):
-        n = int(rng.integers(2, 9))
-        normals = rng.normal(size=(n, 3)) + rng.uniform(0.0, 2.0) * np.array([0.0, 0.0, 1.0])
-        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        W = primitive_sets(0.03 * normals, normals, float(rng.uniform(0.2, 0.9)),
-                           torque_scale=0.03).wrenches.reshape(-1, 6)
-        stated, margin = _margin_over_inequalities(W), positive_span_margin(W)
-        assert (margin > 0.0) == (stated > 1e-9)
-        if margin > 0.0:
-            assert margin == pytest.approx(stated, rel=1e-9, abs=1e-12)
-        closed, open_ = closed + (margin > 0.0), open_ + (margin == 0.0)
-    assert closed >= 5 and open_ >= 5

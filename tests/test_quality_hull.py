@@ -4,6 +4,7 @@ import itertools
 
 import numpy as np
 import pytest
+import scipy.optimize
 
 from cyjplan.grasp import wrench_space
 from cyjplan.grasp.contact_model import primitive_sets
@@ -11,6 +12,16 @@ from cyjplan.grasp.inscribed_ball import CERTIFY_TOLERANCE, full_hull_epsilon, h
 from cyjplan.grasp.wrench_space import positive_span_margin
 
 R = 0.03  # [m] torque scale
+
+
+def _random_wrenches(rng: np.random.Generator, most: int, tilt: float, mu_low: float,
+                     radius: float) -> np.ndarray:
+    """Primitive wrenches (m, 6) of 2..most-1 contacts on a sphere, normals tilted up by <= tilt."""
+    n = int(rng.integers(2, most))
+    normals = rng.normal(size=(n, 3)) + rng.uniform(0.0, tilt) * np.array([0.0, 0.0, 1.0])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return primitive_sets(radius * normals, normals, float(rng.uniform(mu_low, 0.9)),
+                          torque_scale=R).wrenches.reshape(-1, 6)
 
 
 def test_cross_polytope_epsilon_is_one_over_root_d():
@@ -103,11 +114,7 @@ def test_separated_wrenches_have_no_closure_and_the_screen_agrees_with_the_progr
     rng = np.random.default_rng(5)
     screened = closed = 0
     for _ in range(60):
-        n = int(rng.integers(2, 12))
-        normals = rng.normal(size=(n, 3)) + rng.uniform(0.0, 3.0) * np.array([0.0, 0.0, 1.0])
-        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        W = primitive_sets(0.04 * normals, normals, float(rng.uniform(0.1, 0.9)),
-                           torque_scale=R).wrenches.reshape(-1, 6)
+        W = _random_wrenches(rng, 12, 3.0, 0.1, 0.04)
         with monkeypatch.context() as patch:
             patch.setattr(wrench_space, "_separated", lambda W: False)
             reference = positive_span_margin(W)
@@ -119,3 +126,29 @@ def test_separated_wrenches_have_no_closure_and_the_screen_agrees_with_the_progr
         closed += reference > 0
         assert positive_span_margin(W) == reference
     assert screened >= 10 and closed >= 10
+
+
+def _margin_over_inequalities(W: np.ndarray) -> float:
+    """The positive-span program as stated (one row per lambda_j >= t), solved by SciPy."""
+    m, dim = W.shape
+    cost = np.zeros(m + 1)
+    cost[-1] = -1.0
+    A_eq = np.vstack([np.hstack([W.T, np.zeros((dim, 1))]), np.append(np.ones(m), 0.0)])
+    result = scipy.optimize.linprog(
+        cost, A_ub=np.hstack([-np.eye(m), np.ones((m, 1))]), b_ub=np.zeros(m), A_eq=A_eq,
+        b_eq=np.append(np.zeros(dim), 1.0), bounds=[(0.0, None)] * m + [(None, None)],
+        method="highs")
+    return float(result.x[-1]) * m if result.status == 0 else 0.0
+
+
+def test_positive_span_margin_is_the_optimum_of_the_program_as_stated():
+    rng = np.random.default_rng(7)
+    closed = open_ = 0
+    for _ in range(40):
+        W = _random_wrenches(rng, 9, 2.0, 0.2, 0.03)
+        stated, margin = _margin_over_inequalities(W), positive_span_margin(W)
+        assert (margin > 0.0) == (stated > 1e-9)
+        if margin > 0.0:
+            assert margin == pytest.approx(stated, rel=1e-9, abs=1e-12)
+        closed, open_ = closed + (margin > 0.0), open_ + (margin == 0.0)
+    assert closed >= 5 and open_ >= 5
