@@ -3,10 +3,12 @@ r"""Small linear programs solved by HiGHS directly: SciPy's answers without SciP
 :func:`linprog` takes the arguments of ``scipy.optimize.linprog(..., method="highs")`` that
 cyjplan uses (dense ``A_ub``/``A_eq``, bounds as a pair or one pair per variable) and gives
 the same HiGHS model, options and post-check, so the same solution bit for bit (same HiGHS
-version), at a fraction of the cost: SciPy's input cleaning, option validation (five
-option checks per call) and per-column marginal loop cost about as much as HiGHS's own
-solve on the grasp checks' programs (12-40 rows, 40-200 columns). The dual values are
-computed only when read (:attr:`LinearProgram.eqlin`, :attr:`LinearProgram.upper`).
+version) for less: SciPy's input cleaning, option validation (five option checks per
+call) and per-column marginal loop cost 1.5 ms of CPU per program on the grasp checks'
+holding programs (23 rows, ~300 columns), beside HiGHS's own 2 ms. One HiGHS instance per
+thread is reused (each solve starts afresh: the answers do not depend on the order). The
+dual values are computed only when read (:attr:`LinearProgram.eqlin`,
+:attr:`LinearProgram.upper`).
 
 The model: minimise :math:`c^T x` subject to :math:`A_{ub} x \le b_{ub}`,
 :math:`A_{eq} x = b_{eq}`, :math:`l \le x \le u` (rows in that order, as SciPy passes them).
