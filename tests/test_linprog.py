@@ -80,3 +80,13 @@ def test_bad_input_is_named():
         lp.linprog([1.0, 1.0], A_eq=[[1.0, 1.0]], b_eq=[1.0, 2.0])
     with pytest.raises(InvalidInput, match="'highs'"):
         lp.linprog([1.0], method="simplex")
+
+
+def test_a_solve_does_not_depend_on_the_program_solved_before():
+    rng = np.random.default_rng(3)
+    problems = [_random_program(rng) for _ in range(12)]
+    first = [lp.linprog(**p) for p in problems]
+    again = [lp.linprog(**p) for p in reversed(problems)][::-1]
+    for a, b in zip(first, again, strict=True):
+        assert a.status == b.status
+        assert (a.x is None and b.x is None) or np.array_equal(a.x, b.x)
