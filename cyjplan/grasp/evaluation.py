@@ -161,7 +161,7 @@ def grasp_problems(grasp: Grasp, posture: Posture) -> list[Problem]:
     if not grasp.feasible:
         weakest = f"; {grasp.allocation.weakest}" if grasp.allocation.weakest else ""
         out.append(Problem(GraspFailure.ACTUATORS_TOO_WEAK,
-                           f"hold {grasp.max_object_mass:.3f} kg, object "
+                           f"hold {max(grasp.max_object_mass, 0.0):.3f} kg, object "
                            f"{grasp.allocation.mass:.3f} kg{weakest}"))
     return out
 

@@ -27,6 +27,7 @@ SLABS = 16
 METHODS = ("auto", "slabs", "coacd")
 
 _CACHE: dict[tuple[int, int | None, str], tuple[GraspObject, tuple[ObjectPart, ...]]] = {}
+_POINTS: dict[tuple[int, int, int, str], tuple[GraspObject, tuple[np.ndarray, ...]]] = {}
 
 
 def _convex(points: np.ndarray) -> coal.ConvexBase:
@@ -63,6 +64,8 @@ def part_points(
 ) -> tuple[np.ndarray, ...]:
     """Vertices (object frame, [m]) of the object's convex parts, one (k, 3) array per part.
 
+    Computed once per object and arguments; the arrays are read-only.
+
     Args:
         obj: The object.
         slabs: Number of slabs for a non-convex mesh (``method="slabs"``).
@@ -84,16 +87,28 @@ def part_points(
                            + ", ".join(METHODS))
     if obj.hulls:
         return tuple(obj.hulls)
-    mesh = obj.mesh
+    if axis is None:
+        handle = HANDLES.get(obj.name)
+        axis = int(np.argmax(np.abs(handle.axis) if handle is not None else obj.mesh.extents))
+    key = (id(obj), slabs, axis, method)
+    cached = _POINTS.get(key)
+    if cached is not None and cached[0] is obj:
+        return cached[1]
+    points = _cut(obj.mesh, slabs, axis, method)
+    for vertices in points:
+        vertices.flags.writeable = False  # shared by every caller
+    _POINTS[key] = (obj, points)
+    return points
+
+
+def _cut(mesh: trimesh.Trimesh, slabs: int, axis: int, method: str) -> tuple[np.ndarray, ...]:
+    """:func:`part_points` of a mesh without hulls of its own (computed, not cached)."""
     hull = mesh.convex_hull
     if hull.volume <= CONVEX_TOLERANCE * mesh.volume:
         return (np.asarray(hull.vertices),)
     if method == "coacd":
         return coacd_hulls(mesh)
-    handle = HANDLES.get(obj.name)
-    across = axis if axis is not None else int(np.argmax(
-        np.abs(handle.axis) if handle is not None else mesh.extents))
-    return tuple(_slab_hulls(mesh, slabs, across))
+    return tuple(_slab_hulls(mesh, slabs, axis))
 
 
 def convex_parts(

@@ -26,11 +26,11 @@ import pinocchio as pin
 from scipy.optimize import nnls
 
 from ..deadline import Deadline
-from ..exceptions import GraspNotFound, NoSolutionFound
+from ..exceptions import GraspNotFound, InvalidInput, NoSolutionFound
 from ..grasp import Grasp
 from ..grasp.placement import HANDLES, nominal_placement
 from ..hand import Hand
-from ..objects import GraspObject, load
+from ..objects import GraspObject, find_handle, load, on_mesh
 from ..taxonomy import posture as get_posture
 from ..tendons.reach import (
     held_angles,
@@ -279,6 +279,14 @@ def _flexor_only(hand: Hand) -> np.ndarray:
     return np.array([name.endswith("_pip") or name == "thumb_ip" for name in hand.q_names])
 
 
+def _handle(obj):
+    """The handle a hook grasp's search took (the name's if on this mesh, else its own) or None."""
+    try:
+        return on_mesh(obj, HANDLES.get(obj.name)) or find_handle(obj)
+    except InvalidInput:
+        return None
+
+
 def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     """A hook's way in (:func:`~cyjplan.motion.hook_entry.hook_entry`), then its curl.
 
@@ -291,7 +299,7 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     flexion = np.array([name.split("_")[0] in hooked and not name.endswith("_abd")
                         for name in hand.q_names])
     exits = []
-    handle = HANDLES.get(obj.name)
+    handle = _handle(obj)
     if handle is not None:
         through = np.cross(handle.axis, handle.opening)
         exits += [through, -through]
