@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 
@@ -316,7 +317,9 @@ def test_the_quick_run_writes_complete_records(quick_run):
     assert grasp.force_closure and 0.0 < grasp.quality and grasp.penetration <= 1e-3
     assert grasp.max_object_mass >= catalog_entry(grasp.object).mass  # it holds its object
     if grasp.stage in ("sim", "done"):
-        assert grasp.makespan_ratio >= 1.0 and grasp.schedule["violations"] == []
+        # below 1 where a pre-shape goes on through the approach (schedule.records.Makespan)
+        assert math.isfinite(grasp.makespan_ratio) and grasp.makespan_ratio > 0.0
+        assert grasp.schedule["violations"] == []
         assert len(grasp.sim["directions"]) == (6 if grasp.sim["lifted"] else 0)
         assert "sim" in grasp.timings
         assert grasp.sim["success"] == grasp.success

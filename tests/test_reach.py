@@ -77,7 +77,7 @@ def test_grasp_and_motion_keep_sma_joints_at_rest_or_held(hand, plans):
 
 
 def test_thumb_ab_ad_never_turns_back_in_a_wrap(hand, plans):
-    grasp, motion = plans.motion("cylinder_medium", "cutkosky/3-medium-wrap")
+    grasp, motion = plans.motion("bottle_550ml", "schlesinger/cylindrical")
     j = hand.q_names.index("thumb_cmc_abd")
     steps = np.diff(motion.q[:, j])
     assert abs(grasp.q[j]) > np.radians(10.0)  # the wrap does adduct the thumb

@@ -72,7 +72,7 @@ def test_friction_stops_a_joint_short_and_the_feed_forward_makes_up_for_it(hand,
 
     # the take-up's maths, on the compiler's first pass (compile_schedule returns it only
     # when the gate accepts it)
-    compensated, took_up = compiler._compile(hand, flexion.check(hand), hand.actuation,
+    compensated, took_up, _ = compiler._compile(hand, flexion.check(hand), hand.actuation,
                                              compiler.TRACKING_TOLERANCE, True, True, "async", None)
     assert took_up
     plain_targets = compiler.actuator_targets
