@@ -51,10 +51,27 @@ static uint8_t reply[180];
 static const int32_t TRAVEL_MIN_UM = CYJ_TRAVEL_MIN_NM / 1000;
 static const int32_t TRAVEL_MAX_UM = CYJ_TRAVEL_MAX_NM / 1000;
 
+/* From the receive interrupt: a valid STOP frame switches every output off at once, before
+ * the main loop reaches it (it may be composing telemetry for a millisecond); the main loop
+ * then handles the same frame as any STOP (on_stop: the stream cleared, the ACK). */
+static void stop_at_once(const uint8_t *wire)
+{
+    uint8_t body[UART_SHORT_FRAME];
+    for (uint8_t i = 0; i < UART_SHORT_FRAME; i++)
+        body[i] = wire[i];
+    if (cobs_decode(body, UART_SHORT_FRAME) != 4 || body[0] != MSG_STOP
+        || crc16_ccitt_false(body, 2) != get16(body + 2))
+        return;
+    uint8_t was = state;
+    executor_abort(was == STATE_RUNNING || was == STATE_LOADING ? OUTCOME_STOPPED
+                                                                : OUTCOME_NONE);
+}
+
 void protocol_init(uint8_t cause)
 {
     reset_cause = cause;
     device_hash = pin_map_hash();
+    uart_on_short_frame(stop_at_once);
 }
 
 static void add_flags(uint16_t bits)

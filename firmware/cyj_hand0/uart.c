@@ -15,6 +15,12 @@ static volatile uint8_t rx_head; /* written by the ISR */
 static volatile uint8_t rx_tail; /* written by the main loop */
 static volatile uint8_t rx_overflow;
 
+/* The last frame's bytes while it is 5 long (the length of a STOP: type, seq and CRC in
+ * COBS), for the receive interrupt's early look at it (uart_on_short_frame). */
+static uint8_t recent[UART_SHORT_FRAME];
+static uint8_t since_zero;
+static void (*volatile short_frame_hook)(const uint8_t *wire);
+
 static volatile uint8_t tx_ring[CYJ_TX_SIZE];
 static volatile uint16_t tx_head; /* main loop */
 static volatile uint16_t tx_tail; /* ISR */
@@ -43,6 +49,22 @@ ISR(USART0_RX_vect)
     }
     rx_ring[rx_head] = byte;
     rx_head = next;
+    if (byte != 0) {
+        if (since_zero < UART_SHORT_FRAME)
+            recent[since_zero] = byte;
+        if (since_zero <= UART_SHORT_FRAME)
+            since_zero++;
+        return;
+    }
+    void (*hook)(const uint8_t *) = short_frame_hook;
+    if (since_zero == UART_SHORT_FRAME && hook)
+        hook(recent);
+    since_zero = 0;
+}
+
+void uart_on_short_frame(void (*hook)(const uint8_t *wire))
+{
+    short_frame_hook = hook;
 }
 
 uint8_t uart_read(uint8_t *out)
