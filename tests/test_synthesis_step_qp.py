@@ -33,10 +33,8 @@ def test_direct_daqp_is_qpsolvers_daqp_bit_for_bit(rows):
 
 
 def test_other_solvers_go_through_qpsolvers():
-    if "proxqp" not in qpsolvers.available_solvers:
-        pytest.skip("proxqp not installed")
-    H, c, G, h, lower, upper = _problem(3, 10)
-    assert np.allclose(solve_step(H, c, G, h, lower, upper, "proxqp"),
+    H, c, G, h, lower, upper = _problem(3, 10)  # HiGHS: installed with highspy, a dependency
+    assert np.allclose(solve_step(H, c, G, h, lower, upper, "highs"),
                        solve_step(H, c, G, h, lower, upper), atol=1e-5)
 
 

@@ -43,8 +43,9 @@ from ..tendons.weight import gravity_torques
 from .grasp import Grasp
 
 STALL_TOLERANCE = math.radians(3.0)
-"""A coordinate that gets this close to its planned angle has reached it [rad] (the
-compiler's :data:`cyjplan.schedule.stalls.STALL_TOLERANCE`)."""
+"""A coordinate that gets this close to its planned angle has reached it [rad]; the
+compiler's :func:`cyjplan.schedule.stalls.sma_stalls` lists those farther at the closing's
+end."""
 PATH_SAMPLES = 11
 """Postures checked on the path from the open hand to the grasp, both ends included."""
 

@@ -2,7 +2,8 @@ r"""Piecewise-linear interpolation of sampled values, the one used by every time
 
 Between knots :math:`t_i \le t < t_{i+1}` the value is :math:`(1 - s) v_i + s v_{i+1}` with
 :math:`s = (t - t_i) / (t_{i+1} - t_i)`; it is held at the first value before the first knot
-and at the last after the last.
+and at the last after the last. :func:`interpolate_many` gives, over an array of times, the
+same floats as :func:`interpolate` at each.
 """
 
 from __future__ import annotations
@@ -48,3 +49,33 @@ def interpolate(times: ArrayLike, values: NDArray[np.float64], t: float) -> NDAr
     if s == 1.0:
         return np.array(values[i + 1 if len(knots) > 1 else 0], dtype=float)
     return (1.0 - s) * values[i] + s * values[i + 1]
+
+
+def interpolate_many(knots: NDArray[np.float64], values: NDArray[np.float64],
+                     times: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The values (m, ...) at ``times`` (m,) of the samples ``values[i]`` at ``knots[i]``.
+
+    :func:`interpolate` at each time, bit for bit: the same knot search and arithmetic per
+    element.
+
+    Args:
+        knots: Knot times (n,), non-decreasing [s].
+        values: Values at the knots, shape (n, ...).
+        times: Query times (m,), finite, in the unit of ``knots``.
+    """
+    knots = np.asarray(knots, dtype=float)
+    values = np.asarray(values, dtype=float)
+    times = np.asarray(times, dtype=float)
+    n = len(knots)
+    if n < 2:
+        return np.repeat(values[:1], len(times), axis=0)
+    i = np.searchsorted(knots, times, side="right") - 1
+    before, after = i < 0, i >= n - 1
+    segment = np.clip(i, 0, n - 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (times - knots[segment]) / (knots[segment + 1] - knots[segment])
+    s = np.where(before, 0.0, np.where(after, 1.0, s))
+    shape = (len(times),) + (1,) * (values.ndim - 1)
+    s = s.reshape(shape)
+    low, high = values[segment], values[segment + 1]
+    return np.where(s == 1.0, high, (1.0 - s) * low + s * high)

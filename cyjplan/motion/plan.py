@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidInput, OutOfLimits
 from ..hand import Hand
-from .interpolation import interpolate, locate
+from .interpolation import interpolate, interpolate_many, locate
 from .phase import Phase, PhaseLabel, PhaseSpan, phase_spans
 
 JOINT_SPEED = np.radians(30.0)
@@ -255,6 +255,16 @@ class Plan:
         out = self.q[-1].copy()
         for times, values, columns in self._clock_pieces:
             out[columns] = interpolate(times, values, float(t))
+        return out
+
+    def at_many(self, times: ArrayLike) -> NDArray[np.float64]:
+        """:meth:`at` [rad] at each of ``times`` [s], shape (m, nq), the same floats."""
+        times = np.asarray(times, dtype=float)
+        if not self.clocks:
+            return interpolate_many(self.times, self.q, times)
+        out = np.repeat(self.q[-1][None, :], len(times), axis=0)
+        for knots, values, columns in self._clock_pieces:
+            out[:, columns] = interpolate_many(knots, values, times)
         return out
 
     def wrist_at(self, t: float) -> NDArray[np.float64] | None:

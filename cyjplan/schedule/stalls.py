@@ -21,15 +21,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import InvalidInput
+from ..grasp.sma_reach import STALL_TOLERANCE
 from ..hand import Hand
 from ..motion.phase import Phase
 from ..tendons.reach import sma_coordinates
 from .executed import reconstruct
 from .format import Schedule
 from .gravity import gravity_torques
-
-STALL_TOLERANCE = math.radians(3.0)
-"""A coordinate this far from its plan at the end of the closing is listed [rad]."""
 
 
 @dataclass(frozen=True)

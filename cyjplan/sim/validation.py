@@ -53,6 +53,7 @@ import numpy as np
 from ..exceptions import InvalidInput
 from ..grasp.support import Support, support_of
 from ..hand import Hand
+from ..motion.interpolation import interpolate_many
 from ..motion.phase import Phase, PhaseLabel
 from ..objects import GraspObject, load
 from ..schedule.format import Schedule
@@ -61,7 +62,6 @@ from .actuation import Player, schedule_document, schedule_events
 from .gravity_test import gravity_test, pose_change, required_directions
 from .lift import lift_height, lift_point
 from .recorder import FREE_PHASES, Recorder
-from .reference_path import interpolate_many, plan_angles_many
 from .report import DirectionResult, SimReport, failure_reason
 from .scene import Scene, SimSettings, body_pose, release
 from .scene_cache import scene_for
@@ -132,7 +132,7 @@ def _plan(hand: Hand, schedule: Any, trajectory: Any) -> _Plan:
         if plan.nq != hand.nq or plan.q_names != hand.q_names:
             raise InvalidInput("the schedule's plan is for other coordinates than the hand's")
         return _Plan(plan.times, plan.q, plan.wrist, plan.phases,
-                     lambda ts: plan_angles_many(plan, ts), E)
+                     plan.at_many, E)
     if trajectory is None:
         raise InvalidInput(
             "the schedule carries no wrist path (Schedule.plan): pass the trajectory on its clock"

@@ -1,4 +1,5 @@
-"""The plan at many times at once (``cyjplan.sim.reference_path``) is the plan at each, bit for bit.
+"""The plan at many times at once (``interpolate_many``, ``Plan.at_many``) is the plan at each,
+bit for bit.
 
 The recorder asks the plan once for all the free ticks of a run; the answers must be what
 ``interpolate`` and ``Plan.at`` give at each time alone, exactly, including before the first
@@ -10,10 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cyjplan.motion.interpolation import interpolate
+from cyjplan.motion.interpolation import interpolate, interpolate_many
 from cyjplan.motion.phase import Phase
 from cyjplan.motion.plan import Plan
-from cyjplan.sim.reference_path import interpolate_many, plan_angles_many
 
 
 def _times(knots, rng):
@@ -39,7 +39,7 @@ def test_interpolate_many_with_one_knot_holds_it():
                           np.repeat(values, 2, axis=0))
 
 
-def test_plan_angles_many_equals_plan_at_with_clocks():
+def test_plan_at_many_equals_plan_at_with_clocks():
     rng = np.random.default_rng(7)
     n, names = 9, ("a_1", "a_2", "b_1", "c_1")
     q = rng.normal(size=(n, len(names)))
@@ -49,14 +49,14 @@ def test_plan_angles_many_equals_plan_at_with_clocks():
                 clocks={"a": ("a_1", "a_2"), "b": ("b_1",)},
                 clock_times={"a": clock_a, "b": times * 0.8})
     queries = _times(times, rng)
-    many = plan_angles_many(plan, queries)
+    many = plan.at_many(queries)
     for t, row in zip(queries, many, strict=True):
         assert np.array_equal(row, plan.at(float(t)))
     assert np.all(many[:, 3] == q[-1, 3])  # a coordinate no clock times stays at the last sample
 
 
 @pytest.mark.parametrize("clocks", [False, True])
-def test_plan_angles_many_on_a_plan_without_clocks(clocks):
+def test_plan_at_many_on_a_plan_without_clocks(clocks):
     rng = np.random.default_rng(11)
     q = rng.normal(size=(6, 3))
     times = np.array([0.0, 0.5, 0.5, 1.0, 2.0, 2.5])
@@ -65,5 +65,5 @@ def test_plan_angles_many_on_a_plan_without_clocks(clocks):
         extra.update(clocks={"x": ("x_1", "x_2", "x_3")}, clock_times={"x": times})
     plan = Plan(times, q, [Phase.OPEN] * 6, **extra)
     queries = _times(times, rng)
-    for t, row in zip(queries, plan_angles_many(plan, queries), strict=True):
+    for t, row in zip(queries, plan.at_many(queries), strict=True):
         assert np.array_equal(row, plan.at(float(t)))
