@@ -41,7 +41,7 @@ from ..hand import Hand
 from ..objects import GraspObject
 from ..taxonomy import Posture
 from ..taxonomy import posture as get_posture
-from .closing_contacts import closing_margin
+from .closing_contacts import closing_margin, digit_of
 from .contact_geometry import HandObjectDistances
 from .grasp import Grasp
 from .holding import DIRECTIONS, ContactSet, Statics, max_object_mass
@@ -195,10 +195,6 @@ def antipodal_margin(positions: np.ndarray, normals: np.ndarray, mu: float) -> f
     return math.atan(mu) - max(pinch_angles(positions, -np.asarray(normals, dtype=float)))
 
 
-def _digit(link: str) -> str:
-    return link.split("_")[0]
-
-
 def pinch_margin(grasp: Grasp, mu: float) -> float | None:
     """Antipodal margin [rad] of a two-digit grasp, None unless exactly two digits touch.
 
@@ -209,7 +205,7 @@ def pinch_margin(grasp: Grasp, mu: float) -> float | None:
     digits: dict[str, list] = {}
     for contact in grasp.contacts:
         if contact.link != "palm":
-            digits.setdefault(_digit(contact.link), []).append(contact)
+            digits.setdefault(digit_of(contact.link), []).append(contact)
     if len(digits) != 2:
         return None
     first, second = digits.values()
