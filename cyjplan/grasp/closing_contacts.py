@@ -170,6 +170,28 @@ def _frozen(array) -> np.ndarray:
     return out
 
 
+def contact_normal(point: np.ndarray, face: np.ndarray, centre: np.ndarray | None = None,
+                   witness: np.ndarray | None = None) -> np.ndarray:
+    """The normal of a contact at the surface ``point`` (object frame, outward, unit).
+
+    A face's normal (``face``, the mesh's there) is the contact's only inside a face: on an
+    edge or a corner the hand's surface touches along the line from its closest point to
+    the hand. ``centre``: the centre [m] of a sphere swept by the touching link (a capsule's
+    axis point), which pushes along ``centre - point``; ``witness``: the unit normal of the
+    convex parts' distance there (object to hand). Either is kept where it points out of
+    the object (positive along ``face``), else ``face``.
+    """
+    face = np.asarray(face, dtype=float)
+    if centre is not None:
+        direction = np.asarray(centre, dtype=float) - point
+        length = float(np.linalg.norm(direction))
+        if length > 1e-9 and float(direction @ face) > 0.0:
+            return direction / length
+    elif witness is not None and float(witness @ face) > 0.0:
+        return witness / float(np.linalg.norm(witness))
+    return face
+
+
 def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.ndarray,
                       object_pose: pin.SE3, band: float = CONTACT_BAND,
                       only: Iterable[str] | None = None) -> ContactSet:
@@ -189,23 +211,24 @@ def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.nd
     geometry = distances.hand.collision_model.geometryObjects
     index = {g.name.removesuffix("_collision"): i for i, g in enumerate(geometry)}
     inverse = object_pose.inverse()
-    samples: list[tuple[str, np.ndarray, float]] = []
+    samples: list[tuple[str, np.ndarray, float, np.ndarray | None]] = []
     for p in links:
-        samples.append((p.name, inverse.act(p.point_object), 0.0))
+        samples.append((p.name, inverse.act(p.point_object), 0.0,
+                        inverse.rotation @ np.asarray(p.normal, dtype=float)))
         shape = geometry[index[p.name]].geometry if p.name in index else None
         if isinstance(shape, coal.Capsule):
             placement = distances.geometry_data.oMg[index[p.name]]
             axis = placement.rotation[:, 2]
             for s in np.linspace(-shape.halfLength, shape.halfLength, PATCH_SAMPLES):
                 point = placement.translation + s * axis
-                samples.append((p.name, inverse.act(point), float(shape.radius)))
+                samples.append((p.name, inverse.act(point), float(shape.radius), None))
     if not samples:
         return ContactSet(np.zeros((0, 3)), np.zeros((0, 3)), ())
     surface = obj.closest_points(np.array([s[1] for s in samples]))
     positions: list[np.ndarray] = []
     normals: list[np.ndarray] = []
     names: list[str] = []
-    for i, (name, _, radius) in enumerate(samples):
+    for i, (name, centre, radius, witness) in enumerate(samples):
         if radius > 0.0 and float(surface.distances[i]) - radius > band:
             continue
         point = surface.points[i]
@@ -213,7 +236,8 @@ def touching_contacts(obj: GraspObject, distances: HandObjectDistances, q: np.nd
                for n, p in zip(names, positions, strict=True)):
             continue
         positions.append(point)
-        normals.append(surface.normals[i])
+        normals.append(contact_normal(point, surface.normals[i],
+                                      centre if witness is None else None, witness))
         names.append(name)
     return ContactSet(_frozen(np.reshape(positions, (-1, 3))),
                       _frozen(np.reshape(normals, (-1, 3))), tuple(names))
