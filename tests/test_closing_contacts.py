@@ -16,6 +16,7 @@ from cyjplan.grasp.closing_contacts import (
     closing_digits,
     closing_margin,
     closing_masses,
+    contact_normal,
     flexor_coordinates,
     link_chains,
     predict_closing,
@@ -124,3 +125,29 @@ def test_no_contact_holds_nothing(tripod):
                                                             ()), {}, np.zeros(hand.nq),
                               pin.SE3.Identity())
     assert closing_masses(hand, obj, empty) == [0.0] * 6
+
+
+def test_a_link_on_a_box_edge_pushes_from_the_edge_towards_its_axis():
+    box = load("small_box")  # 90 x 65 x 20 mm
+    r = 8e-3
+    centre = np.array([0.045 + r * 0.6, 0.0, 0.01 + r * 0.8])  # over the +x/+z edge
+    surface = box.closest_points(centre)
+    assert np.allclose(surface.points, [0.045, 0.0, 0.01], atol=1e-6)
+    normal = contact_normal(surface.points, surface.normals, centre=centre)
+    assert np.allclose(normal, [0.6, 0.0, 0.8], atol=1e-6)
+    # on a face the sphere's push is the face's normal
+    over = np.array([0.0, 0.0, 0.01 + r])
+    face = box.closest_points(over)
+    assert np.allclose(contact_normal(face.points, face.normals, centre=over), [0, 0, 1],
+                       atol=1e-9)
+
+
+def test_a_contact_normal_into_the_object_falls_back_to_the_face():
+    face = np.array([0.0, 0.0, 1.0])
+    point = np.zeros(3)
+    inside = np.array([0.0, 0.001, -0.002])  # a centre sunk below the face
+    assert np.allclose(contact_normal(point, face, centre=inside), face)
+    assert np.allclose(contact_normal(point, face, witness=np.array([0.0, 0.6, 0.8])),
+                       [0.0, 0.6, 0.8])
+    assert np.allclose(contact_normal(point, face, witness=np.array([0.0, 0.0, -1.0])), face)
+    assert np.allclose(contact_normal(point, face), face)
