@@ -26,13 +26,14 @@ on the 9 that held; the prediction's LP gave 0-5.1x (below 1 on 3 of the 6) and 
 
 A contact's normal is the direction from its surface point to the link pressing there
 (:func:`contact_normal`), not the normal of whichever face the projection onto the mesh picked:
-on an edge or a corner the two differ (the wood cube's index and little pads on its edges:
-face normals 0.31/0.95 and 0.59/0.81 off MuJoCo's 0.42/0.91 and 0.43/0.9, now within 0.1 and
-0.4). Rechecked on 16 grasps (the 5 MuJoCo lost: cereal box adducted thumb, mug cylindrical,
-wood cube thumb-4-finger, jar lid power disk, 40 mm ball precision sphere; 11 that held): the
-static closing's LP gave 0.40-2.88x on the 5 (below 1 on 2; with face normals 0.27-2.48x, below
-1 on 1: the jar lid's went from 1.88x to 0.40x, MuJoCo's own contacts 0x) and 1.42-42x on the
-11 (none below 1; with face normals the rubber duck's thumb-4-finger was 0x).
+on an edge or a corner the two differ. Rechecked on 16 grasps (the 5 MuJoCo lost: cereal box
+adducted thumb, mug cylindrical, wood cube thumb-4-finger, jar lid power disk, 40 mm ball
+precision sphere; 11 that held): against the normal of MuJoCo's nearest contact of the same
+link (98 contacts), the static closing's normals were off by 1.8 deg on average, 5.0 at the
+90th percentile, 28 at most (face normals: 7.6, 23, 90; 20 of 98 over 10 deg, now 3). Its LP
+gave 0.40-2.88x on the 5 (below 1 on 2; with face normals 0.27-2.48x, below 1 on 1: the jar
+lid's went from 1.88x to 0.40x, MuJoCo's own contacts 0x) and 1.42-42x on the 11 (none below
+1; with face normals the rubber duck's thumb-4-finger was 0x).
 
 Units: [m], [rad], [kg].
 """
