@@ -119,6 +119,19 @@ def test_the_predicted_contacts_are_the_pressing_links_and_hold(tripod):
     assert closing_margin(hand, obj, distances, grasp, posture) >= 1.0
 
 
+def test_on_a_ball_the_contact_normals_are_radial(tripod):
+    hand, obj, posture, grasp, distances = tripod
+    digits = closing_digits(posture, grasp.contact_links)
+    for equilibrium in (False, True):
+        contacts = predict_closing(hand, obj, distances, grasp.q, grasp.object_pose, digits,
+                                   equilibrium=equilibrium).contacts
+        assert contacts.links
+        radial = contacts.positions / np.linalg.norm(contacts.positions, axis=1)[:, None]
+        np.testing.assert_allclose(np.linalg.norm(contacts.normals, axis=1), 1.0, atol=1e-9)
+        angles = np.degrees(np.arccos(np.clip(np.sum(radial * contacts.normals, axis=1), -1, 1)))
+        assert angles.max() < 3.0  # a smooth ball (its facets) has no edge to turn them
+
+
 def test_no_contact_holds_nothing(tripod):
     hand, obj = tripod[0], tripod[1]
     empty = ClosingPrediction(np.zeros(hand.nq), ContactSet(np.zeros((0, 3)), np.zeros((0, 3)),
