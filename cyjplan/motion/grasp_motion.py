@@ -39,7 +39,7 @@ from ..tendons.reach import (
     sma_pair_coordinates,
 )
 from .collision import MAX_JOINT_STEP, MotionChecker
-from .hook_entry import hook_entry
+from .hook_entry import hook_entry, knuckles_first
 from .phase import Phase, PhaseLabel
 from .plan import Plan
 
@@ -309,7 +309,8 @@ def _hook_approach(hand, obj, checker, template, q_grasp, wrist_grasp):
     standoff = pin.SE3(entry.rotation, entry.translation + STANDOFF * way)
     above = checker.raised(standoff, hand.neutral())  # the open hand clear of the support
     approach = [(hand.neutral(), above, PhaseLabel(Phase.OPEN), 0.0)]
-    approach += _segment(hand.neutral(), q_entry, above, above, PhaseLabel(Phase.PRESHAPE))
+    approach += knuckles_first(checker, hand.q_names, hand.neutral(), q_entry, lambda a, b: (
+        _segment(a, b, above, above, PhaseLabel(Phase.PRESHAPE))))
     approach += _segment(q_entry, q_entry, above, standoff, PhaseLabel(Phase.APPROACH))
     approach += _segment(q_entry, q_entry, standoff, entry, PhaseLabel(Phase.APPROACH))
     label = PhaseLabel(Phase.CLOSE, tuple(hooked))

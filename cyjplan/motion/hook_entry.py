@@ -10,12 +10,20 @@ rests on (:meth:`margin`). The search stops at the first step from which the han
 a straight line (:meth:`leaves`) along one of the exit directions; it fails where no move keeps
 the hand clear. The motion is that path backwards: slide in, then curl while the wrist follows.
 
+The pre-shape that leads to the way in turns the knuckles first and the middle joints after
+(:func:`knuckles_first`): the hook's wrist comes in low beside what the object rests on, and a
+finger whose MCP is already at its pre-shape keeps its proximal phalanx, its lowest link, where
+it ends whatever its PIP does, so the compiler may let the PIP's curl go on while the wrist
+comes in (:mod:`~cyjplan.schedule.deferral`; a half-curled finger turned as a whole dips its
+proximal phalanx below where it ends, into the support).
+
 Units: [m], [rad].
 """
 
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -79,6 +87,36 @@ def hook_entry(checker, q_grasp: np.ndarray, wrist: pin.SE3, flexion: np.ndarray
     raise NoSolutionFound(
         f"no straight way out of the hook opened down to {100 * MIN_CURL:.0f} % of its flexion"
     )
+
+
+KNUCKLE_PIPS = (0.75, 0.5, 0.25)
+"""Fractions of their pre-shape the PIPs have made when the knuckles have made theirs, tried
+in order (:func:`knuckles_first`)."""
+
+
+def knuckles_first(checker, q_names: Sequence[str], q_from: np.ndarray, q_to: np.ndarray,
+                   segment: Callable[[np.ndarray, np.ndarray], list]) -> list:
+    """A pre-shape from ``q_from`` to ``q_to`` [rad] that turns the knuckles first.
+
+    Its way point has every coordinate at ``q_to`` but the PIPs, which are the first of
+    :data:`KNUCKLE_PIPS` of their way that keeps the pre-shape clear (module docstring);
+    straight from ``q_from`` to ``q_to`` if none does.
+
+    Args:
+        checker: The motion's collision checker (``first_collision(samples)``).
+        q_names: The coordinates' names.
+        q_from: Where the pre-shape starts [rad].
+        q_to: Where it ends [rad].
+        segment: The samples from one configuration to another (excluding the first).
+    """
+    pip = np.array([name.endswith("_pip") for name in q_names])
+    q_from, q_to = np.asarray(q_from, dtype=float), np.asarray(q_to, dtype=float)
+    for share in KNUCKLE_PIPS:
+        middle = np.where(pip, q_from + share * (q_to - q_from), q_to)
+        samples = segment(q_from, middle) + segment(middle, q_to)
+        if not checker.first_collision(samples):
+            return samples
+    return segment(q_from, q_to)
 
 
 def leaves(checker, q: np.ndarray, wrist: pin.SE3, direction: np.ndarray, distance: float,

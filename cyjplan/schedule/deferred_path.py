@@ -34,6 +34,12 @@ MuJoCo) follow the planned path only within a few degrees (3 deg at the 60 mm of
 from the grasp."""
 
 
+SAME_DISTANCE = 1e-7
+"""Two distances this close are the same one [m]: a link whose nearest point does not move
+with the deferred joints (a middle phalanx nearest at its PIP) is measured again at its
+pre-shape's end with rounding noise only."""
+
+
 class ObjectCheck(Protocol):
     """The grasp's object as the motion checks it (``MotionChecker``).
 
@@ -139,7 +145,7 @@ def _near_digits(check: PathCheck, q: Any, pose: pin.SE3, measured: dict[str, fl
         if digit in digits and digit not in near and distance < DEFER_CLEARANCE:
             if digit not in ends:
                 ends[digit] = check.distances(deferred.as_done(q, digit), pose)
-            if distance < min(DEFER_CLEARANCE, ends[digit][name]):
+            if distance < min(DEFER_CLEARANCE, ends[digit][name] - SAME_DISTANCE):
                 near.add(digit)
     return near
 
