@@ -88,6 +88,7 @@ from .pins import PIN_MAP
 from .reachability import UNREACHABLE_ANGLE, check_holdable, check_reachable
 from .records import InitialState, PhaseWindow, Timing
 from .sma_control import DutyPlan, hold_temperature
+from .sma_deferral import executed_near, sma_tails
 from .targets import ASSIST_MIN_RISE, EXTENSOR_LEAD, EXTENSOR_MARGIN, Targets, actuator_targets
 from .timing import Timeline, Timer
 from .validator import validate_schedule
@@ -107,11 +108,11 @@ _Events = list[tuple[int, int, str, float | None]]  # (ms, channel, action, duty
 
 def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks: list[Block],
                  timer: Timer, timing: str, check_collisions: bool,
-                 object_check: ObjectCheck | None) -> dict[str, Timeline]:
+                 object_check: ObjectCheck | None, sma: bool) -> dict[str, Timeline]:
     """Every clock's knots: phases timed, clocks that would collide put on one time.
 
     With an object check, a pre-shape is deferred where the object leaves room for it
-    (:mod:`~cyjplan.schedule.deferral`).
+    (:mod:`~cyjplan.schedule.deferral`; its SMA-only clocks too if ``sma``).
     """
     for block in blocks:
         if block.mode == "async":
@@ -121,7 +122,7 @@ def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks:
                 block.groups = [[c] for c in clocks.names]
     sequential = None
     if object_check is not None and timing == "async":
-        timelines, sequential = defer(hand, tr, path, clocks, timer, object_check)
+        timelines, sequential = defer(hand, tr, path, clocks, timer, object_check, sma)
     else:
         timelines = timer.time()
     if not check_collisions:
@@ -223,11 +224,13 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
              check_collisions: bool, timing: str, object_check: ObjectCheck | None,
-             feed_forward: bool = True) -> tuple[Schedule, bool, bool]:
+             feed_forward: bool = True, sma: bool = True) -> tuple[Schedule, bool, bool]:
     """The steps of :func:`compile_schedule` (module docstring).
 
     Returns the schedule, whether any flexor took up friction (the feed-forward changed it)
-    and whether a pre-shape was deferred past the approach's start.
+    and whether a pre-shape was deferred past the approach's start. A schedule whose SMA
+    pre-shape, deferred (``sma``), fails on its executed path is compiled again with only the
+    motor-driven clocks deferred (:mod:`~cyjplan.schedule.sma_deferral`).
     """
     path = path_points(tr)
     clocks = digit_clocks(act)
@@ -244,7 +247,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
         block.moving = frozenset(clocks.moving(path.q[block.first:block.last + 1]))
     timer = Timer(act, clocks, blocks, targets)
     timelines = _time_clocks(hand, tr, path, clocks, blocks, timer, timing, check_collisions,
-                             object_check)
+                             object_check, sma)
     records, end = _events(act, _motor_events(act, clocks, targets, timelines, tolerance),
                            _sma_events(act, timer.sma_plans), blocks[-1].end,
                            final_holds(act.sma, timer.sma_plans) if is_grasp(tr.phases) else {})
@@ -254,11 +257,15 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                             for k, c in enumerate(act.motor_index)}, act.sma.ambient_temperature)
     duration = end * 1e-3
     plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
-    return Schedule(channels, records, _meta(act, tr.description), HAND, duration=duration,
-                    sma_pwm_period=act.pwm_period, initial=initial,
-                    makespan=makespan(duration, lower_bounds(act, blocks, targets)),
-                    timing=_phase_timing(blocks, tolerance, extensor_assist),
-                    plan=plan), bool(np.any(weights)), timer.cut is not None
+    schedule = Schedule(channels, records, _meta(act, tr.description), HAND, duration=duration,
+                        sma_pwm_period=act.pwm_period, initial=initial,
+                        makespan=makespan(duration, lower_bounds(act, blocks, targets)),
+                        timing=_phase_timing(blocks, tolerance, extensor_assist), plan=plan)
+    tails = sma_tails(timer, timelines, path) if sma and object_check is not None else None
+    if tails is not None and executed_near(hand, schedule, object_check, tails):
+        return _compile(hand, tr, act, tolerance, extensor_assist, check_collisions, timing,
+                        object_check, feed_forward, sma=False)
+    return schedule, bool(np.any(weights)), timer.cut is not None
 
 
 def compile_schedule(

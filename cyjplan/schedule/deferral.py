@@ -31,12 +31,13 @@ their times changed, until those still deferred keep clear (:func:`_settle`). Th
 kept only if it still shortens the schedule by more than :data:`CUT_GAIN`, once the SMAs
 are timed with it (:func:`_timed`: digits it then brings near are kept too).
 
-Only the clocks that follow motors are deferred (:func:`motor_clocks`): a motor tracks its
-profile within a tracking tolerance, but an SMA's contraction follows its wire's temperature,
-open loop, and lags its plan (the executed thumb CMC was seen 20 deg off its plan); a thumb
-whose CMC still swings in while the wrist arrives knocked a milk carton over in MuJoCo with its
-planned path clear. So an SMA-only clock (ab/ad, the thumb's CMC) always finishes its
-pre-shape before the approach.
+A motor tracks its profile within a tracking tolerance, but an SMA's contraction follows its
+wire's temperature, open loop, and lags its plan (the executed thumb CMC was seen 20 deg off
+its plan); a thumb whose CMC still swung in while the wrist arrived knocked a milk carton over
+in MuJoCo with its planned path clear. So the SMA-only clocks (ab/ad, the thumb's CMC) are
+deferred only when asked (``sma``), and the compiler then keeps the schedule only if its
+executed path passes (:mod:`~cyjplan.schedule.sma_deferral`); else only the clocks that
+follow motors are (:func:`motor_clocks`).
 
 Times in [ms].
 """
@@ -69,7 +70,7 @@ SEARCH_STEPS = 4
 """Bisection steps towards a cut that the object leaves room for."""
 
 
-def _done_at(line: Timeline, last: int) -> int:
+def done_at(line: Timeline, last: int) -> int:
     """When a clock first reaches path point ``last`` (the cut phase's end) [ms]."""
     return int(line.times[int(np.argmax(line.points >= last))])
 
@@ -115,7 +116,7 @@ def motor_clocks(timer: Timer) -> frozenset[str]:
     return frozenset(timer.clocks.channel[int(c)] for c in timer.act.motor_index)
 
 
-def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
+def deferred_of(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
               q_done: NDArray[np.float64]) -> Deferred | None:
     """What the cut defers, from the approach's start to when the last deferred digit is done.
 
@@ -126,7 +127,7 @@ def _deferred(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str
     done: dict[str, int] = {}
     columns: dict[str, list[int]] = {}
     for c, line in timelines.items():
-        done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), _done_at(line, cut_phase.last))
+        done[clocks.digit[c]] = max(done.get(clocks.digit[c], 0), done_at(line, cut_phase.last))
         columns.setdefault(clocks.digit[c], []).extend(clocks.coordinates[c])
     end = max([approach.end, *done.values()])
     limit = next((b.start for b in blocks[cut.block + 2:] if b.static), blocks[-1].end)
@@ -137,12 +138,12 @@ def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Ti
                timelines: dict[str, Timeline], check: PathCheck) -> set[str] | None:
     """The deferred digits that the timer's cut brings near the object.
 
-    None when the cut may not be checked (:func:`_deferred`).
+    None when the cut may not be checked (:func:`deferred_of`).
     """
     if timer.cut is None:
         return set()
     q_done = path.q[timer.blocks[timer.cut.block].last]
-    deferred = _deferred(timer.blocks, timer.cut, clocks, timelines, q_done)
+    deferred = deferred_of(timer.blocks, timer.cut, clocks, timelines, q_done)
     if deferred is None:
         return None
     plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
@@ -160,7 +161,7 @@ def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
     deferring = set(clocks.names if cut.clocks is None else cut.clocks)
     start, last = blocks[cut.block + 1].start, blocks[cut.block].last
     for digit in near:
-        done = {c: _done_at(timelines[c], last) for c in clocks.of_digits({digit}) & deferring}
+        done = {c: done_at(timelines[c], last) for c in clocks.of_digits({digit}) & deferring}
         tails = sorted((t, c) for c, t in done.items() if t > start)
         deferring -= {tails[0][1]} if len(tails) > 1 else set(done)
     return Cut(cut.block, cut.at, frozenset(deferring)) if deferring else None
@@ -219,7 +220,8 @@ class Sequential:
 
 
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-          check: ObjectCheck) -> tuple[dict[str, Timeline], Sequential | None]:
+          check: ObjectCheck, sma: bool = False
+          ) -> tuple[dict[str, Timeline], Sequential | None]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
     The search lays the phases out with the SMAs' requests of the sequential lay-out; the cut
@@ -232,6 +234,9 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         clocks: The hand's clocks.
         timer: The timer (its ``cut`` is set here).
         check: The object check.
+        sma: Whether the SMA-only clocks may be deferred too (the compiler then checks the
+            schedule's executed path: :mod:`~cyjplan.schedule.sma_deferral`); else only the
+            motor-driven ones (:func:`motor_clocks`).
 
     Returns:
         Every clock's knots, and the :class:`Sequential` timing when restoring it stands for
@@ -243,7 +248,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     measured = PathCheck(check, hand)  # the distances measured, kept through the search
     timelines = timer.time()  # its SMAs' requests: the search lays out with them
     sequential = Sequential.of(timer) if _same(timelines, timer.lay_out()) else None
-    choice = free_cut(timer, motor_clocks(timer))
+    choice = free_cut(timer, None if sma else motor_clocks(timer))
     timer.cut = None
     if choice is None:
         return (timer.time() if sequential is None else timer.lay_out()), sequential
