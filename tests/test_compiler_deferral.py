@@ -131,25 +131,37 @@ def test_sync_timing_defers_nothing(hand):
             == compile_schedule(hand, plan, timing="sync").events)
 
 
-def test_a_hook_keeps_its_curled_fingers_off_the_mug(hand, plans):
-    """The mug's hook curls the ring and little fingers for 13 s: finishing that while the hand
-    is at the handle would bring them to the table the mug stands on (MuJoCo, without the
-    check: the mug pushed 49 mm, not lifted)."""
+def test_a_hook_curls_its_fingers_on_while_the_wrist_comes_in_clear_of_the_table(hand, plans):
+    """The mug's hook curls the ring and little fingers for 13.5 s. Curled whole at once, a
+    finger finishing that beside the handle dips its proximal phalanx into the table the mug
+    stands on (MuJoCo, deferred without the check: the mug pushed 49 mm, not lifted); its
+    knuckles turned first, it curls on through the approach and the closing, its PIP last with
+    that phalanx where it ends (1.8 mm above the table), each link clear (measured: 23.48 -> 19.62 s, ratio 1.275 ->
+    1.065, held in MuJoCo)."""
     grasp, motion = plans.motion("mug", "schlesinger/hook")
     checker = MotionChecker(hand, load("mug"), grasp)
     checked = compile_schedule(hand, motion, object_check=checker)
-    assert checked.makespan.duration == compile_schedule(hand, motion).makespan.duration
-    unchecked = compile_schedule(hand, motion, object_check=_check(hand, distance=0.05))
-    assert unchecked.makespan.duration < checked.makespan.duration - 2.0
-    plan = unchecked.plan
-    approach = _window(unchecked, Phase.APPROACH)
+    sequential = compile_schedule(hand, motion)
+    assert checked.makespan.duration < sequential.makespan.duration - 2.0
+    assert checked.makespan.ratio <= 1.15 < sequential.makespan.ratio
+    plan = checked.plan
+    approach = _window(checked, Phase.APPROACH)
     assert checker.support is not None  # the mug stands on a table
-    deepest = min(link.distance for t in np.linspace(approach.start, approach.end + 5.0, 40)
-                  for distances in (checker.distances, checker.support)
-                  for link in distances.links(
-                      plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse())
-                  if link.name.split("_")[0] in ("ring", "little"))
-    assert deepest < DEFER_CLEARANCE
+    names = hand.q_names
+    done = plan.at(approach.end + 8.0)  # every pre-shape done: the closing's end
+    curled = [names.index(f"{d}_{j}") for d in ("ring", "little") for j in ("mcp", "pip")]
+    still = np.abs(plan.at(approach.end)[curled] - done[curled]) > np.radians(1.0)
+    assert still[1::2].all()  # the PIPs curl on after the approach
+    for t in np.linspace(approach.start, approach.end + 5.0, 60):
+        q, pose = plan.at(float(t)), pin.SE3(np.asarray(plan.wrist_at(float(t)))).inverse()
+        finished = q.copy()
+        finished[curled] = done[curled]
+        for distances in (checker.distances, checker.support):
+            end = {link.name: link.distance for link in distances.links(finished, pose)}
+            for link in distances.links(q, pose):
+                if link.name.split("_")[0] in ("ring", "little"):
+                    assert link.distance >= min(DEFER_CLEARANCE, end[link.name]) - 1e-7
+    assert not validate_schedule(hand, checked)
 
 
 def test_a_digit_that_would_come_near_keeps_its_pre_shape_and_the_other_is_deferred(hand):
@@ -224,8 +236,9 @@ def test_a_deferral_whose_executed_path_self_collides_is_compiled_safe(hand, pla
 
 def test_an_sma_driven_pre_shape_is_done_before_the_approach(hand, plans):
     """The bottle's thumb CMC (SMAs only) pre-shapes in 1.5 s, heating included: it is not
-    deferred (its open-loop contraction lags its plan), while the ring and little fingers'
-    motors pre-shape on into the approach."""
+    deferred (on the executed path the thumb's tip comes within 3 mm of the bottle while its
+    CMC still swings: :mod:`cyjplan.schedule.sma_deferral`), while the ring and little
+    fingers' motors pre-shape on into the approach."""
     grasp, motion = plans.motion("bottle_550ml", "schlesinger/cylindrical")
     checker = MotionChecker(hand, load("bottle_550ml"), grasp)
     checked = compile_schedule(hand, motion, object_check=checker)

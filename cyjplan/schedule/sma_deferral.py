@@ -43,6 +43,12 @@ LAG_TOLERANCE = np.radians(2.0)
 """Largest difference between an SMA coordinate's executed and planned motion after its
 deferred pre-shape [rad] (the executed path's final tolerance)."""
 
+SETTLE_TIME = 1.0
+"""How long a deferred SMA coordinate must have stopped before its digit comes near [s]: the
+executed path is quasi-static, and a joint an SMA swings lags it further by its own dynamics
+(in MuJoCo a thumb CMC abduction the executed path has at 52 of 53 deg had made 14 deg, and
+48 deg only 0.45 s later); twice that."""
+
 
 @dataclass(frozen=True)
 class SmaTails:
@@ -110,6 +116,14 @@ def _lagging(executed: Plan, planned: Plan, columns: list[int], start: float, en
     return bool(np.any(np.abs(moved - planned_moved) > LAG_TOLERANCE))
 
 
+def _moving(executed: Plan, columns: list[int], start: float, end: float) -> bool:
+    """Whether the ``columns`` move by more than :data:`LAG_TOLERANCE` from ``start`` to
+    ``end`` [s]."""
+    times = np.append(executed.times[(executed.times > start) & (executed.times < end)], end)
+    moved = executed.at_many(times)[:, columns] - executed.at(start)[columns]
+    return bool(np.any(np.abs(moved) > LAG_TOLERANCE))
+
+
 def _first_near(check: PathCheck, executed: Plan, digit: str, start: float, end: float
                 ) -> float | None:
     """When the ``digit``'s links first come within the clearance, from ``start`` to ``end`` [s]."""
@@ -141,6 +155,7 @@ def executed_near(hand: Hand, schedule: Schedule, check: ObjectCheck | PathCheck
     near: set[str] = set()
     for digit in tails.until:
         t = _first_near(measured, executed, digit, start, end)
-        if t is not None and _lagging(executed, plan, tails.columns[digit], t, end):
+        if t is not None and (_moving(executed, tails.columns[digit], t - SETTLE_TIME, t)
+                              or _lagging(executed, plan, tails.columns[digit], t, end)):
             near.add(digit)
     return near
