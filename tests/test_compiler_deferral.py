@@ -136,8 +136,8 @@ def test_a_hook_curls_its_fingers_on_while_the_wrist_comes_in_clear_of_the_table
     finger finishing that beside the handle dips its proximal phalanx into the table the mug
     stands on (MuJoCo, deferred without the check: the mug pushed 49 mm, not lifted); its
     knuckles turned first, it curls on through the approach and the closing, its PIP last with
-    that phalanx where it ends (1.8 mm above the table), each link clear (measured: 23.48 -> 19.62 s, ratio 1.275 ->
-    1.065, held in MuJoCo)."""
+    that phalanx where it ends (1.8 mm above the table), each link clear (measured: 23.48 ->
+    19.62 s, ratio 1.275 -> 1.065, held in MuJoCo)."""
     grasp, motion = plans.motion("mug", "schlesinger/hook")
     checker = MotionChecker(hand, load("mug"), grasp)
     checked = compile_schedule(hand, motion, object_check=checker)

@@ -261,8 +261,9 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                         sma_pwm_period=act.pwm_period, initial=initial,
                         makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                         timing=_phase_timing(blocks, tolerance, extensor_assist), plan=plan)
-    tails = sma_tails(timer, timelines, path) if sma and object_check is not None else None
-    if tails is not None and executed_near(hand, schedule, object_check, tails):
+    tails = sma_tails(timer, timelines, path) if sma else None
+    if tails is not None and object_check is not None and executed_near(
+            hand, schedule, object_check, tails):
         return _compile(hand, tr, act, tolerance, extensor_assist, check_collisions, timing,
                         object_check, feed_forward, sma=False)
     return schedule, bool(np.any(weights)), timer.cut is not None

@@ -107,20 +107,27 @@ def executed_plan(hand: Hand, schedule: Schedule) -> Plan:
                 hand.q_names)
 
 
+def _motion(plan: Plan, columns: list[int], times: np.ndarray, start: float) -> np.ndarray:
+    """How far the ``columns`` have moved at ``times`` since ``start`` [rad]."""
+    return plan.at_many(times)[:, columns] - plan.at(start)[columns]
+
+
+def _times(executed: Plan, start: float, end: float) -> np.ndarray:
+    """The executed samples after ``start`` and before ``end``, and ``end`` [s]."""
+    return np.append(executed.times[(executed.times > start) & (executed.times < end)], end)
+
+
 def _lagging(executed: Plan, planned: Plan, columns: list[int], start: float, end: float
              ) -> bool:
     """Whether the ``columns`` move otherwise than planned from ``start`` to ``end`` [s]."""
-    times = np.append(executed.times[(executed.times > start) & (executed.times < end)], end)
-    moved = executed.at_many(times)[:, columns] - executed.at(start)[columns]
-    planned_moved = planned.at_many(times)[:, columns] - planned.at(start)[columns]
-    return bool(np.any(np.abs(moved - planned_moved) > LAG_TOLERANCE))
+    times = _times(executed, start, end)
+    off = _motion(executed, columns, times, start) - _motion(planned, columns, times, start)
+    return bool(np.any(np.abs(off) > LAG_TOLERANCE))
 
 
 def _moving(executed: Plan, columns: list[int], start: float, end: float) -> bool:
-    """Whether the ``columns`` move by more than :data:`LAG_TOLERANCE` from ``start`` to
-    ``end`` [s]."""
-    times = np.append(executed.times[(executed.times > start) & (executed.times < end)], end)
-    moved = executed.at_many(times)[:, columns] - executed.at(start)[columns]
+    """Whether the ``columns`` move by more than :data:`LAG_TOLERANCE` in ``start``-``end`` [s]."""
+    moved = _motion(executed, columns, _times(executed, start, end), start)
     return bool(np.any(np.abs(moved) > LAG_TOLERANCE))
 
 
