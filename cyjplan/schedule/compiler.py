@@ -44,7 +44,9 @@ r"""``compile_schedule``: a joint trajectory becomes timed motor and SMA-relay e
    (``object_check``), a pre-shape may be cut short where the approach starts: a digit still
    pre-shaping goes on while the wrist approaches and then while the others close, if it
    keeps clear of the object and its support
-   (:mod:`~cyjplan.schedule.layout`, :mod:`~cyjplan.schedule.deferral`).
+   (:mod:`~cyjplan.schedule.layout`, :mod:`~cyjplan.schedule.deferral`); one of SMA-only
+   coordinates, if its executed path, lags and all, keeps clear too
+   (:mod:`~cyjplan.schedule.sma_deferral`).
 4. **Events.** Motors follow their profiles by switching
    (:func:`~cyjplan.schedule.motor_control.track`, within ``tracking_tolerance``); the SMA
    plans become ``on``/``off`` events. The schedule ends with every channel switched off at
