@@ -11,12 +11,13 @@ the links' weight: the wires' thermal lag, and where each joint really is) passe
 digit whose SMA pre-shape goes on after the approach has started (:func:`executed_near`): from
 the first moment it comes within :data:`~cyjplan.schedule.deferred_path.DEFER_CLEARANCE` of the
 object or its support (each of its links, at the executed configuration and the wrist's planned
-pose, every executed sample from the approach's start) to the end of the phase after the
-approach (the closing), its SMA coordinates move as the plan has them move, within
+pose, every executed sample from the approach's start), its SMA coordinates have stood still
+(within :data:`LAG_TOLERANCE`) for :data:`SETTLE_TIME` before, and from then to the end of the
+phase after the approach (the closing) they move as the plan has them move, within
 :data:`LAG_TOLERANCE`. A wire still catching up then would swing the digit in next to the
-object (the planned path, which the deferral checked, is no longer where the digit is); one
-that has arrived, or that lags only while the digit is clear, leaves the planned check
-standing.
+object (the planned path, which the deferral checked, is no longer where the digit is; the
+executed path is quasi-static, and the joint lags it further by its own dynamics); one that
+has arrived well before leaves the planned check standing.
 
 Otherwise the compiler compiles the schedule again with only motor-driven clocks deferred.
 
