@@ -15,6 +15,7 @@ from ..exceptions import InvalidInput
 from ..hand import Hand
 from ..objects import GraspObject, Handle
 from ..taxonomy import Posture
+from .side_starts import side_starts
 
 PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 
@@ -159,7 +160,8 @@ def nominal_placements(
     across = shape == "elongated" or (
         shape == "round" and ez >= 0.5 * max(ex, ey) and _cylinder_template(posture))
     if posture.approach != "wrap" or not across:
-        return (pose,), direction, (False,)
+        sides = side_starts(posture, shape, obj.extents, PALM_SURFACE)  # none but a wrap's
+        return (pose, *sides), direction, (False,) + (True,) * len(sides)
     centre = (pose.translation if shape == "elongated" else
               np.array([0.070, -0.004, PALM_SURFACE - 0.5 * max(ex, ey) - 0.004]))
     sides = tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), centre)
