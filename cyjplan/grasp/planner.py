@@ -23,6 +23,7 @@ from .evaluation import CONTACT_DISTANCE, MAX_PENETRATION, grasp_problems
 from .grasp import Grasp
 from .grasp_set import GraspSet
 from .placement import Handle
+from .retry import retried
 from .search import DISTINCT_SHIFT, DISTINCT_TURN, HOLD_MARGIN, Outcome, context, search
 from .synthesis import SynthesisSettings
 
@@ -91,8 +92,9 @@ def plan_grasp(
         GraspNotFound: As ``raise_on_failure`` says.
         PlanningTimeout: ``timeout`` passed.
     """
-    return _best(_run(hand, obj, posture, seed, seeds, settings, handle, timeout, True),
-                 raise_on_failure)
+    deadline = Deadline.of(timeout)  # one bound over every seed stream (grasp.retry)
+    return _best(retried(lambda s: _run(hand, obj, posture, s, seeds, settings, handle, deadline,
+                                        True), seed), raise_on_failure)
 
 
 def _run(hand, obj, posture, seed, count, settings, handle, timeout, stop_early):
