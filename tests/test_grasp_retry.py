@@ -2,13 +2,14 @@
 
 from typing import NamedTuple
 
-import numpy as np
 import pytest
 
 from cyjplan.grasp import retry
+from cyjplan.grasp.closing_contacts import closing_margin
 from cyjplan.grasp.evaluation import grasp_problems
 from cyjplan.grasp.planner import plan_grasp
 from cyjplan.grasp.retry import RETRIES, RETRY_STRIDE, retried
+from cyjplan.grasp.search import context
 from cyjplan.objects.real_set import load_real
 from cyjplan.taxonomy import posture
 
@@ -19,41 +20,56 @@ class _Outcome(NamedTuple):
 
 
 class _Best(NamedTuple):
+    seed: int
     ok: bool
+    closes: bool
     solve_time: float = 0.0
 
 
-def _streams(monkeypatch, passing: set[int]):
-    """A fake search that passes on the seeds in ``passing``; returns the seeds it was asked."""
+def _streams(monkeypatch, passing: set[int], closing: set[int] = frozenset()):
+    """A fake search passing on ``passing``'s seeds, closing on ``closing``'s; and its calls."""
     asked: list[int] = []
     monkeypatch.setattr(retry, "passes", lambda run: run[2].best.ok)
+    monkeypatch.setattr(retry, "closes", lambda hand, run, settings, handle: run[2].best.closes)
     monkeypatch.setattr(retry, "replace", lambda best, solve_time: best._replace(
         solve_time=solve_time))
 
     def search(seed: int):
         asked.append(seed)
-        return "template", "object", _Outcome([], _Best(seed in passing))
+        return "template", "object", _Outcome([], _Best(seed, seed in passing, seed in closing))
     return search, asked
+
+
+def _seeds(seed: int, count: int) -> list[int]:
+    return [seed + k * RETRY_STRIDE for k in range(count)]
 
 
 def test_a_search_that_passes_is_not_run_again(monkeypatch):
     search, asked = _streams(monkeypatch, {7})
-    assert retried(search, 7)[2].best.ok
+    assert retried(search, 7, None)[2].best.seed == 7
     assert asked == [7]
 
 
-def test_the_first_further_stream_that_passes_is_kept(monkeypatch):
-    search, asked = _streams(monkeypatch, {7 + 2 * RETRY_STRIDE})
-    result = retried(search, 7)
-    assert result[2].best.ok and result[2].best.solve_time > 0.0
-    assert asked == [7, 7 + RETRY_STRIDE, 7 + 2 * RETRY_STRIDE]
+def test_the_first_further_stream_that_passes_and_closes_is_kept(monkeypatch):
+    seeds = _seeds(7, RETRIES + 1)
+    search, asked = _streams(monkeypatch, {seeds[1], seeds[3]}, {seeds[3]})
+    best = retried(search, 7, None)[2].best
+    assert best.seed == seeds[3] and best.solve_time > 0.0
+    assert asked == seeds[:4]
+
+
+def test_without_a_closing_one_the_first_further_stream_that_passes(monkeypatch):
+    seeds = _seeds(7, RETRIES + 1)
+    search, asked = _streams(monkeypatch, {seeds[2], seeds[3]})
+    assert retried(search, 7, None)[2].best.seed == seeds[2]
+    assert asked == seeds
 
 
 def test_where_no_stream_passes_the_first_streams_result_is_returned(monkeypatch):
     search, asked = _streams(monkeypatch, set())
-    result = retried(search, 3)
-    assert not result[2].best.ok
-    assert asked == [3 + k * RETRY_STRIDE for k in range(RETRIES + 1)]
+    result = retried(search, 3, None)
+    assert result[2].best.seed == 3 and not result[2].best.ok
+    assert asked == _seeds(3, RETRIES + 1)
 
 
 @pytest.mark.slow
@@ -62,5 +78,5 @@ def test_flat_stone_precision_disk_found_on_a_further_stream(hand):
     first = plan_grasp(hand, stone, disk, seed=0, seeds=16, raise_on_failure=False)
     assert grasp_problems(first, disk) == []
     assert first.max_object_mass >= stone.mass
-    again = plan_grasp(hand, stone, disk, seed=RETRY_STRIDE, raise_on_failure=False)
-    np.testing.assert_array_equal(np.asarray(first.wrist), np.asarray(again.wrist))
+    context_ = context(hand, stone, disk, None, None)
+    assert closing_margin(hand, stone, context_.scene.distances, first, disk) >= 1.0

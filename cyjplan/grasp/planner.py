@@ -94,7 +94,7 @@ def plan_grasp(
     """
     deadline = Deadline.of(timeout)  # one bound over every seed stream (grasp.retry)
     return _best(retried(lambda s: _run(hand, obj, posture, s, seeds, settings, handle, deadline,
-                                        True), seed), raise_on_failure)
+                                        True), seed, hand, settings, handle), raise_on_failure)
 
 
 def _run(hand, obj, posture, seed, count, settings, handle, timeout, stop_early):

@@ -5,10 +5,10 @@ any turn about the object's axis), and on an awkward object only a few starts in
 the QP into a basin that holds: a 60 x 60 x 21 mm stone in a precision disk, a flat toy in a
 thumb-4-finger grasp. Sixteen starts of one stream then often hold none, where another
 stream's sixteen hold two or three times the object's mass. So a search that found no grasp
-that passes every check runs again on :data:`RETRIES` further streams, each seeded
+that passes every check runs again on up to :data:`RETRIES` further streams, each seeded
 :data:`RETRY_STRIDE` apart (far from the seeds a benchmark or a user takes in turn), and keeps
-the first that finds one. A search whose first stream finds a grasp is untouched, so is its
-grasp.
+the first that finds one whose closing holds (:func:`retried`). A search whose first stream
+finds a grasp is untouched, so is its grasp.
 """
 
 from __future__ import annotations
@@ -17,13 +17,21 @@ import time
 from collections.abc import Callable
 from dataclasses import replace
 
+from ..hand import Hand
+from .closing_contacts import closing_margin
 from .evaluation import grasp_problems
+from .search import context
 
-RETRIES = 2
-"""Further seed streams a search that found no grasp runs, in turn."""
+RETRIES = 7
+"""Further seed streams a search that found no grasp runs, at most, in turn: eight streams in
+all, 128 starts per nominal (twice :func:`plan_grasps`' 64). Where a first stream finds none,
+grasps that pass come every second stream or so and ones whose closing holds are rarer: the
+60 mm stone's precision disk has its first in its seventh stream (it holds in MuJoCo), of
+eight streams five pass and one closes."""
 
 RETRY_STRIDE = 1_000_003
 """Seed ``seed + k * RETRY_STRIDE`` is the ``k``-th further stream of a search of ``seed``."""
+
 
 def passes(run: tuple) -> bool:
     """Whether a search's result ``(template, object, outcome)`` has a grasp that passes."""
@@ -31,26 +39,54 @@ def passes(run: tuple) -> bool:
     return not grasp_problems(outcome.best, template)
 
 
-def retried(search: Callable[[int], tuple], seed: int) -> tuple:
-    """``search(seed)``; where it has no grasp that passes, the first further stream's that has.
+def closes(hand: Hand, run: tuple, settings, handle) -> bool:
+    """Whether the contacts the closing makes hold the object of a passing ``run``.
+
+    :func:`~cyjplan.grasp.closing_contacts.closing_margin` at least 1: the contacts the
+    digits keep once they close from the plan (the check the search ranks by).
+    """
+    template, obj, outcome = run
+    scene = context(hand, obj, template, settings, handle).scene
+    return closing_margin(hand, obj, scene.distances, outcome.best, template) >= 1.0
+
+
+def retried(search: Callable[[int], tuple], seed: int, hand: Hand, settings=None,
+            handle=None) -> tuple:
+    """``search(seed)``; where it has no grasp that passes, a further stream's that has.
+
+    A further stream is taken only where its grasp passes and its closing holds
+    (:func:`closes`): a grasp the first stream does not find is not also one whose digits
+    lose their contacts as they close (a stone's precision disk: predicted 0.79 of its
+    mass, two of five pads kept in MuJoCo, and it slipped). Without one, the first further
+    stream's grasp that passes; without that, the first stream's result.
 
     Args:
         search: Runs the whole search of one seed stream and returns ``(template, object,
             outcome)`` (:func:`cyjplan.grasp.planner` ``_run``); its time bound must be one
             :class:`~cyjplan.deadline.Deadline` over every call.
         seed: The first stream's seed.
+        hand: The hand.
+        settings: The search's synthesis settings (for its cached context).
+        handle: The search's handle (for its cached context).
 
     Returns:
-        The first result that :func:`passes`, its grasp's ``solve_time`` [s] counting every
-        stream run; else the first stream's result (its best attempt and its reasons).
+        The result kept, its grasp's ``solve_time`` [s] counting every stream run.
     """
     started = time.perf_counter()
     first = search(seed)
     if passes(first):
         return first
+    fallback = None
     for k in range(1, RETRIES + 1):
-        template, obj, outcome = search(seed + k * RETRY_STRIDE)
-        if passes((template, obj, outcome)):
-            best = replace(outcome.best, solve_time=time.perf_counter() - started)
-            return template, obj, outcome._replace(best=best)
-    return first
+        run = search(seed + k * RETRY_STRIDE)
+        if not passes(run):
+            continue
+        if closes(hand, run, settings, handle):
+            fallback = run
+            break
+        fallback = fallback or run
+    if fallback is None:
+        return first
+    template, obj, outcome = fallback
+    best = replace(outcome.best, solve_time=time.perf_counter() - started)
+    return template, obj, outcome._replace(best=best)
