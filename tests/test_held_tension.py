@@ -162,12 +162,13 @@ def test_a_too_weak_grasp_names_its_binding_joints_and_what_sets_each_channels_l
     from cyjplan.objects.real_set import load_real
     from cyjplan.taxonomy import posture
 
-    # the bunny's spherical grasp is refused (its ring finger's ab/ad, held by a spring only
-    # the way the load pushes, limits it); block_toy_cube's 7-thumb-3-finger, once refused
-    # here, holds since a joint within STOP_REACH of its stop counts on it (it holds in MuJoCo)
-    obj, template = load_real("bunny"), posture("schlesinger/spherical")
+    # the ring's power disk is refused (its thumb's ab/ad, an SMA latched at its take-up, and
+    # the little finger's, held by a spring only the way the load pushes, limit it); the
+    # bunny's spherical grasp, once refused here, holds from the side (grasp.side_starts),
+    # block_toy_cube's 7-thumb-3-finger since a joint within STOP_REACH of its stop counts
+    obj, template = load_real("ring"), posture("cutkosky/10-power-disk")
     with pytest.raises(GraspNotFound) as caught:
-        plan_grasp(hand, obj, template, seed=0)
+        plan_grasp(hand, obj, template, seed=0, seeds=2)
     grasp = caught.value.best
     assert grasp is not None and not grasp.feasible
     pose = pin.SE3(np.linalg.inv(np.asarray(grasp.wrist)))
