@@ -24,7 +24,7 @@ from .recorder import Recorder
 from .report import DirectionResult
 from .scene import Scene
 from .settings import STANDARD_GRAVITY
-from .stepping import run_until
+from .stepping import Records, run_until
 
 if TYPE_CHECKING:  # the camera imports the renderer: only when a video is made
     from .camera import VideoFrames
@@ -65,7 +65,10 @@ def gravity_test(scene: Scene, data: Any, player: Player, recorder: Recorder,
     """Run the six directions from the held state in ``data`` at ``start`` [s].
 
     Each direction starts from that state (physics and actuators); gravity is put back
-    down at the end, ``data`` left at the end of the last direction.
+    down at the end, ``data`` and the player left at the end of the last direction. Without
+    a video the directions run on :func:`test_threads` threads (:mod:`cyjplan.sim.lanes`:
+    each on its own copy of the model, the records folded in the directions' order): the
+    same numbers as one after the other.
 
     Args:
         scene: The scene.
@@ -78,25 +81,32 @@ def gravity_test(scene: Scene, data: Any, player: Player, recorder: Recorder,
     """
     import mujoco
 
+    from .lanes import run_directions, test_threads
+
     state = mujoco.mjtState.mjSTATE_INTEGRATION
     saved = np.zeros(mujoco.mj_stateSize(scene.model, state))
     mujoco.mj_getState(scene.model, data, saved, state)
     saved_player = player.snapshot()
     reference = scene.object_in_palm(data)
-    results = []
-    for direction, needed in zip(DIRECTIONS, required, strict=True):
-        mujoco.mj_setState(scene.model, data, saved, state)
-        mujoco.mj_forward(scene.model, data)
-        player.restore(saved_player)
-        results.append(_one_direction(scene, data, player, recorder, frames, start,
-                                      reference, direction, needed))
+    threads = test_threads()
+    if frames is None and threads > 1 and recorder.quiet_after(start):
+        results = run_directions(scene, data, player, recorder, start, reference,
+                                 tuple(zip(DIRECTIONS, required, strict=True)), threads)
+    else:
+        results = []
+        for direction, needed in zip(DIRECTIONS, required, strict=True):
+            mujoco.mj_setState(scene.model, data, saved, state)
+            mujoco.mj_forward(scene.model, data)
+            player.restore(saved_player)
+            results.append(one_direction(scene, data, player, recorder, frames, start,
+                                         reference, direction, needed))
     scene.model.opt.gravity[:] = [0.0, 0.0, -STANDARD_GRAVITY]
     return tuple(results)
 
 
-def _one_direction(scene: Scene, data: Any, player: Player, recorder: Recorder,
-                   frames: VideoFrames | None, start: float, reference: np.ndarray,
-                   direction: tuple[float, float, float], needed: bool) -> DirectionResult:
+def one_direction(scene: Scene, data: Any, player: Player, recorder: Records,
+                  frames: VideoFrames | None, start: float, reference: np.ndarray,
+                  direction: tuple[float, float, float], needed: bool) -> DirectionResult:
     """Gravity along ``direction`` for the test time; the object's move against the palm."""
     settings = scene.settings
     scene.model.opt.gravity[:] = STANDARD_GRAVITY * np.asarray(direction)

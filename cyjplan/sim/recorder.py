@@ -9,7 +9,7 @@ Units: [m], [rad], [s], [N].
 from __future__ import annotations
 
 import math
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
@@ -22,6 +22,14 @@ FREE_PHASES = (Phase.OPEN, Phase.PRESHAPE, Phase.APPROACH)
 PAIRS = (("hand-object", (1, 2)), ("hand-table", (1, 3)), ("object-table", (2, 3)),
          ("hand-hand", (1, 1)))
 """Contact pair kinds and the geom kinds they join (1 hand, 2 object, 3 table)."""
+
+
+class Tick(NamedTuple):
+    """What a control tick leaves in the record (:meth:`Recorder.tick`)."""
+
+    contacts: tuple[np.ndarray, np.ndarray] | None  # geom pairs (ncon, 2), distances [m]
+    height: float  # the object's height [m] (world z)
+    tensions: np.ndarray  # per channel [N]
 
 
 class PlannedMotion(Protocol):
@@ -112,18 +120,35 @@ class Recorder:
             kept = pair >= 0
             np.maximum.at(self._deepest, pair[kept], -dist[kept])
 
+    def tick(self, data: Any) -> Tick:
+        """What every tick keeps of ``data``: its contacts, the object's height, the tensions."""
+        contacts = data.contact
+        return Tick((contacts.geom.copy(), contacts.dist.copy()) if data.ncon else None,
+                    float(data.xpos[self._object, 2]), -data.actuator_force[self._actuators])
+
+    def fold(self, tick: Tick, period: float) -> None:
+        """Fold a :meth:`tick` into the run's extremes; ``period`` [s] since the last tick."""
+        if tick.contacts is not None:  # their pair kinds and depths in :meth:`finish`
+            self._contact_geoms.append(tick.contacts[0])
+            self._contact_dists.append(tick.contacts[1])
+        if tick.height > self.peak_height:
+            self.peak_height = tick.height
+        np.maximum(self.tension_max, tick.tensions, out=self.tension_max)
+        self.saturated += period * (tick.tensions >= self._saturation)
+
+    def quiet_after(self, t: float) -> bool:
+        """Whether every tick after ``t`` [s] only needs :meth:`tick` and :meth:`fold`.
+
+        True without a trace, past the free phases and with every plan sample taken by ``t``.
+        """
+        return (self.trace is None and t > self._free_until
+                and self.next_sample >= len(self.sample_times))
+
     def record(self, data: Any, t: float, period: float) -> None:
         """Take the tick's numbers from ``data`` at ``t`` [s]; ``period`` [s] since the last."""
-        if data.ncon:  # their pair kinds and depths in :meth:`finish`
-            contacts = data.contact
-            self._contact_geoms.append(contacts.geom.copy())
-            self._contact_dists.append(contacts.dist.copy())
-        height = float(data.xpos[self._object, 2])
-        if height > self.peak_height:
-            self.peak_height = height
-        tensions = -data.actuator_force[self._actuators]
-        np.maximum(self.tension_max, tensions, out=self.tension_max)
-        self.saturated += period * (tensions >= self._saturation)
+        tick = self.tick(data)
+        self.fold(tick, period)
+        tensions = tick.tensions
         joints = None
         if self.trace is not None:
             joints = self.scene.joint_angles(data)

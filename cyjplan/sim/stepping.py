@@ -6,13 +6,12 @@ Units: [s], [m].
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from ..exceptions import SimulationError
 from .actuation import Player
-from .recorder import Recorder
 from .scene import Scene
 from .wrist_path import WristPath
 
@@ -20,8 +19,15 @@ if TYPE_CHECKING:  # the camera imports the renderer: only when a video is made
     from .camera import VideoFrames
 
 
+class Records(Protocol):
+    """What takes every tick (:class:`~cyjplan.sim.recorder.Recorder`)."""
+
+    def record(self, data: Any, t: float, period: float) -> None:
+        """Take the tick at ``t`` [s] from ``data``; ``period`` [s] since the last."""
+
+
 def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath | None,
-              start: float, end: float, recorder: Recorder | None,
+              start: float, end: float, recorder: Records | None,
               frames: VideoFrames | None = None,
               watch: Callable[[float], bool] | None = None) -> float:
     """Step from ``start`` to ``end`` [s] (schedule clock); returns the time reached [s].
@@ -38,7 +44,7 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
     model = scene.model
     steps = scene.settings.steps_per_control
     period = steps * scene.settings.timestep
-    ticks = _ticks(start, end, period)
+    ticks = tick_times(start, end, period)
     timestep = scene.settings.timestep
     mount = None if wrist is None else _Mount(wrist, ticks, period, timestep, steps)
     mocap_pos, mocap_quat = data.mocap_pos[scene.palm_mocap], data.mocap_quat[scene.palm_mocap]
@@ -74,7 +80,7 @@ def run_until(scene: Scene, data: Any, player: Player | None, wrist: WristPath |
     return t
 
 
-def _ticks(start: float, end: float, period: float) -> list[float]:
+def tick_times(start: float, end: float, period: float) -> list[float]:
     """The tick times from ``start`` [s], ``period`` [s] apart, up to ``end`` (within 1 ns).
 
     Made by repeated additions, as the loop's clock always was.
