@@ -147,3 +147,21 @@ def test_a_grasp_schedule_shares_exactly(hand, plans, obj, posture):
     check_shared(hand, schedule)
     again = compile_schedule(hand, motion)
     assert again == schedule and again.events == schedule.events
+
+
+def test_the_default_path_passed_in_shares_the_verdict(hand, gesture_schedules):
+    """A caller that reconstructs first and passes the path (``check_schedule``) gets the
+    verdict worked out once: the physical rules are not judged a second time."""
+    from cyjplan.schedule.executed import is_reconstruction
+
+    schedule = fresh(gesture_schedules["11111"])
+    path = reconstruct(hand, schedule)
+    assert is_reconstruction(hand, schedule, hand.actuation, path)
+    assert not is_reconstruction(hand, schedule, hand.actuation,
+                                 reconstruct(hand, schedule, collisions=False))
+    first = validate_schedule(hand, schedule, executed=path)
+    with mock.patch.object(validator, "physics_violations",
+                           side_effect=AssertionError("judged again")):
+        assert validate_schedule(hand, schedule, executed=path) == first
+        assert validate_schedule(hand, schedule) == first
+    assert first == validate_schedule(hand, fresh(schedule))

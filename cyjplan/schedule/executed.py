@@ -333,7 +333,7 @@ def reconstruct(
 
 def is_reconstruction(hand: Hand, schedule: Schedule, act: Actuation, path: ExecutedPath) -> bool:
     """Whether ``path`` is :func:`reconstruct`'s default path of ``schedule`` (the gate's)."""
-    default = ("path", SAMPLE_STEP, True, True, False)
+    default = ("path", SAMPLE_STEP, True, True, False, False)
     return schedule_memo(schedule, hand, act).get(default) is path
 
 

@@ -129,9 +129,12 @@ def verify_executed(
         distance, pair = float(path.distances[k]), path.pairs[k]
     else:
         distance, pair = min_self_distance(hand, path.final)
-    allowed = planned_clearance(hand, schedule)
-    free = not any(path.distances[k] <= allowed(float(path.times[int(path.checked[k])]))
-                   for k in np.flatnonzero(path.distances <= 0.0))
+    touching = np.flatnonzero(path.distances <= 0.0)
+    free = True
+    if len(touching):  # the plan's own overlaps (self distances over all its samples)
+        allowed = planned_clearance(hand, schedule)
+        free = not any(path.distances[k] <= allowed(float(path.times[int(path.checked[k])]))
+                       for k in touching)
     return ExecutedReport(
         path.final.copy(), goal, errors, float(errors[worst]), hand.joint_names[worst],
         distance, pair, free, bool(free and errors.max() <= tolerance), tolerance,
