@@ -278,3 +278,27 @@ def test_open_loop_rows_equal_stepping_each_module(hand):
         partial |= {i for i, s in states.items() if 0.0 < s.martensite_fraction < 1.0}
     assert len(partial) >= 3  # the events took modules through their transformation
     assert loop.rows < 400 + 2 * 64  # the ticks ahead are kept, not made again
+
+
+def test_the_gravity_test_on_threads_equals_it_serial(hand, pinch, monkeypatch):
+    """The six directions on two lanes (``cyjplan.sim.lanes``) give the serial test's report."""
+    import cyjplan.sim.lanes as lanes
+
+    calls = []
+    threaded = lanes.run_directions
+
+    def counted(*args, **kwargs):
+        calls.append(args[-1])
+        return threaded(*args, **kwargs)
+
+    monkeypatch.setattr(lanes, "run_directions", counted)
+    monkeypatch.setattr(lanes, "test_threads", lambda: 2)
+    two = validate(hand, "sphere_40mm", pinch, posture="schlesinger/three-finger-pinch")
+    assert calls == [2] and len(two.directions) == 6
+    monkeypatch.setattr(lanes, "test_threads", lambda: 1)
+    one = validate(hand, "sphere_40mm", pinch, posture="schlesinger/three-finger-pinch")
+    assert calls == [2]  # the serial loop
+    a, b = two.as_dict(), one.as_dict()
+    for key in ("wall_time", "real_time_factor"):
+        a.pop(key), b.pop(key)
+    assert a == b
