@@ -41,13 +41,35 @@ def compare_motor_rules(hand, schedule):
     return bounded
 
 
+def looped_bounds(act, path, times, actuators, stops):
+    """The bound time by time, with the solver's own ``_pieces`` and ``_energy``."""
+    from cyjplan.schedule.tension_bound import ITERATIONS, RISE, _terms
+
+    solver, hand = act.equilibrium, act.hand
+    before = np.clip(np.searchsorted(path.times, times, side="right") - 1, 0, len(path.times) - 1)
+    digit = np.array([act.digits.index(act.channels[int(c)].digit) for c in act.motor_index])
+    out = np.empty((len(times), len(act.motor_index)))
+    for i, t in enumerate(times):
+        blocked = stops is not None and t >= stops.start
+        lower, upper = (stops.lower, stops.upper) if blocked else (hand.lower, hand.upper)
+        allowed, cap, forces = _terms(act, actuators.motor_position[i], actuators.sma_stroke[i],
+                                      actuators.sma_force[i])
+        previous = path.q[before[i]]
+        start = np.clip(previous, lower, upper)
+        stretch, springs, _ = solver._pieces(start, allowed, False)
+        energy = solver._energy(start, previous, stretch, springs, cap, forces)
+        out[i] = np.sqrt(2.0 * solver.k * (np.maximum(energy, 0.0) + ITERATIONS * RISE))[digit]
+    return out
+
+
 def check_bound(hand, schedule):
     act = hand.actuation
     path = reconstruct(hand, schedule)
     times = event_times(act, schedule, path)
     assert len(times) > 10
-    bounds = motor_tension_bounds(act, path, times, histories(schedule, act, times),
-                                  object_stops(hand, schedule))
+    actuators, stops = histories(schedule, act, times), object_stops(hand, schedule)
+    bounds = motor_tension_bounds(act, path, times, actuators, stops)
+    assert np.array_equal(bounds, looped_bounds(act, path, times, actuators, stops))
     tensions = tensions_at(hand, schedule, path, times, act)[:, act.motor_index]
     assert np.all(tensions <= bounds)
     assert np.any(tensions > 1.0)  # the bound is tested where the tendons pull
