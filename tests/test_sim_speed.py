@@ -282,20 +282,18 @@ def test_open_loop_rows_equal_stepping_each_module(hand):
 
 def test_the_gravity_test_on_threads_equals_it_serial(hand, pinch, monkeypatch):
     """The six directions on two lanes (``cyjplan.sim.lanes``) give the serial test's report."""
-    import cyjplan.sim.lanes as lanes
-
     calls = []
-    threaded = lanes.run_directions
+    threaded = gravity_module.run_directions
 
     def counted(*args, **kwargs):
-        calls.append(args[-1])
+        calls.append(args[7])
         return threaded(*args, **kwargs)
 
-    monkeypatch.setattr(lanes, "run_directions", counted)
-    monkeypatch.setattr(lanes, "test_threads", lambda: 2)
+    monkeypatch.setattr(gravity_module, "run_directions", counted)
+    monkeypatch.setattr(gravity_module, "test_threads", lambda: 2)
     two = validate(hand, "sphere_40mm", pinch, posture="schlesinger/three-finger-pinch")
     assert calls == [2] and len(two.directions) == 6
-    monkeypatch.setattr(lanes, "test_threads", lambda: 1)
+    monkeypatch.setattr(gravity_module, "test_threads", lambda: 1)
     one = validate(hand, "sphere_40mm", pinch, posture="schlesinger/three-finger-pinch")
     assert calls == [2]  # the serial loop
     a, b = two.as_dict(), one.as_dict()

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .actuation import Player
+from .lanes import run_directions, test_threads
 from .recorder import Recorder
 from .report import DirectionResult
 from .scene import Scene
@@ -81,8 +82,6 @@ def gravity_test(scene: Scene, data: Any, player: Player, recorder: Recorder,
     """
     import mujoco
 
-    from .lanes import run_directions, test_threads
-
     state = mujoco.mjtState.mjSTATE_INTEGRATION
     saved = np.zeros(mujoco.mj_stateSize(scene.model, state))
     mujoco.mj_getState(scene.model, data, saved, state)
@@ -91,7 +90,8 @@ def gravity_test(scene: Scene, data: Any, player: Player, recorder: Recorder,
     threads = test_threads()
     if frames is None and threads > 1 and recorder.quiet_after(start):
         results = run_directions(scene, data, player, recorder, start, reference,
-                                 tuple(zip(DIRECTIONS, required, strict=True)), threads)
+                                 tuple(zip(DIRECTIONS, required, strict=True)), threads,
+                                 one_direction)
     else:
         results = []
         for direction, needed in zip(DIRECTIONS, required, strict=True):

@@ -21,7 +21,7 @@ import copy
 import dataclasses
 import os
 import queue
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
@@ -71,7 +71,8 @@ def _prepare_rows(player: Player, start: float, end: float) -> None:
 def run_directions(scene: Scene, data: Any, player: Player, recorder: Recorder, start: float,
                    reference: np.ndarray, directions: Sequence[tuple[tuple[float, float, float],
                                                                       bool]],
-                   threads: int) -> list[DirectionResult]:
+                   threads: int, one_direction: Callable[..., DirectionResult]
+                   ) -> list[DirectionResult]:
     """The gravity test's directions from the held state in ``data`` (module docstring).
 
     Args:
@@ -83,10 +84,10 @@ def run_directions(scene: Scene, data: Any, player: Player, recorder: Recorder, 
         reference: The object's pose in the palm at the held state (4x4).
         directions: Per direction, gravity's direction and whether success needs it.
         threads: How many directions run at once.
+        one_direction: Runs one direction: :func:`cyjplan.sim.gravity_test.one_direction`'s
+            arguments and result.
     """
     import mujoco
-
-    from .gravity_test import one_direction
 
     kind = mujoco.mjtState.mjSTATE_INTEGRATION
     saved = np.zeros(mujoco.mj_stateSize(scene.model, kind))
