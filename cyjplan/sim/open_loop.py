@@ -21,6 +21,7 @@ Units: [s], [m], [N], [degC].
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -98,6 +99,7 @@ class OpenLoop:
         self._tau = sma_params.time_constant
         self._hot: dict[float, float] = {}  # duty -> steady-state temperature [degC]
         self._memo: dict[tuple[int, float], int] = {}
+        self._lock = threading.Lock()
         self.times: list[float] = []  # per row [s]
         self.cursors: list[int] = []  # per row, the next event's index
         self.any_driven: list[bool] = []  # per row, whether a motor is driven
@@ -127,8 +129,11 @@ class OpenLoop:
         """
         found = self._memo.get((row, until))
         if found is None:
-            self._integrate(row, until, BLOCK if period else 1, period or 0.0)
-            found = self._memo[(row, until)]
+            with self._lock:  # threads may share the rows (the gravity test's lanes)
+                found = self._memo.get((row, until))
+                if found is None:
+                    self._integrate(row, until, BLOCK if period else 1, period or 0.0)
+                    found = self._memo[(row, until)]
         return found
 
     def sma_state(self, row: int, channel: int) -> SmaState:
