@@ -241,6 +241,7 @@ def plan_sma(
     requests: dict[int, int] = {}
     m = len(times) - 1
     offset = 0  # [ms] the intervals lengthened so far
+    ahead = _ahead(desired, ceiling)
 
     def latched(state: SmaState) -> float:
         return latched_stroke(params, state) if positioning else effective_stroke(params, state)
@@ -274,7 +275,8 @@ def plan_sma(
             need = _need(params, state.temperature, needed, n)
             plan.land(target, max(n, need))
         else:
-            _idle(plan, k, plan.time + n, times, offset, desired, ceiling, engaged, positioning)
+            _idle(plan, k, plan.time + n, times, offset, desired, ceiling, engaged, positioning,
+                  ahead)
             need = n
         if need > n:
             requests[k] = need
@@ -296,14 +298,32 @@ def _need(params: SmaParams, start: float, target: float, milliseconds: int) -> 
     return math.ceil(need * 1e3) + 1 if math.isfinite(need) else 10**9
 
 
+def _ahead(desired: NDArray[np.float64], ceiling: NDArray[np.float64]
+           ) -> tuple[list[float], list[float], list[float]]:
+    """From each knot on, the largest and smallest contraction wanted and the lowest ceiling.
+
+    Index ``j`` holds ``max(desired[j:])``, ``min(desired[j:])`` and ``min(ceiling[j:])`` [m]
+    (exact: no rounding in a maximum); one past the last knot, -inf, inf, inf.
+    """
+    def suffix(values: NDArray[np.float64], ufunc: np.ufunc, empty: float) -> list[float]:
+        values = np.asarray(values, dtype=float)
+        return ufunc.accumulate(values[::-1])[::-1].tolist() + [empty] if len(values) else [
+            empty]
+
+    return (suffix(desired, np.maximum, -np.inf), suffix(desired, np.minimum, np.inf),
+            suffix(ceiling, np.minimum, np.inf))
+
+
 def _idle(plan: DutyPlan, k: int, t1: int, times, offset: int, desired, ceiling, engaged,
-          positioning: bool) -> None:
-    """Fill [plan.time, t1] while the contraction needs no change: hold, pre-heat, pre-cool."""
+          positioning: bool, ahead: tuple[list[float], list[float], list[float]]) -> None:
+    """Fill [plan.time, t1] while the contraction needs no change: hold, pre-heat, pre-cool.
+
+    ``ahead`` is :func:`_ahead` of ``desired`` and ``ceiling``.
+    """
     params = plan.params
     m = len(times) - 1
-    ahead_high = float(np.max(desired[k + 2 :], initial=-np.inf))
-    ahead_low = float(np.min(desired[k + 2 :], initial=np.inf))
-    ahead_ceiling = float(np.min(ceiling[k + 2 :], initial=np.inf))
+    j = min(k + 2, len(ahead[0]) - 1)
+    ahead_high, ahead_low, ahead_ceiling = ahead[0][j], ahead[1][j], ahead[2][j]
     while plan.time < t1:
         state = plan.state
         y = latched_stroke(params, state) if positioning else effective_stroke(params, state)
