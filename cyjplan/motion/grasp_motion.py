@@ -48,7 +48,16 @@ LIFT = 0.10  # [m]
 WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actuators
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
-SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
+SQUEEZE_LOAD = 0.86
+"""The squeeze tension of every flexor of a grasping digit, as a fraction of the motor
+overload tension (0.86 x 60.17 N = 51.7 N). The holding LP's tensions are no guide to it:
+the LP lets every contact use its whole friction cone in whatever direction it needs, while
+the squeeze presses along the normals, so that a grasp whose contacts sit on an edge or on
+faces that taper must squeeze far harder than the LP's tensions (MuJoCo, the half cylinder's
+thumb-4-finger grasp: the LP held 2.4 times its 0.29 kg at 6-40 N, the squeeze of 1.5 times
+the LP's tensions plus 5 N (15-40 N) let it slide out at the lift, 52 N on every flexor held
+it in all six directions; it held with the weak squeeze only at friction 1.0 or half the
+mass)."""
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
 
 
@@ -77,13 +86,14 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
     until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
-    tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
-    within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
+    tension is :data:`SQUEEZE_LOAD` times the motor overload tension, each joint turning at
+    most :data:`MAX_SQUEEZE` past the grasp, the digit's step scaled down where the least
+    squares would take up more than that on any of its tendons.
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
-    held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
-    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
+    tension = SQUEEZE_LOAD * hand.actuation.motor.overload_tension
+    wanted = np.full(len(hand.channels), tension / hand.actuation.tendon_stiffness)
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)
@@ -92,8 +102,12 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
                 if name.startswith(f"{digit}_") and np.any(R[rows, j] < -1e-6)]
         if not rows or not cols:
             continue
-        step, _ = nnls(-R[np.ix_(rows, cols)], wanted[rows])
-        out[cols] += np.minimum(step, MAX_SQUEEZE)
+        arms = -R[np.ix_(rows, cols)]
+        step, _ = nnls(arms, wanted[rows])
+        step = np.minimum(step, MAX_SQUEEZE)
+        take_up = arms @ step  # the least squares may overshoot a tendon: none past wanted
+        over = np.max(take_up / wanted[rows], initial=1.0)
+        out[cols] += step / over
     lower, upper = reachable_bounds(hand)
     return np.clip(out, lower, upper)
 
