@@ -48,16 +48,9 @@ LIFT = 0.10  # [m]
 WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actuators
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
-SQUEEZE_LOAD = 0.86
-"""The squeeze tension of every flexor of a grasping digit, as a fraction of the motor
-overload tension (0.86 x 60.17 N = 51.7 N). The holding LP's tensions are no guide to it:
-the LP lets every contact use its whole friction cone in whatever direction it needs, while
-the squeeze presses along the normals, so that a grasp whose contacts sit on an edge or on
-faces that taper must squeeze far harder than the LP's tensions (MuJoCo, the half cylinder's
-thumb-4-finger grasp: the LP held 2.4 times its 0.29 kg at 6-40 N, the squeeze of 1.5 times
-the LP's tensions plus 5 N (15-40 N) let it slide out at the lift, 52 N on every flexor held
-it in all six directions; it held with the weak squeeze only at friction 1.0 or half the
-mass)."""
+SQUEEZE_TENSION = (15.0, 0.86)
+"""The squeeze tension of a flexor [N], at least, and at most as a fraction of the motor
+overload tension (0.86 x 60.17 N = 51.7 N)."""
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
 
 
@@ -85,15 +78,24 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
-    tension is :data:`SQUEEZE_LOAD` times the motor overload tension, each joint turning at
-    most :data:`MAX_SQUEEZE` past the grasp, the digit's step scaled down where the least
-    squares would take up more than that on any of its tendons.
+    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact, each
+    joint at most :data:`MAX_SQUEEZE`, the digit's step scaled down where a tendon would take
+    up more than the ceiling's stretch (:data:`SQUEEZE_TENSION`). The tension is the same on
+    every flexor of a digit: 1.5 times the digit's largest holding tension in the grasp's
+    allocation plus 5 N, within :data:`SQUEEZE_TENSION`. The holding LP spreads a digit's load
+    over its tendons as the friction cones let it; the squeeze presses the links along their
+    normals, and a digit whose proximal flexor pulls far harder than its distal ones rolls its
+    tip off (MuJoCo, the half cylinder's thumb-4-finger, 0.29 kg: the thumb's flexors at 40,
+    15 and 15 N, each at 1.5 times its own LP tension plus 5 N within 15-40 N, let the thumb
+    tip ride over the rim it held at the lift; at 41 N each, the other digits likewise, it
+    held in all six directions).
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
-    tension = SQUEEZE_LOAD * hand.actuation.motor.overload_tension
-    wanted = np.full(len(hand.channels), tension / hand.actuation.tendon_stiffness)
+    tensions = np.nan_to_num(np.array(grasp.allocation.tensions), nan=0.0)
+    least, most = SQUEEZE_TENSION
+    stiffness = hand.actuation.tendon_stiffness
+    ceiling = most * hand.actuation.motor.overload_tension / stiffness
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)
@@ -102,12 +104,12 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
                 if name.startswith(f"{digit}_") and np.any(R[rows, j] < -1e-6)]
         if not rows or not cols:
             continue
+        held = float(np.max(tensions[:, rows], initial=0.0))
+        wanted = min(max(1.5 * held + 5.0, least) / stiffness, ceiling)
         arms = -R[np.ix_(rows, cols)]
-        step, _ = nnls(arms, wanted[rows])
+        step, _ = nnls(arms, np.full(len(rows), wanted))
         step = np.minimum(step, MAX_SQUEEZE)
-        take_up = arms @ step  # the least squares may overshoot a tendon: none past wanted
-        over = np.max(take_up / wanted[rows], initial=1.0)
-        out[cols] += step / over
+        out[cols] += step / np.max(arms @ step / ceiling, initial=1.0)
     lower, upper = reachable_bounds(hand)
     return np.clip(out, lower, upper)
 
