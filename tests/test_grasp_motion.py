@@ -161,6 +161,7 @@ def test_the_squeeze_takes_up_one_tension_per_digit_and_no_more(hand, posture, p
     ceiling = SQUEEZE_CEILING * hand.actuation.motor.overload_tension
     assert SQUEEZE_TENSION[1] < ceiling < hand.actuation.motor.overload_tension
     tension = -hand.moment_arms(q) @ (squeezed - q) * hand.actuation.tendon_stiffness
+    reached = []
     for digit in template.digits:
         rows = [i for i, c in enumerate(hand.channels)
                 if c.kind == "motor" and c.name.startswith(f"{digit}_")]
@@ -169,4 +170,6 @@ def test_the_squeeze_takes_up_one_tension_per_digit_and_no_more(hand, posture, p
                                        if n.startswith(f"{digit}_")]]
         if turned.max() < MAX_SQUEEZE - 1e-9:
             assert tension[rows].max() >= shares[rows].mean() * (1 - 1e-6), digit
+            reached.append(digit)
+    assert reached  # the take-up was checked on some digit, not only the travel cap
     assert np.all(squeezed >= q - 1e-12)  # the squeeze only flexes
