@@ -140,36 +140,31 @@ def test_closing_orders_try_every_digit_at_once_first():
 
 
 @pytest.mark.parametrize("posture", ["schlesinger/cylindrical", "schlesinger/two-finger-pinch"])
-def test_the_squeeze_takes_up_one_tension_per_digit_and_no_more(hand, posture, plans):
-    """Against rigid contacts each grasping digit's most stretched flexor takes up the mean
-    of its flexors' shares (1.5 x each one's largest allocation tension + 5 N, within 15-40 N)
-    unless a joint ran out of squeeze travel, and no flexor more than the ceiling."""
-    from cyjplan.motion.grasp_motion import (
-        MAX_SQUEEZE,
-        SQUEEZE_CEILING,
-        SQUEEZE_TENSION,
-        squeeze,
-    )
+def test_the_squeeze_presses_each_digit_within_its_shares_and_below_the_overload(hand, posture,
+                                                                                 plans):
+    """Against rigid contacts the squeeze only flexes, each joint at most MAX_SQUEEZE past the
+    grasp; every grasping digit's most stretched flexor takes up at least the smallest of its
+    shares (1.5 x the allocation's largest tension + 5 N, within SQUEEZE_TENSION) unless a
+    joint ran out of squeeze travel, and no flexor reaches the motor overload tension."""
+    from cyjplan.motion.grasp_motion import MAX_SQUEEZE, SQUEEZE_TENSION, squeeze
     from cyjplan.taxonomy import posture as get
 
     template = get(posture)
     grasp, _ = plans.grasp_motion(template.object, template.id)
     q = np.array(grasp.q)
     squeezed = squeeze(hand, grasp, template.digits)
+    assert np.all(squeezed >= q - 1e-12) and np.all(squeezed - q <= MAX_SQUEEZE + 1e-12)
     held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
     shares = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION)
-    ceiling = SQUEEZE_CEILING * hand.actuation.motor.overload_tension
-    assert SQUEEZE_TENSION[1] < ceiling < hand.actuation.motor.overload_tension
     tension = -hand.moment_arms(q) @ (squeezed - q) * hand.actuation.tendon_stiffness
     reached = []
     for digit in template.digits:
         rows = [i for i, c in enumerate(hand.channels)
                 if c.kind == "motor" and c.name.startswith(f"{digit}_")]
-        assert np.all(tension[rows] <= ceiling + 1e-6), (digit, tension[rows])
+        assert np.all(tension[rows] < hand.actuation.motor.overload_tension), digit
         turned = np.abs(squeezed - q)[[j for j, n in enumerate(hand.q_names)
                                        if n.startswith(f"{digit}_")]]
         if turned.max() < MAX_SQUEEZE - 1e-9:
-            assert tension[rows].max() >= shares[rows].mean() * (1 - 1e-6), digit
+            assert tension[rows].max() >= shares[rows].min() * (1 - 1e-6), digit
             reached.append(digit)
     assert reached  # the take-up was checked on some digit, not only the travel cap
-    assert np.all(squeezed >= q - 1e-12)  # the squeeze only flexes

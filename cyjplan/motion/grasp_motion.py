@@ -49,10 +49,6 @@ WRIST_SPEED = 0.04  # [m/s] nominal; the schedule compiler re-times to the actua
 JOINT_SPEED = np.radians(30.0)  # [rad/s] nominal
 MAX_WRIST_STEP = 0.002  # [m] between collision-checked samples
 SQUEEZE_TENSION = (15.0, 40.0)  # [N] squeeze tension of a flexor, at least / at most
-SQUEEZE_CEILING = 0.86
-"""No tendon's squeeze take-up past this fraction of the motor overload tension (51.7 N):
-the least squares that turns the joints may overshoot on one tendon (the pen's pinch: 59.5 N
-of the 60.17 N overload at a 51.7 N target)."""
 MAX_SQUEEZE = np.radians(20.0)  # [rad] largest extra flexion of a joint
 
 
@@ -80,23 +76,14 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
     """The configuration commanded past the contacts so that the flexors press [rad].
 
     Each closing digit's flexion joints go on (non-negative least squares on the moment arms)
-    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact, each
-    joint at most :data:`MAX_SQUEEZE`, the digit's step scaled down where a tendon would take
-    up more than :data:`SQUEEZE_CEILING`'s. Each flexor's share is 1.5 times its largest
-    holding tension in the grasp's allocation plus 5 N, within :data:`SQUEEZE_TENSION`; the
-    digit's flexors all pull the mean of its shares. The holding LP spreads a digit's load
-    over its tendons as the friction cones let it; the squeeze presses the links along their
-    normals, and a digit whose proximal flexor pulls far harder than its distal ones rolls its
-    tip off (MuJoCo, the half cylinder's thumb-4-finger, 0.29 kg: the thumb's flexors at 40,
-    15 and 15 N let the thumb tip ride over the rim it held at the lift; at 23 N each, every
-    digit likewise, it held in all six directions).
+    until its motor tendons have taken up ``tension / tendon_stiffness`` beyond contact: the
+    tension is 1.5 times the largest holding tension of the grasp's allocation plus 5 N,
+    within :data:`SQUEEZE_TENSION` (below the 60 N motor overload).
     """
     q = np.array(grasp.q)
     R = hand.moment_arms(q)
     held = np.nan_to_num(np.nanmax(np.array(grasp.allocation.tensions), axis=0), nan=0.0)
-    shares = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
-    ceiling = (SQUEEZE_CEILING * hand.actuation.motor.overload_tension
-               / hand.actuation.tendon_stiffness)
+    wanted = np.clip(1.5 * held + 5.0, *SQUEEZE_TENSION) / hand.actuation.tendon_stiffness
     out = q.copy()
     for digit in digits:
         rows = [i for i, c in enumerate(hand.channels)
@@ -105,10 +92,8 @@ def squeeze(hand: Hand, grasp: Grasp, digits) -> np.ndarray:
                 if name.startswith(f"{digit}_") and np.any(R[rows, j] < -1e-6)]
         if not rows or not cols:
             continue
-        arms = -R[np.ix_(rows, cols)]
-        step, _ = nnls(arms, np.full(len(rows), shares[rows].mean()))
-        step = np.minimum(step, MAX_SQUEEZE)
-        out[cols] += step / np.max(arms @ step / ceiling, initial=1.0)
+        step, _ = nnls(-R[np.ix_(rows, cols)], wanted[rows])
+        out[cols] += np.minimum(step, MAX_SQUEEZE)
     lower, upper = reachable_bounds(hand)
     return np.clip(out, lower, upper)
 
