@@ -59,6 +59,7 @@ from .opposition import (
 from .placement import ELONGATED
 from .step_qp import least_squares, solve_step, step_box
 from .support import TABLE_CLEARANCE
+from .thumb_opposition import ACROSS_WEIGHT
 
 AXIAL_WEIGHT = 0.3
 """Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
@@ -140,7 +141,7 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
         return (
             SynthesisSettings(iterations=200, patience=60, alignment_weight=1e-4),
             SynthesisSettings(iterations=200, patience=60),
-            SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
+            SynthesisSettings(iterations=200, patience=60, across_weight=ACROSS_WEIGHT),
         )
     if posture.approach == "wrap":
         return (SynthesisSettings(axial_weight=AXIAL_WEIGHT, lateral_weight=LATERAL_WEIGHT),)

@@ -1,0 +1,34 @@
+"""How hard the synthesis pulls the thumb across the object from the fingers, and why.
+
+A precision grasp holds by squeezing: the thumb must push through the object's centre
+against the fingers' resultant. The synthesis has two kinds of rows for it
+(:mod:`cyjplan.grasp.opposition`): the thumb pad's normal against the fingers' mean
+(:func:`~cyjplan.grasp.opposition.opposition_rows`, weighed like the pads' own alignment) and
+the thumb pad's position across from the fingers' centroid
+(:func:`~cyjplan.grasp.opposition.across_rows`, errors in metres).
+
+The normal rows alone cannot bring the thumb round. This hand's thumb pad faces the palm
+(+z) wherever it crosses the hand's midline: on a 40 mm ball under four fingers spread by
+their SMA-held ab/ad joints, the distal pads reach an opposition error of about 0.34 only
+with the ball in the palm's centre and the thumb's proximal phalanx 25 mm inside it (a
+kinematic optimisation of the pads alone); with no link deeper than 0.5 mm none of 6 local
+optimisations found a configuration at all. The synthesis then turns the thumb to the end of
+its travel (CMC abducted and rotated fully, MCP straight) beside the middle finger, the ball
+sitting in a cage of fingertips that all push towards the palm; nothing pushes it away, and
+it slips in MuJoCo once it has moved on its stand.
+
+The across rows move the object instead: pulled with :data:`ACROSS_WEIGHT`, the ball goes
+out to where the thumb meets it from the wrist's side and the middle and ring fingers from
+the other (opposition 0.83, 0.37 kg held), or down between the flexed thumb and the
+fingers (1.26-1.27); at 0.1 the starts ended with the thumb beside the fingers (1.46-1.52).
+"""
+
+from __future__ import annotations
+
+ACROSS_WEIGHT = 1.0
+"""Weight of the across rows in the precision variant that has them (errors in [m]).
+
+Measured on the 40 mm ball's precision sphere, 16 starts: at 0.1 the verified grasps that
+MuJoCo lifts were none; at 1.0, 3 of the 5 checked (thumb opposition error 0.83 and
+1.26-1.27) hold, the two with the thumb beside the fingers (1.46, 1.52) slip."""
+
