@@ -1,10 +1,11 @@
-"""The thumb of a fingertip grasp of a small ball opposes the fingers (a known gap)."""
+"""The thumb of a fingertip grasp of a small ball opposes the fingers."""
 
 import numpy as np
 import pytest
 
 import cyjplan
 from cyjplan.grasp import plan_grasp
+from cyjplan.grasp.opposition import OPPOSITION_LIMIT
 
 
 def opposition_error(grasp) -> float:
@@ -31,14 +32,19 @@ def test_opposition_error_of_opposed_and_side_by_side_normals():
     assert opposition_error(same) == pytest.approx(2.0)
 
 
-@pytest.mark.xfail(strict=True, reason="every verified precision sphere of the 40 mm ball puts "
-                   "the thumb pad beside the middle finger (error 1.47-1.52 over the 10 distinct "
-                   "grasps of 32 starts; none holds in MuJoCo). The thumb ends at its travel's "
-                   "end (CMC abducted and rotated fully, MCP straight); starts from a "
-                   "configuration whose pads oppose on a 40 mm sphere (error 0.32) also end at "
-                   "1.43-1.58. In MuJoCo the thumb then has no contact at the lift's start: "
-                   "index (+x) and little (-x) pinch the ball alone, so it slips along x")
 def test_precision_sphere_of_the_40mm_ball_opposes_the_thumb():
+    """The thumb pushes across the ball's centre against the fingers (it did not at 1324aa1).
+
+    There every verified grasp put the thumb pad beside the middle finger (error 1.47-1.52)
+    and none held in MuJoCo; the precision variant's across rows
+    (:data:`cyjplan.grasp.thumb_opposition.ACROSS_WEIGHT`) bring the ball out to where the
+    thumb meets it from the wrist's side.
+    """
     hand = cyjplan.load_hand()
     grasp = plan_grasp(hand, "sphere_40mm", "cutkosky/13-precision-sphere", seed=0)
-    assert opposition_error(grasp) < 1.0
+    assert opposition_error(grasp) < OPPOSITION_LIMIT
+    thumb = np.mean([c.position for c in grasp.contacts if c.link == "thumb_distal"], axis=0)
+    fingers = np.mean([c.position for c in grasp.contacts
+                       if c.link.endswith("_distal") and not c.link.startswith("thumb")], axis=0)
+    # object frame, the ball's centre at the origin: thumb and fingers in opposite hemispheres
+    assert float(thumb @ fingers) < 0.0

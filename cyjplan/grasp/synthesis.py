@@ -140,8 +140,8 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
     if posture.kind == "precision":
         return (
             SynthesisSettings(iterations=200, patience=60, alignment_weight=1e-4),
-            SynthesisSettings(iterations=200, patience=60),
             SynthesisSettings(iterations=200, patience=60, across_weight=ACROSS_WEIGHT),
+            SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
         )
     if posture.approach == "wrap":
         return (SynthesisSettings(axial_weight=AXIAL_WEIGHT, lateral_weight=LATERAL_WEIGHT),)

@@ -18,17 +18,19 @@ sitting in a cage of fingertips that all push towards the palm; nothing pushes i
 it slips in MuJoCo once it has moved on its stand.
 
 The across rows move the object instead: pulled with :data:`ACROSS_WEIGHT`, the ball goes
-out to where the thumb meets it from the wrist's side and the middle and ring fingers from
-the other (opposition 0.83, 0.37 kg held), or down between the flexed thumb and the
-fingers (1.26-1.27); at 0.1 the starts ended with the thumb beside the fingers (1.46-1.52).
+out to where the thumb meets it from the wrist's side and the middle or ring finger from the
+other (opposition 0.83-0.94, 0.20-0.37 kg held), or down between the flexed thumb and the
+fingers (1.26-1.27); at 0.1 its starts ended with the thumb beside the fingers (1.46-1.52).
+The index and little pads then stay 13-15 mm off the ball: their SMA-held spread is wider
+than a 40 mm ball the thumb opposes.
 """
 
 from __future__ import annotations
 
 ACROSS_WEIGHT = 1.0
-"""Weight of the across rows in the precision variant that has them (errors in [m]).
+"""Weight of the across rows in the plain precision variant (errors in [m]).
 
-Measured on the 40 mm ball's precision sphere, 16 starts: at 0.1 the verified grasps that
-MuJoCo lifts were none; at 1.0, 3 of the 5 checked (thumb opposition error 0.83 and
-1.26-1.27) hold, the two with the thumb beside the fingers (1.46, 1.52) slip."""
-
+Measured on the 40 mm ball's precision sphere, 16 starts, all with the across rows: at 1.0,
+MuJoCo held 3 of the 5 verified grasps checked (thumb opposition error 0.83, 1.26, 1.27) and
+dropped the two with the thumb beside the fingers (1.46, 1.52); the third variant keeps 0.1
+(at 1.0 there the CD's precision disk found no grasp with closure)."""
