@@ -59,7 +59,7 @@ from .opposition import (
 from .placement import ELONGATED
 from .step_qp import least_squares, solve_step, step_box
 from .support import TABLE_CLEARANCE
-from .thumb_opposition import ACROSS_WEIGHT
+from .thumb_opposition import across_weight
 
 AXIAL_WEIGHT = 0.3
 """Weight of a wrap's axial row (:attr:`SynthesisSettings.axial_weight`)."""
@@ -140,7 +140,7 @@ def default_settings(posture: Posture) -> tuple[SynthesisSettings, ...]:
     if posture.kind == "precision":
         return (
             SynthesisSettings(iterations=200, patience=60, alignment_weight=1e-4),
-            SynthesisSettings(iterations=200, patience=60, across_weight=ACROSS_WEIGHT),
+            SynthesisSettings(iterations=200, patience=60, across_weight=across_weight(posture)),
             SynthesisSettings(iterations=200, patience=60, across_weight=0.1),
         )
     if posture.approach == "wrap":

@@ -27,10 +27,25 @@ than a 40 mm ball the thumb opposes.
 
 from __future__ import annotations
 
+from ..taxonomy import Posture
+
 ACROSS_WEIGHT = 1.0
-"""Weight of the across rows in the plain precision variant (errors in [m]).
+"""Weight of the across rows in the plain variant of a thumb opposing two fingers or more
+(errors in [m]).
 
 Measured on the 40 mm ball's precision sphere, 16 starts, all with the across rows: at 1.0,
 MuJoCo held 3 of the 5 verified grasps checked (thumb opposition error 0.83, 1.26, 1.27) and
 dropped the two with the thumb beside the fingers (1.46, 1.52); the third variant keeps 0.1
 (at 1.0 there the CD's precision disk found no grasp with closure)."""
+
+
+def across_weight(posture: Posture) -> float:
+    """The across rows' weight in the plain precision variant of ``posture`` (errors in [m]).
+
+    :data:`ACROSS_WEIGHT` for a precision grasp of the opposed thumb and two fingers or
+    more; 0.0 for a lateral pinch and for a two-digit pinch, whose antipodal rows already
+    put the pads on one line (at 1.0 the 15 mm marble's and the pen's pinches lost their
+    index contact).
+    """
+    opposing = posture.kind == "precision" and posture.thumb == "opposed"
+    return ACROSS_WEIGHT if opposing and len(posture.digits) >= 3 else 0.0
