@@ -30,8 +30,8 @@ from __future__ import annotations
 from ..taxonomy import Posture
 
 ACROSS_WEIGHT = 1.0
-"""Weight of the across rows in the plain variant of a thumb opposing two fingers or more
-(errors in [m]).
+"""Weight of the across rows in the plain variant of a thumb opposing three fingers or more
+(errors in [m], :func:`across_weight`).
 
 Measured on the 40 mm ball's precision sphere, 16 starts, all with the across rows: at 1.0,
 MuJoCo held 3 of the 5 verified grasps checked (thumb opposition error 0.83, 1.26, 1.27) and
@@ -42,10 +42,12 @@ dropped the two with the thumb beside the fingers (1.46, 1.52); the third varian
 def across_weight(posture: Posture) -> float:
     """The across rows' weight in the plain precision variant of ``posture`` (errors in [m]).
 
-    :data:`ACROSS_WEIGHT` for a precision grasp of the opposed thumb and two fingers or
-    more; 0.0 for a lateral pinch and for a two-digit pinch, whose antipodal rows already
-    put the pads on one line (at 1.0 the 15 mm marble's and the pen's pinches lost their
-    index contact).
+    :data:`ACROSS_WEIGHT` for a precision grasp of the opposed thumb and three fingers or
+    more, whose spread fingers surround a small object; 0.0 otherwise, as before: a lateral
+    pinch, a two-digit pinch (its antipodal rows put the pads on one line; at 1.0 the 15 mm
+    marble's and the pen's pinches lost their index contact) and a thumb with two fingers
+    (at 1.0 the real lemon's tripod went to a start whose ball MuJoCo pushed 2 mm on the
+    table and dropped; the 1324aa1 start held).
     """
     opposing = posture.kind == "precision" and posture.thumb == "opposed"
-    return ACROSS_WEIGHT if opposing and len(posture.digits) >= 3 else 0.0
+    return ACROSS_WEIGHT if opposing and len(posture.digits) >= 4 else 0.0
