@@ -21,7 +21,7 @@ The across rows move the object instead: pulled with :data:`ACROSS_WEIGHT`, the 
 out to where the thumb meets it from the wrist's side and the middle or ring finger from the
 other (opposition 0.83-0.94, 0.20-0.37 kg held), or down between the flexed thumb and the
 fingers (1.26-1.27); at 0.1 its starts ended with the thumb beside the fingers (1.46-1.52).
-The index and little pads then stay 13-15 mm off the ball: their SMA-held spread is wider
+The index and little pads then stay 15-17 mm off the ball: their SMA-held spread is wider
 than a 40 mm ball the thumb opposes.
 """
 
@@ -46,8 +46,8 @@ def across_weight(posture: Posture) -> float:
     more, whose spread fingers surround a small object; 0.0 otherwise, as before: a lateral
     pinch, a two-digit pinch (its antipodal rows put the pads on one line; at 1.0 the 15 mm
     marble's and the pen's pinches lost their index contact) and a thumb with two fingers
-    (at 1.0 the real lemon's tripod went to a start whose ball MuJoCo pushed 2 mm on the
-    table and dropped; the 1324aa1 start held).
+    (at 1.0 the real lemon's tripod went to a start whose lemon MuJoCo pushed 2 mm on the
+    table and let slip along -x; the 1324aa1 start held).
     """
     opposing = posture.kind == "precision" and posture.thumb == "opposed"
     return ACROSS_WEIGHT if opposing and len(posture.digits) >= 4 else 0.0
