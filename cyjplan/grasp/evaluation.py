@@ -194,6 +194,23 @@ def _quality(positions, normals, mu: float, scale: float, closure: bool) -> Gras
                         model.torque_scale, model.torsion)
 
 
+def _masses_until_hopeless(hand: Hand, statics: Statics, mass: float, directions,
+                           stop: bool) -> list[float] | None:
+    """:func:`holding_masses` [kg] per direction; with ``stop``, None at the first hopeless one.
+
+    A direction's program does not depend on the others', so stopping there (when one more
+    problem rejects the candidate) leaves every other answer as it was.
+    """
+    if not stop:
+        return holding_masses(hand, statics, mass, directions)
+    out: list[float] = []
+    for direction in directions:
+        out += holding_masses(hand, statics, mass, (direction,))
+        if out[-1] < HOPELESS * mass:
+            return None
+    return out
+
+
 def evaluate(sc: Scene, result, seed: int, started: float,
              bar: int | None = None) -> Grasp | None:
     """The :class:`Grasp` of a synthesis result, or None once it has more than ``bar`` problems.
@@ -238,12 +255,12 @@ def evaluate(sc: Scene, result, seed: int, started: float,
         return None
     contact_set = ContactSet(positions, normals, tuple(c.link for c in contacts))
     statics = Statics(hand, q, pose, contact_set, mu, scale, collided_normal_error(obj))
-    masses = holding_masses(hand, statics, obj.mass, directions)
+    masses = _masses_until_hopeless(hand, statics, obj.mass, directions, over(found + 1))
+    if masses is None:
+        return None
     # the LP's bounds are looser than the QP's: below the mass (with a margin for the LP's
     # tolerance) no tensions exist; at or above it, or unsolved (NaN), the QP decides
     hopeless = [m < HOPELESS * obj.mass for m in masses]
-    if over(found + any(hopeless)):
-        return None
     holding_mass = float(np.nan_to_num(min(masses))) if contacts else 0.0
     allocation = holding_allocation(hand, q, pose, contact_set, mu, scale, obj.mass,
                                     directions, statics=statics, hopeless=hopeless)

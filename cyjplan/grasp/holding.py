@@ -43,6 +43,7 @@ from ..tendons.channels import spring_torques
 from ..tendons.held import held_friction, held_tension_limits
 from ..tendons.linprog import linprog
 from .contact_model import box_contact_normal
+from .hand_load import hand_load as contact_hand_load
 from .quality import STANDARD_GRAVITY, contact_wrenches
 from .weakness import joint_reason
 
@@ -157,28 +158,16 @@ class Statics:
         self.scale = scale
         self.q = np.array(q, dtype=float)
         self.mu = holding_friction(float(mu), normal_error)
-        R_po = object_pose.rotation
         pin.computeJointJacobians(hand.model, hand.data, q)
         pin.updateFramePlacements(hand.model, hand.data)
         self.normals = box_link_normals(hand, object_pose, contacts)
         W = contact_wrenches(
             contacts.positions, self.normals, self.mu, torque_scale=scale, soft=True
         )
-        per_contact = len(W) // max(len(contacts.links), 1)
         self.W = W.T  # (6, k)
         nv = hand.nv
-        hand_load = np.zeros((nv, len(W)))
-        for i, link in enumerate(contacts.links):
-            if link == "palm":
-                continue
-            joint = hand.model.frames[hand.frame_id(link)].parentJoint
-            point = object_pose.act(contacts.positions[i])
-            J = pin.getJointJacobian(hand.model, hand.data, joint, pin.LOCAL_WORLD_ALIGNED)
-            J_lin = J[:3] - pin.skew(point - hand.data.oMi[joint].translation) @ J[3:]
-            for k in range(i * per_contact, (i + 1) * per_contact):
-                force = W[k, :3]
-                spin = W[k, 3:] * scale - np.cross(contacts.positions[i], force)
-                hand_load[:, k] = J_lin.T @ (R_po @ force) + J[3:].T @ (R_po @ spin)
+        hand_load = contact_hand_load(hand, object_pose, contacts.positions, contacts.links,
+                                      W, scale)
         self.hand_load = hand_load  # tau per unit lambda (the hand pushes the object)
         self.links = tuple(contacts.links)
         self.R = hand.moment_arms(q)  # (32, nv)

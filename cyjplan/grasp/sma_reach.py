@@ -132,29 +132,44 @@ def sma_shortfalls(hand: Hand, q: NDArray[np.float64], wrist: NDArray[np.float64
     if moving.size == 0:
         return ()
     pulls = wire_pulls(hand, q)
-    friction = held_friction(hand.actuation)
-    out: dict[int, SmaShortfall] = {}
-    for t in np.linspace(0.0, 1.0, PATH_SAMPLES):
-        at = t * q
-        arms = np.asarray(hand.moment_arms(at))
-        spring = hand.coupling_matrix.T @ hand.tendons.spring_torques(hand.joint_angles(at))
-        weight = gravity_torques(hand, at, wrist)
-        for i in moving:
-            side = math.copysign(1.0, q[i])
-            on_way = side * (q[i] - at[i]) > tolerance
-            if i in out or not (on_way or t == 1.0):
-                continue
-            wires = pulls * np.maximum(-side * arms[:, i], 0.0)
-            torque = float(np.sum(wires)) + side * float(spring[i])
-            load = side * float(weight[i])
-            short = torque < friction[i] + load if on_way else torque + friction[i] < load
-            if short:
-                names = tuple((hand.channels[j].name, float(pulls[j]))
-                              for j in np.flatnonzero(wires > 0.0))
-                out[int(i)] = SmaShortfall(hand.q_names[i], float(q[i]),
-                                           float(at[i]) if on_way else float(q[i]), torque,
-                                           float(friction[i]), load, names)
-    return tuple(out[i] for i in sorted(out))
+    friction = held_friction(hand.actuation)[moving]
+    at = np.linspace(0.0, 1.0, PATH_SAMPLES)[:, None] * q
+    arms, spring, weight = _path_torques(hand, at, wrist)
+    side = np.where(q[moving] < 0.0, -1.0, 1.0)
+    # per sample and coordinate: the pulling wires' pull times their moment arm [N m]
+    wires = pulls * np.maximum(
+        -side[:, None] * np.ascontiguousarray(arms[:, :, moving].transpose(0, 2, 1)), 0.0)
+    torque = wires.sum(axis=2) + side * spring[:, moving]
+    load = side * weight[:, moving]
+    on_way = side * (q[moving] - at[:, moving]) > tolerance
+    short = np.where(on_way, torque < friction + load, torque + friction < load)
+    short &= on_way | (np.arange(PATH_SAMPLES) == PATH_SAMPLES - 1)[:, None]
+    out = []
+    for c in np.flatnonzero(short.any(axis=0)):
+        k, i = int(np.argmax(short[:, c])), int(moving[c])
+        names = tuple((hand.channels[j].name, float(pulls[j]))
+                      for j in np.flatnonzero(wires[k, c] > 0.0))
+        out.append(SmaShortfall(hand.q_names[i], float(q[i]),
+                                float(at[k, i]) if on_way[k, c] else float(q[i]),
+                                float(torque[k, c]), float(friction[c]), float(load[k, c]),
+                                names))
+    return tuple(out)
+
+
+def _path_torques(hand: Hand, at: NDArray[np.float64], wrist: NDArray[np.float64] | None
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Moment arms (k, 32, nv) [m/rad], spring and weight torques (k, nq) [N m] at ``at``.
+
+    ``at``: postures (k, nq) [rad]; the tendon tables are evaluated for all of them at once.
+    """
+    expansion = hand.coupling_matrix
+    theta = np.array([expansion @ a for a in at])
+    jacobians = hand.tendons.jacobian(theta)
+    springs = hand.tendons.spring_torques(theta)
+    arms = np.array([j @ expansion for j in jacobians])
+    spring = np.array([expansion.T @ s for s in springs])
+    weight = np.array([gravity_torques(hand, a, wrist) for a in at])
+    return arms, spring, weight
 
 
 def sma_reachable(hand: Hand, grasp: Grasp) -> bool:
