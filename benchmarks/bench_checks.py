@@ -3,9 +3,10 @@
 Runs ``plan_grasp(seed=0)`` and ``plan_grasps(n=N, seed=1)`` on canonical postures and real
 objects and records every call of the checks the searches make (:func:`~cyjplan.grasp.
 evaluation.evaluate`, :func:`~cyjplan.grasp.sma_reach.sma_reachable`, the closing-contact
-ranking), then replays them ``--repeat`` times and prints the time per check [ms] and a digest
-of their answers (every figure of every checked grasp, bit for bit): two versions' digests
-are equal when their checks answer alike. ``--profile F`` writes a cProfile of the replays.
+ranking), then replays them ``--repeat`` times and prints the CPU time per check [ms] (the
+process's: less sensitive to a loaded machine than the wall clock) and a digest of their
+answers (every figure of every checked grasp, bit for bit): two versions' digests are equal
+when their checks answer alike. ``--profile F`` writes a cProfile of the replays.
 
 Run: ``python benchmarks/bench_checks.py [--repeat 3] [--batch 8] [--profile F]``.
 """
@@ -89,7 +90,7 @@ def capture(batch: int) -> list[tuple[str, tuple]]:
 
 
 def replay(calls, profile: cProfile.Profile | None = None):
-    """Run the calls once: seconds per check and each answer's bytes."""
+    """Run the calls once: CPU seconds per check and each answer's bytes."""
     from cyjplan.grasp import evaluation, sma_reach
     from cyjplan.grasp import search as search_module
 
@@ -104,13 +105,13 @@ def replay(calls, profile: cProfile.Profile | None = None):
         for distances in {id(a.distances): a.distances for a in arguments if hasattr(
                 a, "distances")}.values():
             distances.reset()  # the hand's own pairs start afresh, as in a search
-        started = time.perf_counter()
+        started = time.process_time()
         if profile is not None:
             profile.enable()
         answer = checks[check](*arguments)
         if profile is not None:
             profile.disable()
-        seconds[check] += time.perf_counter() - started
+        seconds[check] += time.process_time() - started
         answers.append(_bytes(answer))
     return seconds, answers
 

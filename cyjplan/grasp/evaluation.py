@@ -37,7 +37,7 @@ from .holding import (
 from .object_parts import collided_normal_error
 from .quality import GraspQuality, grasp_quality, gravity_wrench, resists_wrench
 from .support import Support
-from .verify import penetrations
+from .verify import deepest_penetration
 from .wrench_space import positive_span_margin
 
 CONTACT_DISTANCE = 1e-3  # [m] a link within this of the object touches it
@@ -249,7 +249,7 @@ def evaluate(sc: Scene, result, seed: int, started: float,
     found += len(_holding_problems(contacts, closure, bool(resists), posture))
     if over(found):
         return None
-    depth = float(max(penetrations(hand, q, obj, pose).values()))
+    depth = deepest_penetration(hand, q, obj, pose)
     found += depth > MAX_PENETRATION
     if over(found):
         return None
