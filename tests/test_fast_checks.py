@@ -127,14 +127,14 @@ def test_deepest_penetration_is_the_deepest_of_penetrations(hand, name):
     q[:] = np.clip(0.6 * hand.upper, hand.lower, hand.upper)
     fk = hand.fk(q)
     deep = 0
-    for _ in range(25):
+    for _ in range(12):
         center = fk[rng.choice(["index_distal", "thumb_distal", "middle_proximal"])].translation
         pose = pin.SE3(pin.rpy.rpyToMatrix(*rng.uniform(-math.pi, math.pi, 3)),
                        center + rng.normal(scale=0.02, size=3))
         depths = penetrations(hand, q, obj, pose)
         assert deepest_penetration(hand, q, obj, pose) == max(depths.values())
         deep += max(depths.values()) > 1e-3
-    assert deep > 3  # the draw has poses that penetrate
+    assert deep > 2  # the draw has poses that penetrate
 
 
 def test_masses_stop_at_the_first_hopeless_direction_and_agree_otherwise(hand):

@@ -229,7 +229,9 @@ def evaluate(sc: Scene, result, seed: int, started: float,
                     default=float("inf")) if sc.below is not None else float("inf")
     self_distance = float(hand.min_self_distance(q)[0])
     found = len(_collisions(0.0, self_distance, clearance, sc.support.kind))
-    links = sc.distances.links(q, pose)
+    links = sc.distances.links(q, pose)  # even so: the model keeps GJK guesses for the next
+    if over(found):
+        return None
     contacts = contacts_on_mesh(obj, sc.distances, links, pose)
     positions = np.array([c.position for c in contacts]).reshape(-1, 3)
     normals = np.array([c.normal for c in contacts]).reshape(-1, 3)
