@@ -33,6 +33,7 @@ from .grasp import Grasp
 from .object_parts import convex_parts
 from .opposition import opposed
 from .placement import HANDLES, Handle, nominal_placements, perturbed
+from .reach_repair import repaired
 from .sma_reach import ReachChoice
 from .support import support_of
 from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
@@ -140,10 +141,18 @@ class Outcome(NamedTuple):
     best: Grasp | None
 
 
+class Attempt(NamedTuple):
+    """One start that did not dead-end: its index, its synthesis, its axis and the result."""
+
+    index: int
+    synthesis: GraspSynthesis
+    axis: np.ndarray | None
+    result: SynthesisResult
+
+
 def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
-              stop: Callable[[int], bool] = lambda family: False,
-              ) -> Iterator[tuple[int, SynthesisResult]]:
-    """Per start of ``count`` that does not dead-end: its index and the synthesis result.
+              stop: Callable[[int], bool] = lambda family: False) -> Iterator[Attempt]:
+    """Per start of ``count`` that does not dead-end, its :class:`Attempt`.
 
     The starts perturb the nominals in turn, ``run`` starts each (start ``i`` the nominal
     ``i // run``); the first of a run is its nominal itself. ``stop(nominal)`` is asked as
@@ -160,12 +169,13 @@ def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
         start = perturbed(ctx.nominals[family], ctx.scene.obj, rng, 0 if opening else index,
                           spin=ctx.spin)
         start = back_off(first.distances, ctx.q0, start, ctx.direction)
+        synthesis = ctx.syntheses[index % len(ctx.syntheses)]
+        axis = Z_AXIS if ctx.across[family] else None
         try:
-            result = ctx.syntheses[index % len(ctx.syntheses)].run(
-                ctx.q0, start, deadline, Z_AXIS if ctx.across[family] else None)
+            result = synthesis.run(ctx.q0, start, deadline, axis)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
-        yield index, result
+        yield Attempt(index, synthesis, axis, result)
 
 
 def search(ctx: Context, seed: int, count: int, deadline: Deadline,
@@ -203,23 +213,28 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
 
     run = count if stop_early else NOMINAL_RUN
     total = count * len(ctx.nominals) if stop_early else count
-    for index, result in _attempts(ctx, seed, total, run, deadline, passed):
-        deadline.check("grasp checks")
-        if not stop_early and _near(result.object_pose, verified):
-            continue
-        grasp = evaluate(ctx.scene, result, index, started, bar)
-        if grasp is None:
-            continue
-        grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)
-        if stop_early and grasp_score[0] == 0:  # the contacts the closing makes must hold
-            grasp_score = closing_ranked(ctx.scene, grasp, grasp_score)
-        reach.offer(grasp, grasp_score)
-        if grasp_score[0] == 0:
-            verified.append(grasp)
-        if best is None or grasp_score > best_score:
-            best, best_score = grasp, grasp_score
-            bar = -grasp_score[0]
-        if stop_early and bar == 0 and best_score[1] and best_score[2] >= HOLD_MARGIN:
-            if reach.settled(best):
-                break
+    for attempt in _attempts(ctx, seed, total, run, deadline, passed):
+        # searching for one grasp: first the start with the SMA coordinates its wires cannot
+        # bring there held at rest (:mod:`.reach_repair`), then as it came
+        fixed = repaired(attempt.synthesis, attempt.result, deadline, attempt.axis) \
+            if stop_early else None
+        for result in (attempt.result,) if fixed is None else (fixed, attempt.result):
+            deadline.check("grasp checks")
+            if not stop_early and _near(result.object_pose, verified):
+                continue
+            grasp = evaluate(ctx.scene, result, attempt.index, started, bar)
+            if grasp is None:
+                continue
+            grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)
+            if stop_early and grasp_score[0] == 0:  # the contacts the closing makes must hold
+                grasp_score = closing_ranked(ctx.scene, grasp, grasp_score)
+            reach.offer(grasp, grasp_score)
+            if grasp_score[0] == 0:
+                verified.append(grasp)
+            if best is None or grasp_score > best_score:
+                best, best_score = grasp, grasp_score
+                bar = -grasp_score[0]
+            if stop_early and bar == 0 and best_score[1] and best_score[2] >= HOLD_MARGIN:
+                if reach.settled(best):
+                    return Outcome(verified, reach.choice(best, best_score))
     return Outcome(verified, reach.choice(best, best_score))

@@ -209,14 +209,17 @@ class GraspSynthesis:
         self._long_axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
         self._axis = self._long_axis
+        self._limits = (self.lower, self.upper)  # this run's joint bounds
 
     def run(self, q0: np.ndarray, object_pose: pin.SE3, deadline: Deadline | None = None,
-            axis: np.ndarray | None = None) -> SynthesisResult:
+            axis: np.ndarray | None = None,
+            limits: tuple[np.ndarray, np.ndarray] | None = None) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame.
 
         ``axis``: the object's axis (object frame, unit) for a wrap's axial and side rows,
         where the object lies across the palm; None: its longest extent if elongated, else
-        no such rows.
+        no such rows. ``limits``: this run's joint bounds (lower, upper) [rad] instead of
+        :attr:`lower` and :attr:`upper` (e.g. :func:`~cyjplan.grasp.reach_repair.rest_limits`).
 
         Raises:
             PlanningTimeout: ``deadline`` passed (checked every iteration).
@@ -224,7 +227,8 @@ class GraspSynthesis:
         s = self.settings
         hand = self.hand
         self._axis = self._long_axis if axis is None else np.asarray(axis, dtype=float)
-        q = np.clip(q0, self.lower, self.upper)
+        self._limits = (self.lower, self.upper) if limits is None else limits
+        q = np.clip(q0, *self._limits)
         pose = pin.SE3(object_pose)
         converged = False
         steps = since = 0
@@ -261,7 +265,7 @@ class GraspSynthesis:
                 since += 1
             if since >= s.patience and deepest > -s.penetration_slack - 1e-4 and clear:
                 break  # no more progress: the pads that can touch do
-            q = np.clip(q + dq, self.lower, self.upper)
+            q = np.clip(q + dq, *self._limits)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
         self._fresh()
@@ -429,7 +433,7 @@ class GraspSynthesis:
     def _step_bounds(self, q) -> Bounds:
         """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
         s = self.settings
-        return step_box(q, self.lower, self.upper, s.max_joint_step, s.max_object_step)
+        return step_box(q, *self._limits, s.max_joint_step, s.max_object_step)
 
     def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
