@@ -200,12 +200,17 @@ class HandObjectDistances:
         rows = list(rows)
         measured = self._culling.measure(self, object_pose, rows)
         self._masked = True
+        nearest_parts = self._culling.nearest
         for row, parts in zip(rows, measured, strict=True):
-            pairs = [results[row * count + k] for k in parts]
-            values = [result.min_distance for result in pairs]
-            nearest = values.index(min(values))  # the first nearest
-            self._culling.nearest[row] = parts[nearest]
-            out[row] = witnesses(pairs[nearest])
+            first = row * count
+            if len(parts) == 1:
+                nearest = int(parts[0])
+            else:
+                listed = parts.tolist()
+                values = [results[first + k].min_distance for k in listed]
+                nearest = listed[values.index(min(values))]  # the first nearest
+            nearest_parts[row] = nearest
+            out[row] = witnesses(results[first + nearest])
         return out
 
     def query(self, q: np.ndarray, object_pose: pin.SE3,

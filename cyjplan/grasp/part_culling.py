@@ -87,7 +87,7 @@ class PartCulling:
         distances.geometry_data.setActiveCollisionPairs(distances.model, self._active, True)
         pin.computeDistances(distances.model, distances.geometry_data)
 
-    def measure(self, distances: Any, object_pose: pin.SE3, rows: list[int]) -> list[list[int]]:
+    def measure(self, distances: Any, object_pose: pin.SE3, rows: list[int]) -> list[np.ndarray]:
         """Measure what each row's nearest part needs; per row, the parts measured (in order).
 
         Needs the rows' and parts' placements set in ``distances.geometry_data``.
@@ -110,4 +110,5 @@ class PartCulling:
         if len(more_rows):
             self._run(distances, index[more_rows], more_parts)
         wanted[np.arange(len(rows)), first] = True
-        return [np.flatnonzero(mask).tolist() for mask in wanted]
+        at, parts = np.nonzero(wanted)  # row-major: each row's parts in order
+        return np.split(parts, np.cumsum(np.bincount(at, minlength=len(rows)))[:-1])

@@ -92,9 +92,10 @@ def step_box(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, joint_step: fl
     Joints within ``[lower, upper]`` [rad] and ``joint_step`` [rad] of ``q``; the object's
     translation within ``object_step[0]`` [m], its rotation within ``object_step[1]`` [rad].
     """
-    return Bounds(
-        np.concatenate([np.maximum(lower - q, -joint_step),
-                        np.full(3, -object_step[0]), np.full(3, -object_step[1])]),
-        np.concatenate([np.minimum(upper - q, joint_step),
-                        np.full(3, object_step[0]), np.full(3, object_step[1])]),
-    )
+    n = len(q)
+    low, high = np.empty(n + 6), np.empty(n + 6)
+    np.maximum(lower - q, -joint_step, out=low[:n])
+    np.minimum(upper - q, joint_step, out=high[:n])
+    low[n:n + 3], low[n + 3:] = -object_step[0], -object_step[1]
+    high[n:n + 3], high[n + 3:] = object_step[0], object_step[1]
+    return Bounds(low, high)

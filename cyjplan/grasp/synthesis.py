@@ -24,6 +24,7 @@ thumb meets an end face, and the hand holds one end of it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -230,12 +231,13 @@ class GraspSynthesis:
         self._limits = (self.lower, self.upper) if limits is None else limits
         q = np.clip(q0, *self._limits)
         pose = pin.SE3(object_pose)
+        bounded = deadline is not None and math.isfinite(deadline.seconds)
         converged = False
         steps = since = 0
         best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
-            if deadline is not None:
+            if bounded:
                 deadline.check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
             self._fresh()
@@ -306,7 +308,7 @@ class GraspSynthesis:
         """One QP step ``x = (dq, xi)``: the objective, the constraints, the step's box."""
         shapes = [*pads, *links, *below]  # every distance rate of the iteration, in one go
         table = rate_rows(self.hand, shapes, self._joint_jacobians())
-        self._memo["rates"] = {id(p): row for p, row in zip(shapes, table, strict=True)}
+        self._memo["rates"] = (table, {id(p): k for k, p in enumerate(shapes)})
         objective = self._objective(q, *self._objective_rows(pose, links, pads))
         constraint = self._constraint(q, links, below)
         G, h = (None, None) if constraint is None else constraint
@@ -316,12 +318,13 @@ class GraspSynthesis:
 
     def _rate_rows(self, proximities: list[Proximity]) -> np.ndarray:
         """:func:`rate_rows` of ``proximities`` (k, nv + 6), from this iteration's table."""
-        table = self._memo.get("rates")
-        if not isinstance(table, dict) or not all(id(p) in table for p in proximities):
+        memo = self._memo.get("rates")
+        index = memo[1] if isinstance(memo, tuple) else {}
+        if not all(id(p) in index for p in proximities):
             return rate_rows(self.hand, proximities, self._joint_jacobians())
         if not proximities:
             return np.zeros((0, self._nv + 6))
-        return np.array([table[id(p)] for p in proximities])
+        return memo[0][[index[id(p)] for p in proximities]]
 
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
         """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
