@@ -206,7 +206,7 @@ class HandObjectDistances:
             if len(parts) == 1:
                 nearest = int(parts[0])
             else:
-                listed = parts.tolist()
+                listed = [int(k) for k in parts]
                 values = [results[first + k].min_distance for k in listed]
                 nearest = listed[values.index(min(values))]  # the first nearest
             nearest_parts[row] = nearest

@@ -75,7 +75,11 @@ def plan_grasp(
             problems, then the mass margin, then epsilon). The wrap of an elongated object
             has a second nominal, a steeper crossing of the palm
             (:data:`~cyjplan.grasp.placement.WRAP_CROSSINGS`), whose starts run only when
-            the first's give no grasp that satisfies the template.
+            the first's give no grasp that satisfies the template. A start whose SMA wires
+            cannot bring an SMA-only coordinate to its angle
+            (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls`) is run on with that coordinate
+            at rest (:mod:`~cyjplan.grasp.reach_repair`) and checked before the start as it
+            came.
         settings: Numbers of the QP loop (default: the seeds take the posture's
             :func:`default_settings` in turn).
         handle: The bar to hook, for hook postures on a non-catalog object.
@@ -134,7 +138,8 @@ def plan_grasps(
 
     The starts are those :func:`plan_grasp` tries with the same ``seed`` and its default 16
     seeds (start 0 nominal, then the seeded perturbations; a second nominal from start 16
-    on where there is one), without its early stop. A start's grasp is kept when it
+    on where there is one), without its early stop and as they came (without its runs on
+    with stalled SMA coordinates at rest). A start's grasp is kept when it
     passes every check (:func:`problems` empty: penetration, self-collision, the support,
     contacts, force closure or load resistance, tendon feasibility) and its wrist differs from
     every earlier kept one's by more than :data:`DISTINCT_SHIFT` [m] or

@@ -31,10 +31,12 @@ from .synthesis import GraspSynthesis, SynthesisResult
 
 def rest_limits(hand: Hand, lower: np.ndarray, upper: np.ndarray, q: np.ndarray,
                 wrist: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """The joint bounds [rad] ``lower``, ``upper`` with every SMA coordinate of ``q`` the
-    wires fall short of (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls` at the palm pose
-    ``wrist``, 4x4 in the world) held at rest; None when there is none, or none can rest
-    (rest outside the hand's reachable range).
+    """Joint bounds [rad] with the SMA coordinates the wires cannot execute held at rest.
+
+    ``lower``, ``upper`` with every SMA coordinate of ``q`` [rad] the wires fall short of
+    (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls` at the palm pose ``wrist``, 4x4 in the
+    world) at 0; None when there is none, or none can rest (0 outside the hand's reachable
+    range).
     """
     low, high = reachable_bounds(hand)
     resting = [index for index in (hand.q_names.index(s.coordinate)
@@ -47,7 +49,7 @@ def rest_limits(hand: Hand, lower: np.ndarray, upper: np.ndarray, q: np.ndarray,
     return lower, upper
 
 
-def repaired(synthesis: GraspSynthesis, result: SynthesisResult, deadline: Deadline,
+def repaired(synthesis: GraspSynthesis, result: SynthesisResult, deadline: Deadline | None,
              axis: np.ndarray | None = None) -> SynthesisResult | None:
     """``result`` run on with :func:`rest_limits` (from its own ``q`` and object pose).
 

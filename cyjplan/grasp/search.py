@@ -5,7 +5,9 @@ placement, :func:`~cyjplan.grasp.placement.perturbed`; a wrap of an elongated ob
 second nominal, :func:`~cyjplan.grasp.placement.nominal_placements`, taken after the first's
 run of starts): each is backed off along the approach,
 pulled onto the object by the QP loop (:class:`~cyjplan.grasp.synthesis.GraspSynthesis`), then
-checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first). What is built per
+checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first); searching for one
+grasp, a start the SMA wires cannot execute is first run on with the stalled coordinates at
+rest (:func:`~cyjplan.grasp.reach_repair.repaired`). What is built per
 (hand, object, posture) - convex parts, distance models, the syntheses, the support, the
 nominal placement - is built once and kept (:func:`context`).
 """
@@ -144,7 +146,7 @@ class Outcome(NamedTuple):
 class Attempt(NamedTuple):
     """One start that did not dead-end: its index, its synthesis, its axis and the result."""
 
-    index: int
+    start: int
     synthesis: GraspSynthesis
     axis: np.ndarray | None
     result: SynthesisResult
@@ -222,7 +224,7 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
             deadline.check("grasp checks")
             if not stop_early and _near(result.object_pose, verified):
                 continue
-            grasp = evaluate(ctx.scene, result, attempt.index, started, bar)
+            grasp = evaluate(ctx.scene, result, attempt.start, started, bar)
             if grasp is None:
                 continue
             grasp_score = score(grasp, posture, mu)  # (-problems, opposed, margin, epsilon)

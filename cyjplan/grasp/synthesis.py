@@ -210,7 +210,6 @@ class GraspSynthesis:
         self._long_axis = np.eye(3)[longest] if extents[longest] >= ELONGATED * np.delete(
             extents, longest).max() else None
         self._axis = self._long_axis
-        self._limits = (self.lower, self.upper)  # this run's joint bounds
 
     def run(self, q0: np.ndarray, object_pose: pin.SE3, deadline: Deadline | None = None,
             axis: np.ndarray | None = None,
@@ -219,8 +218,7 @@ class GraspSynthesis:
 
         ``axis``: the object's axis (object frame, unit) for a wrap's axial and side rows,
         where the object lies across the palm; None: its longest extent if elongated, else
-        no such rows. ``limits``: this run's joint bounds (lower, upper) [rad] instead of
-        :attr:`lower` and :attr:`upper` (e.g. :func:`~cyjplan.grasp.reach_repair.rest_limits`).
+        no such rows. ``limits``: this run's joint bounds (lower, upper) [rad], if not these.
 
         Raises:
             PlanningTimeout: ``deadline`` passed (checked every iteration).
@@ -228,17 +226,18 @@ class GraspSynthesis:
         s = self.settings
         hand = self.hand
         self._axis = self._long_axis if axis is None else np.asarray(axis, dtype=float)
-        self._limits = (self.lower, self.upper) if limits is None else limits
+        self._limits = (self.lower, self.upper) if limits is None else limits  # this run's
         q = np.clip(q0, *self._limits)
         pose = pin.SE3(object_pose)
-        bounded = deadline is not None and math.isfinite(deadline.seconds)
+        check = deadline.check if deadline is not None and math.isfinite(deadline.seconds) \
+            else None
         converged = False
         steps = since = 0
         best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
-            if bounded:
-                deadline.check("grasp synthesis")
+            if check is not None:
+                check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
             self._fresh()
             pin.updateFramePlacements(hand.model, hand.data)
@@ -319,12 +318,12 @@ class GraspSynthesis:
     def _rate_rows(self, proximities: list[Proximity]) -> np.ndarray:
         """:func:`rate_rows` of ``proximities`` (k, nv + 6), from this iteration's table."""
         memo = self._memo.get("rates")
-        index = memo[1] if isinstance(memo, tuple) else {}
-        if not all(id(p) in index for p in proximities):
+        if not isinstance(memo, tuple) or not all(id(p) in memo[1] for p in proximities):
             return rate_rows(self.hand, proximities, self._joint_jacobians())
         if not proximities:
             return np.zeros((0, self._nv + 6))
-        return memo[0][[index[id(p)] for p in proximities]]
+        table, index = memo
+        return table[[index[id(p)] for p in proximities]]
 
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
         """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
@@ -436,7 +435,8 @@ class GraspSynthesis:
     def _step_bounds(self, q) -> Bounds:
         """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
         s = self.settings
-        return step_box(q, *self._limits, s.max_joint_step, s.max_object_step)
+        lower, upper = self._limits
+        return step_box(q, lower, upper, s.max_joint_step, s.max_object_step)
 
     def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
