@@ -1,4 +1,4 @@
-"""A start the SMA wires cannot execute, run on with those coordinates at rest."""
+"""A start the SMA wires cannot execute, run again with those coordinates at rest."""
 
 import numpy as np
 
@@ -42,7 +42,7 @@ def test_no_limits_where_the_wires_reach(hand):
 
 def test_a_repaired_large_wrap_is_executable_and_ends_the_search_at_its_first_start(hand):
     """Every start of the large-diameter wrap lifts the index ab/ad against its weight (its
-    held angle, 13 deg, is the least the bounds allow); run on with it at rest, start 0's grasp
+    held angle, 13 deg, is the least the bounds allow); run again with it at rest, start 0's grasp
     is one the wires execute, and plan_grasp stops there."""
     template = posture("cutkosky/1-large-diameter")
     obj = load(template.object)
@@ -68,4 +68,5 @@ def test_repaired_leaves_a_reachable_result_alone(hand):
         q = np.asarray(grasp.q)
         object_pose = grasp.object_pose
 
-    assert repaired(ctx.syntheses[0], Result(), None) is None  # type: ignore[arg-type]
+    assert repaired(ctx.syntheses[0], Result(), ctx.q0, grasp.object_pose,  # type: ignore[arg-type]
+                    None) is None

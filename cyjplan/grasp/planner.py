@@ -77,7 +77,7 @@ def plan_grasp(
             (:data:`~cyjplan.grasp.placement.WRAP_CROSSINGS`), whose starts run only when
             the first's give no grasp that satisfies the template. A start whose SMA wires
             cannot bring an SMA-only coordinate to its angle
-            (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls`) is run on with that coordinate
+            (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls`) is run again with that coordinate
             at rest (:mod:`~cyjplan.grasp.reach_repair`) and checked before the start as it
             came.
         settings: Numbers of the QP loop (default: the seeds take the posture's
@@ -138,7 +138,7 @@ def plan_grasps(
 
     The starts are those :func:`plan_grasp` tries with the same ``seed`` and its default 16
     seeds (start 0 nominal, then the seeded perturbations; a second nominal from start 16
-    on where there is one), without its early stop and as they came (without its runs on
+    on where there is one), without its early stop and as they came (without its runs again
     with stalled SMA coordinates at rest). A start's grasp is kept when it
     passes every check (:func:`problems` empty: penetration, self-collision, the support,
     contacts, force closure or load resistance, tendon feasibility) and its wrist differs from

@@ -11,8 +11,8 @@ whose grasps all stall the same way (a large-diameter wrap's index ab/ad lifted 
 weight, an adducted thumb's CMC ab/ad against its friction).
 
 :func:`rest_limits` holds each such coordinate at rest (0 rad; unheated, its spring holds it
-there) and :func:`repaired` runs the start's synthesis again from where it ended with those
-bounds: the hand the wires can bring there, planned as it will close.
+there) and :func:`repaired` runs the start's synthesis again with those bounds: the hand the
+wires can bring there, planned as it will close.
 
 Units: [rad].
 """
@@ -20,6 +20,7 @@ Units: [rad].
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from ..deadline import Deadline
 from ..exceptions import NoSolutionFound
@@ -49,12 +50,15 @@ def rest_limits(hand: Hand, lower: np.ndarray, upper: np.ndarray, q: np.ndarray,
     return lower, upper
 
 
-def repaired(synthesis: GraspSynthesis, result: SynthesisResult, deadline: Deadline | None,
+def repaired(synthesis: GraspSynthesis, result: SynthesisResult, q0: np.ndarray,
+             start: pin.SE3, deadline: Deadline | None,
              axis: np.ndarray | None = None) -> SynthesisResult | None:
-    """``result`` run on with :func:`rest_limits` (from its own ``q`` and object pose).
+    """The start ``(q0, start)`` that gave ``result`` run again with :func:`rest_limits`.
 
-    None when the wires reach every SMA coordinate of ``result`` (or none can rest), or the
-    run dead-ends. ``axis``: as :meth:`GraspSynthesis.run`.
+    From the start, not from ``result``: moved to rest there, a finger that lay against the
+    object would start inside it. None when the wires reach every SMA coordinate of
+    ``result`` (or none can rest), or the run dead-ends. ``axis``: as
+    :meth:`GraspSynthesis.run`.
 
     Raises:
         PlanningTimeout: ``deadline`` passed.
@@ -64,6 +68,6 @@ def repaired(synthesis: GraspSynthesis, result: SynthesisResult, deadline: Deadl
     if limits is None:
         return None
     try:
-        return synthesis.run(result.q, result.object_pose, deadline, axis, limits)
+        return synthesis.run(q0, start, deadline, axis, limits)
     except NoSolutionFound:
         return None

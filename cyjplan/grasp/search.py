@@ -6,7 +6,7 @@ second nominal, :func:`~cyjplan.grasp.placement.nominal_placements`, taken after
 run of starts): each is backed off along the approach,
 pulled onto the object by the QP loop (:class:`~cyjplan.grasp.synthesis.GraspSynthesis`), then
 checked (:func:`~cyjplan.grasp.evaluation.evaluate`, cheap checks first); searching for one
-grasp, a start the SMA wires cannot execute is first run on with the stalled coordinates at
+grasp, a start the SMA wires cannot execute is first run again with the stalled coordinates at
 rest (:func:`~cyjplan.grasp.reach_repair.repaired`). What is built per
 (hand, object, posture) - convex parts, distance models, the syntheses, the support, the
 nominal placement - is built once and kept (:func:`context`).
@@ -144,9 +144,10 @@ class Outcome(NamedTuple):
 
 
 class Attempt(NamedTuple):
-    """One start that did not dead-end: its index, its synthesis, its axis and the result."""
+    """One start that did not dead-end: its index and placement, synthesis, axis, result."""
 
     start: int
+    placement: pin.SE3  # the object's start in the palm frame (backed off)
     synthesis: GraspSynthesis
     axis: np.ndarray | None
     result: SynthesisResult
@@ -177,7 +178,7 @@ def _attempts(ctx: Context, seed: int, count: int, run: int, deadline: Deadline,
             result = synthesis.run(ctx.q0, start, deadline, axis)
         except NoSolutionFound:
             continue  # this start leads into a dead end; the others may not
-        yield Attempt(index, synthesis, axis, result)
+        yield Attempt(index, start, synthesis, axis, result)
 
 
 def search(ctx: Context, seed: int, count: int, deadline: Deadline,
@@ -216,10 +217,10 @@ def search(ctx: Context, seed: int, count: int, deadline: Deadline,
     run = count if stop_early else NOMINAL_RUN
     total = count * len(ctx.nominals) if stop_early else count
     for attempt in _attempts(ctx, seed, total, run, deadline, passed):
-        # searching for one grasp: first the start with the SMA coordinates its wires cannot
+        # searching for one grasp: first the start again with the SMA coordinates its wires cannot
         # bring there held at rest (:mod:`.reach_repair`), then as it came
-        fixed = repaired(attempt.synthesis, attempt.result, deadline, attempt.axis) \
-            if stop_early else None
+        fixed = repaired(attempt.synthesis, attempt.result, ctx.q0, attempt.placement,
+                         deadline, attempt.axis) if stop_early else None
         for result in (attempt.result,) if fixed is None else (fixed, attempt.result):
             deadline.check("grasp checks")
             if not stop_early and _near(result.object_pose, verified):
