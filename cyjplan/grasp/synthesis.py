@@ -24,6 +24,7 @@ thumb meets an end face, and the hand holds one end of it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -212,12 +213,13 @@ class GraspSynthesis:
         self._axis = self._long_axis
 
     def run(self, q0: np.ndarray, object_pose: pin.SE3, deadline: Deadline | None = None,
-            axis: np.ndarray | None = None) -> SynthesisResult:
+            axis: np.ndarray | None = None,
+            limits: tuple[np.ndarray, np.ndarray] | None = None) -> SynthesisResult:
         """Iterate from ``q0`` [rad] and an object placement in the palm frame.
 
         ``axis``: the object's axis (object frame, unit) for a wrap's axial and side rows,
         where the object lies across the palm; None: its longest extent if elongated, else
-        no such rows.
+        no such rows. ``limits``: this run's joint bounds (lower, upper) [rad], if not these.
 
         Raises:
             PlanningTimeout: ``deadline`` passed (checked every iteration).
@@ -225,15 +227,18 @@ class GraspSynthesis:
         s = self.settings
         hand = self.hand
         self._axis = self._long_axis if axis is None else np.asarray(axis, dtype=float)
-        q = np.clip(q0, self.lower, self.upper)
+        self._limits = (self.lower, self.upper) if limits is None else limits  # this run's
+        q = np.clip(q0, *self._limits)
         pose = pin.SE3(object_pose)
+        check = deadline.check if deadline is not None and math.isfinite(deadline.seconds) \
+            else None
         converged = False
         steps = since = 0
         best = np.inf
         for iteration in range(1, s.iterations + 1):
             steps = iteration
-            if deadline is not None:
-                deadline.check("grasp synthesis")
+            if check is not None:
+                check("grasp synthesis")
             pin.computeJointJacobians(hand.model, hand.data, q)
             self._fresh()
             pin.updateFramePlacements(hand.model, hand.data)
@@ -262,7 +267,7 @@ class GraspSynthesis:
                 since += 1
             if since >= s.patience and deepest > -s.penetration_slack - 1e-4 and clear:
                 break  # no more progress: the pads that can touch do
-            q = np.clip(q + dq, self.lower, self.upper)
+            q = np.clip(q + dq, *self._limits)
             pose = pin.exp6(pin.Motion(xi[:3], xi[3:])) * pose
         pin.computeJointJacobians(hand.model, hand.data, q)
         self._fresh()
@@ -303,7 +308,7 @@ class GraspSynthesis:
         """One QP step ``x = (dq, xi)``: the objective, the constraints, the step's box."""
         shapes = [*pads, *links, *below]  # every distance rate of the iteration, in one go
         table = rate_rows(self.hand, shapes, self._joint_jacobians())
-        self._memo["rates"] = {id(p): row for p, row in zip(shapes, table, strict=True)}
+        self._memo["rates"] = (table, {id(p): k for k, p in enumerate(shapes)})
         objective = self._objective(q, *self._objective_rows(pose, links, pads))
         constraint = self._constraint(q, links, below)
         G, h = (None, None) if constraint is None else constraint
@@ -313,12 +318,13 @@ class GraspSynthesis:
 
     def _rate_rows(self, proximities: list[Proximity]) -> np.ndarray:
         """:func:`rate_rows` of ``proximities`` (k, nv + 6), from this iteration's table."""
-        table = self._memo.get("rates")
-        if not isinstance(table, dict) or not all(id(p) in table for p in proximities):
+        memo = self._memo.get("rates")
+        if not isinstance(memo, tuple) or not all(id(p) in memo[1] for p in proximities):
             return rate_rows(self.hand, proximities, self._joint_jacobians())
         if not proximities:
             return np.zeros((0, self._nv + 6))
-        return np.array([table[id(p)] for p in proximities])
+        table, index = memo
+        return table[[index[id(p)] for p in proximities]]
 
     def _objective_rows(self, pose, links: list[Proximity], pads: list[Proximity]) -> _Rows:
         """Weighted least-squares rows: pads, opposition, across, antipodal, axial, side, palm."""
@@ -430,7 +436,8 @@ class GraspSynthesis:
     def _step_bounds(self, q) -> Bounds:
         """Joints within their held ranges and step [rad]; the object's step [m, rad]."""
         s = self.settings
-        return step_box(q, self.lower, self.upper, s.max_joint_step, s.max_object_step)
+        lower, upper = self._limits
+        return step_box(q, lower, upper, s.max_joint_step, s.max_object_step)
 
     def _misalignment(self, pose, pads: list[Proximity], links: list[Proximity]) -> float:
         """Largest |n_pad + n_object| over the pads, and the thumb's opposition error."""
