@@ -9,8 +9,13 @@ import pytest
 from cyjplan.grasp.evaluation import HOPELESS, _masses_until_hopeless
 from cyjplan.grasp.hand_load import hand_load
 from cyjplan.grasp.holding import ContactSet, Statics, holding_masses
-from cyjplan.grasp.sma_reach import PATH_SAMPLES, STALL_TOLERANCE, SmaShortfall, sma_shortfalls
-from cyjplan.grasp.sma_reach import wire_pulls
+from cyjplan.grasp.sma_reach import (
+    PATH_SAMPLES,
+    STALL_TOLERANCE,
+    SmaShortfall,
+    sma_shortfalls,
+    wire_pulls,
+)
 from cyjplan.grasp.verify import deepest_penetration, penetrations
 from cyjplan.objects import load
 from cyjplan.tendons.held import held_friction

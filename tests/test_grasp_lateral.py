@@ -16,7 +16,8 @@ from cyjplan.grasp.contact_geometry import Proximity, rate_rows
 from cyjplan.grasp.lateral import LATERAL_TILT
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.grasp.placement import WRAP_CROSSINGS, nominal_placements
-from cyjplan.grasp.synthesis import GraspSynthesis, default_settings
+from cyjplan.grasp.synthesis import GraspSynthesis
+from cyjplan.grasp.synthesis_settings import default_settings
 from cyjplan.objects import GraspObject
 from cyjplan.objects.shapes import box, cylinder, sphere
 from cyjplan.taxonomy import posture

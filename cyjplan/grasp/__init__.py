@@ -21,7 +21,7 @@ from .quality import (
     resists_wrench,
     wrench_resistance,
 )
-from .synthesis import SynthesisSettings
+from .synthesis_settings import SynthesisSettings
 from .wrench_space import (
     CLOSURE_TOLERANCE,
     hull_epsilon,

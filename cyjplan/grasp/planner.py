@@ -25,7 +25,7 @@ from .grasp_set import GraspSet
 from .placement import Handle
 from .retry import retried
 from .search import DISTINCT_SHIFT, DISTINCT_TURN, HOLD_MARGIN, Outcome, context, search
-from .synthesis import SynthesisSettings
+from .synthesis_settings import SynthesisSettings
 
 __all__ = ["CONTACT_DISTANCE", "DISTINCT_SHIFT", "DISTINCT_TURN", "HOLD_MARGIN",
            "MAX_PENETRATION", "plan_grasp", "plan_grasps", "problems", "verified_grasps"]

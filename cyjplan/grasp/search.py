@@ -38,7 +38,8 @@ from .placement import HANDLES, Handle, nominal_placements, perturbed
 from .reach_repair import repaired
 from .sma_reach import ReachChoice
 from .support import support_of
-from .synthesis import GraspSynthesis, SynthesisResult, SynthesisSettings, default_settings
+from .synthesis import GraspSynthesis, SynthesisResult
+from .synthesis_settings import SynthesisSettings, default_settings
 
 BACKOFF_STEP = 0.004  # [m]
 BACKOFF_LIMIT = 0.15  # [m]
