@@ -16,6 +16,7 @@ from cyjplan.grasp.contact_geometry import Proximity, rate_rows
 from cyjplan.grasp.lateral import LATERAL_TILT
 from cyjplan.grasp.object_parts import convex_parts
 from cyjplan.grasp.placement import WRAP_CROSSINGS, nominal_placements
+from cyjplan.grasp.side_starts import SIDE_CROSSINGS
 from cyjplan.grasp.synthesis import GraspSynthesis
 from cyjplan.grasp.synthesis_settings import default_settings
 from cyjplan.objects import GraspObject
@@ -114,7 +115,7 @@ def test_an_elongated_wrap_starts_at_each_crossing(hand, can):
     assert direction is not None
 
 
-def test_an_upright_round_object_gets_side_starts_only_in_a_cylinder_wrap(hand):
+def test_an_upright_round_object_gets_side_starts_in_a_wrap_and_a_flat_one_none(hand):
     body = GraspObject("body", cylinder(0.08, 0.09), mass=0.3)  # round, not elongated
     flat = GraspObject("flat", cylinder(0.09, 0.03), mass=0.1)
     q0 = hand.q_from_joints({k: v for k, v in WRAP.preshape.items() if k in hand.q_names})
@@ -124,8 +125,10 @@ def test_an_upright_round_object_gets_side_starts_only_in_a_cylinder_wrap(hand):
     for pose in poses[1:]:  # then from the side: z across the palm, beside it
         assert abs((pose.rotation @ [0, 0, 1.0])[2]) < 1e-12
         assert pose.translation[2] == pytest.approx(-0.0125 - 0.04 - 0.004)
-    sphere_wrap = posture("schlesinger/spherical")
-    assert nominal_placements(hand, body, sphere_wrap, q0)[2] == (False,)
+    sphere_wrap = posture("schlesinger/spherical")  # after the top, side_starts' crossings
+    sphere_poses, _, sphere_across = nominal_placements(hand, body, sphere_wrap, q0)
+    assert sphere_across == (False,) + (True,) * len(SIDE_CROSSINGS)
+    assert np.allclose(sphere_poses[0].rotation, np.eye(3))
     assert nominal_placements(hand, flat, WRAP, q0)[2] == (False,)
 
 
