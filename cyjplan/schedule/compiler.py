@@ -110,11 +110,12 @@ _Events = list[tuple[int, int, str, float | None]]  # (ms, channel, action, duty
 
 def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks: list[Block],
                  timer: Timer, timing: str, check_collisions: bool,
-                 object_check: ObjectCheck | None, sma: bool) -> dict[str, Timeline]:
+                 object_check: ObjectCheck | None, refused: frozenset[str]
+                 ) -> dict[str, Timeline]:
     """Every clock's knots: phases timed, clocks that would collide put on one time.
 
     With an object check, a pre-shape is deferred where the object leaves room for it
-    (:mod:`~cyjplan.schedule.deferral`; its SMA-only clocks too if ``sma``).
+    (:mod:`~cyjplan.schedule.deferral`; its SMA-only clocks too, but the ``refused`` digits').
     """
     for block in blocks:
         if block.mode == "async":
@@ -124,7 +125,8 @@ def _time_clocks(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, blocks:
                 block.groups = [[c] for c in clocks.names]
     sequential = None
     if object_check is not None and timing == "async":
-        timelines, sequential = defer(hand, tr, path, clocks, timer, object_check, sma)
+        timelines, sequential = defer(hand, tr, path, clocks, timer, object_check, True,
+                                      refused)
     else:
         timelines = timer.time()
     if not check_collisions:
@@ -226,13 +228,14 @@ def _meta(act: Actuation, description: str) -> dict[str, Any]:
 
 def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_assist: bool,
              check_collisions: bool, timing: str, object_check: ObjectCheck | None,
-             feed_forward: bool = True, sma: bool = True) -> tuple[Schedule, bool, bool]:
+             feed_forward: bool = True, refused: frozenset[str] = frozenset()
+             ) -> tuple[Schedule, bool, bool]:
     """The steps of :func:`compile_schedule` (module docstring).
 
     Returns the schedule, whether any flexor took up friction (the feed-forward changed it)
-    and whether a pre-shape was deferred past the approach's start. A schedule whose SMA
-    pre-shape, deferred (``sma``), fails on its executed path is compiled again with only the
-    motor-driven clocks deferred (:mod:`~cyjplan.schedule.sma_deferral`).
+    and whether a pre-shape was deferred past the approach's start. A schedule whose deferred
+    SMA pre-shape fails on its executed path is compiled again with the failing digits' SMA
+    clocks ``refused`` deferral (:mod:`~cyjplan.schedule.sma_deferral`).
     """
     path = path_points(tr)
     clocks = digit_clocks(act)
@@ -249,7 +252,7 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
         block.moving = frozenset(clocks.moving(path.q[block.first:block.last + 1]))
     timer = Timer(act, clocks, blocks, targets)
     timelines = _time_clocks(hand, tr, path, clocks, blocks, timer, timing, check_collisions,
-                             object_check, sma)
+                             object_check, refused)
     records, end = _events(act, _motor_events(act, clocks, targets, timelines, tolerance),
                            _sma_events(act, timer.sma_plans), blocks[-1].end,
                            final_holds(act.sma, timer.sma_plans) if is_grasp(tr.phases) else {})
@@ -263,11 +266,12 @@ def _compile(hand: Hand, tr: Plan, act: Actuation, tolerance: float, extensor_as
                         sma_pwm_period=act.pwm_period, initial=initial,
                         makespan=makespan(duration, lower_bounds(act, blocks, targets)),
                         timing=_phase_timing(blocks, tolerance, extensor_assist), plan=plan)
-    tails = sma_tails(timer, timelines, path) if sma else None
-    if tails is not None and object_check is not None and executed_near(
-            hand, schedule, object_check, tails):
+    tails = sma_tails(timer, timelines, path)
+    failing = set() if tails is None or object_check is None else executed_near(
+        hand, schedule, object_check, tails)
+    if failing:
         return _compile(hand, tr, act, tolerance, extensor_assist, check_collisions, timing,
-                        object_check, feed_forward, sma=False)
+                        object_check, feed_forward, refused | failing)
     return schedule, bool(np.any(weights)), timer.cut is not None
 
 

@@ -37,7 +37,7 @@ its plan); a thumb whose CMC still swung in while the wrist arrived knocked a mi
 in MuJoCo with its planned path clear. So the SMA-only clocks (ab/ad, the thumb's CMC) are
 deferred only when asked (``sma``), and the compiler then keeps the schedule only if its
 executed path passes (:mod:`~cyjplan.schedule.sma_deferral`); else only the clocks that
-follow motors are (:func:`motor_clocks`).
+follow motors are (:func:`~cyjplan.schedule.sma_settle.motor_clocks`).
 
 Times in [ms].
 """
@@ -58,6 +58,7 @@ from .compiled_plan import compiled_plan
 from .deferred_path import Deferred, ObjectCheck, PathCheck, colliding_digits
 from .layout import Cut, cut_candidate
 from .path import PathPoints
+from .sma_settle import done_at, late_sma, motor_clocks, planned_times, unsettled
 from .timing import Timeline, Timer
 
 CUT_GAIN = 5
@@ -68,11 +69,6 @@ CUT_STEP = 5
 
 SEARCH_STEPS = 4
 """Bisection steps towards a cut that the object leaves room for."""
-
-
-def done_at(line: Timeline, last: int) -> int:
-    """When a clock first reaches path point ``last`` (the cut phase's end) [ms]."""
-    return int(line.times[int(np.argmax(line.points >= last))])
 
 
 def _end(timer: Timer, cut: Cut | None) -> int:
@@ -111,11 +107,6 @@ def free_cut(timer: Timer, deferrable: frozenset[str] | None = None
     return Cut(b, low, deferrable), uncut, length
 
 
-def motor_clocks(timer: Timer) -> frozenset[str]:
-    """The clocks that follow motors: the only ones a cut defers (module docstring)."""
-    return frozenset(timer.clocks.channel[int(c)] for c in timer.act.motor_index)
-
-
 def deferred_of(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[str, Timeline],
               q_done: NDArray[np.float64]) -> Deferred | None:
     """What the cut defers, from the approach's start to when the last deferred digit is done.
@@ -135,19 +126,47 @@ def deferred_of(blocks: list[Block], cut: Cut, clocks: Clocks, timelines: dict[s
 
 
 def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-               timelines: dict[str, Timeline], check: PathCheck) -> set[str] | None:
-    """The deferred digits that the timer's cut brings near the object.
+               timelines: dict[str, Timeline], check: PathCheck
+               ) -> tuple[set[str], set[str]] | None:
+    """The deferred digits the timer's cut brings near the object; those failing to settle.
 
-    None when the cut may not be checked (:func:`deferred_of`).
+    The second: the digits whose deferred SMA pre-shape fails the settle rule on the planned
+    path (:mod:`~cyjplan.schedule.sma_settle`). None when the cut may not be checked
+    (:func:`deferred_of`).
     """
     if timer.cut is None:
-        return set()
+        return set(), set()
     q_done = path.q[timer.blocks[timer.cut.block].last]
     deferred = deferred_of(timer.blocks, timer.cut, clocks, timelines, q_done)
     if deferred is None:
         return None
     plan = compiled_plan(hand, tr, path, clocks, timelines, timer.static_times)
-    return colliding_digits(check, plan, deferred)
+    late = late_sma(timer, timelines)
+    settling: set[str] = set()
+    if late:
+        start, end = deferred.window[0] * 1e-3, timer.blocks[timer.cut.block + 2].end * 1e-3
+        columns = {d: [i for c in names for i in clocks.coordinates[c]]
+                   for d, names in late.items()}
+        settling = unsettled(check, plan, columns, planned_times(plan, start, end), end)
+    return colliding_digits(check, plan, deferred), settling
+
+
+def _narrowed_all(timer: Timer, near: tuple[set[str], set[str]],
+                  timelines: dict[str, Timeline]) -> Cut | None:
+    """The timer's cut, narrowed for the digits :func:`_colliding` found (``near``).
+
+    Without the deferred SMA clocks of the digits that fail the settle rule, if any; else
+    keeping a clock of each digit near the object (:func:`_narrowed`).
+    """
+    cut = timer.cut
+    assert cut is not None
+    colliding, settling = near
+    if not settling:
+        return _narrowed(timer.blocks, cut, colliding, timer.clocks, timelines)
+    late = late_sma(timer, timelines)
+    refused = {c for d in settling for c in late[d]}
+    deferring = set(timer.clocks.names if cut.clocks is None else cut.clocks) - refused
+    return Cut(cut.block, cut.at, frozenset(deferring)) if deferring else None
 
 
 def _narrowed(blocks: list[Block], cut: Cut, near: set[str], clocks: Clocks,
@@ -183,9 +202,9 @@ def _settle(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer
         near = _colliding(hand, tr, path, clocks, timer, timelines, check)
         if near is None:
             return None, 0
-        if not near:
+        if not any(near):
             return cut, timer.blocks[-1].end
-        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines)
+        timer.cut = _narrowed_all(timer, near, timelines)
     return None, 0
 
 
@@ -220,7 +239,7 @@ class Sequential:
 
 
 def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
-          check: ObjectCheck, sma: bool = False
+          check: ObjectCheck, sma: bool = False, refused: frozenset[str] = frozenset()
           ) -> tuple[dict[str, Timeline], Sequential | None]:
     """Time the phases with the cut the object leaves room for (module docstring), if any.
 
@@ -236,7 +255,9 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         check: The object check.
         sma: Whether the SMA-only clocks may be deferred too (the compiler then checks the
             schedule's executed path: :mod:`~cyjplan.schedule.sma_deferral`); else only the
-            motor-driven ones (:func:`motor_clocks`).
+            motor-driven ones (:func:`~cyjplan.schedule.sma_settle.motor_clocks`).
+        refused: The digits whose SMA-only clocks may not be deferred even so (their executed
+            path failed).
 
     Returns:
         Every clock's knots, and the :class:`Sequential` timing when restoring it stands for
@@ -248,7 +269,7 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     measured = PathCheck(check, hand)  # the distances measured, kept through the search
     timelines = timer.time()  # its SMAs' requests: the search lays out with them
     sequential = Sequential.of(timer) if _same(timelines, timer.lay_out()) else None
-    choice = free_cut(timer, None if sma else motor_clocks(timer))
+    choice = free_cut(timer, _deferrable(timer, sma, refused))
     timer.cut = None
     if choice is None:
         return (timer.time() if sequential is None else timer.lay_out()), sequential
@@ -279,6 +300,20 @@ def defer(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
     return _timed(hand, tr, path, clocks, timer, measured, uncut), sequential
 
 
+def _deferrable(timer: Timer, sma: bool, refused: frozenset[str]) -> frozenset[str] | None:
+    """The clocks a cut may defer (None: every clock).
+
+    The motors', and with ``sma`` the SMA-only ones but for the ``refused`` digits'.
+    """
+    motors = motor_clocks(timer)
+    if not sma:
+        return motors
+    if not refused:
+        return None
+    clocks = timer.clocks
+    return frozenset(c for c in clocks.names if c in motors or clocks.digit[c] not in refused)
+
+
 def _same(a: dict[str, Timeline], b: dict[str, Timeline]) -> bool:
     """Whether two timings have the same knots.
 
@@ -306,9 +341,10 @@ def _timed(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Timer,
         if cut is None:
             return timelines
         near = _colliding(hand, tr, path, clocks, timer, timelines, check)
-        if near == set() and timer.blocks[-1].end < uncut - CUT_GAIN:
+        if near is not None and not any(near) and timer.blocks[-1].end < uncut - CUT_GAIN:
             return timelines
-        timer.cut = _narrowed(timer.blocks, cut, near, clocks, timelines) if near else None
+        timer.cut = _narrowed_all(timer, near, timelines) if near is not None and any(
+            near) else None
         timer.reset()
         timelines = timer.time()
     return timelines

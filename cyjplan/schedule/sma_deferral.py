@@ -8,18 +8,21 @@ a milk carton over in MuJoCo, its planned path clear). So a schedule whose cut d
 SMA-only clock (ab/ad, the thumb's CMC) past the approach's start is kept only if its
 **executed** path (:func:`~cyjplan.schedule.executed.reconstruct` with the joints' friction and
 the links' weight: the wires' thermal lag, and where each joint really is) passes, for every
-digit whose SMA pre-shape goes on after the approach has started (:func:`executed_near`): from
-the first moment it comes within :data:`~cyjplan.schedule.deferred_path.DEFER_CLEARANCE` of the
-object or its support (each of its links, at the executed configuration and the wrist's planned
-pose, every executed sample from the approach's start), its SMA coordinates have stood still
-(within :data:`LAG_TOLERANCE`) for :data:`SETTLE_TIME` before, and from then to the end of the
-phase after the approach (the closing) they move as the plan has them move, within
-:data:`LAG_TOLERANCE`. A wire still catching up then would swing the digit in next to the
-object (the planned path, which the deferral checked, is no longer where the digit is; the
-executed path is quasi-static, and the joint lags it further by its own dynamics); one that
-has arrived well before leaves the planned check standing.
+digit whose SMA pre-shape goes on after the approach has started (:func:`executed_near`), the
+settle rule (:mod:`~cyjplan.schedule.sma_settle`): from the first moment it comes within
+:data:`~cyjplan.schedule.deferred_path.DEFER_CLEARANCE` of the object or its support (each of
+its links, at the executed configuration and the wrist's planned pose, every executed sample
+from the approach's start), its SMA coordinates have stood still for
+:data:`~cyjplan.schedule.sma_settle.SETTLE_TIME` before, and from then to the end of the phase
+after the approach (the closing) they move as the plan has them move. A wire still catching up
+then would swing the digit in next to the object (the planned path, which the deferral
+checked, is no longer where the digit is; the executed path is quasi-static, and the joint lags
+it further by its own dynamics); one that has arrived well before leaves the planned check
+standing.
 
-Otherwise the compiler compiles the schedule again with only motor-driven clocks deferred.
+The digits that fail keep their SMA pre-shape before the approach and the compiler compiles the
+schedule again, the other digits' SMA pre-shapes still deferred (and checked again). The cut
+search refuses most such digits before, on the planned path.
 
 Units: [s], [rad], [m] (the timer's times in [ms]).
 """
@@ -29,26 +32,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from ..hand import Hand
 from ..motion.plan import Plan
-from .deferral import deferred_of, done_at, motor_clocks
-from .deferred_path import DEFER_CLEARANCE, Deferred, ObjectCheck, PathCheck
+from .deferral import deferred_of
+from .deferred_path import Deferred, ObjectCheck, PathCheck
 from .executed import reconstruct
 from .format import Schedule
 from .path import PathPoints
+from .sma_settle import done_at, late_sma, unsettled
 from .timing import Timeline, Timer
-
-LAG_TOLERANCE = np.radians(2.0)
-"""Largest difference between an SMA coordinate's executed and planned motion after its
-deferred pre-shape [rad] (the executed path's final tolerance)."""
-
-SETTLE_TIME = 1.0
-"""How long a deferred SMA coordinate must have stopped before its digit comes near [s]: the
-executed path is quasi-static, and a joint an SMA swings lags it further by its own dynamics
-(in MuJoCo a thumb CMC abduction the executed path has at 52 of 53 deg had made 14 deg, and
-48 deg only 0.45 s later); twice that."""
 
 
 @dataclass(frozen=True)
@@ -73,23 +66,20 @@ def sma_tails(timer: Timer, timelines: dict[str, Timeline], path: PathPoints
               ) -> SmaTails | None:
     """The SMA pre-shapes the timer's cut defers past the approach's start (None: none)."""
     cut = timer.cut
-    if cut is None:
+    late = late_sma(timer, timelines)
+    if cut is None or not late:
         return None
     blocks, clocks = timer.blocks, timer.clocks
     cut_phase, approach, closing = blocks[cut.block], blocks[cut.block + 1], blocks[cut.block + 2]
-    motors = motor_clocks(timer)
-    late = [c for c in clocks.names if c not in motors and cut.defers(c)
-            and done_at(timelines[c], cut_phase.last) > approach.start]
     deferred = deferred_of(blocks, cut, clocks, timelines, path.q[cut_phase.last])
-    if not late or deferred is None:
+    if deferred is None:
         return None
     until: dict[str, int] = {}
     columns: dict[str, list[int]] = {}
-    for c in late:
-        digit = clocks.digit[c]
-        until[digit] = max(until.get(digit, 0), done_at(timelines[c], cut_phase.last),
-                           approach.end)
-        columns.setdefault(digit, []).extend(clocks.coordinates[c])
+    for digit, names in late.items():
+        until[digit] = max([approach.end, *(done_at(timelines[c], cut_phase.last)
+                                            for c in names)])
+        columns[digit] = [i for c in names for i in clocks.coordinates[c]]
     return SmaTails(deferred, until, columns, closing.end)
 
 
@@ -108,43 +98,6 @@ def executed_plan(hand: Hand, schedule: Schedule) -> Plan:
                 hand.q_names)
 
 
-def _motion(plan: Plan, columns: list[int], times: np.ndarray, start: float) -> np.ndarray:
-    """How far the ``columns`` have moved at ``times`` since ``start`` [rad]."""
-    return plan.at_many(times)[:, columns] - plan.at(start)[columns]
-
-
-def _times(executed: Plan, start: float, end: float) -> np.ndarray:
-    """The executed samples after ``start`` and before ``end``, and ``end`` [s]."""
-    return np.append(executed.times[(executed.times > start) & (executed.times < end)], end)
-
-
-def _lagging(executed: Plan, planned: Plan, columns: list[int], start: float, end: float
-             ) -> bool:
-    """Whether the ``columns`` move otherwise than planned from ``start`` to ``end`` [s]."""
-    times = _times(executed, start, end)
-    off = _motion(executed, columns, times, start) - _motion(planned, columns, times, start)
-    return bool(np.any(np.abs(off) > LAG_TOLERANCE))
-
-
-def _moving(executed: Plan, columns: list[int], start: float, end: float) -> bool:
-    """Whether the ``columns`` move by more than :data:`LAG_TOLERANCE` in ``start``-``end`` [s]."""
-    moved = _motion(executed, columns, _times(executed, start, end), start)
-    return bool(np.any(np.abs(moved) > LAG_TOLERANCE))
-
-
-def _first_near(check: PathCheck, executed: Plan, digit: str, start: float, end: float
-                ) -> float | None:
-    """When the ``digit``'s links first come within the clearance, from ``start`` to ``end`` [s]."""
-    for t in executed.times[(executed.times >= start) & (executed.times <= end)]:
-        wrist = executed.wrist_at(float(t))
-        assert wrist is not None
-        measured = check.distances(executed.at(float(t)), pin.SE3(np.asarray(wrist)).inverse())
-        if any(d < DEFER_CLEARANCE for name, d in measured.items()
-               if name.split("_")[0] == digit):
-            return float(t)
-    return None
-
-
 def executed_near(hand: Hand, schedule: Schedule, check: ObjectCheck | PathCheck,
                   tails: SmaTails) -> set[str]:
     """The digits whose deferred SMA pre-shape fails on the executed path (module docstring).
@@ -158,12 +111,8 @@ def executed_near(hand: Hand, schedule: Schedule, check: ObjectCheck | PathCheck
     plan = schedule.plan
     assert plan is not None
     executed = executed_plan(hand, schedule)
-    measured = check if isinstance(check, PathCheck) else PathCheck(check)
+    measured = check if isinstance(check, PathCheck) else PathCheck(check, hand)
     start, end = tails.deferred.window[0] * 1e-3, tails.closing_end * 1e-3
-    near: set[str] = set()
-    for digit in tails.until:
-        t = _first_near(measured, executed, digit, start, end)
-        if t is not None and (_moving(executed, tails.columns[digit], t - SETTLE_TIME, t)
-                              or _lagging(executed, plan, tails.columns[digit], t, end)):
-            near.add(digit)
-    return near
+    times = executed.times[(executed.times >= start) & (executed.times <= end)]
+    columns = {d: tails.columns[d] for d in tails.until}
+    return unsettled(measured, executed, columns, times, end, planned=plan)
