@@ -13,15 +13,11 @@ import cyjplan
 from cyjplan.motion import Plan
 from cyjplan.motion.collision import MotionChecker
 from cyjplan.motion.phase import Phase
+from cyjplan.objects import load
 from cyjplan.objects.real_set import load_real
-from cyjplan.schedule import compiler
-from cyjplan.schedule.sma_deferral import (
-    LAG_TOLERANCE,
-    SETTLE_TIME,
-    _lagging,
-    _moving,
-    executed_near,
-)
+from cyjplan.schedule import compiler, deferral
+from cyjplan.schedule.sma_deferral import executed_near
+from cyjplan.schedule.sma_settle import LAG_TOLERANCE, SETTLE_TIME, lagging, moving
 
 POSTURE = "cutkosky/4-adducted-thumb"
 
@@ -42,6 +38,11 @@ def _approach(schedule):
     return next(w for w in schedule.timing.phases if w.phase.phase is Phase.APPROACH)
 
 
+def _unfiltered(monkeypatch):
+    """The cut search without the planned pre-filter (the executed path alone decides)."""
+    monkeypatch.setattr(deferral, "unsettled", lambda *args, **kwargs: set())
+
+
 def test_the_milk_cartons_thumb_swing_is_refused_on_its_executed_path(hand, milk, monkeypatch):
     """Without the check the thumb CMC swings in while the wrist approaches; with it, the
     compiler keeps the CMC's pre-shape before the approach."""
@@ -53,20 +54,75 @@ def test_the_milk_cartons_thumb_swing_is_refused_on_its_executed_path(hand, milk
         found.append(executed_near(*args))
         return set()
 
+    _unfiltered(monkeypatch)
     monkeypatch.setattr(compiler, "executed_near", unchecked)
     deferred = cyjplan.compile_schedule(hand, motion, object_check=checker)
-    monkeypatch.undo()
+    monkeypatch.setattr(compiler, "executed_near", executed_near)
     assert found == [{"thumb"}]
     cmc = _sma_coordinates(hand)
     window = _approach(deferred)
     moved = deferred.plan.at(window.end)[cmc] - deferred.plan.at(window.start)[cmc]
     assert np.abs(moved).max() > np.radians(20.0)  # the CMC swings during the approach
     checked = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    monkeypatch.undo()
     window = _approach(checked)
     assert np.allclose(checked.plan.at(window.start)[cmc], checked.plan.at(window.end)[cmc],
                        atol=1e-9)
     assert checked.makespan.duration > deferred.makespan.duration
     assert not cyjplan.validate_schedule(hand, checked)
+
+
+def test_the_planned_path_refuses_the_milk_cartons_thumb_before_any_reconstruction(
+        hand, milk, monkeypatch):
+    """The thumb CMC's planned swing still goes on within 1 s of the thumb coming near: the cut
+    search refuses it on the planned path, the executed path is never reconstructed, and the
+    schedule is the one the executed check alone gives."""
+    obj, grasp, motion = milk
+    checker = MotionChecker(hand, obj, grasp)
+    _unfiltered(monkeypatch)
+    alone = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    monkeypatch.undo()
+    calls: list[object] = []
+    monkeypatch.setattr(compiler, "executed_near", lambda *args: calls.append(args) or set())
+    filtered = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    assert calls == []
+    assert filtered.events == alone.events
+
+
+def _moved_in_approach(schedule, columns):
+    window = _approach(schedule)
+    return np.abs(schedule.plan.at(window.end)[columns]
+                  - schedule.plan.at(window.start)[columns]).max()
+
+
+def test_a_refusal_keeps_only_the_failing_digits_sma_pre_shape_before_the_approach(
+        hand, plans, monkeypatch):
+    """The thick cylinder's power grasp defers the thumb's, the index's and the little finger's
+    SMA pre-shapes (its executed path passes). Had the index failed, only its ab/ad would wait:
+    the thumb's CMC still swings in the approach, and the schedule is shorter than with every
+    SMA pre-shape before the approach (12.56 s against 12.62 s)."""
+    grasp, motion = plans.motion("cylinder_thick", "cutkosky/1-large-diameter")
+    checker = MotionChecker(hand, load("cylinder_thick"), grasp)
+    seen: list[set[str]] = []
+
+    def refusing(digits):
+        def check(hand, schedule, object_check, tails):
+            seen.append(set(tails.until))
+            return set(tails.until) & digits
+        return check
+
+    monkeypatch.setattr(compiler, "executed_near", refusing({"index"}))
+    narrowed = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    assert seen[0] == {"thumb", "index", "little"} and "index" not in seen[-1]
+    monkeypatch.setattr(compiler, "executed_near", refusing({"thumb", "index", "little"}))
+    motors_only = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    monkeypatch.undo()
+    index = [hand.q_names.index("index_mcp_abd")]
+    assert _moved_in_approach(narrowed, index) < 1e-9
+    assert _moved_in_approach(narrowed, _sma_coordinates(hand)) > LAG_TOLERANCE
+    assert _moved_in_approach(motors_only, index + _sma_coordinates(hand)) < 1e-9
+    assert narrowed.makespan.duration < motors_only.makespan.duration - 0.02
+    assert not cyjplan.validate_schedule(hand, narrowed)
 
 
 def _ramp(hand, times, values, column):
@@ -80,10 +136,10 @@ def _ramp(hand, times, values, column):
 def test_a_coordinate_still_moving_before_its_digit_comes_near_is_caught(hand):
     column = hand.q_names.index("thumb_cmc_abd")
     swing = _ramp(hand, [0.0, 1.0, 1.2, 5.0], [0.0, 0.0, 0.9, 0.9], column)
-    assert _moving(swing, [column], 1.2 - SETTLE_TIME + 0.1, 1.2 + 0.1)
-    assert not _moving(swing, [column], 1.2, 5.0)
+    assert moving(swing, [column], 1.2 - SETTLE_TIME + 0.1, 1.2 + 0.1)
+    assert not moving(swing, [column], 1.2, 5.0)
     small = _ramp(hand, [0.0, 1.0, 5.0], [0.0, 0.0, 0.9 * LAG_TOLERANCE], column)
-    assert not _moving(small, [column], 0.0, 5.0)
+    assert not moving(small, [column], 0.0, 5.0)
 
 
 def test_an_executed_coordinate_behind_its_plan_is_caught(hand):
@@ -91,6 +147,6 @@ def test_an_executed_coordinate_behind_its_plan_is_caught(hand):
     column = hand.q_names.index("thumb_cmc_abd")
     planned = _ramp(hand, [0.0, 1.0, 1.2, 5.0], [0.0, 0.0, 0.9, 0.9], column)
     late = _ramp(hand, [0.0, 1.5, 1.7, 5.0], [0.0, 0.0, 0.9, 0.9], column)
-    assert _lagging(late, planned, [column], 1.2, 5.0)
-    assert not _lagging(planned, planned, [column], 1.2, 5.0)
-    assert not _lagging(late, planned, [column], 1.7, 5.0)  # arrived: both at rest after
+    assert lagging(late, planned, [column], 1.2, 5.0)
+    assert not lagging(planned, planned, [column], 1.2, 5.0)
+    assert not lagging(late, planned, [column], 1.7, 5.0)  # arrived: both at rest after
