@@ -37,7 +37,9 @@ its plan); a thumb whose CMC still swung in while the wrist arrived knocked a mi
 in MuJoCo with its planned path clear. So the SMA-only clocks (ab/ad, the thumb's CMC) are
 deferred only when asked (``sma``), and the compiler then keeps the schedule only if its
 executed path passes (:mod:`~cyjplan.schedule.sma_deferral`); else only the clocks that
-follow motors are (:func:`~cyjplan.schedule.sma_settle.motor_clocks`).
+follow motors are (:func:`~cyjplan.schedule.sma_settle.motor_clocks`). The search itself keeps
+on the sequential lay-out the SMA clocks of a digit whose planned path already fails the
+settle rule (:mod:`~cyjplan.schedule.sma_settle`), as it keeps a digit near the object.
 
 Times in [ms].
 """
