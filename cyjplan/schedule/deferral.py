@@ -149,7 +149,7 @@ def _colliding(hand: Hand, tr: Plan, path: PathPoints, clocks: Clocks, timer: Ti
         start, end = deferred.window[0] * 1e-3, timer.blocks[timer.cut.block + 2].end * 1e-3
         columns = {d: [i for c in names for i in clocks.coordinates[c]]
                    for d, names in late.items()}
-        settling = unsettled(check, plan, columns, planned_times(plan, start, end), end)
+        settling = unsettled(check, plan, columns, planned_times(start, end), end)
     return colliding_digits(check, plan, deferred), settling
 
 

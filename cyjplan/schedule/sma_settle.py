@@ -111,10 +111,9 @@ def first_near(check: PathCheck, plan: Plan, digit: str, times: np.ndarray) -> f
     return None
 
 
-def planned_times(plan: Plan, start: float, end: float) -> np.ndarray:
-    """The samples the planned check takes: every :data:`OBJECT_STEP` and the plan's own [s]."""
-    own = plan.times[(plan.times >= start) & (plan.times <= end)]
-    return np.unique(np.concatenate([np.arange(start, end, OBJECT_STEP), own, [end]]))
+def planned_times(start: float, end: float) -> np.ndarray:
+    """The samples the planned check takes: every :data:`OBJECT_STEP`, as the deferral's [s]."""
+    return np.append(np.arange(start, end, OBJECT_STEP), end)
 
 
 def unsettled(check: PathCheck, path: Plan, columns: dict[str, list[int]], times: np.ndarray,
