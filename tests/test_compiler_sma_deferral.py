@@ -13,7 +13,6 @@ import cyjplan
 from cyjplan.motion import Plan
 from cyjplan.motion.collision import MotionChecker
 from cyjplan.motion.phase import Phase
-from cyjplan.objects import load
 from cyjplan.objects.real_set import load_real
 from cyjplan.schedule import compiler, deferral
 from cyjplan.schedule.sma_deferral import executed_near
@@ -95,14 +94,15 @@ def _moved_in_approach(schedule, columns):
                   - schedule.plan.at(window.start)[columns]).max()
 
 
-def test_a_refusal_keeps_only_the_failing_digits_sma_pre_shape_before_the_approach(
-        hand, plans, monkeypatch):
-    """The thick cylinder's power grasp defers the thumb's, the index's and the little finger's
-    SMA pre-shapes (its executed path passes). Had the index failed, only its ab/ad would wait:
-    the thumb's CMC still swings in the approach, and the schedule is shorter than with every
-    SMA pre-shape before the approach (12.56 s against 12.62 s)."""
-    grasp, motion = plans.motion("cylinder_thick", "cutkosky/1-large-diameter")
-    checker = MotionChecker(hand, load("cylinder_thick"), grasp)
+def test_a_refusal_keeps_only_the_failing_digits_sma_pre_shape_before_the_approach(hand):
+    """The real bottle's power grasp defers the thumb's and the little finger's SMA pre-shapes
+    (its executed path passes). Had the little finger failed, only its ab/ad would wait: the
+    thumb's CMC still swings in the approach, and the schedule is shorter than with every SMA
+    pre-shape before the approach."""
+    obj = load_real("bottle")
+    grasp = cyjplan.plan_grasp(hand, obj, "cutkosky/1-large-diameter", seed=0)
+    motion = cyjplan.plan_motion(hand, obj, grasp)
+    checker = MotionChecker(hand, obj, grasp)
     seen: list[set[str]] = []
 
     def refusing(digits):
@@ -111,16 +111,18 @@ def test_a_refusal_keeps_only_the_failing_digits_sma_pre_shape_before_the_approa
             return set(tails.until) & digits
         return check
 
-    monkeypatch.setattr(compiler, "executed_near", refusing({"index"}))
-    narrowed = cyjplan.compile_schedule(hand, motion, object_check=checker)
-    assert seen[0] == {"thumb", "index", "little"} and "index" not in seen[-1]
-    monkeypatch.setattr(compiler, "executed_near", refusing({"thumb", "index", "little"}))
-    motors_only = cyjplan.compile_schedule(hand, motion, object_check=checker)
-    monkeypatch.undo()
-    index = [hand.q_names.index("index_mcp_abd")]
-    assert _moved_in_approach(narrowed, index) < 1e-9
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(compiler, "executed_near", refusing({"little"}))
+        narrowed = cyjplan.compile_schedule(hand, motion, object_check=checker)
+        assert seen[0] == {"thumb", "little"} and "little" not in seen[-1]
+        patch.setattr(compiler, "executed_near", refusing({"thumb", "little"}))
+        motors_only = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    little = [hand.q_names.index("little_mcp_abd")]
+    deferred = cyjplan.compile_schedule(hand, motion, object_check=checker)
+    assert _moved_in_approach(deferred, little) > LAG_TOLERANCE
+    assert _moved_in_approach(narrowed, little) < 1e-9
     assert _moved_in_approach(narrowed, _sma_coordinates(hand)) > LAG_TOLERANCE
-    assert _moved_in_approach(motors_only, index + _sma_coordinates(hand)) < 1e-9
+    assert _moved_in_approach(motors_only, little + _sma_coordinates(hand)) < 1e-9
     assert narrowed.makespan.duration < motors_only.makespan.duration - 0.02
     assert not cyjplan.validate_schedule(hand, narrowed)
 
