@@ -7,7 +7,8 @@ thumb-4-finger grasp. Sixteen starts of one stream then often hold none, where a
 stream's sixteen hold two or three times the object's mass. So a search that found no grasp
 that passes every check runs again on up to :data:`RETRIES` further streams, each seeded
 :data:`RETRY_STRIDE` apart (far from the seeds a benchmark or a user takes in turn), and keeps
-the first that finds one whose closing holds (:func:`retried`). A search whose first stream
+the first that finds one whose closing holds :data:`~cyjplan.grasp.search.HOLD_MARGIN` times
+the mass, else the one whose closing holds most (:func:`retried`). A search whose first stream
 finds a grasp is untouched, so is its grasp.
 """
 
@@ -20,7 +21,7 @@ from dataclasses import replace
 from ..hand import Hand
 from .closing_contacts import closing_margin
 from .evaluation import grasp_problems
-from .search import context
+from .search import HOLD_MARGIN, context
 
 RETRIES = 7
 """Further seed streams a search that found no grasp runs, at most, in turn: eight streams in
@@ -39,26 +40,32 @@ def passes(run: tuple) -> bool:
     return not grasp_problems(outcome.best, template)
 
 
-def closes(hand: Hand, run: tuple, settings, handle) -> bool:
-    """Whether the contacts the closing makes hold the object of a passing ``run``.
+def closing(hand: Hand, run: tuple, settings, handle) -> float:
+    """How many times the object's mass the contacts the closing makes hold, of a passing ``run``.
 
-    :func:`~cyjplan.grasp.closing_contacts.closing_margin` at least 1: the contacts the
-    digits keep once they close from the plan (the check the search ranks by).
+    :func:`~cyjplan.grasp.closing_contacts.closing_margin`: the contacts the digits keep once
+    they close from the plan (the check the search ranks by).
     """
     template, obj, outcome = run
     scene = context(hand, obj, template, settings, handle).scene
-    return closing_margin(hand, obj, scene.distances, outcome.best, template) >= 1.0
+    return closing_margin(hand, obj, scene.distances, outcome.best, template)
 
 
 def retried(search: Callable[[int], tuple], seed: int, hand: Hand, settings=None,
             handle=None) -> tuple:
     """``search(seed)``; where it has no grasp that passes, a further stream's that has.
 
-    A further stream is taken only where its grasp passes and its closing holds
-    (:func:`closes`): a grasp the first stream does not find is not also one whose digits
-    lose their contacts as they close (a stone's precision disk: predicted 0.79 of its
-    mass, two of five pads kept in MuJoCo, and it slipped). Without one, the first further
-    stream's grasp that passes; without that, the first stream's result.
+    A further stream is taken only where its grasp passes, and the first is kept whose
+    closing (:func:`closing`) holds :data:`~cyjplan.grasp.search.HOLD_MARGIN` times the
+    mass, the margin the search asks of the planned contacts: a grasp the first stream does
+    not find is not also one whose digits lose their contacts as they close (a stone's
+    precision disk: predicted 0.79 of its mass, two of five pads kept in MuJoCo, and it
+    slipped; another predicted 1.66 times, held 0.52 kg as planned, and slipped in two
+    directions, where one predicted 5.3 times held). The prediction is the LP over
+    quasi-static contacts, off by tens of per cent against MuJoCo's
+    (:mod:`~cyjplan.grasp.closing_contacts`), so a closing that holds barely is no better
+    than a planned grasp that does. Without such a stream, the passing grasp whose closing
+    holds most (the first of equals); without one that passes, the first stream's result.
 
     Args:
         search: Runs the whole search of one seed stream and returns ``(template, object,
@@ -76,15 +83,16 @@ def retried(search: Callable[[int], tuple], seed: int, hand: Hand, settings=None
     first = search(seed)
     if passes(first):
         return first
-    fallback = None
+    fallback, most = None, -1.0
     for k in range(1, RETRIES + 1):
         run = search(seed + k * RETRY_STRIDE)
         if not passes(run):
             continue
-        if closes(hand, run, settings, handle):
-            fallback = run
+        held = closing(hand, run, settings, handle)
+        if held > most:
+            fallback, most = run, held
+        if held >= HOLD_MARGIN:
             break
-        fallback = fallback or run
     if fallback is None:
         return first
     template, obj, outcome = fallback
