@@ -152,7 +152,8 @@ def nominal_placements(
     elongated object gets one per :data:`WRAP_CROSSINGS` angle, at the same place; an upright
     object that is not (a mug's body, as tall as half its width or more) in a template that
     closes round a cylinder gets, after the top-down start, the same side starts, its z axis
-    across the palm.
+    across the palm; any other wrap of a round object gets
+    :func:`~cyjplan.grasp.side_starts.side_starts` after its top-down start.
     """
     pose, direction = nominal_placement(hand, obj, posture, q, handle)
     shape = _shape_class(obj)

@@ -80,7 +80,9 @@ def plan_grasp(
             cannot bring an SMA-only coordinate to its angle
             (:func:`~cyjplan.grasp.sma_reach.sma_shortfalls`) is run again with that coordinate
             at rest (:mod:`~cyjplan.grasp.reach_repair`) and checked before the start as it
-            came.
+            came. Where no start passes every check, up to
+            :data:`~cyjplan.grasp.retry.RETRIES` further streams of ``seeds`` starts run
+            (:func:`~cyjplan.grasp.retry.retried`), all within ``timeout``.
         settings: Numbers of the QP loop (default: the seeds take the posture's
             :func:`default_settings` in turn).
         handle: The bar to hook, for hook postures on a non-catalog object.
