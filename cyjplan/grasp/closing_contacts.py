@@ -317,7 +317,10 @@ def closing_margin(hand: Hand, obj: GraspObject, distances: HandObjectDistances,
     (:func:`~cyjplan.grasp.evaluation.lift_directions`), the smallest; infinite for a
     massless object. ``equilibrium``: let the object give way to the squeeze; by default
     not: on the pen's two-finger pinch, the 0.8 mm the equilibrium moved the pen left its
-    two pads holding nothing, where MuJoCo held it (the static closing gave 9x its mass).
+    two pads holding nothing, where MuJoCo held it. The static closing can be wrong on a
+    pinch too: the pen's three-pad pinch (thumb, index and middle tips on one side of a thin
+    cylinder) gets 0 with the edge normals (MuJoCo's own normals give the LP 0 as well), yet
+    holds in MuJoCo on two soft pads with the pen slid 7.5 mm along its axis.
     """
     pose = grasp.object_pose
     prediction = predict_closing(hand, obj, distances, grasp.q, pose,
