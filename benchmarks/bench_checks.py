@@ -8,7 +8,8 @@ process's: less sensitive to a loaded machine than the wall clock) and a digest 
 answers (every figure of every checked grasp, bit for bit): two versions' digests are equal
 when their checks answer alike. ``--profile F`` writes a cProfile of the replays.
 
-Run: ``python benchmarks/bench_checks.py [--repeat 3] [--batch 8] [--profile F]``.
+Run: ``python benchmarks/bench_checks.py [--repeat 3] [--batch 8] [--profile F]``
+(``--quick``: one posture, a smoke run).
 """
 
 from __future__ import annotations
@@ -46,8 +47,9 @@ def _bytes(value) -> bytes:
     return repr(value).encode()
 
 
-def capture(batch: int) -> list[tuple[str, tuple]]:
-    """The checks' calls of the searches, in order: ``(check, arguments)``."""
+def capture(batch: int, canonical=CANONICAL, real=REAL) -> list[tuple[str, tuple]]:
+    """The checks' calls of the searches on ``canonical`` postures and ``real`` (object,
+    posture) pairs, in order: ``(check, arguments)``."""
     import cyjplan
     from cyjplan.grasp import evaluation, planner, sma_reach
     from cyjplan.grasp import search as search_module
@@ -75,8 +77,8 @@ def capture(batch: int) -> list[tuple[str, tuple]]:
     evaluation.evaluate, sma_reach.sma_reachable = evaluate_spy, reachable_spy
     search_module.closing_ranked = ranked_spy
     try:
-        tasks = [(load(posture(p).object), posture(p)) for p in CANONICAL]
-        tasks += [(load_real(o), posture(p)) for o, p in REAL]
+        tasks = [(load(posture(p).object), posture(p)) for p in canonical]
+        tasks += [(load_real(o), posture(p)) for o, p in real]
         for obj, template in tasks:
             planner.plan_grasp(hand, obj, template, seed=0, raise_on_failure=False)
             try:
@@ -121,11 +123,17 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--batch", type=int, default=8)
     parser.add_argument("--profile", help="write a cProfile of the replays here")
+    parser.add_argument("--quick", action="store_true",
+                        help="one canonical posture, a batch of 2, two replays (a smoke run)")
     args = parser.parse_args()
     warnings.filterwarnings("ignore")
     import os
 
-    calls = capture(args.batch)
+    if args.quick:
+        args.batch, args.repeat = 2, 2
+        calls = capture(args.batch, CANONICAL[2:3], ())
+    else:
+        calls = capture(args.batch)
     counts: dict[str, int] = defaultdict(int)
     for check, _ in calls:
         counts[check] += 1
@@ -145,6 +153,8 @@ def main() -> None:
         print(f"{check:10s} {counts[check]:5d} calls  best of {args.repeat}: "
               f"{best[check]:7.3f} s  {best[check] / counts[check] * 1e3:7.2f} ms per call")
     print(f"total {sum(best.values()):.3f} s; answers digest {' '.join(sorted(digests))}")
+    if len(digests) > 1:
+        raise SystemExit("the replays answered differently: the checks are not deterministic")
 
 
 if __name__ == "__main__":

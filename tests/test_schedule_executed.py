@@ -143,23 +143,28 @@ def test_verify_needs_a_target(hand):
 def test_the_grasped_object_stops_the_squeeze(hand, act, plans):
     """A squeezed finger presses on the object; without it, it would close on into free space."""
     from cyjplan.motion import Phase, Trajectory, gesture_trajectory
+    from cyjplan.motion.grasp_motion import grasp_digits
     from cyjplan.schedule import compile_schedule
     from cyjplan.schedule.executed import object_stops
     from cyjplan.schedule.verification import FINAL_TOLERANCE
+    from cyjplan.taxonomy import posture
 
     grasp, motion = plans.grasp_motion("pen", "cutkosky/8-thumb-2-finger")
     schedule = compile_schedule(hand, Trajectory.from_samples(motion))
     stops = object_stops(hand, schedule)
     squeeze = schedule.timing.starts(Phase.SQUEEZE)
     assert stops is not None and stops.start == pytest.approx(squeeze[0])
-    assert np.allclose(stops.grasp, grasp.q, atol=1e-9)
-    pressed = schedule.target > np.array(grasp.q) + 1e-9
-    assert pressed.any() and np.allclose(stops.upper[pressed], np.array(grasp.q)[pressed])
+    # the grasping digits close to the grasp; one that takes no part stays as the way in
+    # left it (plan_motion), which is where the plan's closing ends
+    grasping = grasp_digits(hand, posture(grasp.posture), grasp.contact_links)
+    assert np.allclose(stops.grasp[grasping], np.array(grasp.q)[grasping], atol=1e-9)
+    pressed = schedule.target > stops.grasp + 1e-9
+    assert pressed.any() and np.allclose(stops.upper[pressed], stops.grasp[pressed])
     free = reconstruct(hand, schedule, collisions=False, with_object=False)
     held = reconstruct(hand, schedule, collisions=False)
-    error = np.abs(hand.joint_angles(free.final) - hand.joint_angles(grasp.q))
+    error = np.abs(hand.joint_angles(free.final) - hand.joint_angles(stops.grasp))
     assert error.max() > FINAL_TOLERANCE
-    error = np.abs(hand.joint_angles(held.final) - hand.joint_angles(grasp.q))
+    error = np.abs(hand.joint_angles(held.final) - hand.joint_angles(stops.grasp))
     assert error.max() <= FINAL_TOLERANCE
     flexors = [i for i, c in enumerate(act.channels)
                if c.kind == "motor" and c.digit in ("thumb", "index", "middle")]
