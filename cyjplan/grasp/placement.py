@@ -15,7 +15,7 @@ from ..exceptions import InvalidInput
 from ..hand import Hand
 from ..objects import GraspObject, Handle
 from ..taxonomy import Posture
-from .side_starts import side_starts
+from .side_starts import side_centre, side_starts
 
 PALM_SURFACE = -0.0125  # [m] z of the palmar surface in the palm frame
 
@@ -164,7 +164,7 @@ def nominal_placements(
         sides = side_starts(posture, shape, obj.extents, PALM_SURFACE)  # none but a wrap's
         return (pose, *sides), direction, (False,) + (True,) * len(sides)
     centre = (pose.translation if shape == "elongated" else
-              np.array([0.070, -0.004, PALM_SURFACE - 0.5 * max(ex, ey) - 0.004]))
+              side_centre(obj.extents, PALM_SURFACE))
     sides = tuple(pin.SE3(_rz(np.radians(angle)) @ _rx(-np.pi / 2), centre)
                   for angle in WRAP_CROSSINGS)
     if shape == "elongated":

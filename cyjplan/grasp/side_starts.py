@@ -46,8 +46,18 @@ def side_starts(posture: Posture, shape: str, extents, palm_surface: float
     """
     if posture.approach != "wrap" or shape != "round":
         return ()
-    ex, ey, _ = (float(e) for e in extents)
-    centre = np.array([CENTRE_X, CENTRE_Y, palm_surface - 0.5 * max(ex, ey) - CLEARANCE])
+    centre = side_centre(extents, palm_surface)
     sideways = pin.rpy.rpyToMatrix(-0.5 * np.pi, 0.0, 0.0)  # object z -> palm y
     return tuple(pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(angle)) @ sideways, centre)
                  for angle in SIDE_CROSSINGS)
+
+
+def side_centre(extents, palm_surface: float) -> np.ndarray:
+    """Where a round object's centre lies in the palm frame when taken from the side [m].
+
+    Args:
+        extents: The object's bounding box (x, y, z) in its own frame [m].
+        palm_surface: z of the palmar surface in the palm frame [m].
+    """
+    ex, ey = float(extents[0]), float(extents[1])
+    return np.array([CENTRE_X, CENTRE_Y, palm_surface - 0.5 * max(ex, ey) - CLEARANCE])
