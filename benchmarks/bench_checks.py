@@ -84,7 +84,7 @@ def capture(batch: int, canonical=CANONICAL, real=REAL) -> list[tuple[str, tuple
             try:
                 planner.plan_grasps(hand, obj, template, n=batch, seed=1)
             except cyjplan.GraspNotFound:
-                pass
+                continue  # no verified grasp: its checks' calls are recorded all the same
     finally:
         evaluation.evaluate, sma_reach.sma_reachable = evaluate, reachable
         search_module.closing_ranked = ranked

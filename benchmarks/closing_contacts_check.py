@@ -37,27 +37,18 @@ from cyjplan.objects import load
 from cyjplan.objects.real_set import load_real
 from cyjplan.schedule import compile_schedule
 from cyjplan.sim import validate
-from cyjplan.sim.actuation import Player, schedule_events
 from cyjplan.sim.scene import body_pose
-from cyjplan.sim.scene_cache import scene_for
 from cyjplan.sim.settings import SimSettings
 from cyjplan.sim.stepping import run_until
-from cyjplan.sim.validation import _initial_positions, _lift_start, _plan
+from cyjplan.sim.validation import _lift_start, prepared
 from cyjplan.sim.wrist_path import WristPath
 from cyjplan.taxonomy import posture as get_posture
 
 
 def mujoco_contacts(hand, obj, posture, schedule, seed=0):
     """MuJoCo's hand-object contacts at the lift's start: q, object pose in palm, contacts."""
-    from cyjplan.grasp.support import support_of
-
     settings = SimSettings()
-    events = schedule_events(hand, schedule)
-    plan = _plan(hand, schedule, None)
-    support = support_of(obj, posture)
-    scene = scene_for(hand, obj, settings, seed, None, support)
-    player = Player(scene, events, initial=_initial_positions(hand, schedule))
-    data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
+    plan, _, scene, player, data = prepared(hand, obj, posture, schedule, None, settings, seed)
     model = scene.model
     model.opt.noslip_iterations = settings.noslip_iterations * settings.noslip_before_lift
     run_until(scene, data, None, None, -settings.settle_time, 0.0, None)

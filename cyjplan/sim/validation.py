@@ -203,12 +203,8 @@ def validate(
     if isinstance(posture, str):
         posture = get_posture(posture)
     settings = settings or SimSettings()
-    events = schedule_events(hand, schedule)
-    plan = _plan(hand, schedule, trajectory)
-    support = support_of(obj, posture)
-    scene = scene_for(hand, obj, settings, seed, object_mass, support)
-    player = Player(scene, events, initial=_initial_positions(hand, schedule))
-    data = scene.new_data(plan.q[0], plan.wrist[0], player.state.position)
+    plan, support, scene, player, data = prepared(hand, obj, posture, schedule, trajectory,
+                                                  settings, seed, object_mass)
     frames = _video(scene, video) if video is not None else None
     # 1. settle (before the schedule's clock starts): every actuator holds at its zero
     scene.model.opt.noslip_iterations = settings.noslip_iterations * settings.noslip_before_lift
@@ -234,6 +230,22 @@ def validate(
         frames.save()
     return _report(scene, player, recorder, plan, posture, directions, height, rest, support,
                    seed, t, started)
+
+
+def prepared(hand: Hand, obj: GraspObject, posture: Any, schedule: Any, trajectory: Any,
+             settings: SimSettings, seed: int = 0, object_mass: float | None = None) -> tuple:
+    """A run's start, before it settles: ``(plan, support, scene, player, data)``.
+
+    The arguments as :func:`validate`'s (``obj`` loaded, ``posture`` a Posture or None); the
+    hand in ``data`` at the plan's first sample, the actuators at the schedule's start.
+    """
+    plan = _plan(hand, schedule, trajectory)
+    support = support_of(obj, posture)
+    scene = scene_for(hand, obj, settings, seed, object_mass, support)
+    player = Player(scene, schedule_events(hand, schedule),
+                    initial=_initial_positions(hand, schedule))
+    return plan, support, scene, player, scene.new_data(plan.q[0], plan.wrist[0],
+                                                        player.state.position)
 
 
 def _video(scene: Scene, path: str | Path) -> VideoFrames:
